@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(adrcsm VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Active disturbance rejection with sliding modes and the brachistochrone reaching law")
+
+option(ADRCSM_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(ADRCSM_BUILD_TOOLS "Build the simulator and the adrcsm command" ${PROJECT_IS_TOP_LEVEL})
+option(ADRCSM_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# --- The header-only controller core: standard library only --------------------------
+add_library(adrcsm INTERFACE)
+add_library(adrcsm::adrcsm ALIAS adrcsm)
+target_compile_features(adrcsm INTERFACE cxx_std_20)
+target_include_directories(adrcsm INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+install(TARGETS adrcsm EXPORT adrcsmTargets)
+install(DIRECTORY include/adrcsm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT adrcsmTargets NAMESPACE adrcsm::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adrcsm)
+configure_package_config_file(cmake/adrcsmConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/adrcsmConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adrcsm)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/adrcsmConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/adrcsmConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/adrcsmConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adrcsm)
+
+# Warnings for the project's own targets.
+add_library(adrcsm_warnings INTERFACE)
+target_compile_options(adrcsm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+
+if(ADRCSM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(ADRCSM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,2 @@
+add_executable(reaching_time_table reaching_time_table.cpp)
+target_link_libraries(reaching_time_table PRIVATE adrcsm::adrcsm adrcsm_warnings)

@@ -1,0 +1,158 @@
+// adrcsm: the modified ADRC-SM controller (Zhang et al. 2022, section 3).
+//
+// For the plant x1' = x2 + g, x2' = h + b u, with e1 = xd - x1, e2 = xd' - x1',
+// s = c1 e1 + e2 and e3 = -(g' + h):  s' = c1 e2 + xd'' + e3 - b u.
+// Asking for s' = law(s) (= -eps K(s)) gives the command
+//
+//   u = (c1 e2 + xd'' + e3_hat - law(s)) / b0,    saturated to |u| <= u_max,
+//
+// and with b0 = b the loop is s' = law(s) + (e3 - e3_hat).
+//
+//   adrcsm::SlidingModeController ctl({.c1 = 10, .b0 = 1},
+//                                     adrcsm::Brl<double>({.epsilon = 30, .a = 0.5}),
+//                                     adrcsm::Reso<double>({.omega0 = 10}));
+//   for (;;) {                                   // every T seconds
+//     double u = ctl.update({xd, xd_dot, xd_ddot}, {y, y_dot}, T);
+//     if (ctl.faults()) { /* a bad sample was held over */ }
+//     apply(u);
+//   }
+//
+// update() allocates nothing and throws nothing.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <limits>
+
+#include "observers.hpp"
+#include "params.hpp"
+#include "reaching_laws.hpp"
+#include "surface.hpp"
+
+namespace adrcsm {
+
+template <std::floating_point T>
+struct ControllerParams {
+  T c1{T(10)};  ///< sliding-surface slope [1/s], (0, inf)
+  T b0{T(1)};   ///< nominal input gain [x1'' units per u unit], finite and nonzero
+  T u_max{std::numeric_limits<T>::infinity()};  ///< saturation |u| <= u_max, (0, inf]
+  ParamError validate() const noexcept {
+    return detail::first_of(detail::positive("controller", "c1", c1),
+                            detail::nonzero("controller", "b0", b0),
+                            detail::positive_or_inf("controller", "u_max", u_max));
+  }
+};
+
+/// The reference and its first two derivatives at one sample.
+template <std::floating_point T>
+struct Reference {
+  T xd{};
+  T xd_dot{};
+  T xd_ddot{};
+};
+
+/// One sample's measurement. y_dot = x1' = x2 + g is ignored by rate-estimating
+/// observers (LESO); e3_model is read only by the "model" observer.
+template <std::floating_point T>
+struct Measurement {
+  T y{};
+  T y_dot{std::numeric_limits<T>::quiet_NaN()};
+  T e3_model{std::numeric_limits<T>::quiet_NaN()};
+};
+
+/// Fault bits, sticky until clear_faults() or reset().
+enum Fault : unsigned {
+  kFaultNone = 0,
+  kFaultMeasurement = 1u << 0,  ///< y or y_dot not finite: last command held
+  kFaultReference = 1u << 1,    ///< xd, xd' or xd'' not finite: last command held
+  kFaultSampleTime = 1u << 2,   ///< dt < 0 or not finite: last command held
+  kFaultEstimate = 1u << 3,     ///< e3_hat or the command not finite: last command held
+};
+
+/// What the controller computed at its last good sample.
+template <std::floating_point T>
+struct ControllerState {
+  T e1{}, e2{}, s{}, e3_hat{};
+  T u_unsaturated{};  ///< before saturation
+  T u{};              ///< the command applied
+};
+
+template <ReachingLaw Law, Observer Obs>
+requires std::same_as<typename Law::Scalar, typename Obs::Scalar>
+class SlidingModeController {
+ public:
+  using Scalar = typename Law::Scalar;
+  using T = Scalar;
+  using Params = ControllerParams<T>;
+
+  SlidingModeController(const Params& p, const Law& law, const Obs& obs)
+      : p_(p), law_(law), obs_(obs) {
+    enforce(p_.validate());
+  }
+
+  /// One sample: compute the command from the reference and measurement of this
+  /// instant, then step the observer over dt_s [s] (the period the command is held).
+  /// dt_s == 0 returns the last command and leaves every state as it is. A bad input
+  /// (see Fault) holds the last command, leaves the observer as it is and sets a fault.
+  T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
+    if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
+    if (dt_s == T(0)) return state_.u;
+    if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot))
+      return hold(kFaultReference);
+    if (!std::isfinite(m.y)) return hold(kFaultMeasurement);
+
+    T y_dot = m.y_dot;
+    if constexpr (Obs::kEstimatesRate) {
+      y_dot = obs_.rate_estimate(m.y);
+    } else if (!std::isfinite(y_dot)) {
+      return hold(kFaultMeasurement);
+    }
+
+    ObserverSignals<T> sig;
+    sig.y = m.y;
+    sig.e2 = r.xd_dot - y_dot;
+    sig.xd_ddot = r.xd_ddot;
+    sig.b0 = p_.b0;
+    sig.e3_model = m.e3_model;
+
+    const T e1 = r.xd - m.y;
+    const T s = SlidingSurface<T>{p_.c1}(e1, sig.e2);
+    const T e3_hat = obs_.estimate(sig);
+    const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - law_(s)) / p_.b0;
+    if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return hold(kFaultEstimate);
+    const T u = std::clamp(u_raw, -p_.u_max, p_.u_max);
+
+    obs_.advance(sig, u, dt_s);
+    state_ = {e1, sig.e2, s, e3_hat, u_raw, u};
+    return u;
+  }
+
+  /// Every state back to its initial value; faults cleared.
+  void reset() noexcept {
+    obs_.reset();
+    state_ = {};
+    faults_ = kFaultNone;
+  }
+
+  unsigned faults() const noexcept { return faults_; }
+  void clear_faults() noexcept { faults_ = kFaultNone; }
+  const ControllerState<T>& state() const noexcept { return state_; }
+  const Params& params() const noexcept { return p_; }
+  const Law& law() const noexcept { return law_; }
+  const Obs& observer() const noexcept { return obs_; }
+
+ private:
+  T hold(Fault f) noexcept {
+    faults_ |= f;
+    return state_.u;
+  }
+
+  Params p_;
+  Law law_;
+  Obs obs_;
+  ControllerState<T> state_{};
+  unsigned faults_ = kFaultNone;
+};
+
+}  // namespace adrcsm

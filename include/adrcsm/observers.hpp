@@ -1,0 +1,336 @@
+// adrcsm: observers of the lumped disturbance e3.
+//
+// Error dynamics (docs/maths.md): e1' = e2, e2' = xd'' + e3 - b0*u, e3 = -(g' + h), where
+// g is the unmatched and h the matched uncertainty of x1' = x2 + g, x2' = h + b*u.
+// An observer turns the signals of one sample into e3_hat and is then stepped over the
+// sample period with the input that was really applied (after saturation):
+//
+//   T e3_hat = obs.estimate(sig);      // sample k, may read sig.e2 of sample k
+//   obs.advance(sig, u_applied, dt_s); // state from k to k+1
+//
+// Observers whose class sets kEstimatesRate also estimate x1' from y alone
+// (rate_estimate()); the controller then forms e2 from that estimate.
+#pragma once
+
+#include <cmath>
+#include <concepts>
+#include <limits>
+
+#include "params.hpp"
+
+namespace adrcsm {
+
+/// The signals of one sample that an observer may read.
+template <std::floating_point T>
+struct ObserverSignals {
+  T y{};        ///< measured output x1
+  T e2{};       ///< xd' - x1' (x1' measured, or estimated by a rate-estimating observer)
+  T xd_ddot{};  ///< reference acceleration xd''
+  T b0{T(1)};   ///< the controller's nominal input gain
+  T e3_model{std::numeric_limits<T>::quiet_NaN()};  ///< e3 from a known model, if any
+};
+
+/// How an observer's continuous dynamics are stepped over one sample period.
+enum class Discretization {
+  kForwardEuler,   ///< x += dt * f(x, inputs at k)
+  kZeroOrderHold,  ///< exact solution with inputs held over the period (linear observers)
+};
+
+// ---------------------------------------------------------------------------------------
+/// No observer: e3_hat = 0 (the paper's plain "BRL" curves of Figs 7-10).
+template <std::floating_point T>
+class NoObserver {
+ public:
+  using Scalar = T;
+  static constexpr const char* kName = "none";
+  static constexpr bool kEstimatesRate = false;
+  T estimate(const ObserverSignals<T>&) noexcept { return T(0); }
+  void advance(const ObserverSignals<T>&, T, T) noexcept {}
+  void reset() noexcept {}
+};
+
+/// Model-supplied disturbance: e3_hat = sig.e3_model, the -(g' + h) that the caller
+/// computes from a known plant. Used to compare reaching laws with the observer removed.
+template <std::floating_point T>
+class ModelObserver {
+ public:
+  using Scalar = T;
+  static constexpr const char* kName = "model";
+  static constexpr bool kEstimatesRate = false;
+  T estimate(const ObserverSignals<T>& sig) noexcept { return sig.e3_model; }
+  void advance(const ObserverSignals<T>&, T, T) noexcept {}
+  void reset() noexcept {}
+};
+
+// ---------------------------------------------------------------------------------------
+template <std::floating_point T>
+struct ResoParams {
+  T omega0{T(10)};  ///< observer bandwidth, the pole is at -omega0 [rad/s], (0, inf)
+  T e3_hat0{T(0)};  ///< initial estimate e3_hat(0), finite
+  Discretization method{Discretization::kForwardEuler};
+  ParamError validate() const noexcept {
+    return detail::first_of(detail::positive("RESO", "omega0", omega0),
+                            detail::finite("RESO", "e3_hat0", e3_hat0));
+  }
+};
+
+/// Reduced-order extended state observer (paper eqs. 30-31), in the implementable
+/// z-form that needs no e2':
+///
+///   z'     = -w0 z - w0^2 e2 + w0 (b0 u - xd'')
+///   e3_hat = z + w0 e2,            z(0) = e3_hat0 - w0 e2(0)
+///
+/// Ideal form e3_hat' = w0 (e3 - e3_hat): the error e_d = e3 - e3_hat obeys
+/// e_d' = e3' - w0 e_d, so |e_d(t)| <= |e_d(0)| exp(-w0 t) + sup|e3'| / w0.
+template <std::floating_point T>
+class Reso {
+ public:
+  using Scalar = T;
+  using Params = ResoParams<T>;
+  static constexpr const char* kName = "reso";
+  static constexpr bool kEstimatesRate = false;
+
+  explicit Reso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T estimate(const ObserverSignals<T>& sig) noexcept {
+    if (!started_) {
+      z_ = p_.e3_hat0 - p_.omega0 * sig.e2;
+      started_ = true;
+    }
+    return z_ + p_.omega0 * sig.e2;
+  }
+  void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+    const T w = p_.omega0;
+    const T forcing = -w * w * sig.e2 + w * (sig.b0 * u - sig.xd_ddot);
+    if (p_.method == Discretization::kZeroOrderHold) {
+      const T decay = std::exp(-w * dt);
+      z_ = decay * z_ + (T(1) - decay) / w * forcing;
+    } else {
+      z_ += dt * (-w * z_ + forcing);
+    }
+  }
+  void reset() noexcept {
+    z_ = T(0);
+    started_ = false;
+  }
+  T z() const noexcept { return z_; }
+
+ private:
+  Params p_;
+  T z_{};
+  bool started_ = false;
+};
+
+// ---------------------------------------------------------------------------------------
+template <std::floating_point T>
+struct UsdeParams {
+  T k{T(0.1)};  ///< filter time constant [s], (0, inf); the paper's "k = 10" is read
+                ///< as a bandwidth of 10 rad/s, k = 0.1 s (docs/maths.md, section 5)
+  Discretization method{Discretization::kForwardEuler};
+  ParamError validate() const noexcept { return detail::positive("USDE", "k", k); }
+};
+
+/// Unknown-system-dynamics estimator (Na et al., IEEE TIE 67(5), 2020), the paper's
+/// comparison observer. Three first-order low-pass filters k v_f' + v_f = v, v in
+/// {e2, xd'', u}, from zero, and
+///
+///   e3_hat = (e2 - e2_f) / k - xd''_f + b0 u_f,
+///
+/// the filtered e3 (e2' = xd'' + e3 - b0 u through 1/(k s + 1)); its error obeys
+/// k err' + err = k e3'.
+template <std::floating_point T>
+class Usde {
+ public:
+  using Scalar = T;
+  using Params = UsdeParams<T>;
+  static constexpr const char* kName = "usde";
+  static constexpr bool kEstimatesRate = false;
+
+  explicit Usde(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T estimate(const ObserverSignals<T>& sig) noexcept {
+    return (sig.e2 - e2_f_) / p_.k - xdd_f_ + sig.b0 * u_f_;
+  }
+  void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+    // Every filter has the same pole; its step fraction is shared.
+    const T gain =
+        p_.method == Discretization::kZeroOrderHold ? -std::expm1(-dt / p_.k) : dt / p_.k;
+    e2_f_ += gain * (sig.e2 - e2_f_);
+    xdd_f_ += gain * (sig.xd_ddot - xdd_f_);
+    u_f_ += gain * (u - u_f_);
+  }
+  void reset() noexcept { e2_f_ = xdd_f_ = u_f_ = T(0); }
+
+  T e2_filtered() const noexcept { return e2_f_; }
+  T xd_ddot_filtered() const noexcept { return xdd_f_; }
+  T u_filtered() const noexcept { return u_f_; }
+
+ private:
+  Params p_;
+  T e2_f_{}, xdd_f_{}, u_f_{};
+};
+
+// ---------------------------------------------------------------------------------------
+namespace detail {
+
+/// exp(A) of a small square matrix by scaling and squaring with a Taylor series.
+template <class T, int N>
+void expm(const T (&a)[N][N], T (&out)[N][N]) noexcept {
+  T norm = T(0);
+  for (int i = 0; i < N; ++i) {
+    T row = T(0);
+    for (int j = 0; j < N; ++j) row += std::abs(a[i][j]);
+    norm = row > norm ? row : norm;
+  }
+  int squarings = 0;
+  T scale = T(1);
+  while (norm * scale > T(0.25) && squarings < 60) {
+    scale /= T(2);
+    ++squarings;
+  }
+  T term[N][N], sum[N][N], tmp[N][N];
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) term[i][j] = sum[i][j] = (i == j) ? T(1) : T(0);
+  for (int k = 1; k <= 18; ++k) {
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) {
+        T acc = T(0);
+        for (int m = 0; m < N; ++m) acc += term[i][m] * a[m][j] * scale;
+        tmp[i][j] = acc / T(k);
+      }
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) {
+        term[i][j] = tmp[i][j];
+        sum[i][j] += tmp[i][j];
+      }
+  }
+  for (int s = 0; s < squarings; ++s) {
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) {
+        T acc = T(0);
+        for (int m = 0; m < N; ++m) acc += sum[i][m] * sum[m][j];
+        tmp[i][j] = acc;
+      }
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) sum[i][j] = tmp[i][j];
+  }
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) out[i][j] = sum[i][j];
+}
+
+}  // namespace detail
+
+template <std::floating_point T>
+struct LesoParams {
+  T omega0{T(50)};  ///< observer bandwidth: all three poles at -omega0 [rad/s], (0, inf)
+  Discretization method{Discretization::kForwardEuler};
+  ParamError validate() const noexcept { return detail::positive("LESO", "omega0", omega0); }
+};
+
+/// Full-order linear extended state observer (Gao's bandwidth parameterisation) that
+/// needs only y = x1. Writing x1'' = f + b0 u with the total disturbance
+/// f = g' + h + (b - b0) u, it estimates (x1, x1', f):
+///
+///   z1' = z2 + l1 (y - z1),  z2' = z3 + b0 u + l2 (y - z1),  z3' = l3 (y - z1),
+///   l1 = 3 w0, l2 = 3 w0^2, l3 = w0^3   (characteristic polynomial (s + w0)^3),
+///
+/// and returns e3_hat = -z3 and rate_estimate() = z2. Starts at z = (y(0), 0, 0).
+/// For a slowly varying f the errors settle near x1' - z2 = 3 f'/w0^2, f - z3 = 3 f'/w0.
+template <std::floating_point T>
+class Leso {
+ public:
+  using Scalar = T;
+  using Params = LesoParams<T>;
+  static constexpr const char* kName = "leso";
+  static constexpr bool kEstimatesRate = true;
+
+  explicit Leso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  /// x1' estimate at the current sample; call before estimate() to form e2.
+  T rate_estimate(T y) noexcept {
+    start(y);
+    return z_[1];
+  }
+  T estimate(const ObserverSignals<T>& sig) noexcept {
+    start(sig.y);
+    return -z_[2];
+  }
+  void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+    const T w = p_.omega0;
+    const T l1 = T(3) * w, l2 = T(3) * w * w, l3 = w * w * w;
+    if (p_.method == Discretization::kZeroOrderHold) {
+      if (dt != zoh_dt_ || sig.b0 != zoh_b0_) build_zoh(dt, sig.b0, l1, l2, l3);
+      T next[3];
+      for (int i = 0; i < 3; ++i)
+        next[i] = phi_[i][0] * z_[0] + phi_[i][1] * z_[1] + phi_[i][2] * z_[2] + gamma_[i][0] * u +
+                  gamma_[i][1] * sig.y;
+      for (int i = 0; i < 3; ++i) z_[i] = next[i];
+    } else {
+      const T innovation = sig.y - z_[0];
+      const T d0 = z_[1] + l1 * innovation;
+      const T d1 = z_[2] + sig.b0 * u + l2 * innovation;
+      const T d2 = l3 * innovation;
+      z_[0] += dt * d0;
+      z_[1] += dt * d1;
+      z_[2] += dt * d2;
+    }
+  }
+  void reset() noexcept {
+    z_[0] = z_[1] = z_[2] = T(0);
+    started_ = false;
+  }
+  T z1() const noexcept { return z_[0]; }
+  T z2() const noexcept { return z_[1]; }
+  T z3() const noexcept { return z_[2]; }
+
+ private:
+  void start(T y) noexcept {
+    if (started_) return;
+    z_[0] = y;
+    z_[1] = z_[2] = T(0);
+    started_ = true;
+  }
+  // exp([[M, N], [0, 0]] dt) = [[Phi, Gamma], [0, I]] with z' = M z + N (u, y).
+  void build_zoh(T dt, T b0, T l1, T l2, T l3) noexcept {
+    T aug[5][5] = {};
+    const T m[3][3] = {{-l1, T(1), T(0)}, {-l2, T(0), T(1)}, {-l3, T(0), T(0)}};
+    const T n[3][2] = {{T(0), l1}, {b0, l2}, {T(0), l3}};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) aug[i][j] = m[i][j] * dt;
+      for (int j = 0; j < 2; ++j) aug[i][3 + j] = n[i][j] * dt;
+    }
+    T e[5][5];
+    detail::expm(aug, e);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) phi_[i][j] = e[i][j];
+      for (int j = 0; j < 2; ++j) gamma_[i][j] = e[i][3 + j];
+    }
+    zoh_dt_ = dt;
+    zoh_b0_ = b0;
+  }
+
+  Params p_;
+  T z_[3] = {};
+  bool started_ = false;
+  T phi_[3][3] = {};
+  T gamma_[3][2] = {};
+  T zoh_dt_ = std::numeric_limits<T>::quiet_NaN();
+  T zoh_b0_ = std::numeric_limits<T>::quiet_NaN();
+};
+
+// ---------------------------------------------------------------------------------------
+/// What the controller needs of an observer.
+template <class O>
+concept Observer = std::floating_point<typename O::Scalar> &&
+    requires(O& obs, const ObserverSignals<typename O::Scalar>& sig, typename O::Scalar v) {
+  { obs.estimate(sig) } -> std::same_as<typename O::Scalar>;
+  obs.advance(sig, v, v);
+  obs.reset();
+  { O::kName } -> std::convertible_to<const char*>;
+  { O::kEstimatesRate } -> std::convertible_to<bool>;
+};
+
+}  // namespace adrcsm

@@ -1,0 +1,382 @@
+// adrcsm: reaching laws s' = -eps*K(s) and their reaching times.
+//
+// A reaching law prescribes how the sliding variable s returns to the surface s = 0.
+// Each law here is a small value type, templated on the scalar (float or double):
+//
+//   law(s)               s' prescribed by the law (odd in s, s*law(s) < 0 for s != 0)
+//   law.reaching_time(s0) time from s0 to s = 0 when the law holds exactly
+//
+// The controller asks for s' = law(s), i.e. it adds -law(s) = eps*K(s) to the command.
+// Laws (Zhang et al. 2022, section 2; equations restated with signs in docs/maths.md):
+//
+//   CRL   K = sgn(s)
+//   PRL   K = |s|^alpha sgn(s)
+//   ERL   K = sgn(s) / (alpha + (1 - alpha) exp(-beta |s|^p))        (Fallaha form)
+//   SPRL  K = fal(s, alpha, delta)
+//   DHRL  s' = -k1 tanh(a s) - k2 sinh(b s)                          (reading; literal
+//         variant s' = -k1 tanh(a s) - k2 s cosh(b s) on request)
+//   BRL   K = B(s), the brachistochrone (cycloid) function
+#pragma once
+
+#include <cmath>
+#include <concepts>
+#include <limits>
+#include <numbers>
+
+#include "params.hpp"
+
+namespace adrcsm {
+
+/// What a reaching-time computation found.
+enum class ReachKind {
+  kFinite,        ///< s reaches 0 at `seconds`
+  kAsymptotic,    ///< s tends to 0 but never reaches it: no finite reaching time
+  kNoClosedForm,  ///< finite, but this law has no closed form for these parameters
+};
+
+template <std::floating_point T>
+struct ReachingTime {
+  ReachKind kind = ReachKind::kFinite;
+  T seconds = T(0);  ///< valid for kFinite; +inf for kAsymptotic; NaN for kNoClosedForm
+
+  static constexpr ReachingTime finite(T t) noexcept { return {ReachKind::kFinite, t}; }
+  static constexpr ReachingTime asymptotic() noexcept {
+    return {ReachKind::kAsymptotic, std::numeric_limits<T>::infinity()};
+  }
+  static constexpr ReachingTime no_closed_form() noexcept {
+    return {ReachKind::kNoClosedForm, std::numeric_limits<T>::quiet_NaN()};
+  }
+};
+
+/// sgn with sgn(0) = 0.
+template <std::floating_point T>
+constexpr T sgn(T s) noexcept {
+  return static_cast<T>((T(0) < s) - (s < T(0)));
+}
+
+/// fal(s, alpha, delta): |s|^alpha sgn(s) outside |s| <= delta, the line s / delta^(1-alpha)
+/// inside. Continuous at |s| = delta (both sides equal delta^alpha).
+template <std::floating_point T>
+T fal(T s, T alpha, T delta) noexcept {
+  const T m = std::abs(s);
+  if (m > delta) return std::pow(m, alpha) * sgn(s);
+  return s / std::pow(delta, T(1) - alpha);
+}
+
+namespace detail {
+
+/// Gauss-Legendre rule on [lo, hi] with `kPanels` panels of `kNodes` nodes. The nodes are
+/// found by Newton's method on P_n; no table is copied in.
+template <int kNodes = 20, int kPanels = 4, class F>
+double gauss_legendre(F&& f, double lo, double hi) noexcept {
+  double x[kNodes];
+  double w[kNodes];
+  for (int i = 0; i < kNodes; ++i) {
+    double z = std::cos(std::numbers::pi * (i + 0.75) / (kNodes + 0.5));
+    double dp = 1.0;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1.0, p1 = z;
+      for (int k = 2; k <= kNodes; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = kNodes * (z * p1 - p0) / (z * z - 1.0);
+      const double dz = p1 / dp;
+      z -= dz;
+      if (std::abs(dz) < 1e-16) break;
+    }
+    x[i] = z;
+    w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+  }
+  double sum = 0.0;
+  const double h = (hi - lo) / kPanels;
+  for (int p = 0; p < kPanels; ++p) {
+    const double mid = lo + (p + 0.5) * h;
+    for (int i = 0; i < kNodes; ++i) sum += w[i] * f(mid + 0.5 * h * x[i]);
+  }
+  return 0.5 * h * sum;
+}
+
+/// The Theorem 1 integrand after v = pi - u: sin(v) / (sin(v) + v), analytic on [0, pi]
+/// with limit 1/2 at v = 0 (never evaluated there: Gauss nodes are interior).
+inline double brl_integrand(double v) noexcept { return std::sin(v) / (std::sin(v) + v); }
+
+}  // namespace detail
+
+/// Theorem 1's constant C = int_0^pi sin(u)/(sin(u) - u + pi) du
+///                        = int_0^pi sin(v)/(sin(v) + v) dv   (v = pi - u),
+/// computed by Gauss-Legendre quadrature. It does not depend on a or epsilon.
+inline double brl_constant() noexcept {
+  return detail::gauss_legendre(detail::brl_integrand, 0.0, std::numbers::pi);
+}
+
+// ---------------------------------------------------------------------------------------
+/// CRL, constant-rate reaching law: s' = -eps sgn(s).
+template <std::floating_point T>
+struct CrlParams {
+  T epsilon{T(5)};  ///< gain [units of s per second], (0, inf)
+  ParamError validate() const noexcept { return detail::positive("CRL", "epsilon", epsilon); }
+};
+
+template <std::floating_point T>
+class Crl {
+ public:
+  using Scalar = T;
+  using Params = CrlParams<T>;
+  static constexpr const char* kName = "CRL";
+
+  explicit Crl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T operator()(T s) const noexcept { return -p_.epsilon * sgn(s); }
+  /// t_r = |s0| / eps.
+  ReachingTime<T> reaching_time(T s0) const noexcept {
+    return ReachingTime<T>::finite(std::abs(s0) / p_.epsilon);
+  }
+
+ private:
+  Params p_;
+};
+
+// ---------------------------------------------------------------------------------------
+/// PRL, power-rate reaching law: s' = -eps |s|^alpha sgn(s).
+template <std::floating_point T>
+struct PrlParams {
+  T epsilon{T(5)};  ///< gain [(units of s)^(1-alpha) per second], (0, inf)
+  T alpha{T(0.5)};  ///< power, (0, 1)
+  ParamError validate() const noexcept {
+    return detail::first_of(detail::positive("PRL", "epsilon", epsilon),
+                            detail::open_unit("PRL", "alpha", alpha));
+  }
+};
+
+template <std::floating_point T>
+class Prl {
+ public:
+  using Scalar = T;
+  using Params = PrlParams<T>;
+  static constexpr const char* kName = "PRL";
+
+  explicit Prl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T operator()(T s) const noexcept {
+    return -p_.epsilon * std::pow(std::abs(s), p_.alpha) * sgn(s);
+  }
+  /// t_r = |s0|^(1 - alpha) / (eps (1 - alpha)).
+  ReachingTime<T> reaching_time(T s0) const noexcept {
+    const T q = T(1) - p_.alpha;
+    return ReachingTime<T>::finite(std::pow(std::abs(s0), q) / (p_.epsilon * q));
+  }
+
+ private:
+  Params p_;
+};
+
+// ---------------------------------------------------------------------------------------
+/// ERL, exponential reaching law (Fallaha et al., IEEE TIE 58(2), 2011):
+/// s' = -eps sgn(s) / D(s), D(s) = alpha + (1 - alpha) exp(-beta |s|^p).
+/// Far from the surface D -> alpha (rate eps/alpha); at the surface D = 1 (rate eps).
+/// Reading: the extracted eq. 6 of the paper also seems to carry |s|^alpha; its own
+/// reaching-time eq. 8 fits this form, which is the one implemented.
+template <std::floating_point T>
+struct ErlParams {
+  T epsilon{T(5)};  ///< gain [units of s per second], (0, inf)
+  T alpha{T(0.5)};  ///< floor of D, (0, 1)
+  T beta{T(2)};     ///< decay rate [(units of s)^-p], (0, inf)
+  T p{T(1)};        ///< exponent of |s|, (0, inf)
+  ParamError validate() const noexcept {
+    return detail::first_of(detail::positive("ERL", "epsilon", epsilon),
+                            detail::open_unit("ERL", "alpha", alpha),
+                            detail::positive("ERL", "beta", beta), detail::positive("ERL", "p", p));
+  }
+};
+
+template <std::floating_point T>
+class Erl {
+ public:
+  using Scalar = T;
+  using Params = ErlParams<T>;
+  static constexpr const char* kName = "ERL";
+
+  explicit Erl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T denominator(T s) const noexcept {
+    return p_.alpha + (T(1) - p_.alpha) * std::exp(-p_.beta * std::pow(std::abs(s), p_.p));
+  }
+  T operator()(T s) const noexcept { return -p_.epsilon * sgn(s) / denominator(s); }
+  /// t_r = int_0^|s0| D(s) ds / eps; closed form for p = 1:
+  /// (alpha |s0| + (1 - alpha)(1 - exp(-beta |s0|)) / beta) / eps.
+  ReachingTime<T> reaching_time(T s0) const noexcept {
+    if (p_.p != T(1)) return ReachingTime<T>::no_closed_form();
+    const T m = std::abs(s0);
+    const T t =
+        (p_.alpha * m + (T(1) - p_.alpha) * -std::expm1(-p_.beta * m) / p_.beta) / p_.epsilon;
+    return ReachingTime<T>::finite(t);
+  }
+
+ private:
+  Params p_;
+};
+
+// ---------------------------------------------------------------------------------------
+/// SPRL, saturated power-rate law: s' = -eps fal(s, alpha, delta). Linear inside
+/// |s| <= delta, so s decays exponentially there and never reaches 0 in finite time.
+template <std::floating_point T>
+struct SprlParams {
+  T epsilon{T(5)};  ///< gain, (0, inf)
+  T alpha{T(0.5)};  ///< power outside the linear band, (0, 1)
+  T delta{T(0.5)};  ///< half-width of the linear band [units of s], (0, inf)
+  ParamError validate() const noexcept {
+    return detail::first_of(detail::positive("SPRL", "epsilon", epsilon),
+                            detail::open_unit("SPRL", "alpha", alpha),
+                            detail::positive("SPRL", "delta", delta));
+  }
+};
+
+template <std::floating_point T>
+class Sprl {
+ public:
+  using Scalar = T;
+  using Params = SprlParams<T>;
+  static constexpr const char* kName = "SPRL";
+
+  explicit Sprl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T operator()(T s) const noexcept { return -p_.epsilon * fal(s, p_.alpha, p_.delta); }
+  ReachingTime<T> reaching_time(T s0) const noexcept {
+    if (s0 == T(0)) return ReachingTime<T>::finite(T(0));
+    return ReachingTime<T>::asymptotic();
+  }
+
+ private:
+  Params p_;
+};
+
+// ---------------------------------------------------------------------------------------
+/// Which reading of the paper's DHRL eq. 11 to use.
+enum class DhrlForm {
+  kSinh,   ///< s' = -k1 tanh(a s) - k2 sinh(b s)    (reading: the default)
+  kSCosh,  ///< s' = -k1 tanh(a s) - k2 s cosh(b s)  (the extracted text, literally)
+};
+
+/// DHRL, double hyperbolic reaching law. Near 0 it is linear (slope k1 a + k2 b, or
+/// k1 a + k2 for kSCosh), so s reaches 0 only asymptotically.
+template <std::floating_point T>
+struct DhrlParams {
+  T k1{T(5)};    ///< tanh gain [units of s per second], (0, inf)
+  T k2{T(0.5)};  ///< hyperbolic gain [units of s per second], (0, inf)
+  T a{T(1)};     ///< tanh slope [1/(units of s)], (0, inf)
+  T b{T(1)};     ///< sinh/cosh slope [1/(units of s)], (0, inf)
+  DhrlForm form{DhrlForm::kSinh};
+  ParamError validate() const noexcept {
+    return detail::first_of(detail::positive("DHRL", "k1", k1), detail::positive("DHRL", "k2", k2),
+                            detail::positive("DHRL", "a", a), detail::positive("DHRL", "b", b));
+  }
+};
+
+template <std::floating_point T>
+class Dhrl {
+ public:
+  using Scalar = T;
+  using Params = DhrlParams<T>;
+  static constexpr const char* kName = "DHRL";
+
+  explicit Dhrl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T operator()(T s) const noexcept {
+    const T hyper = p_.form == DhrlForm::kSinh ? std::sinh(p_.b * s) : s * std::cosh(p_.b * s);
+    return -p_.k1 * std::tanh(p_.a * s) - p_.k2 * hyper;
+  }
+  ReachingTime<T> reaching_time(T s0) const noexcept {
+    if (s0 == T(0)) return ReachingTime<T>::finite(T(0));
+    return ReachingTime<T>::asymptotic();
+  }
+
+ private:
+  Params p_;
+};
+
+// ---------------------------------------------------------------------------------------
+/// B(s), the brachistochrone function, odd in s. For 0 <= s < 2a, on the cycloid
+/// s = a (1 + cos u), B = a (sin u - u + pi); with v = pi - u = 2 asin(sqrt(s / 2a)),
+///   B(s) = sqrt(s (2a - s)) + 2a asin(sqrt(s / 2a)),
+/// the form evaluated here (no cancellation near s = 0). For s >= 2a, B = (pi/2) s.
+/// B is continuous at 2a (value pi a) with slope tan(u/2): 0 from the left, pi/2 from
+/// the right. Near 0, B ~ 2 sqrt(2 a |s|): an infinite slope, like PRL with alpha = 1/2.
+template <std::floating_point T>
+T brachistochrone(T s, T a) noexcept {
+  const T m = std::abs(s);
+  const T two_a = T(2) * a;
+  T b;
+  if (m >= two_a) {
+    b = std::numbers::pi_v<T> / T(2) * m;
+  } else {
+    b = std::sqrt(m * (two_a - m)) + two_a * std::asin(std::sqrt(m / two_a));
+  }
+  return b * sgn(s);
+}
+
+/// BRL, brachistochrone reaching law: s' = -eps B(s).
+template <std::floating_point T>
+struct BrlParams {
+  T epsilon{T(5)};  ///< gain [1/s], (0, inf)
+  T a{T(0.5)};      ///< cycloid radius: the branch spans |s| < 2a [units of s], (0, inf)
+  ParamError validate() const noexcept {
+    return detail::first_of(detail::positive("BRL", "epsilon", epsilon),
+                            detail::positive("BRL", "a", a));
+  }
+};
+
+template <std::floating_point T>
+class Brl {
+ public:
+  using Scalar = T;
+  using Params = BrlParams<T>;
+  static constexpr const char* kName = "BRL";
+
+  explicit Brl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
+  const Params& params() const noexcept { return p_; }
+
+  T operator()(T s) const noexcept { return -p_.epsilon * brachistochrone(s, p_.a); }
+
+  /// Theorem 1, with C = brl_constant():
+  ///   |s0| <  2a: t_r = (1/eps) int_0^v0 sin(v)/(sin(v) + v) dv, v0 = 2 asin(sqrt(|s0|/2a))
+  ///   |s0| >= 2a: t_r = (2 / (pi eps)) ln(|s0| / 2a) + C / eps
+  ReachingTime<T> reaching_time(T s0) const noexcept {
+    const double m = std::abs(static_cast<double>(s0));
+    const double two_a = 2.0 * static_cast<double>(p_.a);
+    const double eps = static_cast<double>(p_.epsilon);
+    double t = 0.0;
+    if (m == 0.0) {
+      t = 0.0;
+    } else if (m >= two_a) {
+      t = 2.0 / (std::numbers::pi * eps) * std::log(m / two_a) + brl_constant() / eps;
+    } else {
+      const double v0 = 2.0 * std::asin(std::sqrt(m / two_a));
+      t = detail::gauss_legendre(detail::brl_integrand, 0.0, v0) / eps;
+    }
+    return ReachingTime<T>::finite(static_cast<T>(t));
+  }
+
+ private:
+  Params p_;
+};
+
+// ---------------------------------------------------------------------------------------
+/// What the controller needs of a reaching law.
+template <class L>
+concept ReachingLaw = std::floating_point<typename L::Scalar> &&
+    requires(const L& law, typename L::Scalar s) {
+  typename L::Params;
+  { law(s) } -> std::same_as<typename L::Scalar>;
+  { law.reaching_time(s) } -> std::same_as<ReachingTime<typename L::Scalar>>;
+  { L::kName } -> std::convertible_to<const char*>;
+  { law.params().validate() } -> std::same_as<ParamError>;
+};
+
+}  // namespace adrcsm

@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file: tests/<area>/<name>_test.cpp -> adrcsm_<name>_test.
+function(adrcsm_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE adrcsm::adrcsm adrcsm_warnings GTest::gtest_main ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
+endfunction()
+
+adrcsm_test(reaching_laws_test core/reaching_laws_test.cpp)
+adrcsm_test(observers_test core/observers_test.cpp)
+adrcsm_test(controller_test core/controller_test.cpp)
+adrcsm_test(params_test core/params_test.cpp)
+
+# The core compiles as firmware would: float, no exceptions, no RTTI, warnings as errors.
+add_executable(embedded_check core/embedded_check.cpp)
+target_link_libraries(embedded_check PRIVATE adrcsm::adrcsm)
+target_compile_options(embedded_check PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Werror
+                       -Wconversion -Wdouble-promotion)
+add_test(NAME embedded_check COMMAND embedded_check)
+
+# Another project finds the installed core with find_package(adrcsm).
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_work
+    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+
+if(TARGET adrcsm_sim)
+  add_subdirectory(sim)
+endif()

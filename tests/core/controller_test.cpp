@@ -1,0 +1,329 @@
+#include "adrcsm/controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+// Counts every heap allocation of this test binary. GCC cannot see that this operator new
+// and operator delete are a malloc/free pair.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace adrcsm {
+namespace {
+
+// The paper's plants (method section 1), x1' = x2 + g, x2' = h + b u, with e3 = -(g' + h).
+struct Plant {
+  enum Kind { kNominal, kMatched, kUnmatched } kind = kNominal;
+  double b = 1.0;
+  double g(double x1) const { return kind == kUnmatched ? std::sin(x1) : 0.0; }
+  double h(double x1, double x2) const {
+    return kind == kNominal ? std::sin(x1) + x2 : 10.0 * std::sin(0.5 * x1) + std::cos(x2);
+  }
+  double g_dot(double x1, double x2) const {
+    return kind == kUnmatched ? std::cos(x1) * (x2 + std::sin(x1)) : 0.0;
+  }
+  double e3(double x1, double x2) const { return -(g_dot(x1, x2) + h(x1, x2)); }
+  std::array<double, 2> f(const std::array<double, 2>& x, double u) const {
+    return {x[1] + g(x[0]), h(x[0], x[1]) + b * u};
+  }
+  void rk4(std::array<double, 2>& x, double u, double dt) const {
+    auto add = [](const std::array<double, 2>& a, const std::array<double, 2>& k, double c) {
+      return std::array<double, 2>{a[0] + c * k[0], a[1] + c * k[1]};
+    };
+    const auto k1 = f(x, u), k2 = f(add(x, k1, dt / 2), u), k3 = f(add(x, k2, dt / 2), u),
+               k4 = f(add(x, k3, dt), u);
+    for (int i = 0; i < 2; ++i) x[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+};
+
+Reference<double> sine(double t) { return {std::sin(t), std::cos(t), -std::sin(t)}; }
+
+Measurement<double> measure(const Plant& p, const std::array<double, 2>& x) {
+  return {x[0], x[1] + p.g(x[0]), p.e3(x[0], x[1])};
+}
+
+// One sampled-data closed-loop sample with its pre-update s' (held input).
+struct Sample {
+  double t, e1, s, s_dot_before, u;
+};
+
+template <class Ctl>
+std::vector<Sample> run_loop(Ctl& ctl, const Plant& plant, double dt, double duration,
+                             std::array<double, 2> x = {0.0, 0.0}) {
+  std::vector<Sample> out;
+  const int n = static_cast<int>(std::lround(duration / dt));
+  double u_prev = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    const auto r = sine(t);
+    const auto m = measure(plant, x);
+    const double e1 = r.xd - m.y, e2 = r.xd_dot - m.y_dot;
+    const double s = ctl.params().c1 * e1 + e2;
+    const double s_dot = ctl.params().c1 * e2 + r.xd_ddot + m.e3_model - plant.b * u_prev;
+    const double u = ctl.update(r, m, dt);
+    out.push_back({t, e1, s, s_dot, u});
+    plant.rk4(x, u, dt);
+    u_prev = u;
+  }
+  return out;
+}
+
+// The band outside which one sample period cannot carry s across the surface:
+// sup{|s| : |s| <= 2 T |law(s)|}, found on a grid, plus a margin for the drift of s'.
+template <class Law>
+double sampling_band(const Law& law, double dt) {
+  double band = 0.0;
+  for (double s = 1e-6; s < 50.0; s *= 1.001)
+    if (s <= 2.0 * dt * std::abs(law(s))) band = s;
+  return band + 0.02;
+}
+
+template <class Law>
+class EveryLawClosedLoop : public ::testing::Test {};
+using Laws = ::testing::Types<Crl<double>, Prl<double>, Erl<double>, Sprl<double>, Dhrl<double>,
+                              Brl<double>>;
+TYPED_TEST_SUITE(EveryLawClosedLoop, Laws);
+
+template <class Law>
+Law table1_law() {
+  if constexpr (std::is_same_v<Law, Crl<double>>) return Law({.epsilon = 100});
+  if constexpr (std::is_same_v<Law, Prl<double>>) return Law({.epsilon = 100, .alpha = 0.5});
+  if constexpr (std::is_same_v<Law, Erl<double>>)
+    return Law({.epsilon = 100, .alpha = 0.5, .beta = 2, .p = 1});
+  if constexpr (std::is_same_v<Law, Sprl<double>>)
+    return Law({.epsilon = 100, .alpha = 0.5, .delta = 0.5});
+  if constexpr (std::is_same_v<Law, Dhrl<double>>)
+    return Law({.k1 = 100, .k2 = 10, .a = 1, .b = 0.1});
+  if constexpr (std::is_same_v<Law, Brl<double>>) return Law({.epsilon = 100, .a = 0.5});
+}
+
+TYPED_TEST(EveryLawClosedLoop, DrivesTheNominalPlantToTheSurface) {
+  const Plant plant{Plant::kNominal};
+  const double dt = 1e-3;
+  const auto law = table1_law<TypeParam>();
+  SlidingModeController ctl({.c1 = 30.0, .b0 = 1.0}, law, ModelObserver<double>{});
+  const auto trace = run_loop(ctl, plant, dt, 6.0, {0.5, -1.0});
+  const double band = sampling_band(law, dt);
+  int checked = 0;
+  for (const auto& k : trace) {
+    if (std::abs(k.s) > band && k.t > 0.0) {
+      EXPECT_LT(k.s * k.s_dot_before, 0.0) << "t = " << k.t << ", s = " << k.s;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0) << "the run started outside the band";
+  double worst = 0.0;
+  for (const auto& k : trace)
+    if (k.t >= 4.0) worst = std::max(worst, std::abs(k.e1));
+  // On the surface e1' = -c1 e1 + s: |e1| is bounded by band / c1.
+  EXPECT_LT(worst, band / 30.0) << TypeParam::kName;
+  EXPECT_EQ(ctl.faults(), 0u);
+}
+
+TEST(ClosedForm, DiscreteIdentityHoldsExactlyAlongTheLoop) {
+  // With forward-Euler RESO: e3_hat_k = e3_hat_0 + w0 (e2_k - e2_0)
+  //                                    + w0 T sum_{j<k} (c1 e2_j - law(s_j)).
+  const Plant plant{Plant::kUnmatched};
+  const double dt = 1e-3, w0 = 10.0;
+  SlidingModeController ctl({.c1 = 10.0, .b0 = 1.0}, Brl<double>({.epsilon = 30, .a = 0.5}),
+                            Reso<double>({.omega0 = w0, .e3_hat0 = 0.25}));
+  std::array<double, 2> x{0.0, 0.0};
+  double sum = 0.0, e2_0 = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * dt;
+    const auto r = sine(t);
+    const double u = ctl.update(r, measure(plant, x), dt);
+    const auto& st = ctl.state();
+    if (k == 0) e2_0 = st.e2;
+    const double predicted = 0.25 + w0 * (st.e2 - e2_0) + w0 * dt * sum;
+    ASSERT_NEAR(st.e3_hat, predicted, 1e-9 * (1.0 + std::abs(predicted))) << "k = " << k;
+    const double u_closed = 10.0 * st.e2 + r.xd_ddot + predicted - ctl.law()(st.s);
+    ASSERT_NEAR(u, u_closed, 1e-9 * (1.0 + std::abs(u))) << "k = " << k;
+    sum += 10.0 * st.e2 - ctl.law()(st.s);
+    plant.rk4(x, u, dt);
+  }
+}
+
+// Largest |u_observer - u_closed_form| along a loop run with RESO, where the continuous
+// closed form (eqs. 33-36 with the constant C) is evaluated on the same samples:
+// u = (c1 e2 + xd'' + eps K(s) + w0 s + w0 int_0^t eps K + C) / b0, C = e3_hat(0) - w0 s(0).
+template <class Law>
+double closed_form_gap(const Law& law, double dt) {
+  const Plant plant{Plant::kMatched};
+  const double w0 = 10.0, c1 = 10.0;
+  SlidingModeController ctl({.c1 = c1, .b0 = 1.0}, law, Reso<double>({.omega0 = w0}));
+  std::array<double, 2> x{0.0, 0.0};
+  double integral = 0.0, drive_prev = 0.0, C = 0.0, worst = 0.0;
+  const int n = static_cast<int>(std::lround(2.0 / dt));
+  for (int k = 0; k < n; ++k) {
+    const auto r = sine(k * dt);
+    const double u = ctl.update(r, measure(plant, x), dt);
+    const auto& st = ctl.state();
+    const double drive = -law(st.s);  // eps K(s)
+    if (k == 0)
+      C = st.e3_hat - w0 * st.s;
+    else
+      integral += 0.5 * dt * (drive + drive_prev);
+    drive_prev = drive;
+    const double u_closed = c1 * st.e2 + r.xd_ddot + drive + w0 * st.s + w0 * integral + C;
+    worst = std::max(worst, std::abs(u - u_closed));
+    plant.rk4(x, u, dt);
+  }
+  return worst;
+}
+
+TEST(ClosedForm, ContinuousFormAgreesWithinAGapThatShrinksWithDt) {
+  const Sprl<double> sprl({.epsilon = 30, .alpha = 0.5, .delta = 0.5});
+  const Brl<double> brl({.epsilon = 30, .a = 0.5});
+  for (double dt : {2e-3, 1e-3, 5e-4}) {
+    const double gap = closed_form_gap(sprl, dt), half = closed_form_gap(sprl, dt / 2);
+    EXPECT_LT(half, 0.6 * gap) << "SPRL dt = " << dt;
+    EXPECT_LT(gap, 2000.0 * dt) << "SPRL dt = " << dt;
+    EXPECT_LT(closed_form_gap(brl, dt), 2000.0 * dt) << "BRL dt = " << dt;
+  }
+}
+
+TEST(Saturation, ClampsTheCommandAndFeedsTheAppliedInputToTheObserver) {
+  const Plant plant{Plant::kMatched};
+  const double dt = 1e-3, u_max = 4.0, w0 = 10.0;
+  SlidingModeController ctl({.c1 = 10.0, .b0 = 1.0, .u_max = u_max},
+                            Brl<double>({.epsilon = 30, .a = 0.5}), Reso<double>({.omega0 = w0}));
+  Reso<double> shadow({.omega0 = w0});
+  std::array<double, 2> x{0.0, 0.0};
+  int saturated = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const auto r = sine(k * dt);
+    const auto m = measure(plant, x);
+    ObserverSignals<double> sig;
+    sig.e2 = r.xd_dot - m.y_dot;
+    sig.xd_ddot = r.xd_ddot;
+    const double expected_hat = shadow.estimate(sig);
+    const double u = ctl.update(r, m, dt);
+    ASSERT_LE(std::abs(u), u_max);
+    ASSERT_DOUBLE_EQ(ctl.state().e3_hat, expected_hat) << "k = " << k;
+    if (std::abs(ctl.state().u_unsaturated) > u_max) ++saturated;
+    ASSERT_EQ(u, std::clamp(ctl.state().u_unsaturated, -u_max, u_max));
+    shadow.advance(sig, u, dt);
+    plant.rk4(x, u, dt);
+  }
+  EXPECT_GT(saturated, 10);
+}
+
+TEST(Faults, NonFiniteMeasurementHoldsTheLastCommand) {
+  SlidingModeController ctl({.c1 = 10.0}, Brl<double>{}, Reso<double>{});
+  const double u0 = ctl.update({1.0, 0.0, 0.0}, {0.0, 0.0}, 1e-3);
+  EXPECT_EQ(ctl.faults(), 0u);
+  const auto before = ctl.state();
+  EXPECT_EQ(ctl.update({1.0, 0.0, 0.0}, {NAN, 0.0}, 1e-3), u0);
+  EXPECT_EQ(ctl.update({1.0, 0.0, 0.0}, {0.0, INFINITY}, 1e-3), u0);
+  EXPECT_EQ(ctl.faults(), unsigned{kFaultMeasurement});
+  EXPECT_EQ(ctl.update({NAN, 0.0, 0.0}, {0.0, 0.0}, 1e-3), u0);
+  EXPECT_EQ(ctl.update({1.0, 0.0, 0.0}, {0.0, 0.0}, -1e-3), u0);
+  EXPECT_EQ(ctl.faults(), unsigned{kFaultMeasurement | kFaultReference | kFaultSampleTime});
+  // The observer was not stepped by the bad samples: it matches a twin that saw only the
+  // good one.
+  SlidingModeController twin({.c1 = 10.0}, Brl<double>{}, Reso<double>{});
+  twin.update({1.0, 0.0, 0.0}, {0.0, 0.0}, 1e-3);
+  EXPECT_EQ(ctl.observer().z(), twin.observer().z());
+  EXPECT_EQ(ctl.state().u, before.u);
+  ctl.clear_faults();
+  EXPECT_EQ(ctl.faults(), 0u);
+}
+
+TEST(Faults, ModelObserverWithoutAModelValueIsAnEstimateFault) {
+  SlidingModeController ctl({.c1 = 10.0}, Crl<double>{}, ModelObserver<double>{});
+  EXPECT_EQ(ctl.update({1.0, 0.0, 0.0}, {0.0, 0.0}, 1e-3), 0.0);
+  EXPECT_EQ(ctl.faults(), unsigned{kFaultEstimate});
+}
+
+TEST(Faults, ZeroSampleTimeHoldsWithoutAFault) {
+  SlidingModeController ctl({.c1 = 10.0}, Brl<double>{}, Usde<double>{});
+  const double u = ctl.update({1.0, 0.0, 0.0}, {0.0, 0.0}, 1e-3);
+  EXPECT_EQ(ctl.update({5.0, 0.0, 0.0}, {0.0, 0.0}, 0.0), u);
+  EXPECT_EQ(ctl.faults(), 0u);
+}
+
+template <class Ctl>
+std::vector<double> drive(Ctl& ctl) {
+  const Plant plant{Plant::kUnmatched};
+  std::vector<double> u;
+  for (const auto& k : run_loop(ctl, plant, 1e-3, 0.5)) u.push_back(k.u);
+  return u;
+}
+
+TEST(Reset, ReturnsEveryStateToItsInitialValue) {
+  auto check = [](auto obs) {
+    SlidingModeController ctl({.c1 = 10.0}, Brl<double>({.epsilon = 30}), obs);
+    const auto first = drive(ctl);
+    ctl.update({NAN, 0, 0}, {0, 0}, 1e-3);
+    ctl.reset();
+    EXPECT_EQ(ctl.faults(), 0u);
+    EXPECT_EQ(drive(ctl), first) << decltype(obs)::kName;
+  };
+  check(Reso<double>({.omega0 = 10}));
+  check(Usde<double>({.k = 0.1}));
+  check(Leso<double>({.omega0 = 50}));
+  check(NoObserver<double>{});
+}
+
+TEST(Leso, OutputOnlyLoopTracksTheUnmatchedPlant) {
+  // The controller sees y alone (y_dot is NaN): the LESO supplies x1' and e3.
+  const Plant plant{Plant::kUnmatched};
+  const double dt = 1e-3;
+  SlidingModeController ctl({.c1 = 10.0}, Brl<double>({.epsilon = 30, .a = 0.5}),
+                            Leso<double>({.omega0 = 60}));
+  std::array<double, 2> x{0.0, 0.0};
+  double worst = 0.0;
+  for (int k = 0; k < 8000; ++k) {
+    const double t = k * dt;
+    const double u = ctl.update(sine(t), {x[0]}, dt);
+    if (t > 5.0) worst = std::max(worst, std::abs(std::sin(t) - x[0]));
+    plant.rk4(x, u, dt);
+  }
+  EXPECT_EQ(ctl.faults(), 0u);
+  EXPECT_LT(worst, 0.02);
+}
+
+TEST(Allocation, UpdateNeverAllocates) {
+  const Plant plant{Plant::kUnmatched};
+  auto count = [&](auto ctl) {
+    std::array<double, 2> x{0.0, 0.0};
+    const long before = g_allocations.load();
+    for (int k = 0; k < 2000; ++k) {
+      const double u = ctl.update(sine(k * 1e-3), measure(plant, x), 1e-3);
+      plant.rk4(x, u, 1e-3);
+    }
+    return g_allocations.load() - before;
+  };
+  EXPECT_EQ(count(SlidingModeController({}, Brl<double>{}, Reso<double>{})), 0);
+  EXPECT_EQ(count(SlidingModeController({}, Brl<double>{}, Usde<double>{})), 0);
+  EXPECT_EQ(count(SlidingModeController({}, Brl<double>{},
+                                        Leso<double>({.method = Discretization::kZeroOrderHold}))),
+            0);
+  EXPECT_EQ(count(SlidingModeController({}, Crl<double>{}, ModelObserver<double>{})), 0);
+  EXPECT_EQ(count(SlidingModeController({}, Dhrl<double>{}, NoObserver<double>{})), 0);
+  // The counter itself works.
+  const long before = g_allocations.load();
+  std::vector<double> v(10);
+  EXPECT_EQ(v.size(), 10u);
+  EXPECT_GE(g_allocations.load() - before, 1);
+}
+
+}  // namespace
+}  // namespace adrcsm

@@ -1,0 +1,189 @@
+#include "adrcsm/observers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace adrcsm {
+namespace {
+
+// Signals consistent with e2' = xd'' + e3 - b0 u for a chosen e2(t), u(t), xd''(t):
+// e2 = sin(t), u = cos(2t), xd'' = 0.3 sin(3t), so e3 = cos(t) - 0.3 sin(3t) + b0 cos(2t)
+// and sup|e3'| <= 1 + 0.9 + 2 b0.
+struct KnownDisturbance {
+  double b0 = 2.0;
+  double e2(double t) const { return std::sin(t); }
+  double u(double t) const { return std::cos(2 * t); }
+  double xdd(double t) const { return 0.3 * std::sin(3 * t); }
+  double e3(double t) const { return std::cos(t) - xdd(t) + b0 * u(t); }
+  double e3_rate_bound() const { return 1.0 + 0.9 + 2.0 * b0; }
+  ObserverSignals<double> at(double t) const {
+    ObserverSignals<double> s;
+    s.e2 = e2(t);
+    s.xd_ddot = xdd(t);
+    s.b0 = b0;
+    return s;
+  }
+};
+
+class ResoBound : public ::testing::TestWithParam<Discretization> {};
+
+TEST_P(ResoBound, ErrorStaysWithinTheSectionFourBound) {
+  // |e_d(t)| <= |e_d(0)| exp(-w0 t) + sup|e3'| / w0, plus the O(dt) of the discretisation.
+  const KnownDisturbance d;
+  const double dt = 1e-4;
+  for (double w0 : {5.0, 10.0, 40.0}) {
+    Reso<double> obs({.omega0 = w0, .e3_hat0 = 0.0, .method = GetParam()});
+    const double ed0 = d.e3(0.0);
+    double worst_steady = 0.0;
+    for (int k = 0; k < 100000; ++k) {
+      const double t = k * dt;
+      const auto sig = d.at(t);
+      const double ed = d.e3(t) - obs.estimate(sig);
+      const double bound = std::abs(ed0) * std::exp(-w0 * t) + d.e3_rate_bound() / w0;
+      ASSERT_LE(std::abs(ed), bound + 2e-3) << "w0 = " << w0 << ", t = " << t;
+      if (t > 5.0) worst_steady = std::max(worst_steady, std::abs(ed));
+      obs.advance(sig, d.u(t), dt);
+    }
+    // The bound is not vacuous: the error really is of order sup|e3'|/w0.
+    EXPECT_GT(worst_steady, 0.1 * d.e3_rate_bound() / w0) << "w0 = " << w0;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMethods, ResoBound,
+                         ::testing::Values(Discretization::kForwardEuler,
+                                           Discretization::kZeroOrderHold));
+
+TEST(Reso, StartsFromTheGivenEstimate) {
+  Reso<double> obs({.omega0 = 10.0, .e3_hat0 = 1.5});
+  ObserverSignals<double> sig;
+  sig.e2 = 0.7;
+  EXPECT_DOUBLE_EQ(obs.estimate(sig), 1.5);
+  EXPECT_DOUBLE_EQ(obs.z(), 1.5 - 10.0 * 0.7);
+  obs.advance(sig, 3.0, 1e-3);
+  obs.reset();
+  sig.e2 = -0.2;
+  EXPECT_DOUBLE_EQ(obs.estimate(sig), 1.5);
+}
+
+TEST(Reso, ZeroOrderHoldIsExactForHeldInputs) {
+  // With e2, u, xd'' constant, z' = -w0 z + f has z(t) = f/w0 + (z0 - f/w0) exp(-w0 t).
+  const double w0 = 10.0, dt = 0.05;
+  Reso<double> obs({.omega0 = w0, .method = Discretization::kZeroOrderHold});
+  ObserverSignals<double> sig;
+  sig.e2 = 0.3;
+  sig.xd_ddot = 0.1;
+  sig.b0 = 1.0;
+  const double u = 2.0;
+  const double z0 = -w0 * sig.e2;
+  obs.estimate(sig);
+  const double f = -w0 * w0 * sig.e2 + w0 * (sig.b0 * u - sig.xd_ddot);
+  for (int k = 1; k <= 20; ++k) {
+    obs.advance(sig, u, dt);
+    EXPECT_NEAR(obs.z(), f / w0 + (z0 - f / w0) * std::exp(-w0 * k * dt), 1e-12);
+  }
+}
+
+// --- USDE ---------------------------------------------------------------------------------
+
+TEST(Usde, FiltersFollowTheAnalyticStepResponse) {
+  // k v_f' + v_f = v with v a unit step from zero: v_f(t) = 1 - exp(-t/k). Exact at the
+  // samples with ZOH; with Euler v_f(n dt) = 1 - (1 - dt/k)^n, which tends to it as dt -> 0.
+  const double k = 0.1;
+  ObserverSignals<double> sig;
+  sig.e2 = 1.0;
+  sig.xd_ddot = -2.0;
+  for (auto method : {Discretization::kZeroOrderHold, Discretization::kForwardEuler}) {
+    const double dt = 1e-3;
+    Usde<double> obs({.k = k, .method = method});
+    for (int n = 1; n <= 500; ++n) {
+      obs.advance(sig, 3.0, dt);
+      const double analytic = 1.0 - std::exp(-n * dt / k);
+      const double expected =
+          method == Discretization::kZeroOrderHold ? analytic : 1.0 - std::pow(1.0 - dt / k, n);
+      ASSERT_NEAR(obs.e2_filtered(), expected, 1e-12);
+      ASSERT_NEAR(obs.xd_ddot_filtered(), -2.0 * expected, 1e-12);
+      ASSERT_NEAR(obs.u_filtered(), 3.0 * expected, 1e-12);
+      ASSERT_NEAR(obs.e2_filtered(), analytic, 0.5 * dt / k);
+    }
+  }
+}
+
+TEST(Usde, EstimatesTheFilteredDisturbance) {
+  // The USDE error obeys k err' + err = k e3', so after the start-up transient
+  // |err| <= k sup|e3'| (plus discretisation).
+  const KnownDisturbance d;
+  const double k = 0.02, dt = 1e-5;
+  Usde<double> obs({.k = k});
+  double worst = 0.0;
+  for (int n = 0; n < 400000; ++n) {
+    const double t = n * dt;
+    const auto sig = d.at(t);
+    const double e3_hat = obs.estimate(sig);
+    if (t > 1.0) worst = std::max(worst, std::abs(d.e3(t) - e3_hat));
+    obs.advance(sig, d.u(t), dt);
+  }
+  EXPECT_LT(worst, k * d.e3_rate_bound() + 1e-3);
+  EXPECT_GT(worst, 0.1 * k * d.e3_rate_bound());
+}
+
+// --- LESO ---------------------------------------------------------------------------------
+
+class LesoRecovery : public ::testing::TestWithParam<Discretization> {};
+
+TEST_P(LesoRecovery, RecoversRateAndDisturbanceFromTheOutputAlone) {
+  // x1'' = f(t) + b0 u with f = 2 sin(0.5 t) + 1 and u = cos(t); y = x1 is all the observer
+  // sees. Quasi-static errors: x1' - z2 -> 3 f'/w0^2, f - z3 -> 3 f'/w0 (poles at -w0).
+  const double w0 = 100.0, b0 = 1.5, dt = 1e-5;
+  auto f = [](double t) { return 2.0 * std::sin(0.5 * t) + 1.0; };
+  auto f_dot = [](double t) { return std::cos(0.5 * t); };
+  auto u = [](double t) { return std::cos(t); };
+  // Exact plant solution: x1' = int (f + b0 u) = -4 cos(0.5 t) + t + b0 sin(t) + 4,
+  // x1 = -8 sin(0.5 t) + t^2/2 - b0 cos(t) + 4 t + b0 (from x1(0) = 0, x1'(0) = 0).
+  auto x1 = [&](double t) {
+    return -8 * std::sin(0.5 * t) + t * t / 2 - b0 * std::cos(t) + 4 * t + b0;
+  };
+  auto x1_dot = [&](double t) { return -4 * std::cos(0.5 * t) + t + b0 * std::sin(t) + 4; };
+  Leso<double> obs({.omega0 = w0, .method = GetParam()});
+  for (int n = 0; n < 600000; ++n) {
+    const double t = n * dt;
+    ObserverSignals<double> sig;
+    sig.y = x1(t);
+    sig.b0 = b0;
+    const double rate = obs.rate_estimate(sig.y);
+    const double e3_hat = obs.estimate(sig);
+    if (t > 0.5) {
+      // The estimate of sample k is predicted from y up to k - 1: it lags by up to
+      // dt sup|x1''| = dt (3 + b0).
+      ASSERT_NEAR(x1_dot(t) - rate, 3 * f_dot(t) / (w0 * w0), 2e-5 + dt * (3 + b0)) << "t = " << t;
+      ASSERT_NEAR(f(t) - (-e3_hat), 3 * f_dot(t) / w0, 2e-3) << "t = " << t;
+    }
+    obs.advance(sig, u(t), dt);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMethods, LesoRecovery,
+                         ::testing::Values(Discretization::kForwardEuler,
+                                           Discretization::kZeroOrderHold));
+
+TEST(Leso, ZeroOrderHoldAgreesWithFineEuler) {
+  // One coarse ZOH step equals many fine Euler steps of the same held inputs.
+  LesoParams<double> p{.omega0 = 30.0, .method = Discretization::kZeroOrderHold};
+  Leso<double> zoh(p);
+  p.method = Discretization::kForwardEuler;
+  Leso<double> euler(p);
+  ObserverSignals<double> sig;
+  sig.y = 0.4;
+  sig.b0 = 2.0;
+  zoh.estimate(sig);
+  euler.estimate(sig);
+  sig.y = 1.0;
+  zoh.advance(sig, 0.5, 0.01);
+  for (int i = 0; i < 100000; ++i) euler.advance(sig, 0.5, 1e-7);
+  EXPECT_NEAR(zoh.z1(), euler.z1(), 1e-5);
+  EXPECT_NEAR(zoh.z2(), euler.z2(), 1e-3);
+  EXPECT_NEAR(zoh.z3(), euler.z3(), 1e-1 * std::max(1.0, std::abs(euler.z3())) * 1e-3);
+}
+
+}  // namespace
+}  // namespace adrcsm

@@ -1,0 +1,266 @@
+#include "adrcsm/reaching_laws.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <tuple>
+
+#include "support.hpp"
+
+namespace adrcsm {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// --- One property over every law ---------------------------------------------------------
+
+template <class Law>
+Law make_law();
+template <>
+Crl<double> make_law() {
+  return Crl<double>({.epsilon = 5.0});
+}
+template <>
+Prl<double> make_law() {
+  return Prl<double>({.epsilon = 5.0, .alpha = 0.5});
+}
+template <>
+Erl<double> make_law() {
+  return Erl<double>({.epsilon = 5.0, .alpha = 0.5, .beta = 2.0, .p = 1.0});
+}
+template <>
+Sprl<double> make_law() {
+  return Sprl<double>({.epsilon = 5.0, .alpha = 0.5, .delta = 0.5});
+}
+template <>
+Dhrl<double> make_law() {
+  return Dhrl<double>({.k1 = 5.0, .k2 = 0.5, .a = 1.0, .b = 1.0});
+}
+template <>
+Brl<double> make_law() {
+  return Brl<double>({.epsilon = 5.0, .a = 0.5});
+}
+template <>
+Crl<float> make_law() {
+  return Crl<float>({.epsilon = 5.0f});
+}
+template <>
+Brl<float> make_law() {
+  return Brl<float>({.epsilon = 5.0f, .a = 0.5f});
+}
+
+template <class Law>
+class EveryLaw : public ::testing::Test {};
+using Laws = ::testing::Types<Crl<double>, Prl<double>, Erl<double>, Sprl<double>, Dhrl<double>,
+                              Brl<double>, Crl<float>, Brl<float>>;
+TYPED_TEST_SUITE(EveryLaw, Laws);
+
+template <class T>
+std::vector<T> sample_points() {
+  std::vector<T> out;
+  for (int i = -400; i <= 400; ++i) out.push_back(T(0.0237) * static_cast<T>(i));
+  for (T tiny : {T(1e-9), T(1e-6), T(1e-3), T(0.4999), T(0.5), T(0.5001), T(0.9999), T(1.0),
+                 T(1.0001), T(6.0), T(40.0)}) {
+    out.push_back(tiny);
+    out.push_back(-tiny);
+  }
+  return out;
+}
+
+TYPED_TEST(EveryLaw, IsOdd) {
+  using T = typename TypeParam::Scalar;
+  const auto law = make_law<TypeParam>();
+  for (T s : sample_points<T>()) EXPECT_EQ(law(-s), -law(s)) << "s = " << s;
+}
+
+TYPED_TEST(EveryLaw, PointsTowardTheSurface) {
+  using T = typename TypeParam::Scalar;
+  const auto law = make_law<TypeParam>();
+  EXPECT_EQ(law(T(0)), T(0));
+  for (T s : sample_points<T>()) {
+    if (s != T(0)) {
+      EXPECT_LT(s * law(s), T(0)) << "s = " << s;
+    }
+  }
+}
+
+TYPED_TEST(EveryLaw, IsContinuous) {
+  // |law(s + h) - law(s)| shrinks with h at every point, breakpoints included. CRL is
+  // discontinuous at 0 by definition and is checked away from it.
+  using T = typename TypeParam::Scalar;
+  const auto law = make_law<TypeParam>();
+  const T h = std::is_same_v<T, float> ? T(1e-4) : T(1e-9);
+  const T bound = std::is_same_v<T, float> ? T(1e-2) : T(1e-3);
+  for (T s : {T(0.5), T(1.0), T(-1.0), T(0.25), T(3.0)}) {
+    EXPECT_NEAR(law(s + h), law(s - h), bound) << "s = " << s;
+  }
+}
+
+TYPED_TEST(EveryLaw, ReachingTimeIsZeroOnTheSurface) {
+  using T = typename TypeParam::Scalar;
+  const auto rt = make_law<TypeParam>().reaching_time(T(0));
+  EXPECT_EQ(rt.kind, ReachKind::kFinite);
+  EXPECT_EQ(rt.seconds, T(0));
+}
+
+// --- Closed-form reaching times against an RK4 integration of s' = law(s) ---------------
+
+template <class Law>
+void expect_closed_form_matches_rk4(const Law& law, double s0, double rel) {
+  const auto rt = law.reaching_time(s0);
+  ASSERT_EQ(rt.kind, ReachKind::kFinite);
+  const double h = rt.seconds * 1e-5;
+  const double numeric =
+      adrcsm_test::rk4_crossing_time([&](double s) { return law(s); }, s0, h, 10 * rt.seconds);
+  EXPECT_NEAR(rt.seconds, numeric, rel * rt.seconds) << Law::kName << " from s0 = " << s0;
+}
+
+TEST(ReachingTime, CrlPrlErlClosedFormsMatchIntegration) {
+  for (double s0 : {6.0, -2.5, 0.3}) {
+    expect_closed_form_matches_rk4(Crl<double>({.epsilon = 5.0}), s0, 1e-5);
+    expect_closed_form_matches_rk4(Prl<double>({.epsilon = 5.0, .alpha = 0.5}), s0, 1e-5);
+    expect_closed_form_matches_rk4(Prl<double>({.epsilon = 2.0, .alpha = 0.3}), s0, 1e-5);
+    expect_closed_form_matches_rk4(
+        Erl<double>({.epsilon = 5.0, .alpha = 0.5, .beta = 2.0, .p = 1.0}), s0, 1e-5);
+    expect_closed_form_matches_rk4(
+        Erl<double>({.epsilon = 3.0, .alpha = 0.2, .beta = 0.7, .p = 1.0}), s0, 1e-5);
+  }
+}
+
+TEST(ReachingTime, BrlTheorem1MatchesIntegrationBelowAndAbove2a) {
+  for (double eps : {1.0, 5.0, 100.0})
+    for (double a : {0.1, 0.5, 2.0})
+      for (double ratio : {0.01, 0.3, 0.999, 1.0, 12.0}) {  // s0 / (2a)
+        const double s0 = ratio * 2.0 * a;
+        expect_closed_form_matches_rk4(Brl<double>({.epsilon = eps, .a = a}), s0, 2e-5);
+        expect_closed_form_matches_rk4(Brl<double>({.epsilon = eps, .a = a}), -s0, 2e-5);
+      }
+}
+
+TEST(ReachingTime, BrlTheorem1MatchesQuadratureInS) {
+  // t_r = int_0^s0 ds / (eps B(s)), with s = r^2 to remove the 1/sqrt(s) singularity, split
+  // at 2a where B has its kink: a computation that never uses the cycloid substitution.
+  for (double a : {0.1, 0.5, 2.0})
+    for (double s0 : {0.05, 0.7, 1.0, 3.0, 9.0}) {
+      const double eps = 5.0;
+      auto inv = [&](double r) {
+        return r == 0.0 ? 1.0 / (eps * std::sqrt(2.0 * a))
+                        : 2.0 * r / (eps * brachistochrone(r * r, a));
+      };
+      const double split = std::sqrt(std::min(s0, 2.0 * a));
+      double t = adrcsm_test::romberg(inv, 0.0, split);
+      if (s0 > 2.0 * a)
+        t += adrcsm_test::romberg([&](double s) { return 1.0 / (eps * brachistochrone(s, a)); },
+                                  2.0 * a, s0);
+      const double closed = Brl<double>({.epsilon = eps, .a = a}).reaching_time(s0).seconds;
+      EXPECT_NEAR(closed, t, 1e-9 * t) << "a = " << a << ", s0 = " << s0;
+    }
+}
+
+TEST(ReachingTime, BrlIsBoundedByCOverEpsInsideTheBranch) {
+  const Brl<double> law({.epsilon = 7.0, .a = 0.5});
+  for (double s0 : {0.001, 0.2, 0.6, 0.99999})
+    EXPECT_LT(law.reaching_time(s0).seconds, brl_constant() / 7.0);
+  EXPECT_NEAR(law.reaching_time(1.0).seconds, brl_constant() / 7.0, 1e-15);
+}
+
+TEST(ReachingTime, AsymptoticLawsSayThereIsNoFiniteTime) {
+  const auto sprl = Sprl<double>{}.reaching_time(6.0);
+  const auto dhrl = Dhrl<double>{}.reaching_time(-6.0);
+  EXPECT_EQ(sprl.kind, ReachKind::kAsymptotic);
+  EXPECT_TRUE(std::isinf(sprl.seconds));
+  EXPECT_EQ(dhrl.kind, ReachKind::kAsymptotic);
+  // SPRL is linear inside the band: from s0 = delta, s = delta exp(-eps t / delta^(1-alpha))
+  // never crosses zero within any horizon.
+  const Sprl<double> law({.epsilon = 5.0, .alpha = 0.5, .delta = 0.5});
+  EXPECT_TRUE(std::isinf(
+      adrcsm_test::rk4_crossing_time([&](double s) { return law(s); }, 0.5, 1e-3, 50.0)));
+}
+
+TEST(ReachingTime, ErlWithoutUnitPowerHasNoClosedForm) {
+  const auto rt =
+      Erl<double>({.epsilon = 5.0, .alpha = 0.5, .beta = 2.0, .p = 2.0}).reaching_time(1.0);
+  EXPECT_EQ(rt.kind, ReachKind::kNoClosedForm);
+  EXPECT_TRUE(std::isnan(rt.seconds));
+}
+
+// --- Theorem 1's constant ------------------------------------------------------------------
+
+TEST(BrlConstant, AgreesWithRombergInTheOriginalVariable) {
+  // C = int_0^pi sin(u) / (sin(u) - u + pi) du; at u = pi the integrand tends to 1/2.
+  const double romberg = adrcsm_test::romberg(
+      [](double u) { return u == kPi ? 0.5 : std::sin(u) / (std::sin(u) - u + kPi); }, 0.0, kPi);
+  EXPECT_NEAR(brl_constant(), romberg, 1e-11);
+  // Nine significant digits and more: the project's C, not the paper's stated 1.0507.
+  EXPECT_GT(std::abs(brl_constant() - 1.0507), 0.02);
+}
+
+TEST(BrlConstant, IsTheReachingTimeFromTwoAAtUnitGain) {
+  for (double a : {0.01, 1.0, 30.0})
+    EXPECT_NEAR(Brl<double>({.epsilon = 1.0, .a = a}).reaching_time(2.0 * a).seconds,
+                brl_constant(), 1e-14);
+}
+
+// --- The brachistochrone function ----------------------------------------------------------
+
+TEST(Brachistochrone, MatchesTheCycloidParameterisation) {
+  // s = a (1 + cos u), B = a (sin u - u + pi) for u in (0, pi].
+  const double a = 0.7;
+  for (double u = 0.01; u <= kPi; u += 0.01) {
+    const double s = a * (1.0 + std::cos(u));
+    EXPECT_NEAR(brachistochrone(s, a), a * (std::sin(u) - u + kPi), 1e-12) << "u = " << u;
+  }
+}
+
+TEST(Brachistochrone, IsContinuousWithAKinkAtTwoA) {
+  const double a = 0.5, h = 1e-7;
+  EXPECT_NEAR(brachistochrone(2 * a, a), kPi * a, 1e-15);
+  EXPECT_NEAR(brachistochrone(2 * a - h, a), kPi * a, 1e-6);
+  // One-sided slopes: 0 from the left (tan(u/2) at u -> 0), pi/2 from the right.
+  const double left = (brachistochrone(2 * a, a) - brachistochrone(2 * a - h, a)) / h;
+  const double right = (brachistochrone(2 * a + h, a) - brachistochrone(2 * a, a)) / h;
+  EXPECT_NEAR(left, 0.0, 2e-3);
+  EXPECT_NEAR(right, kPi / 2, 1e-6);
+}
+
+TEST(Brachistochrone, BehavesLikeTwoRootTwoAsNearZero) {
+  const double a = 0.5;
+  for (double s : {1e-12, 1e-9, 1e-6}) {
+    const double ratio = brachistochrone(s, a) / (2.0 * std::sqrt(2.0 * a * s));
+    EXPECT_NEAR(ratio, 1.0, 2.0 * s / a) << "s = " << s;
+  }
+  // Infinite slope at the origin: B(s)/s grows without bound.
+  EXPECT_GT(brachistochrone(1e-10, a) / 1e-10, 1e4);
+}
+
+TEST(Brachistochrone, IsMonotoneIncreasing) {
+  double last = 0.0;
+  for (double s = 1e-4; s < 5.0; s += 1e-3) {
+    const double b = brachistochrone(s, 0.5);
+    EXPECT_GT(b, last) << "s = " << s;
+    last = b;
+  }
+}
+
+// --- fal and the DHRL readings ---------------------------------------------------------------
+
+TEST(Fal, IsContinuousAtDeltaAndLinearInside) {
+  const double alpha = 0.5, delta = 0.5;
+  EXPECT_NEAR(fal(delta + 1e-12, alpha, delta), fal(delta, alpha, delta), 1e-11);
+  EXPECT_DOUBLE_EQ(fal(delta, alpha, delta), std::pow(delta, alpha));
+  EXPECT_DOUBLE_EQ(fal(0.1, alpha, delta), 0.1 / std::pow(delta, 1 - alpha));
+  EXPECT_DOUBLE_EQ(fal(-0.2, alpha, delta), -0.2 / std::pow(delta, 1 - alpha));
+  EXPECT_DOUBLE_EQ(fal(4.0, alpha, delta), 2.0);
+}
+
+TEST(Dhrl, LiteralVariantUsesSCosh) {
+  const Dhrl<double> sinh_form({.k1 = 2, .k2 = 3, .a = 0.5, .b = 0.25});
+  const Dhrl<double> s_cosh({.k1 = 2, .k2 = 3, .a = 0.5, .b = 0.25, .form = DhrlForm::kSCosh});
+  const double s = 1.7;
+  EXPECT_DOUBLE_EQ(sinh_form(s), -2 * std::tanh(0.5 * s) - 3 * std::sinh(0.25 * s));
+  EXPECT_DOUBLE_EQ(s_cosh(s), -2 * std::tanh(0.5 * s) - 3 * s * std::cosh(0.25 * s));
+}
+
+}  // namespace
+}  // namespace adrcsm

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(adrcsm_consumer LANGUAGES CXX)
+find_package(adrcsm 0.1 REQUIRED CONFIG)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE adrcsm::adrcsm)
