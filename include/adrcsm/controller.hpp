@@ -91,25 +91,35 @@ class SlidingModeController {
     enforce(p_.validate());
   }
 
-  /// One sample: compute the command from the reference and measurement of this
-  /// instant, then step the observer over dt_s [s] (the period the command is held).
-  /// dt_s == 0 returns the last command and leaves every state as it is. A bad input
-  /// (see Fault) holds the last command, leaves the observer as it is and sets a fault.
-  T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
-    if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
-    if (dt_s == T(0)) return state_.u;
-    if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot))
-      return hold(kFaultReference);
-    if (!std::isfinite(m.y)) return hold(kFaultMeasurement);
+  /// What one evaluation of the law found: the observer's inputs, the controller's
+  /// quantities and a fault bit (kFaultNone when the command is good).
+  struct Evaluation {
+    ObserverSignals<T> signals;
+    ControllerState<T> state;
+    unsigned fault = kFaultNone;
+  };
 
+  /// The command for this instant, stepping nothing. It may start the observer (whose
+  /// initial state can depend on the first sample). Continuous-time simulation calls it
+  /// with the observer state set by set_state(); sampled use goes through update().
+  Evaluation evaluate(const Reference<T>& r, const Measurement<T>& m) noexcept {
+    Evaluation ev;
+    if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot)) {
+      ev.fault = kFaultReference;
+      return ev;
+    }
+    if (!std::isfinite(m.y)) {
+      ev.fault = kFaultMeasurement;
+      return ev;
+    }
     T y_dot = m.y_dot;
     if constexpr (Obs::kEstimatesRate) {
       y_dot = obs_.rate_estimate(m.y);
     } else if (!std::isfinite(y_dot)) {
-      return hold(kFaultMeasurement);
+      ev.fault = kFaultMeasurement;
+      return ev;
     }
-
-    ObserverSignals<T> sig;
+    ObserverSignals<T>& sig = ev.signals;
     sig.y = m.y;
     sig.e2 = r.xd_dot - y_dot;
     sig.xd_ddot = r.xd_ddot;
@@ -120,12 +130,26 @@ class SlidingModeController {
     const T s = SlidingSurface<T>{p_.c1}(e1, sig.e2);
     const T e3_hat = obs_.estimate(sig);
     const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - law_(s)) / p_.b0;
-    if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return hold(kFaultEstimate);
-    const T u = std::clamp(u_raw, -p_.u_max, p_.u_max);
+    if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) {
+      ev.fault = kFaultEstimate;
+      return ev;
+    }
+    ev.state = {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)};
+    return ev;
+  }
 
-    obs_.advance(sig, u, dt_s);
-    state_ = {e1, sig.e2, s, e3_hat, u_raw, u};
-    return u;
+  /// One sample: compute the command from the reference and measurement of this
+  /// instant, then step the observer over dt_s [s] (the period the command is held).
+  /// dt_s == 0 returns the last command and leaves every state as it is. A bad input
+  /// (see Fault) holds the last command, leaves the observer as it is and sets a fault.
+  T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
+    if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
+    if (dt_s == T(0)) return state_.u;
+    const Evaluation ev = evaluate(r, m);
+    if (ev.fault != kFaultNone) return hold(static_cast<Fault>(ev.fault));
+    obs_.advance(ev.signals, ev.state.u, dt_s);
+    state_ = ev.state;
+    return state_.u;
   }
 
   /// Every state back to its initial value; faults cleared.
@@ -141,6 +165,7 @@ class SlidingModeController {
   const Params& params() const noexcept { return p_; }
   const Law& law() const noexcept { return law_; }
   const Obs& observer() const noexcept { return obs_; }
+  Obs& observer() noexcept { return obs_; }
 
  private:
   T hold(Fault f) noexcept {

@@ -10,8 +10,13 @@
 //
 // Observers whose class sets kEstimatesRate also estimate x1' from y alone
 // (rate_estimate()); the controller then forms e2 from that estimate.
+//
+// For continuous-time simulation every observer also exposes its state vector
+// (kStates entries, state() / set_state()) and its continuous dynamics rates(sig, u);
+// forward-Euler advance() is state += dt * rates.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <limits>
@@ -44,9 +49,14 @@ class NoObserver {
   using Scalar = T;
   static constexpr const char* kName = "none";
   static constexpr bool kEstimatesRate = false;
+  static constexpr int kStates = 0;
+  using State = std::array<T, kStates>;
   T estimate(const ObserverSignals<T>&) noexcept { return T(0); }
   void advance(const ObserverSignals<T>&, T, T) noexcept {}
   void reset() noexcept {}
+  State state() const noexcept { return {}; }
+  void set_state(const State&) noexcept {}
+  State rates(const ObserverSignals<T>&, T) const noexcept { return {}; }
 };
 
 /// Model-supplied disturbance: e3_hat = sig.e3_model, the -(g' + h) that the caller
@@ -57,9 +67,14 @@ class ModelObserver {
   using Scalar = T;
   static constexpr const char* kName = "model";
   static constexpr bool kEstimatesRate = false;
+  static constexpr int kStates = 0;
+  using State = std::array<T, kStates>;
   T estimate(const ObserverSignals<T>& sig) noexcept { return sig.e3_model; }
   void advance(const ObserverSignals<T>&, T, T) noexcept {}
   void reset() noexcept {}
+  State state() const noexcept { return {}; }
+  void set_state(const State&) noexcept {}
+  State rates(const ObserverSignals<T>&, T) const noexcept { return {}; }
 };
 
 // ---------------------------------------------------------------------------------------
@@ -89,6 +104,8 @@ class Reso {
   using Params = ResoParams<T>;
   static constexpr const char* kName = "reso";
   static constexpr bool kEstimatesRate = false;
+  static constexpr int kStates = 1;
+  using State = std::array<T, kStates>;
 
   explicit Reso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -101,13 +118,12 @@ class Reso {
     return z_ + p_.omega0 * sig.e2;
   }
   void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
-    const T w = p_.omega0;
-    const T forcing = -w * w * sig.e2 + w * (sig.b0 * u - sig.xd_ddot);
     if (p_.method == Discretization::kZeroOrderHold) {
+      const T w = p_.omega0;
       const T decay = std::exp(-w * dt);
-      z_ = decay * z_ + (T(1) - decay) / w * forcing;
+      z_ = decay * z_ + (T(1) - decay) / w * forcing(sig, u);
     } else {
-      z_ += dt * (-w * z_ + forcing);
+      z_ += dt * rates(sig, u)[0];
     }
   }
   void reset() noexcept {
@@ -115,8 +131,21 @@ class Reso {
     started_ = false;
   }
   T z() const noexcept { return z_; }
+  State state() const noexcept { return {z_}; }
+  void set_state(const State& x) noexcept {
+    z_ = x[0];
+    started_ = true;
+  }
+  State rates(const ObserverSignals<T>& sig, T u) const noexcept {
+    return {-p_.omega0 * z_ + forcing(sig, u)};
+  }
 
  private:
+  T forcing(const ObserverSignals<T>& sig, T u) const noexcept {
+    const T w = p_.omega0;
+    return -w * w * sig.e2 + w * (sig.b0 * u - sig.xd_ddot);
+  }
+
   Params p_;
   T z_{};
   bool started_ = false;
@@ -146,6 +175,8 @@ class Usde {
   using Params = UsdeParams<T>;
   static constexpr const char* kName = "usde";
   static constexpr bool kEstimatesRate = false;
+  static constexpr int kStates = 3;  // e2_f, xd''_f, u_f
+  using State = std::array<T, kStates>;
 
   explicit Usde(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -162,6 +193,15 @@ class Usde {
     u_f_ += gain * (u - u_f_);
   }
   void reset() noexcept { e2_f_ = xdd_f_ = u_f_ = T(0); }
+  State state() const noexcept { return {e2_f_, xdd_f_, u_f_}; }
+  void set_state(const State& x) noexcept {
+    e2_f_ = x[0];
+    xdd_f_ = x[1];
+    u_f_ = x[2];
+  }
+  State rates(const ObserverSignals<T>& sig, T u) const noexcept {
+    return {(sig.e2 - e2_f_) / p_.k, (sig.xd_ddot - xdd_f_) / p_.k, (u - u_f_) / p_.k};
+  }
 
   T e2_filtered() const noexcept { return e2_f_; }
   T xd_ddot_filtered() const noexcept { return xdd_f_; }
@@ -245,6 +285,8 @@ class Leso {
   using Params = LesoParams<T>;
   static constexpr const char* kName = "leso";
   static constexpr bool kEstimatesRate = true;
+  static constexpr int kStates = 3;  // z1 ~ x1, z2 ~ x1', z3 ~ f
+  using State = std::array<T, kStates>;
 
   explicit Leso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -259,24 +301,30 @@ class Leso {
     return -z_[2];
   }
   void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
-    const T w = p_.omega0;
-    const T l1 = T(3) * w, l2 = T(3) * w * w, l3 = w * w * w;
     if (p_.method == Discretization::kZeroOrderHold) {
-      if (dt != zoh_dt_ || sig.b0 != zoh_b0_) build_zoh(dt, sig.b0, l1, l2, l3);
+      const T w = p_.omega0;
+      if (dt != zoh_dt_ || sig.b0 != zoh_b0_)
+        build_zoh(dt, sig.b0, T(3) * w, T(3) * w * w, w * w * w);
       T next[3];
       for (int i = 0; i < 3; ++i)
         next[i] = phi_[i][0] * z_[0] + phi_[i][1] * z_[1] + phi_[i][2] * z_[2] + gamma_[i][0] * u +
                   gamma_[i][1] * sig.y;
       for (int i = 0; i < 3; ++i) z_[i] = next[i];
     } else {
-      const T innovation = sig.y - z_[0];
-      const T d0 = z_[1] + l1 * innovation;
-      const T d1 = z_[2] + sig.b0 * u + l2 * innovation;
-      const T d2 = l3 * innovation;
-      z_[0] += dt * d0;
-      z_[1] += dt * d1;
-      z_[2] += dt * d2;
+      const State d = rates(sig, u);
+      for (int i = 0; i < 3; ++i) z_[i] += dt * d[i];
     }
+  }
+  State state() const noexcept { return {z_[0], z_[1], z_[2]}; }
+  void set_state(const State& x) noexcept {
+    for (int i = 0; i < 3; ++i) z_[i] = x[i];
+    started_ = true;
+  }
+  State rates(const ObserverSignals<T>& sig, T u) const noexcept {
+    const T w = p_.omega0;
+    const T innovation = sig.y - z_[0];
+    return {z_[1] + T(3) * w * innovation, z_[2] + sig.b0 * u + T(3) * w * w * innovation,
+            w * w * w * innovation};
   }
   void reset() noexcept {
     z_[0] = z_[1] = z_[2] = T(0);
@@ -331,6 +379,9 @@ concept Observer = std::floating_point<typename O::Scalar> &&
   obs.reset();
   { O::kName } -> std::convertible_to<const char*>;
   { O::kEstimatesRate } -> std::convertible_to<bool>;
+  { obs.state() } -> std::same_as<typename O::State>;
+  obs.set_state(obs.state());
+  { obs.rates(sig, v) } -> std::same_as<typename O::State>;
 };
 
 }  // namespace adrcsm

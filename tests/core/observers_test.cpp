@@ -187,3 +187,44 @@ TEST(Leso, ZeroOrderHoldAgreesWithFineEuler) {
 
 }  // namespace
 }  // namespace adrcsm
+
+namespace adrcsm {
+namespace {
+
+// Forward-Euler advance() is state + dt * rates(): the continuous dynamics a simulator
+// integrates are the ones the sampled observer steps.
+template <class Obs>
+void expect_euler_is_state_plus_dt_rates(Obs obs) {
+  ObserverSignals<double> sig;
+  sig.y = 0.3;
+  sig.e2 = -0.4;
+  sig.xd_ddot = 0.7;
+  sig.b0 = 1.3;
+  obs.estimate(sig);
+  auto x = obs.state();
+  for (auto& v : x) v += 0.25;  // away from the initial state
+  obs.set_state(x);
+  const auto r = obs.rates(sig, 2.0);
+  obs.advance(sig, 2.0, 1e-3);
+  const auto next = obs.state();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_NEAR(next[i], x[i] + 1e-3 * r[i], 1e-12) << Obs::kName << " state " << i;
+}
+
+TEST(Rates, EulerAdvanceIsStatePlusDtRates) {
+  expect_euler_is_state_plus_dt_rates(Reso<double>({.omega0 = 12.0}));
+  expect_euler_is_state_plus_dt_rates(Usde<double>({.k = 0.05}));
+  expect_euler_is_state_plus_dt_rates(Leso<double>({.omega0 = 40.0}));
+}
+
+TEST(Rates, SetStateStartsTheObserver) {
+  // A state set before the first sample is kept: the first estimate does not re-initialise.
+  Reso<double> obs({.omega0 = 10.0, .e3_hat0 = 5.0});
+  obs.set_state({2.0});
+  ObserverSignals<double> sig;
+  sig.e2 = 0.1;
+  EXPECT_DOUBLE_EQ(obs.estimate(sig), 2.0 + 10.0 * 0.1);
+}
+
+}  // namespace
+}  // namespace adrcsm
