@@ -31,4 +31,5 @@ add_test(NAME find_package_consumer
 
 if(TARGET adrcsm_sim)
   add_subdirectory(sim)
+  add_subdirectory(report)
 endif()

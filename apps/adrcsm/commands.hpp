@@ -1,0 +1,47 @@
+// The adrcsm command: run, check, reaching-time, reproduce.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "report/writers.hpp"
+#include "scenario/scenario.hpp"
+
+namespace adrcsm::app {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool figures = true;
+  bool quiet = false;
+  long decimate = 1;
+};
+
+struct ReachingRow {
+  std::string name, type;
+  ReachKind kind;
+  double analytic;                ///< NaN where there is no closed form
+  std::optional<double> numeric;  ///< none: not reached within the horizon
+};
+
+struct RunOutcome {
+  bool ok = true;  ///< every run completed and every output was written
+  std::vector<report::ControllerResult> results;
+  std::vector<ReachingRow> reaching;  ///< [reaching] scenarios
+  std::vector<std::string> figures;   ///< figure files, relative to out_dir
+  std::string figure_message;         ///< why figures are missing, if they are
+};
+
+/// Runs a scenario and writes its outputs to options.out_dir (created).
+RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& options);
+
+/// First time s' = law(s) from s0 reaches 0, by Boost.Odeint's adaptive Dormand-Prince
+/// stepper with dense output and bisection on the crossing step; none before t_max.
+std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max);
+
+/// Writes out_dir/report.md for every scenario under scenario_dir; returns the exit code.
+int reproduce(const std::filesystem::path& scenario_dir, const std::filesystem::path& out_dir,
+              bool quiet);
+
+}  // namespace adrcsm::app

@@ -1,0 +1,173 @@
+// adrcsm: simulate ADRC-SM controllers on scenario files and reproduce the paper.
+//
+//   adrcsm run SCENARIO [-o DIR] [--set key=value ...] [--no-figures] [--decimate N]
+//   adrcsm check SCENARIO [--set key=value ...]
+//   adrcsm reaching-time --law brl --epsilon 5 --a 0.5 --s0 6 [--json]
+//   adrcsm reproduce [-o DIR] [--scenarios DIR]
+// Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+
+#ifndef ADRCSM_SCENARIO_DIR
+#define ADRCSM_SCENARIO_DIR "scenarios/paper"
+#endif
+
+namespace {
+
+using namespace adrcsm;
+
+struct LawFlags {
+  std::string law = "brl";
+  double epsilon = 5.0, a = 0.5, alpha = 0.5, beta = 2.0, p = 1.0, delta = 0.5, k1 = 5.0, k2 = 0.5,
+         b = 1.0;
+  std::string form = "sinh";
+};
+
+// The law the flags describe, or the first bad parameter as "--name = v is outside ...".
+std::variant<sim::LawConfig, std::string> law_from_flags(const LawFlags& f) {
+  auto check = [](const auto& params) -> std::variant<sim::LawConfig, std::string> {
+    if (const ParamError e = params.validate()) {
+      char v[64];
+      std::snprintf(v, sizeof v, "%.17g", e.value);
+      return std::string("--") + e.name + " = " + v + " is outside the allowed range " + e.allowed +
+             " for " + e.owner;
+    }
+    return sim::LawConfig(params);
+  };
+  if (f.law == "crl") return check(CrlParams<double>{f.epsilon});
+  if (f.law == "prl") return check(PrlParams<double>{f.epsilon, f.alpha});
+  if (f.law == "erl") return check(ErlParams<double>{f.epsilon, f.alpha, f.beta, f.p});
+  if (f.law == "sprl") return check(SprlParams<double>{f.epsilon, f.alpha, f.delta});
+  if (f.law == "dhrl")
+    return check(DhrlParams<double>{f.k1, f.k2, f.a, f.b,
+                                    f.form == "sinh" ? DhrlForm::kSinh : DhrlForm::kSCosh});
+  return check(BrlParams<double>{f.epsilon, f.a});
+}
+
+int reaching_time_command(const LawFlags& flags, double s0, bool json) {
+  auto made = law_from_flags(flags);
+  if (auto* err = std::get_if<std::string>(&made)) {
+    std::fprintf(stderr, "reaching-time: %s\n", err->c_str());
+    return 2;
+  }
+  const auto& law = std::get<sim::LawConfig>(made);
+  const auto analytic = sim::reaching_time(law, s0);
+  const double horizon =
+      analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : 100.0;
+  const auto numeric = app::numeric_reaching_time(law, s0, horizon);
+  if (json) {
+    nlohmann::json j{{"law", flags.law}, {"s0", s0}, {"brl_constant", brl_constant()}};
+    j["analytic"] =
+        analytic.kind == ReachKind::kFinite ? nlohmann::json(analytic.seconds) : nullptr;
+    j["numeric"] = numeric ? nlohmann::json(*numeric) : nullptr;
+    j["kind"] = analytic.kind == ReachKind::kFinite       ? "finite"
+                : analytic.kind == ReachKind::kAsymptotic ? "asymptotic"
+                                                          : "no-closed-form";
+    std::cout << j.dump() << '\n';
+    return 0;
+  }
+  std::printf("law %s from s0 = %g\n", flags.law.c_str(), s0);
+  switch (analytic.kind) {
+    case ReachKind::kFinite:
+      std::printf("closed form:  %.12g s\n", analytic.seconds);
+      break;
+    case ReachKind::kAsymptotic:
+      std::printf("closed form:  asymptotic, no finite reaching time\n");
+      break;
+    case ReachKind::kNoClosedForm:
+      std::printf("closed form:  none for these parameters\n");
+      break;
+  }
+  if (numeric)
+    std::printf("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n", *numeric);
+  else
+    std::printf("numeric:      s = 0 not reached within %g s\n", horizon);
+  std::printf("Theorem 1 C = %.12f\n", brl_constant());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
+  app.require_subcommand(1);
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+
+  std::string scenario_file;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  bool no_figures = false;
+  long decimate = 1;
+  auto* run = app.add_subcommand("run", "simulate a scenario and write its outputs");
+  run->add_option("scenario", scenario_file, "scenario file (TOML)")->required();
+  run->add_option("-o,--output", out_dir, "output directory (default out/<scenario name>)");
+  run->add_option("--set", sets, "override a scenario key: key=value")->take_all();
+  run->add_flag("--no-figures", no_figures, "skip the gnuplot figures");
+  run->add_option("--decimate", decimate, "keep every N-th trace row")
+      ->check(CLI::Range(1L, 1000000000L));
+
+  auto* check = app.add_subcommand("check", "validate a scenario file");
+  check->add_option("scenario", scenario_file, "scenario file (TOML)")->required();
+  check->add_option("--set", sets, "override a scenario key: key=value")->take_all();
+
+  LawFlags lf;
+  double s0 = 6.0;
+  bool json = false;
+  auto* rt = app.add_subcommand("reaching-time", "closed-form and numerical reaching time");
+  rt->add_option("--law", lf.law, "crl | prl | erl | sprl | dhrl | brl")
+      ->check(CLI::IsMember({"crl", "prl", "erl", "sprl", "dhrl", "brl"}));
+  rt->add_option("--s0", s0, "initial sliding variable");
+  rt->add_option("--epsilon", lf.epsilon, "gain, (0, inf)");
+  rt->add_option("--a", lf.a, "BRL cycloid radius / DHRL tanh slope, (0, inf)");
+  rt->add_option("--alpha", lf.alpha, "PRL/ERL/SPRL power, (0, 1)");
+  rt->add_option("--beta", lf.beta, "ERL decay, (0, inf)");
+  rt->add_option("--p", lf.p, "ERL exponent, (0, inf)");
+  rt->add_option("--delta", lf.delta, "SPRL linear band, (0, inf)");
+  rt->add_option("--k1", lf.k1, "DHRL tanh gain, (0, inf)");
+  rt->add_option("--k2", lf.k2, "DHRL hyperbolic gain, (0, inf)");
+  rt->add_option("--b", lf.b, "DHRL sinh slope, (0, inf)");
+  rt->add_option("--form", lf.form, "DHRL form")->check(CLI::IsMember({"sinh", "s-cosh"}));
+  rt->add_flag("--json", json, "print one JSON object");
+
+  std::string scenario_dir = ADRCSM_SCENARIO_DIR;
+  std::string reproduce_out = "out/reproduction";
+  auto* rep = app.add_subcommand("reproduce", "run every paper scenario and write report.md");
+  rep->add_option("-o,--output", reproduce_out, "output directory");
+  rep->add_option("--scenarios", scenario_dir, "directory of scenario files");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*rt) return reaching_time_command(lf, s0, json);
+    if (*rep) return app::reproduce(scenario_dir, reproduce_out, quiet);
+    const scenario::Scenario sc = scenario::load(scenario_file, sets);
+    if (*check) {
+      std::printf("%s: ok (%zu controller%s)\n", scenario_file.c_str(), sc.controllers.size(),
+                  sc.controllers.size() == 1 ? "" : "s");
+      return 0;
+    }
+    app::RunOptions opt{
+        out_dir.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(out_dir),
+        !no_figures, quiet, decimate};
+    const app::RunOutcome outcome = app::run_scenario(sc, opt);
+    if (!quiet) std::fprintf(stderr, "%s: outputs in %s\n", sc.name.c_str(), opt.out_dir.c_str());
+    return outcome.ok ? 0 : 1;
+  } catch (const scenario::ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adrcsm: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,247 @@
+#include <fmt/format.h>
+
+#include <boost/numeric/odeint.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "report/figures.hpp"
+
+namespace adrcsm::app {
+namespace {
+
+// A progress line on stderr, shown only once a run has taken more than a second.
+class Progress {
+ public:
+  Progress(std::string label, bool quiet) : label_(std::move(label)), quiet_(quiet) {}
+  ~Progress() {
+    if (shown_) std::fprintf(stderr, "\r%s: done%*s\n", label_.c_str(), 10, "");
+  }
+  void operator()(double fraction) {
+    if (quiet_) return;
+    const auto elapsed = std::chrono::steady_clock::now() - start_;
+    if (!shown_ && elapsed < std::chrono::seconds(1)) return;
+    shown_ = true;
+    std::fprintf(stderr, "\r%s: %3.0f%%", label_.c_str(), 100.0 * fraction);
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string label_;
+  bool quiet_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string trace_name(const std::string& controller, const std::string& channel) {
+  return "trace-" + controller + (channel.empty() ? "" : "-" + channel) + ".csv";
+}
+
+RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt);
+
+}  // namespace
+
+RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
+  std::filesystem::create_directories(opt.out_dir);
+  if (sc.reaching) return run_reaching(sc, opt);
+
+  RunOutcome out;
+  const auto reference = scenario::make_reference(sc.reference);
+  const long n = sim::sample_count(sc.simulation);
+  const double end_time = static_cast<double>(n - 1) * sc.simulation.sample_time;
+  for (const auto& spec : sc.controllers) {
+    auto plant = scenario::make_plant(sc.plant);
+    const int nc = plant->channels();
+    std::vector<std::unique_ptr<sim::AnyController>> owned;
+    std::vector<sim::AnyController*> controllers;
+    for (int c = 0; c < nc; ++c) {
+      ControllerParams<double> p = spec.params;
+      if (!spec.b0_per_channel.empty()) p.b0 = spec.b0_per_channel[c];
+      if (spec.b0_from_plant) p.b0 = dynamic_cast<sim::JointPair&>(*plant).nominal_b(c);
+      owned.push_back(sim::make_controller(p, spec.law, spec.observer));
+      controllers.push_back(owned.back().get());
+    }
+    std::vector<std::unique_ptr<report::TraceWriter>> traces;
+    std::vector<sim::MetricsAccumulator> metrics;
+    for (int c = 0; c < nc; ++c) {
+      traces.push_back(std::make_unique<report::TraceWriter>(
+          opt.out_dir / trace_name(spec.name, plant->channel_name(c)), opt.decimate));
+      metrics.emplace_back(sc.metrics, sc.simulation.sample_time, end_time);
+    }
+    Progress progress(sc.name + " / " + spec.name, opt.quiet);
+    const sim::SimStatus status = sim::simulate(
+        *plant, *reference, controllers, sc.simulation,
+        [&](int c, const sim::TraceRow& row) {
+          traces[c]->write(row);
+          metrics[c].add(row.t, row.e1, row.s, row.u);
+        },
+        [&](double f) { progress(f); });
+    report::ControllerResult result{
+        spec.name, sim::law_type(spec.law), sim::observer_type(spec.observer), {},
+        status.ok, status.message};
+    for (int c = 0; c < nc; ++c) {
+      traces[c]->commit();  // also after an early stop: what was computed is kept
+      result.channels.push_back({plant->channel_name(c), metrics[c].finish()});
+    }
+    if (!status.ok) {
+      out.ok = false;
+      std::fprintf(stderr, "%s: controller %s: %s (trace and metrics up to then are written)\n",
+                   sc.name.c_str(), spec.name.c_str(), status.message.c_str());
+    }
+    out.results.push_back(std::move(result));
+  }
+  report::write_metrics_json(opt.out_dir / "metrics.json", sc.name, out.results);
+  report::write_summary(opt.out_dir / "summary.md", sc.name, sc.description, out.results);
+
+  if (opt.figures) {
+    auto plant = scenario::make_plant(sc.plant);
+    for (int c = 0; c < plant->channels(); ++c) {
+      std::vector<report::TraceSeries> series;
+      for (const auto& spec : sc.controllers)
+        series.push_back({spec.name, opt.out_dir / trace_name(spec.name, plant->channel_name(c)),
+                          spec.params.c1});
+      const std::string channel = plant->channel_name(c);
+      const std::string stem = sc.name + (channel.empty() ? "" : "-" + channel);
+      const auto fig = report::draw_trace_figures(opt.out_dir, stem, series);
+      for (const auto& f : fig.files) out.figures.push_back(f.filename().string());
+      if (!fig.ok) {
+        out.ok = false;
+        out.figure_message = fig.message;
+        std::fprintf(stderr, "%s: figures: %s\n", sc.name.c_str(), fig.message.c_str());
+      }
+    }
+  }
+  return out;
+}
+
+// --- Reaching laws ---------------------------------------------------------------------------
+
+std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::array<double, 1>;
+  if (s0 == 0.0) return 0.0;
+  const auto f = sim::law_function(law);
+  auto system = [&](const State& x, State& dx, double) { dx[0] = f(x[0]); };
+  auto stepper = odeint::make_dense_output(1e-12, 1e-12, odeint::runge_kutta_dopri5<State>());
+  State x{s0};
+  stepper.initialize(x, 0.0, 1e-6);
+  const bool positive = s0 > 0;
+  auto crossed = [&](double v) { return v == 0.0 || (v > 0) != positive; };
+  while (stepper.current_time() < t_max) {
+    const auto [t0, t1] = stepper.do_step(system);
+    if (!crossed(stepper.current_state()[0])) continue;
+    double lo = t0, hi = t1;
+    State mid;
+    while (hi - lo > 1e-14 * std::max(1.0, hi)) {
+      const double tm = 0.5 * (lo + hi);
+      stepper.calc_state(tm, mid);
+      (crossed(mid[0]) ? hi : lo) = tm;
+    }
+    return hi;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::array<double, 1>;
+  const auto& spec = *sc.reaching;
+  RunOutcome out;
+  // s(t) of every law on a common grid, from the dense output, held at 0 once reached.
+  const long n = std::lround(spec.duration / spec.sample_time) + 1;
+  std::vector<std::vector<double>> columns;
+  for (const auto& nl : spec.laws) {
+    const auto analytic = sim::reaching_time(nl.law, spec.s0);
+    const auto numeric = numeric_reaching_time(
+        nl.law, spec.s0,
+        analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : spec.duration);
+    out.reaching.push_back(
+        {nl.name, sim::law_type(nl.law), analytic.kind, analytic.seconds, numeric});
+    const auto f = sim::law_function(nl.law);
+    auto system = [&](const State& x, State& dx, double) { dx[0] = f(x[0]); };
+    auto stepper = odeint::make_dense_output(1e-10, 1e-10, odeint::runge_kutta_dopri5<State>());
+    State x{spec.s0};
+    stepper.initialize(x, 0.0, 1e-6);
+    std::vector<double> col(n);
+    for (long k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) * spec.sample_time;
+      if (numeric && t >= *numeric) {
+        col[k] = 0.0;
+        continue;
+      }
+      while (stepper.current_time() < t) stepper.do_step(system);
+      State v;
+      stepper.calc_state(t, v);
+      col[k] = v[0];
+    }
+    columns.push_back(std::move(col));
+  }
+  {
+    report::AtomicFile csv(opt.out_dir / "reaching.csv");
+    auto& o = csv.stream();
+    o << "t";
+    for (const auto& nl : spec.laws) o << ',' << nl.name;
+    o << '\n';
+    for (long k = 0; k < n; ++k) {
+      o << fmt::format("{}", static_cast<double>(k) * spec.sample_time);
+      for (const auto& col : columns) o << fmt::format(",{}", col[k]);
+      o << '\n';
+    }
+    csv.commit();
+  }
+  {
+    nlohmann::json root;
+    root["scenario"] = sc.name;
+    root["s0"] = spec.s0;
+    root["brl_constant"] = brl_constant();
+    for (const auto& r : out.reaching) {
+      nlohmann::json j{{"name", r.name}, {"type", r.type}};
+      j["analytic"] = r.kind == ReachKind::kFinite ? nlohmann::json(r.analytic) : nullptr;
+      j["asymptotic"] = r.kind == ReachKind::kAsymptotic;
+      j["numeric"] = r.numeric ? nlohmann::json(*r.numeric) : nullptr;
+      root["laws"].push_back(j);
+    }
+    report::AtomicFile f(opt.out_dir / "metrics.json");
+    f.stream() << root.dump(2) << '\n';
+    f.commit();
+  }
+  {
+    report::AtomicFile f(opt.out_dir / "summary.md");
+    auto& o = f.stream();
+    o << "# " << sc.name << "\n\n" << sc.description << "\n\n";
+    o << "| law | type | closed form [s] | numeric (Odeint dopri5) [s] |\n|---|---|---|---|\n";
+    for (const auto& r : out.reaching) {
+      const std::string a = r.kind == ReachKind::kFinite       ? fmt::format("{:.9f}", r.analytic)
+                            : r.kind == ReachKind::kAsymptotic ? "asymptotic"
+                                                               : "no closed form";
+      const std::string nu = r.numeric ? fmt::format("{:.9f}", *r.numeric) : "not reached";
+      o << "| " << r.name << " | " << r.type << " | " << a << " | " << nu << " |\n";
+    }
+    o << fmt::format("\nTheorem 1 constant C = {:.10f}\n", brl_constant());
+    f.commit();
+  }
+  if (opt.figures) {
+    report::LinePlot plot;
+    plot.name = sc.name + "-s";
+    plot.title = "Reaching laws from s0 = " + fmt::format("{}", spec.s0);
+    plot.x_label = "t [s]";
+    plot.y_label = "s";
+    for (const auto& nl : spec.laws)
+      plot.series.push_back({nl.name, opt.out_dir / "reaching.csv", "t", nl.name});
+    const auto fig = report::draw(opt.out_dir, plot);
+    for (const auto& file : fig.files) out.figures.push_back(file.filename().string());
+    if (!fig.ok) {
+      out.ok = false;
+      out.figure_message = fig.message;
+      std::fprintf(stderr, "%s: figures: %s\n", sc.name.c_str(), fig.message.c_str());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+}  // namespace adrcsm::app

@@ -1,0 +1,138 @@
+#include "writers.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace adrcsm::report {
+
+AtomicFile::AtomicFile(std::filesystem::path final_path) : final_(std::move(final_path)) {
+  temp_ = final_.parent_path() /
+          ("." + final_.filename().string() + ".tmp" + std::to_string(::getpid()));
+  out_.open(temp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + temp_.string());
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::remove(temp_, ec);
+}
+
+void AtomicFile::commit() {
+  out_.flush();
+  const bool good = static_cast<bool>(out_);
+  out_.close();
+  if (!good) throw std::runtime_error("error writing " + final_.string());
+  std::error_code ec;
+  std::filesystem::rename(temp_, final_, ec);
+  if (ec)
+    throw std::runtime_error("cannot rename " + temp_.string() + " to " + final_.string() + ": " +
+                             ec.message());
+  committed_ = true;
+}
+
+TraceWriter::TraceWriter(const std::filesystem::path& path, long decimate)
+    : file_(path), decimate_(decimate < 1 ? 1 : decimate) {
+  file_.stream() << kTraceHeader << '\n';
+}
+
+void TraceWriter::write(const sim::TraceRow& r) {
+  if (count_++ % decimate_ != 0) return;
+  line_.clear();
+  fmt::format_to(std::back_inserter(line_), "{},{},{},{},{},{},{},{},{},{}\n", r.t, r.x1, r.x2,
+                 r.xd, r.e1, r.e2, r.s, r.u, r.e3_hat, r.e3);
+  file_.stream() << line_;
+}
+
+const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> names{
+      "steady_error", "convergence_time", "iau", "tv_u", "e_ave", "e_max", "ise",
+      "itae",         "reaching_time"};
+  return names;
+}
+
+double metric_value(const sim::Metrics& m, const std::string& name) {
+  if (name == "steady_error") return m.steady_error;
+  if (name == "convergence_time") return m.convergence_time;
+  if (name == "iau") return m.iau;
+  if (name == "tv_u") return m.tv_u;
+  if (name == "e_ave") return m.e_ave;
+  if (name == "e_max") return m.e_max;
+  if (name == "ise") return m.ise;
+  if (name == "itae") return m.itae;
+  if (name == "reaching_time") return m.reaching_time;
+  throw std::invalid_argument("unknown metric " + name);
+}
+
+namespace {
+
+nlohmann::json metrics_json(const sim::Metrics& m) {
+  nlohmann::json j;
+  for (const auto& name : metric_names()) {
+    const double v = metric_value(m, name);
+    j[name] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  }
+  j["samples"] = m.samples;
+  return j;
+}
+
+}  // namespace
+
+void write_metrics_json(const std::filesystem::path& path, const std::string& scenario,
+                        const std::vector<ControllerResult>& results) {
+  nlohmann::json root;
+  root["scenario"] = scenario;
+  root["controllers"] = nlohmann::json::array();
+  for (const auto& r : results) {
+    nlohmann::json c;
+    c["name"] = r.name;
+    c["law"] = r.law;
+    c["observer"] = r.observer;
+    c["completed"] = r.ok;
+    if (!r.ok) c["stopped"] = r.message;
+    if (!r.channels.empty()) c["metrics"] = metrics_json(r.channels.front().metrics);
+    if (r.channels.size() > 1) {
+      c["channels"] = nlohmann::json::array();
+      for (const auto& ch : r.channels)
+        c["channels"].push_back({{"name", ch.channel}, {"metrics", metrics_json(ch.metrics)}});
+    }
+    root["controllers"].push_back(std::move(c));
+  }
+  AtomicFile f(path);
+  f.stream() << root.dump(2) << '\n';
+  f.commit();
+}
+
+void write_summary(const std::filesystem::path& path, const std::string& scenario,
+                   const std::string& description, const std::vector<ControllerResult>& results) {
+  AtomicFile f(path);
+  auto& o = f.stream();
+  o << "# " << scenario << "\n\n";
+  if (!description.empty()) o << description << "\n\n";
+  o << "| controller | law | observer |";
+  for (const auto& n : metric_names()) o << ' ' << n << " |";
+  o << "\n|---|---|---|";
+  for (std::size_t i = 0; i < metric_names().size(); ++i) o << "---|";
+  o << '\n';
+  for (const auto& r : results) {
+    for (const auto& ch : r.channels) {
+      o << "| " << r.name << (ch.channel.empty() ? "" : " (" + ch.channel + ")") << " | " << r.law
+        << " | " << r.observer << " |";
+      for (const auto& n : metric_names()) {
+        const double v = metric_value(ch.metrics, n);
+        o << ' ' << (std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-")) << " |";
+      }
+      o << '\n';
+    }
+  }
+  for (const auto& r : results)
+    if (!r.ok) o << "\n**" << r.name << "** " << r.message << '\n';
+  f.commit();
+}
+
+}  // namespace adrcsm::report

@@ -1,0 +1,77 @@
+// adrcsm outputs: traces, metrics.json and summary.md, each written whole or not at all.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../sim/metrics.hpp"
+#include "../sim/simulate.hpp"
+
+namespace adrcsm::report {
+
+/// A file written under a temporary name in its final directory and renamed on commit().
+/// Destroyed without commit(), it removes the temporary and leaves no trace.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path final_path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  std::ostream& stream() { return out_; }
+  /// Flushes, closes and renames; throws std::runtime_error naming the file on failure.
+  void commit();
+  const std::filesystem::path& path() const { return final_; }
+
+ private:
+  std::filesystem::path final_, temp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+/// Header of every trace file.
+inline constexpr const char* kTraceHeader = "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3";
+
+/// Streams trace rows as CSV in full double precision (shortest round-trip form),
+/// keeping every decimate-th row.
+class TraceWriter {
+ public:
+  TraceWriter(const std::filesystem::path& path, long decimate = 1);
+  void write(const sim::TraceRow& row);
+  void commit() { file_.commit(); }
+
+ private:
+  AtomicFile file_;
+  long decimate_, count_ = 0;
+  std::string line_;
+};
+
+struct ChannelMetrics {
+  std::string channel;  ///< "" for a single-channel plant
+  sim::Metrics metrics;
+};
+
+struct ControllerResult {
+  std::string name;
+  std::string law, observer;
+  std::vector<ChannelMetrics> channels;
+  bool ok = true;
+  std::string message;  ///< why the run stopped early
+};
+
+/// metrics.json: {"scenario": ..., "controllers": [{"name": ..., "metrics": {...}}]}; a
+/// multi-channel plant adds "channels": [{"name": ..., "metrics": {...}}] and "metrics"
+/// is the first channel's. A metric that is not defined (NaN) is null.
+void write_metrics_json(const std::filesystem::path& path, const std::string& scenario,
+                        const std::vector<ControllerResult>& results);
+
+/// summary.md: one table, controllers (and channels) as rows, metrics as columns.
+void write_summary(const std::filesystem::path& path, const std::string& scenario,
+                   const std::string& description, const std::vector<ControllerResult>& results);
+
+/// The metric names in output order, and one metric by name.
+const std::vector<std::string>& metric_names();
+double metric_value(const sim::Metrics& m, const std::string& name);
+
+}  // namespace adrcsm::report

@@ -1,0 +1,97 @@
+// adrcsm scenario files: TOML -> validated configuration.
+//
+// A scenario names a plant, a reference, one or more controllers and the metrics window
+// (see docs/scenarios.md for every key), or, with a [reaching] table, a comparison of
+// reaching laws on s' = law(s) alone. Every error is one line
+//   FILE:LINE: KEY: what is wrong; allowed: ...
+// and unknown keys get the nearest valid name suggested.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../sim/any_controller.hpp"
+#include "../sim/joint_pair.hpp"
+#include "../sim/metrics.hpp"
+#include "../sim/paper_plants.hpp"
+#include "../sim/reference.hpp"
+#include "../sim/simulate.hpp"
+
+namespace adrcsm::scenario {
+
+/// Largest number of samples one run may have (duration / sample_time).
+inline constexpr double kMaxSamples = 1e9;
+
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct PlantSpec {
+  std::string model;  ///< paper-nominal | paper-matched | paper-unmatched | expression | joint-pair
+  double b = 1.0;
+  std::array<double, 2> x0{0.0, 0.0};
+  sim::ExpressionPlantConfig expression;
+  sim::JointPairParams joint_pair;
+};
+
+struct ReferenceSpec {
+  std::string signal = "step";                                     ///< step | sine | expression
+  double value = 1.0, time = 0.0;                                  // step
+  double amplitude = 1.0, omega = 1.0, phase = 0.0, offset = 0.0;  // sine
+  std::string xd, xd_dot, xd_ddot;                                 // expression
+};
+
+struct ControllerSpec {
+  std::string name;
+  ControllerParams<double> params;
+  std::vector<double> b0_per_channel;  ///< empty: params.b0 on every channel
+  bool b0_from_plant = false;          ///< joint-pair without b0: each joint's nominal b
+  sim::LawConfig law;
+  sim::ObserverConfig observer;
+};
+
+struct NamedLaw {
+  std::string name;
+  sim::LawConfig law;
+};
+
+/// A [reaching] scenario: every law integrated from s0 on s' = law(s).
+struct ReachingSpec {
+  double s0 = 6.0;
+  double duration = 2.0;
+  double sample_time = 1e-3;  ///< spacing of the written samples
+  std::vector<NamedLaw> laws;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::filesystem::path file;
+  sim::SimConfig simulation;
+  PlantSpec plant;
+  ReferenceSpec reference;
+  std::vector<ControllerSpec> controllers;
+  sim::MetricsConfig metrics;
+  std::optional<ReachingSpec> reaching;
+  /// The [paper] table, kept as data for the side-by-side report: paper.<controller>.<metric>.
+  std::map<std::string, std::map<std::string, double>> paper_values;
+  std::string paper_source;  ///< paper.source, e.g. "Table 2"
+  /// paper.error_unit: "rad" (default, as simulated) or "deg" (the paper's errors are in
+  /// degrees; the report converts e1-based metrics of ours to degrees beside them).
+  std::string paper_error_unit = "rad";
+};
+
+/// Reads and validates a scenario. overrides are "key=value" strings applied before
+/// validation (keys as in the file; a controller is named by its name:
+/// controller.BRL.law.epsilon=50). Throws ScenarioError.
+Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec);
+std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec);
+
+}  // namespace adrcsm::scenario

@@ -1,0 +1,67 @@
+// adrcsm simulator: a controller of any law and observer behind one interface.
+//
+// The core is compile-time composed (SlidingModeController<Law, Obs>); scenario files
+// choose at run time. This is the one place where the two meet.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <variant>
+
+#include "adrcsm/adrcsm.hpp"
+
+namespace adrcsm::sim {
+
+using LawConfig = std::variant<CrlParams<double>, PrlParams<double>, ErlParams<double>,
+                               SprlParams<double>, DhrlParams<double>, BrlParams<double>>;
+
+struct NoObserverConfig {};
+struct ModelObserverConfig {};
+using ObserverConfig = std::variant<NoObserverConfig, ModelObserverConfig, ResoParams<double>,
+                                    UsdeParams<double>, LesoParams<double>>;
+
+/// The law's scenario name: "crl", "prl", "erl", "sprl", "dhrl", "brl".
+std::string law_type(const LawConfig& law);
+/// The observer's scenario name: "none", "model", "reso", "usde", "leso".
+std::string observer_type(const ObserverConfig& observer);
+
+/// s' = law(s) of a configured law.
+std::function<double(double)> law_function(const LawConfig& law);
+/// The law's closed-form reaching time from s0.
+ReachingTime<double> reaching_time(const LawConfig& law, double s0);
+
+class AnyController {
+ public:
+  struct Evaluation {
+    ObserverSignals<double> signals;
+    ControllerState<double> state;
+    unsigned fault;
+  };
+
+  virtual ~AnyController() = default;
+  virtual double update(const Reference<double>& r, const Measurement<double>& m, double dt) = 0;
+  virtual const ControllerState<double>& state() const = 0;
+  virtual const ControllerParams<double>& params() const = 0;
+  virtual unsigned faults() const = 0;
+  virtual void reset() = 0;
+  /// s' that the law asks for at s.
+  virtual double law(double s) const = 0;
+  virtual bool needs_rate() const = 0;  ///< false for output-only observers (LESO)
+
+  // Continuous-time use: the observer's state vector and dynamics.
+  virtual std::size_t observer_states() const = 0;
+  virtual void get_observer_state(std::span<double> out) const = 0;
+  virtual void set_observer_state(std::span<const double> in) = 0;
+  virtual void observer_rates(const ObserverSignals<double>& sig, double u,
+                              std::span<double> out) const = 0;
+  virtual Evaluation evaluate(const Reference<double>& r, const Measurement<double>& m) = 0;
+};
+
+/// Throws std::invalid_argument (with the core's message) on a bad parameter.
+std::unique_ptr<AnyController> make_controller(const ControllerParams<double>& params,
+                                               const LawConfig& law,
+                                               const ObserverConfig& observer);
+
+}  // namespace adrcsm::sim

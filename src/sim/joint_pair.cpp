@@ -1,0 +1,314 @@
+// adrcsm simulator: "joint-pair", a simulated stand-in for the paper's robot joints 4 and 5.
+// See joint_pair.hpp for the model and docs/joint_pair.md for the parameters' sources.
+#include "joint_pair.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace adrcsm::sim {
+namespace {
+
+constexpr const char* kOwner = "joint-pair";
+constexpr const char* kPositive = "(0, inf)";
+constexpr const char* kNonNegative = "[0, inf)";
+constexpr const char* kFinite = "(-inf, inf), finite";
+constexpr const char* kSeedAllowed = "integer in [0, 9007199254740992]";
+constexpr const char* kInertiaAllowed =
+    "M(q) positive definite for all q5: (inertia_11 + rotor_inertia_4) (inertia_22 + "
+    "rotor_inertia_5) - inertia_22^2 - inertia_12^2 - 2 inertia_12 rotor_inertia_5 > 0";
+constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: every integer up to it is a double
+
+using P = JointPairParams;
+
+constexpr JointPairField kFields[] = {
+    {"inertia_11", &P::inertia_11, "kg m^2", kNonNegative,
+     "a1 = I1 + I2 + m1 lc1^2 + m2 (l1^2 + lc2^2) of the notional links; typical value, not "
+     "identified from the paper's robot"},
+    {"inertia_12", &P::inertia_12, "kg m^2", kNonNegative,
+     "a2 = m2 l1 lc2, coupling through cos q5; typical value, not identified from the paper's "
+     "robot"},
+    {"inertia_22", &P::inertia_22, "kg m^2", kNonNegative,
+     "a3 = I2 + m2 lc2^2, link 2 about the joint-5 axis and the constant off-diagonal term; "
+     "typical value, not identified from the paper's robot"},
+    {"rotor_inertia_4", &P::rotor_inertia_4, "kg m^2", kPositive,
+     "joint-4 motor rotor and wave generator reflected through the 100:1 gear (100^2 * 1.5e-5); "
+     "typical value, not identified from the paper's robot"},
+    {"rotor_inertia_5", &P::rotor_inertia_5, "kg m^2", kPositive,
+     "joint-5 motor rotor and wave generator reflected through the 100:1 gear (100^2 * 1.0e-5); "
+     "typical value, not identified from the paper's robot"},
+    {"gravity_4", &P::gravity_4, "N m", kNonNegative,
+     "g4 in G4 = g4 cos q4 + g5 cos(q4 + q5): (m1 lc1 + m2 l1) 9.81 of the notional links, 0 = "
+     "off; typical value, not identified from the paper's robot"},
+    {"gravity_5", &P::gravity_5, "N m", kNonNegative,
+     "g5 in G = (..., g5 cos(q4 + q5)): m2 lc2 9.81 of the notional links, 0 = off; typical "
+     "value, not identified from the paper's robot"},
+    {"friction_coulomb_4", &P::friction_coulomb_4, "N m", kNonNegative,
+     "joint-4 Coulomb friction Fc at the output; typical value for a 100:1 strain-wave gear, "
+     "not identified from the paper's robot"},
+    {"friction_coulomb_5", &P::friction_coulomb_5, "N m", kNonNegative,
+     "joint-5 Coulomb friction Fc at the output; typical value for a 100:1 strain-wave gear, "
+     "not identified from the paper's robot"},
+    {"friction_static_4", &P::friction_static_4, "N m", kNonNegative,
+     "joint-4 static (breakaway) friction Fs, 1.5 Fc; typical value, not identified from the "
+     "paper's robot"},
+    {"friction_static_5", &P::friction_static_5, "N m", kNonNegative,
+     "joint-5 static (breakaway) friction Fs, 1.5 Fc; typical value, not identified from the "
+     "paper's robot"},
+    {"stribeck_velocity_4", &P::stribeck_velocity_4, "rad/s", kPositive,
+     "joint-4 Stribeck velocity vs at the output; typical value, not identified from the "
+     "paper's robot"},
+    {"stribeck_velocity_5", &P::stribeck_velocity_5, "rad/s", kPositive,
+     "joint-5 Stribeck velocity vs at the output; typical value, not identified from the "
+     "paper's robot"},
+    {"friction_viscous_4", &P::friction_viscous_4, "N m s/rad", kNonNegative,
+     "joint-4 viscous friction Fv at the output; typical value, not identified from the "
+     "paper's robot"},
+    {"friction_viscous_5", &P::friction_viscous_5, "N m s/rad", kNonNegative,
+     "joint-5 viscous friction Fv at the output; typical value, not identified from the "
+     "paper's robot"},
+    {"friction_smoothing_4", &P::friction_smoothing_4, "rad/s", kPositive,
+     "joint-4 width v_eps of the smooth sign tanh(v / v_eps); numerical choice of this project "
+     "(RK4-stable at 1 ms with the defaults)"},
+    {"friction_smoothing_5", &P::friction_smoothing_5, "rad/s", kPositive,
+     "joint-5 width v_eps of the smooth sign tanh(v / v_eps); numerical choice of this project "
+     "(RK4-stable at 1 ms with the defaults)"},
+    {"torque_max_4", &P::torque_max_4, "N m", kPositive,
+     "joint-4 torque limit, applied torque = clamp(u, -tau_max, tau_max); typical value, not "
+     "identified from the paper's robot"},
+    {"torque_max_5", &P::torque_max_5, "N m", kPositive,
+     "joint-5 torque limit, applied torque = clamp(u, -tau_max, tau_max); typical value, not "
+     "identified from the paper's robot"},
+    {"encoder_counts_4", &P::encoder_counts_4, "counts/rev", kNonNegative,
+     "joint-4 output encoder counts per revolution (2^17), 0 = no quantisation; typical value, "
+     "not identified from the paper's robot"},
+    {"encoder_counts_5", &P::encoder_counts_5, "counts/rev", kNonNegative,
+     "joint-5 output encoder counts per revolution (2^17), 0 = no quantisation; typical value, "
+     "not identified from the paper's robot"},
+    {"noise_position_4", &P::noise_position_4, "rad", kNonNegative,
+     "standard deviation of Gaussian noise on joint-4 y, 0 = off; off by default (choice of "
+     "this project)"},
+    {"noise_position_5", &P::noise_position_5, "rad", kNonNegative,
+     "standard deviation of Gaussian noise on joint-5 y, 0 = off; off by default (choice of "
+     "this project)"},
+    {"noise_velocity_4", &P::noise_velocity_4, "rad/s", kNonNegative,
+     "standard deviation of Gaussian noise on joint-4 y_dot, 0 = off; off by default (choice "
+     "of this project)"},
+    {"noise_velocity_5", &P::noise_velocity_5, "rad/s", kNonNegative,
+     "standard deviation of Gaussian noise on joint-5 y_dot, 0 = off; off by default (choice "
+     "of this project)"},
+    {"seed", &P::seed, "-", kSeedAllowed,
+     "seed of the noise generators (mt19937_64, one a channel); arbitrary choice of this "
+     "project"},
+    {"q0_4", &P::q0_4, "rad", kFinite, "initial q4; the paper's x(0) = 0 (section 4.2)"},
+    {"q0_5", &P::q0_5, "rad", kFinite, "initial q5; the paper's x(0) = 0 (section 4.2)"},
+};
+
+static_assert(sizeof(kFields) / sizeof(kFields[0]) * sizeof(double) == sizeof(JointPairParams),
+              "joint_pair_fields() must list every field of JointPairParams");
+
+// One field's check, chosen by its allowed range, so the table is the only list.
+ParamError check_field(const JointPairParams& p, const JointPairField& f) noexcept {
+  const double v = p.*(f.member);
+  if (f.allowed == kPositive) return detail::positive(kOwner, f.key, v);
+  if (f.allowed == kNonNegative) return detail::non_negative(kOwner, f.key, v);
+  if (f.allowed == kFinite) return detail::finite(kOwner, f.key, v);
+  // The seed: an integer that a double holds exactly.
+  if (std::isfinite(v) && v >= 0.0 && v <= kMaxSeed && std::floor(v) == v) return {};
+  return {kOwner, f.key, v, f.allowed};
+}
+
+// (a1 + J4)(a3 + J5) - a3^2 - a2^2 - 2 a2 J5: the smallest det M over q5 (det M is concave in
+// cos q5, so its minimum over [-1, 1] is at cos q5 = -1 for a2 >= 0).
+double min_det(const JointPairParams& p) {
+  const double a = p.inertia_11 + p.rotor_inertia_4;
+  const double d = p.inertia_22 + p.rotor_inertia_5;
+  return a * d - p.inertia_22 * p.inertia_22 - p.inertia_12 * p.inertia_12 -
+         2.0 * p.inertia_12 * p.rotor_inertia_5;
+}
+
+// SplitMix64 (Steele, Lea, Flood 2014): spreads a seed over the 64 bits.
+std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// Real-axis stability bound of classic RK4: |1 + z + z^2/2 + z^3/6 + z^4/24| <= 1 for
+// z in [-2.785293563405282, 0].
+constexpr double kRk4RealBound = 2.785293563405282;
+
+double compute_rk4_step_limit(const JointPair& plant, const JointPairParams& p) {
+  // Linearised at rest: M v' = -diag(k4, k5) v, k = tau_f'(0) = Fs / v_eps + Fv.
+  const double k4 = p.friction_static_4 / p.friction_smoothing_4 + p.friction_viscous_4;
+  const double k5 = p.friction_static_5 / p.friction_smoothing_5 + p.friction_viscous_5;
+  double lambda_max = 0.0;
+  constexpr int kGrid = 2000;
+  for (int i = 0; i <= kGrid; ++i) {
+    const double q5 = std::numbers::pi * static_cast<double>(i) / kGrid;
+    const JointPair::Inertia m = plant.mass_matrix(q5);
+    // Largest root of det(K - lambda M) = 0.
+    const double det = m.m11 * m.m22 - m.m12 * m.m12;
+    const double tr = k4 * m.m22 + k5 * m.m11;
+    const double disc = std::max(0.0, tr * tr - 4.0 * det * k4 * k5);
+    lambda_max = std::max(lambda_max, (tr + std::sqrt(disc)) / (2.0 * det));
+  }
+  return lambda_max > 0.0 ? kRk4RealBound / lambda_max : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+ParamError JointPairParams::validate() const noexcept {
+  for (const JointPairField& f : kFields) {
+    if (ParamError e = check_field(*this, f)) return e;
+  }
+  if (!(min_det(*this) > 0.0)) return {kOwner, "inertia_11", inertia_11, kInertiaAllowed};
+  return {};
+}
+
+std::span<const JointPairField> joint_pair_fields() noexcept { return kFields; }
+
+JointPair::JointPair(const JointPairParams& p) : params_(p), rk4_step_limit_(0.0), seeds_{} {
+  enforce(p.validate());
+  rk4_step_limit_ = compute_rk4_step_limit(*this, params_);
+  const auto seed = static_cast<std::uint64_t>(params_.seed);
+  for (int c = 0; c < 2; ++c) seeds_[c] = splitmix64(seed * 2u + static_cast<std::uint64_t>(c));
+  reset();
+}
+
+void JointPair::check_channel(int channel) {
+  if (channel != 0 && channel != 1)
+    throw std::out_of_range("joint-pair: channel " + std::to_string(channel) +
+                            " does not exist (0 = joint4, 1 = joint5)");
+}
+
+std::string JointPair::channel_name(int channel) const {
+  check_channel(channel);
+  return channel == 0 ? "joint4" : "joint5";
+}
+
+std::vector<double> JointPair::initial_state() const {
+  return {params_.q0_4, 0.0, params_.q0_5, 0.0};
+}
+
+JointPair::Inertia JointPair::mass_matrix(double q5) const noexcept {
+  const JointPairParams& p = params_;
+  const double c = std::cos(q5);
+  return {p.inertia_11 + p.rotor_inertia_4 + 2.0 * p.inertia_12 * c,
+          p.inertia_22 + p.inertia_12 * c, p.inertia_22 + p.rotor_inertia_5};
+}
+
+double JointPair::gravity_torque(int channel, double q4, double q5) const {
+  check_channel(channel);
+  const double g5 = params_.gravity_5 * std::cos(q4 + q5);
+  return channel == 0 ? params_.gravity_4 * std::cos(q4) + g5 : g5;
+}
+
+double JointPair::friction_torque(int channel, double v) const {
+  check_channel(channel);
+  const JointPairParams& p = params_;
+  const bool j4 = channel == 0;
+  const double fc = j4 ? p.friction_coulomb_4 : p.friction_coulomb_5;
+  const double fs = j4 ? p.friction_static_4 : p.friction_static_5;
+  const double vs = j4 ? p.stribeck_velocity_4 : p.stribeck_velocity_5;
+  const double fv = j4 ? p.friction_viscous_4 : p.friction_viscous_5;
+  const double ve = j4 ? p.friction_smoothing_4 : p.friction_smoothing_5;
+  const double r = v / vs;
+  return (fc + (fs - fc) * std::exp(-r * r)) * std::tanh(v / ve) + fv * v;
+}
+
+double JointPair::applied_torque(int channel, double u) const {
+  check_channel(channel);
+  const double limit = channel == 0 ? params_.torque_max_4 : params_.torque_max_5;
+  return std::clamp(u, -limit, limit);
+}
+
+double JointPair::nominal_b(int channel) const {
+  check_channel(channel);
+  const Inertia m = mass_matrix(0.0);
+  return 1.0 / (channel == 0 ? m.m11 : m.m22);
+}
+
+double JointPair::encoder_resolution(int channel) const {
+  check_channel(channel);
+  const double counts = channel == 0 ? params_.encoder_counts_4 : params_.encoder_counts_5;
+  return counts > 0.0 ? 2.0 * std::numbers::pi / counts : 0.0;
+}
+
+double JointPair::quantise(int channel, double q) const {
+  const double r = encoder_resolution(channel);
+  return r > 0.0 ? r * std::round(q / r) : q;
+}
+
+void JointPair::derivative(double /*t*/, std::span<const double> x, std::span<const double> u,
+                           std::span<double> dx) const {
+  if (x.size() != 4 || dx.size() != 4 || u.size() != 2)
+    throw std::invalid_argument("joint-pair: derivative needs x and dx of size 4, u of size 2");
+  const JointPairParams& p = params_;
+  const double q4 = x[0], v4 = x[1], q5 = x[2], v5 = x[3];
+  const Inertia m = mass_matrix(q5);
+  const double s5 = std::sin(q5);
+  // Coriolis and centrifugal torques C(q, q') q' from the Christoffel symbols of M.
+  const double c4 = -p.inertia_12 * s5 * (2.0 * v4 * v5 + v5 * v5);
+  const double c5 = p.inertia_12 * s5 * v4 * v4;
+  const double r4 =
+      applied_torque(0, u[0]) - c4 - gravity_torque(0, q4, q5) - friction_torque(0, v4);
+  const double r5 =
+      applied_torque(1, u[1]) - c5 - gravity_torque(1, q4, q5) - friction_torque(1, v5);
+  const double det = m.m11 * m.m22 - m.m12 * m.m12;
+  dx[0] = v4;
+  dx[1] = (m.m22 * r4 - m.m12 * r5) / det;
+  dx[2] = v5;
+  dx[3] = (m.m11 * r5 - m.m12 * r4) / det;
+}
+
+JointPair::Normals JointPair::next_normals(int channel) {
+  // Box-Muller from 53-bit uniforms: u1 in (0, 1] (log finite), u2 in [0, 1).
+  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
+  std::mt19937_64& g = engines_[channel];
+  const double u1 = static_cast<double>((g() >> 11) + 1) * kScale;
+  const double u2 = static_cast<double>(g() >> 11) * kScale;
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  const double angle = 2.0 * std::numbers::pi * u2;
+  return {radius * std::cos(angle), radius * std::sin(angle)};
+}
+
+ChannelSample JointPair::sample(int channel, double t, std::span<const double> x,
+                                std::span<const double> u_prev) {
+  check_channel(channel);
+  if (x.size() != 4) throw std::invalid_argument("joint-pair: sample needs x of size 4");
+  if (!u_prev.empty() && u_prev.size() != 2)
+    throw std::invalid_argument("joint-pair: sample needs u_prev of size 2 (or empty)");
+  const std::array<double, 2> zero{0.0, 0.0};
+  const std::span<const double> u = u_prev.empty() ? std::span<const double>(zero) : u_prev;
+  std::array<double, 4> dx{};
+  derivative(t, x, u, dx);
+
+  const auto i = static_cast<std::size_t>(2 * channel);
+  const double q = x[i], v = x[i + 1], acc = dx[i + 1];
+  const bool j4 = channel == 0;
+  const double sigma_y = j4 ? params_.noise_position_4 : params_.noise_position_5;
+  const double sigma_v = j4 ? params_.noise_velocity_4 : params_.noise_velocity_5;
+  const Normals n = next_normals(channel);
+
+  ChannelSample s;
+  s.y = quantise(channel, q) + sigma_y * n.z0;
+  s.y_dot = v + sigma_v * n.z1;
+  s.x1 = q;
+  s.x1_dot = v;  // g = 0: x1' = x2
+  s.x2 = v;
+  const double h =
+      acc - nominal_b(channel) * applied_torque(channel, u[static_cast<std::size_t>(channel)]);
+  s.e3 = -h;
+  return s;
+}
+
+void JointPair::reset() {
+  for (int c = 0; c < 2; ++c) engines_[c].seed(seeds_[c]);
+}
+
+}  // namespace adrcsm::sim

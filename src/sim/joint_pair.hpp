@@ -1,0 +1,217 @@
+// adrcsm simulator: "joint-pair", a SIMULATED stand-in for the paper's robot joints.
+//
+// Zhang et al. (2022), section 4.2, ran joints 4 and 5 of a six-joint arm with harmonic
+// drives, torque sensors and encoders; joint 5 moving acts on joint 4 as a disturbance. That
+// hardware is not available. This plant is a simulation standing in for it: two coupled
+// rigid revolute joints in the planar two-link form, each driven through a harmonic drive
+// with Stribeck friction, a torque limit and an encoder. It is not a model of the paper's
+// robot, and no parameter below was identified from it (the paper gives none).
+//
+//   M(q) q'' + C(q, q') q' + G(q) + tau_f(q') = clamp(u, -tau_max, tau_max),  q = (q4, q5)
+//
+//   M = [ a1 + J4 + 2 a2 cos q5    a3 + a2 cos q5 ]    a1 = inertia_11, a2 = inertia_12,
+//       [ a3 + a2 cos q5           a3 + J5        ]    a3 = inertia_22, Jc = rotor_inertia_c
+//   C q' = ( -a2 sin q5 (2 q4' q5' + q5'^2),  a2 sin q5 q4'^2 )    (Christoffel symbols of M)
+//   G = ( g4 cos q4 + g5 cos(q4 + q5),  g5 cos(q4 + q5) )          (potential g4 sin q4 +
+//                                                                   g5 sin(q4 + q5))
+//   tau_f(v) = (Fc + (Fs - Fc) exp(-(v / vs)^2)) tanh(v / v_eps) + Fv v     (each joint)
+//
+// State x = (q4, q4', q5, q5'). Channel c (0 = "joint4", 1 = "joint5") in the paper's form:
+// x1 = q_c, x2 = q_c', g = 0, x2' = h + b_c u_c with the nominal gain b_c = 1 / M_cc(q = 0),
+// so h = q_c'' - b_c u_c (applied torques) and e3 = -h. docs/joint_pair.md has the details.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "adrcsm/params.hpp"
+#include "plant.hpp"
+
+namespace adrcsm::sim {
+
+/// Parameters of the simulated joint pair. Every field is a scenario-file key (see
+/// joint_pair_fields()). Suffix _4 is joint 4 (channel 0), _5 is joint 5 (channel 1). Link
+/// values come from a notional two-link segment (link 1: 3 kg, centre of mass 0.1 m, length
+/// 0.2 m, 0.02 kg m^2 about its centre; link 2 with payload: 2 kg, centre of mass 0.1 m,
+/// 0.01 kg m^2), drive values are typical of a small arm joint with a 100:1 strain-wave gear.
+/// None is identified from the paper's robot; the paper gives no values.
+struct JointPairParams {
+  // --- Rigid-body inertia: the planar two-link form (link side of the gears).
+  /// a1 [kg m^2], [0, inf): I1 + I2 + m1 lc1^2 + m2 (l1^2 + lc2^2) of the notional links.
+  /// Typical value, not identified from the paper's robot.
+  double inertia_11 = 0.16;
+  /// a2 [kg m^2], [0, inf): m2 l1 lc2, the coupling through cos q5. Typical value, not
+  /// identified from the paper's robot. 0 with inertia_22 = 0 removes all inertial coupling.
+  double inertia_12 = 0.04;
+  /// a3 [kg m^2], [0, inf): I2 + m2 lc2^2, link 2 about the joint-5 axis; also the constant
+  /// off-diagonal coupling. Typical value, not identified from the paper's robot.
+  double inertia_22 = 0.03;
+  /// J4 [kg m^2], (0, inf): motor rotor and wave generator reflected through the gear,
+  /// N^2 Jm = 100^2 * 1.5e-5. Typical value, not identified from the paper's robot.
+  double rotor_inertia_4 = 0.15;
+  /// J5 [kg m^2], (0, inf): N^2 Jm = 100^2 * 1.0e-5. Typical value, not identified from the
+  /// paper's robot.
+  double rotor_inertia_5 = 0.10;
+  // (Cross-field: M(q) must be positive definite for every q5; validate() checks
+  //  (a1 + J4)(a3 + J5) - a3^2 - a2^2 - 2 a2 J5 > 0 and names inertia_11 if not.)
+
+  // --- Gravity (q measured from the horizontal; 0 turns a term off). Default on.
+  /// g4 [N m], [0, inf): (m1 lc1 + m2 l1) * 9.81 = 0.7 kg m * 9.81 m/s^2 of the notional
+  /// links. Typical value, not identified from the paper's robot.
+  double gravity_4 = 6.867;
+  /// g5 [N m], [0, inf): m2 lc2 * 9.81 = 0.2 kg m * 9.81 m/s^2. Typical value, not
+  /// identified from the paper's robot.
+  double gravity_5 = 1.962;
+
+  // --- Harmonic-drive friction at the output, per joint.
+  /// Fc [N m], [0, inf): Coulomb (sliding) level, a few percent of a size-17 100:1 gear's
+  /// rated torque. Typical value, not identified from the paper's robot.
+  double friction_coulomb_4 = 0.8;
+  /// Fc [N m], [0, inf). Typical value (smaller gear), not identified from the paper's robot.
+  double friction_coulomb_5 = 0.5;
+  /// Fs [N m], [0, inf): static (breakaway) level, 1.5 Fc. Usually Fs >= Fc (not enforced).
+  /// Typical value, not identified from the paper's robot.
+  double friction_static_4 = 1.2;
+  /// Fs [N m], [0, inf): 1.5 Fc. Typical value, not identified from the paper's robot.
+  double friction_static_5 = 0.75;
+  /// vs [rad/s], (0, inf): Stribeck velocity at the output (about 2 rad/s at the motor).
+  /// Typical value, not identified from the paper's robot.
+  double stribeck_velocity_4 = 0.02;
+  /// vs [rad/s], (0, inf). Typical value, not identified from the paper's robot.
+  double stribeck_velocity_5 = 0.02;
+  /// Fv [N m s/rad], [0, inf): viscous coefficient at the output (1e-4 N m s/rad at the
+  /// motor times N^2). Typical value, not identified from the paper's robot.
+  double friction_viscous_4 = 1.0;
+  /// Fv [N m s/rad], [0, inf). Typical value, not identified from the paper's robot.
+  double friction_viscous_5 = 0.6;
+  /// v_eps [rad/s], (0, inf): width of tanh(v / v_eps), the smooth sign (a numerical choice
+  /// of this project, not a measured value). Small next to vs, large enough for RK4 at 1 ms:
+  /// see JointPair::rk4_step_limit().
+  double friction_smoothing_4 = 0.005;
+  /// v_eps [rad/s], (0, inf). Numerical choice of this project.
+  double friction_smoothing_5 = 0.005;
+
+  // --- Actuator torque limits: the applied torque is clamp(u, -tau_max, tau_max).
+  /// tau_max [N m], (0, inf): motor peak torque times 100 times gear efficiency, below the
+  /// gear's repeated peak torque. Typical value, not identified from the paper's robot.
+  double torque_max_4 = 30.0;
+  /// tau_max [N m], (0, inf). Typical value, not identified from the paper's robot.
+  double torque_max_5 = 15.0;
+
+  // --- Encoders at the output: y = r round(q / r), r = 2 pi / counts.
+  /// Counts per output revolution [counts/rev], [0, inf), 0 = no quantisation: a 17-bit
+  /// output encoder (2^17). Typical value, not identified from the paper's robot.
+  double encoder_counts_4 = 131072.0;
+  /// [counts/rev], [0, inf), 0 = no quantisation. Typical value (2^17), not identified from
+  /// the paper's robot.
+  double encoder_counts_5 = 131072.0;
+
+  // --- Measurement noise, Gaussian, added after quantisation. 0 = off (default).
+  /// Standard deviation on y [rad], [0, inf). Off by default: a choice of this project.
+  double noise_position_4 = 0.0;
+  /// Standard deviation on y [rad], [0, inf). Off by default: a choice of this project.
+  double noise_position_5 = 0.0;
+  /// Standard deviation on y_dot [rad/s], [0, inf). Off by default: a choice of this project.
+  double noise_velocity_4 = 0.0;
+  /// Standard deviation on y_dot [rad/s], [0, inf). Off by default: a choice of this project.
+  double noise_velocity_5 = 0.0;
+  /// Noise generator seed [-], an integer in [0, 2^53]. Arbitrary choice of this project.
+  double seed = 1.0;
+
+  // --- Initial state x(0) = (q0_4, 0, q0_5, 0); the paper's x(0) = 0.
+  /// q4(0) [rad], finite. From the paper (section 4.2: x(0) = 0).
+  double q0_4 = 0.0;
+  /// q5(0) [rad], finite. From the paper (section 4.2: x(0) = 0).
+  double q0_5 = 0.0;
+
+  /// Empty, or the first bad field (in joint_pair_fields() order) with owner "joint-pair".
+  ParamError validate() const noexcept;
+};
+
+/// One scenario-file key of JointPairParams.
+struct JointPairField {
+  const char* key;                  ///< TOML key, equal to the field's name
+  double JointPairParams::*member;  ///< the field
+  const char* unit;                 ///< e.g. "kg m^2"
+  const char* allowed;              ///< the allowed range, as validate() reports it
+  const char* doc;                  ///< meaning and source of the default
+};
+
+/// Every field of JointPairParams, in declaration (and validation) order.
+std::span<const JointPairField> joint_pair_fields() noexcept;
+
+/// The two joints as a Plant: channel 0 = "joint4", channel 1 = "joint5".
+class JointPair final : public Plant {
+ public:
+  /// The symmetric inertia matrix at one q5.
+  struct Inertia {
+    double m11 = 0.0, m12 = 0.0, m22 = 0.0;
+  };
+
+  /// Throws std::invalid_argument with to_string(p.validate()) on bad parameters.
+  explicit JointPair(const JointPairParams& p);
+
+  int channels() const override { return 2; }
+  /// "joint4" or "joint5"; std::out_of_range for any other channel.
+  std::string channel_name(int channel) const override;
+  std::size_t state_size() const override { return 4; }
+  /// (q0_4, 0, q0_5, 0).
+  std::vector<double> initial_state() const override;
+
+  /// dx = f(x, u): x and dx of size 4, u of size 2 (torques [N m], clamped here).
+  /// std::invalid_argument on other sizes.
+  void derivative(double t, std::span<const double> x, std::span<const double> u,
+                  std::span<double> dx) const override;
+
+  /// y = quantised q_c plus noise, y_dot = q_c' plus noise, x1 = q_c, x1_dot = x2 = q_c',
+  /// e3 = -(q_c'' - b_c u_c) with q_c'' from derivative(t, x, u_prev) and u_c the applied
+  /// (clamped) u_prev[c]. u_prev of size 2, or empty for zero torques. Draws one pair of
+  /// normals from this channel's generator on every call (also when the noise is off).
+  ChannelSample sample(int channel, double t, std::span<const double> x,
+                       std::span<const double> u_prev) override;
+
+  /// Re-seeds both channels' noise generators: a repeated run gives the same samples.
+  void reset() override;
+
+  const JointPairParams& params() const noexcept { return params_; }
+
+  /// Nominal input gain b_c = 1 / M_cc(q = 0) [rad/s^2 per N m]: 1 / (a1 + J4 + 2 a2) for
+  /// joint 4, 1 / (a3 + J5) for joint 5.
+  double nominal_b(int channel) const;
+
+  /// M at the given q5 (M does not depend on q4).
+  Inertia mass_matrix(double q5) const noexcept;
+  /// Gravity torque G(q) of one channel [N m].
+  double gravity_torque(int channel, double q4, double q5) const;
+  /// Friction torque tau_f(v) of one channel's harmonic drive [N m].
+  double friction_torque(int channel, double v) const;
+  /// clamp(u, -tau_max_c, tau_max_c) [N m].
+  double applied_torque(int channel, double u) const;
+  /// Encoder resolution 2 pi / counts [rad], 0 without quantisation.
+  double encoder_resolution(int channel) const;
+  /// resolution * round(q / resolution), or q without quantisation.
+  double quantise(int channel, double q) const;
+
+  /// Largest classic-RK4 step that is stable for the stiffest part of the model: the
+  /// friction slope Fs / v_eps + Fv at rest, linearised, over every q5 [s]. A simulation
+  /// step above it rings near zero velocity. Infinite without friction.
+  double rk4_step_limit() const noexcept { return rk4_step_limit_; }
+
+ private:
+  struct Normals {
+    double z0, z1;
+  };
+  Normals next_normals(int channel);
+  static void check_channel(int channel);
+
+  JointPairParams params_;
+  double rk4_step_limit_;
+  std::uint64_t seeds_[2];
+  std::mt19937_64 engines_[2];
+};
+
+}  // namespace adrcsm::sim

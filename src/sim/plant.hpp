@@ -1,0 +1,55 @@
+// adrcsm simulator: plants.
+//
+// A plant has one or more controlled channels, each in the form of the paper's section 1
+// (x1' = x2 + g, x2' = h + b u with y = x1). The simulator integrates its state, samples
+// each channel's sensors at the controller's instants and applies one command a channel.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace adrcsm::sim {
+
+/// What a channel's sensors report at one sample, and what only the simulator knows.
+struct ChannelSample {
+  double y = 0.0;       ///< measured output (after quantisation and noise, if any)
+  double y_dot = 0.0;   ///< measured output rate x1' = x2 + g (after noise, if any)
+  double x1 = 0.0;      ///< true output
+  double x1_dot = 0.0;  ///< true output rate
+  double x2 = 0.0;      ///< true second state
+  /// True lumped disturbance e3 = -(g' + h) of this channel where the plant knows it,
+  /// NaN otherwise. The "model" observer reads it.
+  double e3 = std::numeric_limits<double>::quiet_NaN();
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  /// Number of controlled channels: 1 for the paper's plants, 2 for the joint pair.
+  virtual int channels() const = 0;
+  /// Channel names used in file names and reports ("" for a single channel).
+  virtual std::string channel_name(int channel) const = 0;
+  /// Length of the state vector the simulator integrates.
+  virtual std::size_t state_size() const = 0;
+  virtual std::vector<double> initial_state() const = 0;
+
+  /// dx = f(t, x, u), u holding one command per channel (after the plant's own limits).
+  virtual void derivative(double t, std::span<const double> x, std::span<const double> u,
+                          std::span<double> dx) const = 0;
+
+  /// The sensors of one channel at sample time t. u_prev is the command held over the
+  /// period that ends at t (zero at t = 0); plants whose e3 depends on u use it. Not
+  /// const: noise generators advance.
+  virtual ChannelSample sample(int channel, double t, std::span<const double> x,
+                               std::span<const double> u_prev) = 0;
+
+  /// Back to the initial state of any internal generator (noise), for a repeated run.
+  virtual void reset() {}
+};
+
+}  // namespace adrcsm::sim

@@ -1,0 +1,186 @@
+#include "simulate.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace adrcsm::sim {
+namespace {
+
+std::string fault_text(unsigned f) {
+  std::string out;
+  auto add = [&](unsigned bit, const char* what) {
+    if (f & bit) out += (out.empty() ? "" : ", ") + std::string(what);
+  };
+  add(kFaultMeasurement, "non-finite measurement");
+  add(kFaultReference, "non-finite reference");
+  add(kFaultSampleTime, "bad sample time");
+  add(kFaultEstimate, "non-finite disturbance estimate or command");
+  return out;
+}
+
+std::string time_text(double t) {
+  std::ostringstream os;
+  os.precision(6);
+  os << t;
+  return os.str();
+}
+
+// Why x is unacceptable, or "" when it is fine.
+std::string check_state(std::span<const double> x, double bound) {
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) return "state x[" + std::to_string(i) + "] is not finite";
+    if (std::abs(x[i]) > bound) {
+      std::ostringstream os;
+      os << "state |x[" << i << "]| = " << std::abs(x[i]) << " exceeds the bound " << bound;
+      return os.str();
+    }
+  }
+  return "";
+}
+
+TraceRow make_row(double t, const Reference<double>& r, const ChannelSample& cs, double c1,
+                  double u, double e3_hat) {
+  const double e1 = r.xd - cs.x1, e2 = r.xd_dot - cs.x1_dot;
+  return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3};
+}
+
+// Classic RK4 on y' = f(t, y) over one step h.
+template <class F>
+void rk4_step(F&& f, double t, double h, std::vector<double>& y, std::vector<double> (&k)[4],
+              std::vector<double>& tmp) {
+  const std::size_t n = y.size();
+  f(t, y, k[0]);
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * h * k[0][i];
+  f(t + 0.5 * h, tmp, k[1]);
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * h * k[1][i];
+  f(t + 0.5 * h, tmp, k[2]);
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + h * k[2][i];
+  f(t + h, tmp, k[3]);
+  for (std::size_t i = 0; i < n; ++i)
+    y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+}
+
+}  // namespace
+
+long sample_count(const SimConfig& config) {
+  return std::lround(config.duration / config.sample_time);
+}
+
+SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
+                   const std::vector<AnyController*>& controllers, const SimConfig& config,
+                   const TraceSink& sink, const std::function<void(double)>& progress) {
+  const int nc = plant.channels();
+  const std::size_t nx = plant.state_size();
+  const long n = sample_count(config);
+  const double T = config.sample_time;
+  const double h = T / config.substeps;
+  const long progress_every = std::max(1L, n / 100);
+
+  // Layout of the integrated vector: plant state, then each controller's observer state
+  // (continuous mode only).
+  std::vector<std::size_t> obs_offset(nc + 1, nx);
+  if (config.mode == Mode::kContinuous)
+    for (int c = 0; c < nc; ++c)
+      obs_offset[c + 1] = obs_offset[c] + controllers[c]->observer_states();
+  std::vector<double> y = plant.initial_state();
+  y.resize(obs_offset[nc], 0.0);
+  std::vector<double> k[4], tmp(y.size());
+  for (auto& v : k) v.assign(y.size(), 0.0);
+  std::vector<double> u(nc, 0.0), u_stage(nc, 0.0);
+  std::vector<ChannelSample> samples(nc);
+
+  SimStatus status;
+  auto stop = [&](double t, const std::string& why) {
+    status.ok = false;
+    status.message = "stopped at t = " + time_text(t) + " s: " + why;
+    return status;
+  };
+
+  auto plant_state = [&](std::span<const double> v) { return v.subspan(0, nx); };
+  // Continuous mode: the controllers' commands at (t, v), observers set from v.
+  auto continuous_commands = [&](double t, std::span<const double> v,
+                                 std::vector<AnyController::Evaluation>* evals) {
+    const auto r = reference.at(t);
+    for (int c = 0; c < nc; ++c) {
+      auto* ctl = controllers[c];
+      ctl->set_observer_state(v.subspan(obs_offset[c], obs_offset[c + 1] - obs_offset[c]));
+      const ChannelSample cs = plant.sample(c, t, plant_state(v), u_stage);
+      const auto ev = ctl->evaluate(r, {cs.x1, cs.x1_dot, cs.e3});
+      u_stage[c] = ev.fault ? u_stage[c] : ev.state.u;
+      if (evals) (*evals)[c] = ev;
+    }
+  };
+  std::vector<AnyController::Evaluation> evals(nc);
+  auto continuous_rhs = [&](double t, const std::vector<double>& v, std::vector<double>& dv) {
+    continuous_commands(t, v, &evals);
+    plant.derivative(t, plant_state(v), u_stage, std::span<double>(dv).subspan(0, nx));
+    for (int c = 0; c < nc; ++c)
+      controllers[c]->observer_rates(
+          evals[c].signals, u_stage[c],
+          std::span<double>(dv).subspan(obs_offset[c], obs_offset[c + 1] - obs_offset[c]));
+  };
+  auto plant_rhs = [&](double t, const std::vector<double>& v, std::vector<double>& dv) {
+    plant.derivative(t, v, u, dv);
+  };
+
+  if (config.mode == Mode::kContinuous) {
+    // Start every observer from the first sample (RESO: z(0) = e3_hat(0) - w0 e2(0)).
+    const auto r0 = reference.at(0.0);
+    for (int c = 0; c < nc; ++c) {
+      const ChannelSample cs = plant.sample(c, 0.0, plant_state(y), u);
+      controllers[c]->evaluate(r0, {cs.x1, cs.x1_dot, cs.e3});
+      controllers[c]->get_observer_state(
+          std::span<double>(y).subspan(obs_offset[c], obs_offset[c + 1] - obs_offset[c]));
+    }
+  }
+
+  for (long step = 0; step < n; ++step) {
+    const double t = static_cast<double>(step) * T;
+    const auto r = reference.at(t);
+    if (config.mode == Mode::kSampled) {
+      for (int c = 0; c < nc; ++c) {
+        samples[c] = plant.sample(c, t, plant_state(y), u);
+        const ChannelSample& cs = samples[c];
+        auto* ctl = controllers[c];
+        const Measurement<double> m{cs.y, ctl->needs_rate() ? cs.y_dot : NAN, cs.e3};
+        u[c] = ctl->update(r, m, T);
+        if (ctl->faults()) {
+          return stop(t,
+                      "controller " + std::to_string(c) + " fault: " + fault_text(ctl->faults()));
+        }
+      }
+      for (int c = 0; c < nc; ++c) {
+        sink(c, make_row(t, r, samples[c], controllers[c]->params().c1, u[c],
+                         controllers[c]->state().e3_hat));
+      }
+      for (int s = 0; s < config.substeps; ++s) {
+        rk4_step(plant_rhs, t + s * h, h, y, k, tmp);
+      }
+    } else {
+      continuous_commands(t, y, &evals);
+      for (int c = 0; c < nc; ++c) {
+        if (evals[c].fault) {
+          return stop(t,
+                      "controller " + std::to_string(c) + " fault: " + fault_text(evals[c].fault));
+        }
+        u[c] = evals[c].state.u;
+        const ChannelSample cs = plant.sample(c, t, plant_state(y), u);
+        sink(c, make_row(t, r, cs, controllers[c]->params().c1, u[c], evals[c].state.e3_hat));
+      }
+      for (int s = 0; s < config.substeps; ++s) {
+        rk4_step(continuous_rhs, t + s * h, h, y, k, tmp);
+      }
+    }
+    status.samples = step + 1;
+    status.stop_time = t;
+    if (const std::string why = check_state(y, config.state_bound); !why.empty()) {
+      return stop(t + T, why);
+    }
+    if (progress && (step + 1) % progress_every == 0) {
+      progress(static_cast<double>(step + 1) / static_cast<double>(n));
+    }
+  }
+  return status;
+}
+
+}  // namespace adrcsm::sim

@@ -1,0 +1,63 @@
+// adrcsm simulator: the closed loop, sampled-data or continuous.
+//
+// mode = kSampled, for k = 0 .. N-1, t_k = k T, N = round(duration / T):
+//   1. sample each channel: y and y' (x1' = x2 + g) as its sensors report them
+//      (an output-only observer ignores y'), xd, xd', xd'' at t_k;
+//   2-3. the controller computes e1, e2, s, e3_hat and u_k = sat((c1 e2 + xd'' + e3_hat
+//      + eps K(s)) / b0) (Controller::update);
+//   4. a trace row for sample k; 5. the observer steps over T by its method with u_k;
+//   6. the plant advances by `substeps` classic RK4 steps of T / substeps, u held at u_k.
+// mode = kContinuous: the controller sits inside the ODE, like continuous Simulink
+//   blocks: plant and observer states are integrated together by the same RK4 steps,
+//   the command is re-evaluated at every stage from the true (noise-free) outputs, and
+//   the trace records the sample instants t_k.
+// Trace e1, e2 and s are the true tracking quantities (xd - x1, xd' - x1'); e3_hat is the
+// controller's estimate; e3 the true lumped disturbance where the plant knows it.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "any_controller.hpp"
+#include "plant.hpp"
+#include "reference.hpp"
+
+namespace adrcsm::sim {
+
+enum class Mode { kSampled, kContinuous };
+
+struct SimConfig {
+  double duration = 10.0;     ///< [s]
+  double sample_time = 1e-3;  ///< controller period T [s]
+  int substeps = 1;           ///< RK4 steps of the plant per period
+  Mode mode = Mode::kSampled;
+  double state_bound = 1e8;  ///< |x_i| above this stops the run as diverged
+};
+
+/// Samples of a run: N = round(duration / sample_time).
+long sample_count(const SimConfig& config);
+
+struct TraceRow {
+  double t, x1, x2, xd, e1, e2, s, u, e3_hat, e3;
+};
+
+/// Receives each channel's row at each sample, in time order.
+using TraceSink = std::function<void(int channel, const TraceRow& row)>;
+
+struct SimStatus {
+  bool ok = true;
+  long samples = 0;      ///< rows delivered per channel
+  double stop_time = 0;  ///< time of the last row delivered
+  std::string message;   ///< why the run stopped early
+};
+
+/// Runs one closed loop; controllers[c] drives channel c. Stops early, with the time and
+/// the cause, when a state goes non-finite or past the bound or a controller faults;
+/// everything computed up to then has reached the sink. Progress, if given, is called
+/// with the fraction done about every 1% of the run.
+SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
+                   const std::vector<AnyController*>& controllers, const SimConfig& config,
+                   const TraceSink& sink, const std::function<void(double)>& progress = {});
+
+}  // namespace adrcsm::sim

@@ -1,0 +1,7 @@
+# Needs find_package(GTest) and include(GoogleTest) in the parent; gnuplot on PATH at run time.
+add_executable(figures_test figures_test.cpp)
+target_link_libraries(figures_test PRIVATE adrcsm_report GTest::gtest_main)
+if(TARGET adrcsm_warnings)
+  target_link_libraries(figures_test PRIVATE adrcsm_warnings)
+endif()
+gtest_discover_tests(figures_test DISCOVERY_TIMEOUT 30)
