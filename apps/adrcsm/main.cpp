@@ -96,6 +96,7 @@ int reaching_time_command(const LawFlags& flags, double s0, bool json) {
 int main(int argc, char** argv) {
   CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
   app.require_subcommand(1);
+  app.fallthrough();  // --quiet works before or after the subcommand
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
 
@@ -153,8 +154,9 @@ int main(int argc, char** argv) {
     if (*rep) return app::reproduce(scenario_dir, reproduce_out, quiet);
     const scenario::Scenario sc = scenario::load(scenario_file, sets);
     if (*check) {
-      std::printf("%s: ok (%zu controller%s)\n", scenario_file.c_str(), sc.controllers.size(),
-                  sc.controllers.size() == 1 ? "" : "s");
+      const std::size_t n = sc.reaching ? sc.reaching->laws.size() : sc.controllers.size();
+      std::printf("%s: ok (%zu %s%s)\n", scenario_file.c_str(), n,
+                  sc.reaching ? "reaching law" : "controller", n == 1 ? "" : "s");
       return 0;
     }
     app::RunOptions opt{

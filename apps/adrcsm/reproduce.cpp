@@ -42,7 +42,21 @@ void write_closed_loop(std::ostream& o, const scenario::Scenario& sc, const RunO
     }
     o << '\n';
   }
-  o << "All metrics: [" << sc.name << "/summary.md](" << sc.name << "/summary.md).\n\n";
+  const std::vector<std::string> shown{"steady_error", "convergence_time", "iau", "tv_u", "e_ave",
+                                       "e_max",        "reaching_time"};
+  o << "adrcsm, every controller" << (scale != 1.0 ? " (errors in rad)" : "") << ":\n\n"
+    << "| controller |";
+  for (const auto& m : shown) o << ' ' << m << " |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < shown.size(); ++i) o << "---|";
+  o << '\n';
+  for (const auto& r : run.results)
+    for (const auto& ch : r.channels) {
+      o << "| " << r.name << (ch.channel.empty() ? "" : " (" + ch.channel + ")") << " |";
+      for (const auto& m : shown) o << ' ' << num(report::metric_value(ch.metrics, m)) << " |";
+      o << '\n';
+    }
+  o << "\nAll metrics: [" << sc.name << "/summary.md](" << sc.name << "/summary.md).\n\n";
   for (const auto& r : run.results)
     if (!r.ok) o << "**" << r.name << " stopped early:** " << r.message << "\n\n";
 }

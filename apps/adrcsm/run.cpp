@@ -119,27 +119,36 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
 // --- Reaching laws ---------------------------------------------------------------------------
 
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
+  // Dormand-Prince with relative error control only: near a finite-time law's zero the
+  // steps shrink with the remaining time instead of stepping over it. s has reached 0 when
+  // it changes sign (bisected on the dense output) or when the time left at the current
+  // rate, |s| / |s'|, drops below 1e-13 s; an asymptotic law (|s'| / |s| bounded near 0)
+  // never meets that and runs to t_max.
   namespace odeint = boost::numeric::odeint;
   using State = std::array<double, 1>;
   if (s0 == 0.0) return 0.0;
   const auto f = sim::law_function(law);
   auto system = [&](const State& x, State& dx, double) { dx[0] = f(x[0]); };
-  auto stepper = odeint::make_dense_output(1e-12, 1e-12, odeint::runge_kutta_dopri5<State>());
+  auto stepper = odeint::make_dense_output(1e-300, 1e-12, odeint::runge_kutta_dopri5<State>());
   State x{s0};
   stepper.initialize(x, 0.0, 1e-6);
   const bool positive = s0 > 0;
   auto crossed = [&](double v) { return v == 0.0 || (v > 0) != positive; };
   while (stepper.current_time() < t_max) {
     const auto [t0, t1] = stepper.do_step(system);
-    if (!crossed(stepper.current_state()[0])) continue;
-    double lo = t0, hi = t1;
-    State mid;
-    while (hi - lo > 1e-14 * std::max(1.0, hi)) {
-      const double tm = 0.5 * (lo + hi);
-      stepper.calc_state(tm, mid);
-      (crossed(mid[0]) ? hi : lo) = tm;
+    const double s = stepper.current_state()[0];
+    if (crossed(s)) {
+      double lo = t0, hi = t1;
+      State mid;
+      while (hi - lo > 1e-15 * std::max(1.0, hi)) {
+        const double tm = 0.5 * (lo + hi);
+        stepper.calc_state(tm, mid);
+        (crossed(mid[0]) ? hi : lo) = tm;
+      }
+      return hi;
     }
-    return hi;
+    const double time_left = std::abs(s) / std::abs(f(s));
+    if (time_left < 1e-13) return t1 + time_left;
   }
   return std::nullopt;
 }
