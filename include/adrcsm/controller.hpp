@@ -99,10 +99,9 @@ class SlidingModeController {
     unsigned fault = kFaultNone;
   };
 
-  /// The command for this instant, stepping nothing. It may start the observer (whose
-  /// initial state can depend on the first sample). Continuous-time simulation calls it
+  /// The command for this instant; changes nothing. Continuous-time simulation calls it
   /// with the observer state set by set_state(); sampled use goes through update().
-  Evaluation evaluate(const Reference<T>& r, const Measurement<T>& m) noexcept {
+  Evaluation evaluate(const Reference<T>& r, const Measurement<T>& m) const noexcept {
     Evaluation ev;
     if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot)) {
       ev.fault = kFaultReference;
@@ -114,7 +113,7 @@ class SlidingModeController {
     }
     T y_dot = m.y_dot;
     if constexpr (Obs::kEstimatesRate) {
-      y_dot = obs_.rate_estimate(m.y);
+      y_dot = obs_.rate_estimate();
     } else if (!std::isfinite(y_dot)) {
       ev.fault = kFaultMeasurement;
       return ev;

@@ -5,8 +5,12 @@
 // An observer turns the signals of one sample into e3_hat and is then stepped over the
 // sample period with the input that was really applied (after saturation):
 //
-//   T e3_hat = obs.estimate(sig);      // sample k, may read sig.e2 of sample k
+//   T e3_hat = obs.estimate(sig);      // sample k, may read sig.e2 of sample k; const
 //   obs.advance(sig, u_applied, dt_s); // state from k to k+1
+//
+// An observer whose initial state depends on the first sample (RESO, LESO) takes it in
+// start(sig), which the first advance() calls; until then estimate() answers what the
+// started observer would. A sample that is never advanced leaves no trace.
 //
 // Observers whose class sets kEstimatesRate also estimate x1' from y alone
 // (rate_estimate()); the controller then forms e2 from that estimate.
@@ -20,6 +24,7 @@
 #include <cmath>
 #include <concepts>
 #include <limits>
+#include <utility>
 
 #include "params.hpp"
 
@@ -51,7 +56,8 @@ class NoObserver {
   static constexpr bool kEstimatesRate = false;
   static constexpr int kStates = 0;
   using State = std::array<T, kStates>;
-  T estimate(const ObserverSignals<T>&) noexcept { return T(0); }
+  T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
+  void start(const ObserverSignals<T>&) noexcept {}
   void advance(const ObserverSignals<T>&, T, T) noexcept {}
   void reset() noexcept {}
   State state() const noexcept { return {}; }
@@ -69,7 +75,8 @@ class ModelObserver {
   static constexpr bool kEstimatesRate = false;
   static constexpr int kStates = 0;
   using State = std::array<T, kStates>;
-  T estimate(const ObserverSignals<T>& sig) noexcept { return sig.e3_model; }
+  T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
+  void start(const ObserverSignals<T>&) noexcept {}
   void advance(const ObserverSignals<T>&, T, T) noexcept {}
   void reset() noexcept {}
   State state() const noexcept { return {}; }
@@ -110,14 +117,16 @@ class Reso {
   explicit Reso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
 
-  T estimate(const ObserverSignals<T>& sig) noexcept {
-    if (!started_) {
-      z_ = p_.e3_hat0 - p_.omega0 * sig.e2;
-      started_ = true;
-    }
-    return z_ + p_.omega0 * sig.e2;
+  T estimate(const ObserverSignals<T>& sig) const noexcept {
+    return started_ ? z_ + p_.omega0 * sig.e2 : p_.e3_hat0;
+  }
+  /// z(0) = e3_hat0 - w0 e2(0), so that the first estimate is e3_hat0.
+  void start(const ObserverSignals<T>& sig) noexcept {
+    z_ = p_.e3_hat0 - p_.omega0 * sig.e2;
+    started_ = true;
   }
   void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+    if (!started_) start(sig);
     if (p_.method == Discretization::kZeroOrderHold) {
       const T w = p_.omega0;
       const T decay = std::exp(-w * dt);
@@ -181,9 +190,10 @@ class Usde {
   explicit Usde(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
 
-  T estimate(const ObserverSignals<T>& sig) noexcept {
+  T estimate(const ObserverSignals<T>& sig) const noexcept {
     return (sig.e2 - e2_f_) / p_.k - xdd_f_ + sig.b0 * u_f_;
   }
+  void start(const ObserverSignals<T>&) noexcept {}  // the filters start at zero
   void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     // Every filter has the same pole; its step fraction is shared.
     const T gain =
@@ -291,16 +301,17 @@ class Leso {
   explicit Leso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
 
-  /// x1' estimate at the current sample; call before estimate() to form e2.
-  T rate_estimate(T y) noexcept {
-    start(y);
-    return z_[1];
-  }
-  T estimate(const ObserverSignals<T>& sig) noexcept {
-    start(sig.y);
-    return -z_[2];
+  /// x1' estimate at the current sample; the controller forms e2 from it.
+  T rate_estimate() const noexcept { return z_[1]; }
+  T estimate(const ObserverSignals<T>&) const noexcept { return -z_[2]; }
+  /// z(0) = (y(0), 0, 0).
+  void start(const ObserverSignals<T>& sig) noexcept {
+    z_[0] = sig.y;
+    z_[1] = z_[2] = T(0);
+    started_ = true;
   }
   void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+    if (!started_) start(sig);
     if (p_.method == Discretization::kZeroOrderHold) {
       const T w = p_.omega0;
       if (dt != zoh_dt_ || sig.b0 != zoh_b0_)
@@ -335,12 +346,6 @@ class Leso {
   T z3() const noexcept { return z_[2]; }
 
  private:
-  void start(T y) noexcept {
-    if (started_) return;
-    z_[0] = y;
-    z_[1] = z_[2] = T(0);
-    started_ = true;
-  }
   // exp([[M, N], [0, 0]] dt) = [[Phi, Gamma], [0, I]] with z' = M z + N (u, y).
   void build_zoh(T dt, T b0, T l1, T l2, T l3) noexcept {
     T aug[5][5] = {};
@@ -374,7 +379,8 @@ class Leso {
 template <class O>
 concept Observer = std::floating_point<typename O::Scalar> &&
     requires(O& obs, const ObserverSignals<typename O::Scalar>& sig, typename O::Scalar v) {
-  { obs.estimate(sig) } -> std::same_as<typename O::Scalar>;
+  { std::as_const(obs).estimate(sig) } -> std::same_as<typename O::Scalar>;
+  obs.start(sig);
   obs.advance(sig, v, v);
   obs.reset();
   { O::kName } -> std::convertible_to<const char*>;

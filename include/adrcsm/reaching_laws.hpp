@@ -210,8 +210,9 @@ class Erl {
   /// t_r = int_0^|s0| D(s) ds / eps; closed form for p = 1:
   /// (alpha |s0| + (1 - alpha)(1 - exp(-beta |s0|)) / beta) / eps.
   ReachingTime<T> reaching_time(T s0) const noexcept {
-    if (p_.p != T(1)) return ReachingTime<T>::no_closed_form();
     const T m = std::abs(s0);
+    if (m == T(0)) return ReachingTime<T>::finite(T(0));
+    if (p_.p != T(1)) return ReachingTime<T>::no_closed_form();
     const T t =
         (p_.alpha * m + (T(1) - p_.alpha) * -std::expm1(-p_.beta * m) / p_.beta) / p_.epsilon;
     return ReachingTime<T>::finite(t);

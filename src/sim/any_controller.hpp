@@ -54,6 +54,8 @@ class AnyController {
   virtual std::size_t observer_states() const = 0;
   virtual void get_observer_state(std::span<double> out) const = 0;
   virtual void set_observer_state(std::span<const double> in) = 0;
+  /// Sets the observer's initial state from the first sample (RESO, LESO).
+  virtual void start_observer(const ObserverSignals<double>& sig) = 0;
   virtual void observer_rates(const ObserverSignals<double>& sig, double u,
                               std::span<double> out) const = 0;
   virtual Evaluation evaluate(const Reference<double>& r, const Measurement<double>& m) = 0;

@@ -128,7 +128,8 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
     const auto r0 = reference.at(0.0);
     for (int c = 0; c < nc; ++c) {
       const ChannelSample cs = plant.sample(c, 0.0, plant_state(y), u);
-      controllers[c]->evaluate(r0, {cs.x1, cs.x1_dot, cs.e3});
+      controllers[c]->start_observer(
+          controllers[c]->evaluate(r0, {cs.x1, cs.x1_dot, cs.e3}).signals);
       controllers[c]->get_observer_state(
           std::span<double>(y).subspan(obs_offset[c], obs_offset[c + 1] - obs_offset[c]));
     }

@@ -327,3 +327,61 @@ TEST(Allocation, UpdateNeverAllocates) {
 
 }  // namespace
 }  // namespace adrcsm
+
+namespace adrcsm {
+namespace {
+
+TEST(Command, DividesByB0AndFeedsB0ToTheObserver) {
+  // Plant b = b0 = 2: u = (c1 e2 + xd'' + e3_hat - law(s)) / b0 exactly, and the RESO
+  // (which reads b0 from the controller) estimates the lumped disturbance unbiased.
+  Plant plant{Plant::kMatched};
+  plant.b = 2.0;
+  const double dt = 1e-3;
+  SlidingModeController ctl({.c1 = 10.0, .b0 = 2.0}, Brl<double>({.epsilon = 30, .a = 0.5}),
+                            Reso<double>({.omega0 = 40.0}));
+  std::array<double, 2> x{0.0, 0.0};
+  double worst_estimate = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const auto r = sine(k * dt);
+    const auto m = measure(plant, x);
+    const double u = ctl.update(r, m, dt);
+    const auto& st = ctl.state();
+    ASSERT_NEAR(2.0 * u, 10.0 * st.e2 + r.xd_ddot + st.e3_hat - ctl.law()(st.s), 1e-9);
+    if (k * dt > 1.0) worst_estimate = std::max(worst_estimate, std::abs(m.e3_model - st.e3_hat));
+    plant.rk4(x, u, dt);
+  }
+  // RESO bound sup|e3'|/w0 with |e3'| <= 5|x1'| + |x2'|: well under 1 on this run.
+  EXPECT_LT(worst_estimate, 1.0);
+}
+
+TEST(ModelObserver, CancelsTheDisturbanceThatTheLawAloneCannot) {
+  // On the matched plant |e3| reaches ~11 while eps B(s) is small near the surface: with
+  // e3 from the model the loop tracks; with no observer the error is far larger.
+  const Plant plant{Plant::kMatched};
+  auto worst = [&](auto obs) {
+    SlidingModeController ctl({.c1 = 10.0}, Brl<double>({.epsilon = 5, .a = 0.5}), obs);
+    double w = 0.0;
+    for (const auto& k : run_loop(ctl, plant, 1e-3, 8.0))
+      if (k.t > 4.0) w = std::max(w, std::abs(k.e1));
+    return w;
+  };
+  const double with_model = worst(ModelObserver<double>{});
+  const double without = worst(NoObserver<double>{});
+  EXPECT_LT(with_model, 1e-3);
+  EXPECT_GT(without, 20.0 * with_model);
+}
+
+TEST(Faults, AFaultOnTheFirstSampleLeavesTheObserverUnstarted) {
+  // DHRL's sinh overflows for a huge s: an estimate fault before any good sample.
+  SlidingModeController ctl({.c1 = 10.0}, Dhrl<double>{},
+                            Reso<double>({.omega0 = 10.0, .e3_hat0 = 0.5}));
+  ctl.update({1000.0, 1.0, 0.0}, {0.0, 0.0}, 1e-3);
+  EXPECT_EQ(ctl.faults(), unsigned{kFaultEstimate});
+  ctl.clear_faults();
+  ctl.update({0.0, 0.3, 0.0}, {0.0, 0.0}, 1e-3);
+  EXPECT_EQ(ctl.faults(), 0u);
+  EXPECT_DOUBLE_EQ(ctl.state().e3_hat, 0.5);  // e3_hat0, not a state latched by the fault
+}
+
+}  // namespace
+}  // namespace adrcsm

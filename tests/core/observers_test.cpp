@@ -59,6 +59,8 @@ TEST(Reso, StartsFromTheGivenEstimate) {
   ObserverSignals<double> sig;
   sig.e2 = 0.7;
   EXPECT_DOUBLE_EQ(obs.estimate(sig), 1.5);
+  obs.start(sig);
+  EXPECT_DOUBLE_EQ(obs.estimate(sig), 1.5);
   EXPECT_DOUBLE_EQ(obs.z(), 1.5 - 10.0 * 0.7);
   obs.advance(sig, 3.0, 1e-3);
   obs.reset();
@@ -76,7 +78,7 @@ TEST(Reso, ZeroOrderHoldIsExactForHeldInputs) {
   sig.b0 = 1.0;
   const double u = 2.0;
   const double z0 = -w0 * sig.e2;
-  obs.estimate(sig);
+  obs.start(sig);
   const double f = -w0 * w0 * sig.e2 + w0 * (sig.b0 * u - sig.xd_ddot);
   for (int k = 1; k <= 20; ++k) {
     obs.advance(sig, u, dt);
@@ -150,7 +152,7 @@ TEST_P(LesoRecovery, RecoversRateAndDisturbanceFromTheOutputAlone) {
     ObserverSignals<double> sig;
     sig.y = x1(t);
     sig.b0 = b0;
-    const double rate = obs.rate_estimate(sig.y);
+    const double rate = obs.rate_estimate();
     const double e3_hat = obs.estimate(sig);
     if (t > 0.5) {
       // The estimate of sample k is predicted from y up to k - 1: it lags by up to
@@ -175,8 +177,8 @@ TEST(Leso, ZeroOrderHoldAgreesWithFineEuler) {
   ObserverSignals<double> sig;
   sig.y = 0.4;
   sig.b0 = 2.0;
-  zoh.estimate(sig);
-  euler.estimate(sig);
+  zoh.start(sig);
+  euler.start(sig);
   sig.y = 1.0;
   zoh.advance(sig, 0.5, 0.01);
   for (int i = 0; i < 100000; ++i) euler.advance(sig, 0.5, 1e-7);
@@ -200,7 +202,7 @@ void expect_euler_is_state_plus_dt_rates(Obs obs) {
   sig.e2 = -0.4;
   sig.xd_ddot = 0.7;
   sig.b0 = 1.3;
-  obs.estimate(sig);
+  obs.start(sig);
   auto x = obs.state();
   for (auto& v : x) v += 0.25;  // away from the initial state
   obs.set_state(x);
@@ -224,6 +226,46 @@ TEST(Rates, SetStateStartsTheObserver) {
   ObserverSignals<double> sig;
   sig.e2 = 0.1;
   EXPECT_DOUBLE_EQ(obs.estimate(sig), 2.0 + 10.0 * 0.1);
+}
+
+}  // namespace
+}  // namespace adrcsm
+
+namespace adrcsm {
+namespace {
+
+TEST(Leso, StartsFromTheFirstOutputAndAgainAfterReset) {
+  Leso<double> obs({.omega0 = 20.0});
+  ObserverSignals<double> sig;
+  sig.y = 0.7;
+  EXPECT_DOUBLE_EQ(obs.estimate(sig), 0.0);
+  EXPECT_DOUBLE_EQ(obs.rate_estimate(), 0.0);
+  obs.advance(sig, 1.0, 1e-3);
+  // Started at (0.7, 0, 0), then one Euler step with zero innovation: z1 unchanged.
+  EXPECT_DOUBLE_EQ(obs.z1(), 0.7);
+  EXPECT_DOUBLE_EQ(obs.z2(), 1e-3 * sig.b0 * 1.0);
+  obs.reset();
+  sig.y = -0.3;
+  obs.advance(sig, 0.0, 1e-3);
+  EXPECT_DOUBLE_EQ(obs.z1(), -0.3);
+}
+
+TEST(Leso, ZeroOrderHoldFollowsAChangeOfB0) {
+  // The cached discretisation is rebuilt when b0 changes: after a step with b0 = 1, a step
+  // with b0 = 2 equals that of an observer that always had b0 = 2 from the same state.
+  LesoParams<double> p{.omega0 = 30.0, .method = Discretization::kZeroOrderHold};
+  Leso<double> a(p), b(p);
+  ObserverSignals<double> sig;
+  sig.y = 0.2;
+  sig.b0 = 1.0;
+  a.advance(sig, 3.0, 0.01);
+  b.set_state(a.state());
+  sig.b0 = 2.0;
+  a.advance(sig, 3.0, 0.01);
+  Leso<double> fresh(p);
+  fresh.set_state(b.state());
+  fresh.advance(sig, 3.0, 0.01);
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(a.state()[i], fresh.state()[i]);
 }
 
 }  // namespace

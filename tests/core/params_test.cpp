@@ -118,3 +118,16 @@ TEST(Params, DefaultsAreValid) {
 
 }  // namespace
 }  // namespace adrcsm
+
+namespace adrcsm {
+namespace {
+
+TEST(Params, ReportsTheFirstBadFieldInDeclarationOrder) {
+  const ParamError e = BrlParams<double>{.epsilon = -1.0, .a = -2.0}.validate();
+  EXPECT_STREQ(e.name, "epsilon");
+  const ParamError c = ControllerParams<double>{.c1 = 0.0, .b0 = 0.0}.validate();
+  EXPECT_STREQ(c.name, "c1");
+}
+
+}  // namespace
+}  // namespace adrcsm

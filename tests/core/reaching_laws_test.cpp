@@ -264,3 +264,28 @@ TEST(Dhrl, LiteralVariantUsesSCosh) {
 
 }  // namespace
 }  // namespace adrcsm
+
+namespace adrcsm {
+namespace {
+
+TEST(Fal, UsesOneMinusAlphaInsideTheBand) {
+  const double alpha = 0.3, delta = 0.5;
+  EXPECT_DOUBLE_EQ(fal(0.1, alpha, delta), 0.1 / std::pow(delta, 1 - alpha));
+  EXPECT_NEAR(fal(delta - 1e-12, alpha, delta), fal(delta + 1e-12, alpha, delta), 1e-11);
+}
+
+TEST(Erl, DenominatorUsesThePowerP) {
+  const Erl<double> law({.epsilon = 5.0, .alpha = 0.5, .beta = 2.0, .p = 2.0});
+  EXPECT_DOUBLE_EQ(law.denominator(0.7), 0.5 + 0.5 * std::exp(-2.0 * std::pow(0.7, 2.0)));
+  // Finite time without a closed form: int_0^s0 D(s) ds / eps, by quadrature, against RK4.
+  const double s0 = 2.0;
+  const double quad =
+      adrcsm_test::romberg([&](double s) { return law.denominator(s); }, 0.0, s0) / 5.0;
+  const double rk4 =
+      adrcsm_test::rk4_crossing_time([&](double s) { return law(s); }, s0, 1e-5, 10.0);
+  EXPECT_NEAR(rk4, quad, 1e-6);
+  EXPECT_EQ(law.reaching_time(0.0).kind, ReachKind::kFinite);
+}
+
+}  // namespace
+}  // namespace adrcsm
