@@ -1,6 +1,7 @@
 // The adrcsm command: run, check, reaching-time, reproduce.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -33,12 +34,36 @@ struct RunOutcome {
   std::string figure_message;         ///< why figures are missing, if they are
 };
 
+/// Simulates every controller of a closed-loop scenario; writes traces to trace_dir when
+/// it is given (metrics only otherwise).
+std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario& sc,
+                                                        const std::filesystem::path* trace_dir,
+                                                        long decimate, bool quiet);
+
 /// Runs a scenario and writes its outputs to options.out_dir (created).
 RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& options);
 
 /// First time s' = law(s) from s0 reaches 0, by Boost.Odeint's adaptive Dormand-Prince
 /// stepper with dense output and bisection on the crossing step; none before t_max.
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max);
+
+struct SweepOptions {
+  std::filesystem::path scenario;
+  std::vector<std::string> sets;    ///< --set, applied to every run
+  std::vector<std::string> grids;   ///< KEY=START:STOP:COUNT
+  std::vector<std::string> varies;  ///< KEY=uniform(A,B) | KEY=normal(MEAN,SD)
+  long samples = 0;                 ///< Monte Carlo draws per grid point (0: none)
+  std::uint64_t seed = 1;
+  int jobs = 1;
+  std::filesystem::path out_dir;
+  std::string metric = "steady_error";  ///< the metric drawn in the figure
+  long trace_run = -1;                  ///< write full outputs of this run, -1: none
+  bool figures = true;
+  bool quiet = false;
+};
+
+/// adrcsm sweep: returns the exit code (0 done, 1 a run stopped early, 2 bad input).
+int sweep(const SweepOptions& options);
 
 /// Writes out_dir/report.md for every scenario under scenario_dir; returns the exit code.
 int reproduce(const std::filesystem::path& scenario_dir, const std::filesystem::path& out_dir,

@@ -4,6 +4,8 @@
 //   adrcsm check SCENARIO [--set key=value ...]
 //   adrcsm reaching-time --law brl --epsilon 5 --a 0.5 --s0 6 [--json]
 //   adrcsm reproduce [-o DIR] [--scenarios DIR]
+//   adrcsm sweep SCENARIO --grid KEY=START:STOP:COUNT ... [--samples N --vary KEY=uniform(A,B)
+//                [--seed S]] [--jobs J] [-o DIR] [--metric NAME] [--trace-run K]
 // Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -12,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "sweep_parallel.hpp"
 
 #ifndef ADRCSM_SCENARIO_DIR
 #define ADRCSM_SCENARIO_DIR "scenarios/paper"
@@ -94,6 +97,7 @@ int reaching_time_command(const LawFlags& flags, double s0, bool json) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  app::MpiSession mpi(&argc, &argv);
   CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
   app.require_subcommand(1);
   app.fallthrough();  // --quiet works before or after the subcommand
@@ -142,6 +146,25 @@ int main(int argc, char** argv) {
   rep->add_option("-o,--output", reproduce_out, "output directory");
   rep->add_option("--scenarios", scenario_dir, "directory of scenario files");
 
+  app::SweepOptions sw;
+  auto* swp = app.add_subcommand("sweep", "run a scenario over a grid and/or Monte Carlo draws");
+  swp->add_option("scenario", sw.scenario, "scenario file (TOML)")->required();
+  swp->add_option("--grid", sw.grids, "KEY=START:STOP:COUNT (inclusive); several make the product")
+      ->take_all();
+  swp->add_option("--vary", sw.varies, "KEY=uniform(A,B) or KEY=normal(MEAN,SD)")->take_all();
+  swp->add_option("--samples", sw.samples, "Monte Carlo draws per grid point")
+      ->check(CLI::Range(1L, 10000000L));
+  swp->add_option("--seed", sw.seed, "seed of the Monte Carlo streams");
+  swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, 1024));
+  swp->add_option("--set", sw.sets, "override a scenario key in every run")->take_all();
+  std::string sweep_out;
+  swp->add_option("-o,--output", sweep_out, "output directory (default out/<scenario>-sweep)");
+  swp->add_option("--metric", sw.metric, "the metric drawn in the figure")
+      ->check(CLI::IsMember(report::metric_names()));
+  swp->add_option("--trace-run", sw.trace_run, "also write traces and figures of this run")
+      ->check(CLI::NonNegativeNumber);
+  swp->add_flag("--no-figures", no_figures, "skip the figure");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -152,6 +175,15 @@ int main(int argc, char** argv) {
   try {
     if (*rt) return reaching_time_command(lf, s0, json);
     if (*rep) return app::reproduce(scenario_dir, reproduce_out, quiet);
+    if (*swp) {
+      sw.figures = !no_figures;
+      sw.quiet = quiet || app::mpi_rank() != 0;
+      if (sweep_out.empty())
+        sweep_out =
+            (std::filesystem::path("out") / (sw.scenario.stem().string() + "-sweep")).string();
+      sw.out_dir = sweep_out;
+      return app::sweep(sw);
+    }
     const scenario::Scenario sc = scenario::load(scenario_file, sets);
     if (*check) {
       const std::size_t n = sc.reaching ? sc.reaching->laws.size() : sc.controllers.size();

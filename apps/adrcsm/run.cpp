@@ -43,11 +43,10 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt);
 
 }  // namespace
 
-RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
-  std::filesystem::create_directories(opt.out_dir);
-  if (sc.reaching) return run_reaching(sc, opt);
-
-  RunOutcome out;
+std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario& sc,
+                                                        const std::filesystem::path* trace_dir,
+                                                        long decimate, bool quiet) {
+  std::vector<report::ControllerResult> results;
   const auto reference = scenario::make_reference(sc.reference);
   const long n = sim::sample_count(sc.simulation);
   const double end_time = static_cast<double>(n - 1) * sc.simulation.sample_time;
@@ -66,15 +65,16 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
     std::vector<std::unique_ptr<report::TraceWriter>> traces;
     std::vector<sim::MetricsAccumulator> metrics;
     for (int c = 0; c < nc; ++c) {
-      traces.push_back(std::make_unique<report::TraceWriter>(
-          opt.out_dir / trace_name(spec.name, plant->channel_name(c)), opt.decimate));
+      if (trace_dir)
+        traces.push_back(std::make_unique<report::TraceWriter>(
+            *trace_dir / trace_name(spec.name, plant->channel_name(c)), decimate));
       metrics.emplace_back(sc.metrics, sc.simulation.sample_time, end_time);
     }
-    Progress progress(sc.name + " / " + spec.name, opt.quiet);
+    Progress progress(sc.name + " / " + spec.name, quiet);
     const sim::SimStatus status = sim::simulate(
         *plant, *reference, controllers, sc.simulation,
         [&](int c, const sim::TraceRow& row) {
-          traces[c]->write(row);
+          if (trace_dir) traces[c]->write(row);
           metrics[c].add(row.t, row.e1, row.s, row.u);
         },
         [&](double f) { progress(f); });
@@ -82,15 +82,25 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
         spec.name, sim::law_type(spec.law), sim::observer_type(spec.observer), {},
         status.ok, status.message};
     for (int c = 0; c < nc; ++c) {
-      traces[c]->commit();  // also after an early stop: what was computed is kept
+      if (trace_dir) traces[c]->commit();  // also after an early stop: what was computed is kept
       result.channels.push_back({plant->channel_name(c), metrics[c].finish()});
     }
-    if (!status.ok) {
-      out.ok = false;
-      std::fprintf(stderr, "%s: controller %s: %s (trace and metrics up to then are written)\n",
-                   sc.name.c_str(), spec.name.c_str(), status.message.c_str());
-    }
-    out.results.push_back(std::move(result));
+    results.push_back(std::move(result));
+  }
+  return results;
+}
+
+RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
+  std::filesystem::create_directories(opt.out_dir);
+  if (sc.reaching) return run_reaching(sc, opt);
+
+  RunOutcome out;
+  out.results = simulate_scenario(sc, &opt.out_dir, opt.decimate, opt.quiet);
+  for (const auto& r : out.results) {
+    if (r.ok) continue;
+    out.ok = false;
+    std::fprintf(stderr, "%s: controller %s: %s (trace and metrics up to then are written)\n",
+                 sc.name.c_str(), r.name.c_str(), r.message.c_str());
   }
   report::write_metrics_json(opt.out_dir / "metrics.json", sc.name, out.results);
   report::write_summary(opt.out_dir / "summary.md", sc.name, sc.description, out.results);

@@ -300,6 +300,13 @@ FigureResult draw_cached(const fs::path& out_dir, const LinePlot& plot, CsvCache
     }
     const std::size_t step = std::max<std::size_t>(1, (info.rows + kMaxPoints - 1) / kMaxPoints);
     const fs::path csv = fs::absolute(s.csv, ec);
+    if (!s.z_column.empty()) {
+      const auto z = info.find(s.z_column);
+      if (!z) return failure(missing_column(info, s.csv, s.z_column));
+      elements.push_back(fmt::format("{} skip 1 using {}:{}:{} with image title {} noenhanced",
+                                     quote(csv.string()), *x + 1, *y + 1, *z + 1, quote(s.label)));
+      continue;
+    }
     elements.push_back(fmt::format(
         "{}{} skip 1 using {}:{} with lines lw 1.5 title {} noenhanced", quote(csv.string()),
         step > 1 ? fmt::format(" every {}", step) : "", *x + 1, *y + 1, quote(s.label)));

@@ -21,6 +21,9 @@ struct Series {
   std::filesystem::path csv;
   std::string x_column;
   std::string y_column;
+  /// Non-empty: a heat map, z_column coloured over the (x, y) grid (`with image`); the
+  /// rows must form a regular grid.
+  std::string z_column{};
 };
 
 struct LinePlot {

@@ -1,0 +1,296 @@
+// adrcsm sweep: a scenario over a grid of parameter values and/or Monte Carlo draws.
+//
+// Runs are numbered in a fixed order: the product of the --grid axes (the first axis
+// slowest), each repeated --samples times with fresh draws for the --vary keys. Draw j of
+// run i comes from a stream seeded by (seed, i) alone, so the rows, their order and their
+// bytes do not depend on --jobs (or, with MPI, on the number of ranks).
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <numbers>
+#include <regex>
+#include <thread>
+
+#include "commands.hpp"
+#include "report/figures.hpp"
+#include "sweep_parallel.hpp"
+
+namespace adrcsm::app {
+namespace {
+
+struct BadSpec : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Axis {
+  std::string key;
+  std::vector<double> values;
+};
+
+struct Vary {
+  std::string key;
+  bool normal = false;
+  double a = 0, b = 0;
+};
+
+double parse_number(const std::string& text, const std::string& what, const std::string& spec) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw BadSpec(spec + ": " + what + " \"" + text + "\" is not a finite number");
+  return v;
+}
+
+// KEY=START:STOP:COUNT, inclusive like linspace; COUNT an integer in [1, 1000000].
+Axis parse_grid(const std::string& spec) {
+  const std::string where = "--grid " + spec;
+  static const std::regex form(R"(^([A-Za-z0-9_.\-]+)=([^:]+):([^:]+):([^:]+)$)");
+  std::smatch m;
+  if (!std::regex_match(spec, m, form))
+    throw BadSpec(where +
+                  ": expected KEY=START:STOP:COUNT, e.g. controller.BRL.law.epsilon=10:100:10");
+  Axis axis{m[1], {}};
+  const double start = parse_number(m[2], "START", where);
+  const double stop = parse_number(m[3], "STOP", where);
+  const double count = parse_number(m[4], "COUNT", where);
+  if (count < 1 || count > 1e6 || count != std::floor(count))
+    throw BadSpec(where + ": COUNT = " + std::string(m[4]) + " must be an integer in [1, 1000000]");
+  const long n = static_cast<long>(count);
+  if (n == 1 && start != stop) throw BadSpec(where + ": COUNT = 1 needs START = STOP");
+  for (long i = 0; i < n; ++i)
+    axis.values.push_back(n == 1 ? start
+                                 : start + (stop - start) * static_cast<double>(i) /
+                                               static_cast<double>(n - 1));
+  return axis;
+}
+
+// KEY=uniform(A,B) with A < B, or KEY=normal(MEAN,SD) with SD > 0.
+Vary parse_vary(const std::string& spec) {
+  const std::string where = "--vary " + spec;
+  static const std::regex form(R"(^([A-Za-z0-9_.\-]+)=(uniform|normal)\(([^,()]+),([^,()]+)\)$)");
+  std::smatch m;
+  if (!std::regex_match(spec, m, form))
+    throw BadSpec(where + ": expected KEY=uniform(A,B) or KEY=normal(MEAN,SD)");
+  Vary v{m[1], m[2] == "normal", parse_number(m[3], "first argument", where),
+         parse_number(m[4], "second argument", where)};
+  if (!v.normal && !(v.a < v.b)) throw BadSpec(where + ": uniform(A,B) needs A < B");
+  if (v.normal && !(v.b > 0)) throw BadSpec(where + ": normal(MEAN,SD) needs SD > 0");
+  return v;
+}
+
+// SplitMix64: a portable stream, the same on every platform and standard library.
+struct Stream {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double normal() {                                                           // Box-Muller
+    const double u1 = 1.0 - uniform(), u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+};
+
+Stream stream_for(std::uint64_t seed, long run) {
+  Stream s{seed};
+  const std::uint64_t mixed = s.next() ^ (static_cast<std::uint64_t>(run) * 0xD1B54A32D192ED03ull);
+  return Stream{mixed};
+}
+
+std::string value_text(double v) { return fmt::format("{}", v); }
+
+// Progress on stderr once the sweep has run a second; thread safe.
+class SweepProgress {
+ public:
+  SweepProgress(long total, bool quiet) : total_(total), quiet_(quiet) {}
+  ~SweepProgress() {
+    if (shown_) std::fprintf(stderr, "\n");
+  }
+  void done_one() {
+    const long d = ++done_;
+    if (quiet_) return;
+    std::lock_guard lock(mu_);
+    if (!shown_ && std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return;
+    shown_ = true;
+    const int width = 30, filled = static_cast<int>(width * d / total_);
+    std::fprintf(stderr, "\rsweep [%s%s] %ld/%ld runs", std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), d, total_);
+    std::fflush(stderr);
+  }
+
+ private:
+  long total_;
+  bool quiet_;
+  std::atomic<long> done_{0};
+  std::mutex mu_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+int sweep(const SweepOptions& opt) {
+  std::vector<Axis> axes;
+  std::vector<Vary> varies;
+  try {
+    for (const auto& g : opt.grids) axes.push_back(parse_grid(g));
+    for (const auto& v : opt.varies) varies.push_back(parse_vary(v));
+  } catch (const BadSpec& e) {
+    std::fprintf(stderr, "sweep: %s\n", e.what());
+    return 2;
+  }
+  if (axes.empty() && varies.empty()) {
+    std::fprintf(stderr, "sweep: nothing to sweep; give --grid and/or --samples with --vary\n");
+    return 2;
+  }
+  if (!varies.empty() && opt.samples < 1) {
+    std::fprintf(stderr, "sweep: --vary needs --samples N with N >= 1\n");
+    return 2;
+  }
+  if (opt.samples > 0 && varies.empty()) {
+    std::fprintf(stderr, "sweep: --samples needs at least one --vary\n");
+    return 2;
+  }
+
+  // The runs: every grid point (first axis slowest) times the Monte Carlo draws.
+  long grid_points = 1;
+  for (const auto& a : axes) grid_points *= static_cast<long>(a.values.size());
+  const long draws = std::max(1L, opt.samples);
+  const long total = grid_points * draws;
+  if (total > 10000000) {
+    std::fprintf(stderr, "sweep: %ld runs exceed the limit of 10000000\n", total);
+    return 2;
+  }
+  std::vector<std::string> columns;
+  for (const auto& a : axes) columns.push_back(a.key);
+  for (const auto& v : varies) columns.push_back(v.key);
+  std::vector<std::vector<double>> values(total);
+  std::vector<scenario::Scenario> scenarios(total);
+  for (long i = 0; i < total; ++i) {
+    long rest = i / draws;
+    std::vector<double> row(axes.size());
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      const long n = static_cast<long>(axes[a].values.size());
+      row[a] = axes[a].values[rest % n];
+      rest /= n;
+    }
+    Stream s = stream_for(opt.seed, i);
+    for (const auto& v : varies)
+      row.push_back(v.normal ? v.a + v.b * s.normal() : v.a + (v.b - v.a) * s.uniform());
+    std::vector<std::string> sets = opt.sets;
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      sets.push_back(columns[c] + "=" + value_text(row[c]));
+    try {
+      scenarios[i] = scenario::load(opt.scenario, sets);
+    } catch (const scenario::ScenarioError& e) {
+      std::string which;
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(row[c]);
+      std::fprintf(stderr, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
+      return 2;
+    }
+    if (scenarios[i].reaching) {
+      std::fprintf(stderr, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
+                   opt.scenario.c_str());
+      return 2;
+    }
+    values[i] = std::move(row);
+  }
+
+  std::filesystem::create_directories(opt.out_dir);
+  SweepProgress progress(total, opt.quiet);
+  std::vector<std::vector<report::ControllerResult>> results =
+      run_all(total, opt.jobs, [&](long i) {
+        auto r = simulate_scenario(scenarios[i], nullptr, 1, true);
+        progress.done_one();
+        return r;
+      });
+  if (results.empty()) return 0;  // a worker rank: rank 0 writes
+
+  bool ok = true;
+  const auto& metric_list = report::metric_names();
+  auto header = [&] {
+    std::string h = "run";
+    for (const auto& c : columns) h += "," + c;
+    h += ",controller,channel,completed";
+    for (const auto& m : metric_list) h += "," + m;
+    return h;
+  };
+  auto row_text = [&](long i, const report::ControllerResult& r, const report::ChannelMetrics& ch) {
+    std::string line = std::to_string(i);
+    for (double v : values[i]) line += "," + value_text(v);
+    line += "," + r.name + "," + ch.channel + "," + (r.ok ? "true" : "false");
+    for (const auto& m : metric_list) line += "," + value_text(report::metric_value(ch.metrics, m));
+    return line;
+  };
+  {
+    report::AtomicFile csv(opt.out_dir / "sweep.csv");
+    csv.stream() << header() << '\n';
+    for (long i = 0; i < total; ++i)
+      for (const auto& r : results[i]) {
+        ok = ok && r.ok;
+        for (const auto& ch : r.channels) csv.stream() << row_text(i, r, ch) << '\n';
+      }
+    csv.commit();
+  }
+
+  if (opt.trace_run >= 0) {
+    if (opt.trace_run >= total) {
+      std::fprintf(stderr, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt.trace_run,
+                   total - 1);
+      return 2;
+    }
+    const auto dir = opt.out_dir / ("run-" + std::to_string(opt.trace_run));
+    run_scenario(scenarios[opt.trace_run], {dir, opt.figures, opt.quiet, 1});
+  }
+
+  if (opt.figures && !columns.empty() && columns.size() <= 2 && opt.samples == 0) {
+    // One CSV per controller (first channel) for gnuplot: the swept values and the metric.
+    const auto& names = results.front();
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const std::string& ctl = names[c].name;
+      const auto file = opt.out_dir / ("sweep-" + ctl + ".csv");
+      {
+        report::AtomicFile f(file);
+        f.stream() << (columns.size() == 1 ? "x," : "x,y,") << opt.metric << '\n';
+        for (long i = 0; i < total; ++i) {
+          for (double v : values[i]) f.stream() << value_text(v) << ',';
+          f.stream() << value_text(
+                            report::metric_value(results[i][c].channels[0].metrics, opt.metric))
+                     << '\n';
+        }
+        f.commit();
+      }
+      report::LinePlot plot;
+      plot.name = "sweep-" + ctl + "-" + opt.metric;
+      plot.title = fmt::format("{}: {} of {}", scenarios[0].name, opt.metric, ctl);
+      plot.x_label = columns[0];
+      plot.y_label = columns.size() == 1 ? opt.metric : columns[1];
+      plot.series.push_back({ctl, file, "x", columns.size() == 1 ? opt.metric : "y",
+                             columns.size() == 1 ? "" : opt.metric});
+      const auto fig = report::draw(opt.out_dir, plot);
+      if (!fig.ok) {
+        ok = false;
+        std::fprintf(stderr, "sweep: figure: %s\n", fig.message.c_str());
+      }
+    }
+  }
+  if (!opt.quiet)
+    std::fprintf(stderr, "sweep: %ld runs, results in %s\n", total,
+                 (opt.out_dir / "sweep.csv").c_str());
+  return ok ? 0 : 1;
+}
+
+}  // namespace adrcsm::app

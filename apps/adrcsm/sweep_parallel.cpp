@@ -1,0 +1,154 @@
+#include "sweep_parallel.hpp"
+
+#include <atomic>
+#include <cstring>
+#include <thread>
+
+#ifdef ADRCSM_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace adrcsm::app {
+namespace {
+
+// Calls fn(i) for the given indices on `jobs` threads; results by position.
+std::vector<RunResults> run_threads(const std::vector<long>& indices, int jobs,
+                                    const std::function<RunResults(long)>& fn) {
+  std::vector<RunResults> out(indices.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < indices.size();) out[k] = fn(indices[k]);
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(indices.size())));
+  std::vector<std::jthread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  return out;
+}
+
+#ifdef ADRCSM_WITH_MPI
+// A flat byte encoding of results, exact for doubles.
+void put(std::string& b, const void* p, std::size_t n) { b.append(static_cast<const char*>(p), n); }
+void put_string(std::string& b, const std::string& s) {
+  const std::uint64_t n = s.size();
+  put(b, &n, sizeof n);
+  b += s;
+}
+template <class T>
+T get(const char*& p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  p += sizeof v;
+  return v;
+}
+std::string get_string(const char*& p) {
+  const auto n = get<std::uint64_t>(p);
+  std::string s(p, n);
+  p += n;
+  return s;
+}
+
+void encode(std::string& b, const RunResults& rs) {
+  const std::uint64_t n = rs.size();
+  put(b, &n, sizeof n);
+  for (const auto& r : rs) {
+    put_string(b, r.name);
+    put_string(b, r.law);
+    put_string(b, r.observer);
+    put_string(b, r.message);
+    const std::uint8_t ok = r.ok;
+    put(b, &ok, 1);
+    const std::uint64_t nc = r.channels.size();
+    put(b, &nc, sizeof nc);
+    for (const auto& ch : r.channels) {
+      put_string(b, ch.channel);
+      put(b, &ch.metrics, sizeof ch.metrics);
+    }
+  }
+}
+
+RunResults decode(const char*& p) {
+  RunResults rs(get<std::uint64_t>(p));
+  for (auto& r : rs) {
+    r.name = get_string(p);
+    r.law = get_string(p);
+    r.observer = get_string(p);
+    r.message = get_string(p);
+    r.ok = get<std::uint8_t>(p) != 0;
+    r.channels.resize(get<std::uint64_t>(p));
+    for (auto& ch : r.channels) {
+      ch.channel = get_string(p);
+      ch.metrics = get<sim::Metrics>(p);
+    }
+  }
+  return rs;
+}
+#endif
+
+}  // namespace
+
+int mpi_rank() {
+#ifdef ADRCSM_WITH_MPI
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) return 0;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+#else
+  return 0;
+#endif
+}
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+#ifdef ADRCSM_WITH_MPI
+  MPI_Init(argc, argv);
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+MpiSession::~MpiSession() {
+#ifdef ADRCSM_WITH_MPI
+  MPI_Finalize();
+#endif
+}
+
+std::vector<RunResults> run_all(long total, int jobs, const std::function<RunResults(long)>& fn) {
+  int rank = 0, size = 1;
+#ifdef ADRCSM_WITH_MPI
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+#endif
+  std::vector<long> mine;
+  for (long i = rank; i < total; i += size) mine.push_back(i);
+  std::vector<RunResults> local = run_threads(mine, jobs, fn);
+  if (size == 1) return local;
+#ifdef ADRCSM_WITH_MPI
+  std::string bytes;
+  for (const auto& r : local) encode(bytes, r);
+  int count = static_cast<int>(bytes.size());
+  std::vector<int> counts(size), offsets(size);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::string all;
+  if (rank == 0) {
+    int total_bytes = 0;
+    for (int r = 0; r < size; ++r) offsets[r] = total_bytes, total_bytes += counts[r];
+    all.resize(total_bytes);
+  }
+  MPI_Gatherv(bytes.data(), count, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0,
+              MPI_COMM_WORLD);
+  if (rank != 0) return {};
+  std::vector<RunResults> out(total);
+  for (int r = 0; r < size; ++r) {
+    const char* p = all.data() + offsets[r];
+    for (long i = r; i < total; i += size) out[i] = decode(p);
+  }
+  return out;
+#else
+  return local;
+#endif
+}
+
+}  // namespace adrcsm::app

@@ -1,0 +1,27 @@
+// Runs indexed jobs on threads, and across MPI ranks when built with ADRCSM_WITH_MPI.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "report/writers.hpp"
+
+namespace adrcsm::app {
+
+using RunResults = std::vector<report::ControllerResult>;
+
+/// Calls fn(i) for i in [0, total) on `jobs` threads (per MPI rank; rank r takes the runs
+/// with i % size == r) and returns every result in index order on rank 0. Other ranks
+/// return an empty vector. Results do not depend on jobs or on the number of ranks.
+std::vector<RunResults> run_all(long total, int jobs, const std::function<RunResults(long)>& fn);
+
+/// This process's MPI rank (0 without MPI) and whether it should print.
+int mpi_rank();
+
+/// Starts and stops MPI around main() when built with it; does nothing otherwise.
+struct MpiSession {
+  MpiSession(int* argc, char*** argv);
+  ~MpiSession();
+};
+
+}  // namespace adrcsm::app
