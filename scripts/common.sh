@@ -8,7 +8,7 @@ ADRCSM_PACKAGES=(
   g++ cmake make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libmuparser-dev libboost-dev
-  gnuplot-nox
+  gnuplot-nox libopenmpi-dev openmpi-bin
 )
 
 # apt-get install only the packages that are not installed yet; nothing when all are.
@@ -29,6 +29,6 @@ adrcsm_install_missing() {
 }
 
 adrcsm_build() {
-  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DADRCSM_WITH_MPI=ON >/dev/null
   cmake --build "$BUILD" -j "$(nproc)"
 }

@@ -32,4 +32,5 @@ add_test(NAME find_package_consumer
 if(TARGET adrcsm_sim)
   add_subdirectory(sim)
   add_subdirectory(report)
+  add_subdirectory(app)
 endif()

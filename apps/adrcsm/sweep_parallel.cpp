@@ -1,6 +1,7 @@
 #include "sweep_parallel.hpp"
 
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -100,9 +101,12 @@ int mpi_rank() {
 #endif
 }
 
+// MPI starts only under a launcher (mpirun sets these), so a plain `adrcsm run` pays
+// nothing for an MPI build.
 MpiSession::MpiSession(int* argc, char*** argv) {
 #ifdef ADRCSM_WITH_MPI
-  MPI_Init(argc, argv);
+  if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK"))
+    MPI_Init(argc, argv);
 #else
   (void)argc;
   (void)argv;
@@ -111,15 +115,21 @@ MpiSession::MpiSession(int* argc, char*** argv) {
 
 MpiSession::~MpiSession() {
 #ifdef ADRCSM_WITH_MPI
-  MPI_Finalize();
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (initialized) MPI_Finalize();
 #endif
 }
 
 std::vector<RunResults> run_all(long total, int jobs, const std::function<RunResults(long)>& fn) {
   int rank = 0, size = 1;
 #ifdef ADRCSM_WITH_MPI
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (initialized) {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
 #endif
   std::vector<long> mine;
   for (long i = rank; i < total; i += size) mine.push_back(i);

@@ -1,0 +1,199 @@
+// adrcsm sweep, run as a user runs it: determinism across --jobs and MPI ranks, the grid
+// and Monte Carlo semantics, and the error line each bad spec gets.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string err;
+};
+
+// Runs the command with stderr captured; stdout is discarded.
+Result run(const std::string& args) {
+  const fs::path err =
+      fs::temp_directory_path() / ("adrcsm-sweep-err-" + std::to_string(::getpid()));
+  const std::string cmd = std::string(ADRCSM_CLI) + " " + args + " >/dev/null 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  fs::remove(err);
+  return {WEXITSTATUS(status), ss.str()};
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::vector<std::string>> rows(const fs::path& csv) {
+  std::vector<std::vector<std::string>> out;
+  std::ifstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    out.push_back(cells);
+  }
+  return out;
+}
+
+class Sweep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("adrcsm-sweep-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "s.toml") << R"(name = "s"
+[simulation]
+duration = 0.5
+sample_time = 0.001
+[plant]
+model = "paper-unmatched"
+[reference]
+signal = "sine"
+[metrics]
+steady_window = 0.2
+[[controller]]
+name = "BRL"
+c1 = 10.0
+law = { type = "brl", epsilon = 30.0, a = 0.5 }
+observer = { type = "reso", omega0 = 10.0 }
+[[controller]]
+name = "CRL"
+c1 = 10.0
+law = { type = "crl", epsilon = 30.0 }
+)";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string scenario() const { return (dir_ / "s.toml").string(); }
+  fs::path dir_;
+};
+
+TEST_F(Sweep, RowsAreByteIdenticalForAnyNumberOfJobs) {
+  const std::string grid =
+      " --grid controller.BRL.law.epsilon=10:80:4 --grid controller.BRL.observer.omega0=5:20:4"
+      " --samples 2 --vary 'plant.b=uniform(0.8,1.2)' --seed 11 -q --no-figures -o ";
+  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j1").string() + " --jobs 1").code, 0);
+  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j2").string() + " --jobs 2").code, 0);
+  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j5").string() + " --jobs 5").code, 0);
+  const std::string one = read(dir_ / "j1" / "sweep.csv");
+  EXPECT_EQ(one, read(dir_ / "j2" / "sweep.csv"));
+  EXPECT_EQ(one, read(dir_ / "j5" / "sweep.csv"));
+  // 4 x 4 grid points, 2 draws each, 2 controllers: 64 rows plus the header.
+  EXPECT_EQ(rows(dir_ / "j1" / "sweep.csv").size(), 65u);
+}
+
+TEST_F(Sweep, GridIsTheInclusiveProductWithTheFirstAxisSlowest) {
+  ASSERT_EQ(run("sweep " + scenario() +
+                " --grid controller.BRL.law.epsilon=10:40:4 --grid controller.BRL.c1=2:3:2 -q"
+                " --no-figures -o " +
+                (dir_ / "g").string())
+                .code,
+            0);
+  const auto r = rows(dir_ / "g" / "sweep.csv");
+  ASSERT_EQ(r.size(), 1u + 8u * 2u);
+  EXPECT_EQ(r[0][1], "controller.BRL.law.epsilon");
+  EXPECT_EQ(r[0][2], "controller.BRL.c1");
+  const double eps[] = {10, 20, 30, 40}, c1[] = {2, 3};
+  for (int run_index = 0; run_index < 8; ++run_index) {
+    const auto& row = r[1 + 2 * run_index];  // the BRL row of the run
+    EXPECT_EQ(std::stol(row[0]), run_index);
+    EXPECT_DOUBLE_EQ(std::stod(row[1]), eps[run_index / 2]);
+    EXPECT_DOUBLE_EQ(std::stod(row[2]), c1[run_index % 2]);
+    EXPECT_EQ(row[3], "BRL");
+  }
+}
+
+TEST_F(Sweep, MonteCarloDrawsAreSeededAndInRange) {
+  const std::string common = " --samples 200 --vary 'plant.b=uniform(0.8,1.2)' -q --no-figures -o ";
+  ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "a").string() + " --seed 3").code, 0);
+  ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "b").string() + " --seed 3").code, 0);
+  ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "c").string() + " --seed 4").code, 0);
+  EXPECT_EQ(read(dir_ / "a" / "sweep.csv"), read(dir_ / "b" / "sweep.csv"));
+  EXPECT_NE(read(dir_ / "a" / "sweep.csv"), read(dir_ / "c" / "sweep.csv"));
+  double sum = 0, lo = 2, hi = 0;
+  const auto r = rows(dir_ / "a" / "sweep.csv");
+  for (std::size_t i = 1; i < r.size(); i += 2) {
+    const double b = std::stod(r[i][1]);
+    sum += b, lo = std::min(lo, b), hi = std::max(hi, b);
+  }
+  EXPECT_GE(lo, 0.8);
+  EXPECT_LT(hi, 1.2);
+  // Mean of 200 uniform draws: within 4 standard errors (0.4 / sqrt(12 * 200)) of 1.
+  EXPECT_NEAR(sum / 200.0, 1.0, 4 * 0.4 / std::sqrt(12.0 * 200.0));
+}
+
+TEST_F(Sweep, BadSpecsGetOneClearErrorLine) {
+  struct Case {
+    std::string args, expected;
+  };
+  const std::vector<Case> cases = {
+      {"--grid controller.BRL.law.epsilon=10:100",
+       "sweep: --grid controller.BRL.law.epsilon=10:100: expected KEY=START:STOP:COUNT"},
+      {"--grid controller.BRL.law.epsilon=10:100:2.5",
+       "sweep: --grid controller.BRL.law.epsilon=10:100:2.5: COUNT = 2.5 must be an integer in "
+       "[1, 1000000]"},
+      {"--grid controller.BRL.law.epsilon=ten:100:3",
+       "sweep: --grid controller.BRL.law.epsilon=ten:100:3: START \"ten\" is not a finite number"},
+      {"--grid controller.BRL.law.epsilon=-10:10:3",
+       "sweep: run 0 (controller.BRL.law.epsilon = -10): --set controller.BRL.law.epsilon=-10: "
+       "controller[0].law.epsilon: -10 is outside the allowed range (0, inf)"},
+      {"--grid controller.PID.c1=1:2:2", "no controller named \"PID\"; the scenario has: BRL, CRL"},
+      {"--grid controller.BRL.law.epsilno=1:2:2",
+       "controller[0].law.epsilno: unknown key (did you mean \"epsilon\"?)"},
+      {"--samples 3 --vary 'plant.b=uniform(1.2,0.8)'",
+       "sweep: --vary plant.b=uniform(1.2,0.8): uniform(A,B) needs A < B"},
+      {"--samples 3 --vary 'plant.b=normal(1,0)'",
+       "sweep: --vary plant.b=normal(1,0): normal(MEAN,SD) needs SD > 0"},
+      {"--samples 3 --vary 'plant.b=gauss(1,0.1)'",
+       "sweep: --vary plant.b=gauss(1,0.1): expected KEY=uniform(A,B) or KEY=normal(MEAN,SD)"},
+      {"--vary 'plant.b=uniform(0.8,1.2)'", "sweep: --vary needs --samples N with N >= 1"},
+      {"", "sweep: nothing to sweep"},
+  };
+  for (const auto& c : cases) {
+    const Result r =
+        run("sweep " + scenario() + " " + c.args + " -q -o " + (dir_ / "bad").string());
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << "\n  got: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "sweep.csv"));
+}
+
+TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
+#ifndef ADRCSM_MPIRUN
+  GTEST_SKIP() << "adrcsm was built without MPI (configure with -DADRCSM_WITH_MPI=ON and "
+                  "install libopenmpi-dev to run this test)";
+#else
+  const std::string grid =
+      " --grid controller.BRL.law.epsilon=10:80:3 --samples 3 --vary 'plant.b=normal(1,0.05)'"
+      " --seed 5 -q --no-figures -o ";
+  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "t").string() + " --jobs 2").code, 0);
+  const std::string mpi =
+      std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + ADRCSM_MPIRUN +
+      " -n 2 --oversubscribe " + ADRCSM_CLI + " sweep " + scenario() + grid +
+      (dir_ / "m").string() + " --jobs 1 >/dev/null 2>&1";
+  ASSERT_EQ(std::system(mpi.c_str()), 0) << mpi;
+  EXPECT_EQ(read(dir_ / "t" / "sweep.csv"), read(dir_ / "m" / "sweep.csv"));
+#endif
+}
+
+}  // namespace
