@@ -491,6 +491,12 @@ void apply_override(toml::table& root, const std::string& arg) {
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
+  // Every node and key the override creates carries the --set argument as its source, so
+  // that an error in it names the argument (a copied toml node loses its source; a moved
+  // one keeps it).
+  const std::string source = "--set " + arg;
+  const toml::table source_holder = toml::parse("v = {}", source);
+  const toml::source_region src = source_holder.get("v")->source();
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (parts[i] == "controller") {
@@ -515,21 +521,23 @@ void apply_override(toml::table& root, const std::string& arg) {
     }
     toml::node* n = t->get(parts[i]);
     if (!n) {
-      t->insert(parts[i], toml::table{});
+      toml::table created = toml::parse("v = {}", source);
+      t->insert(toml::key(parts[i], src), std::move(*created.get("v")));
       n = t->get(parts[i]);
     }
     if (!n->is_table()) throw ScenarioError("--set " + arg + ": " + parts[i] + " is not a table");
     t = n->as_table();
   }
   // The value as TOML (numbers, inf, arrays, quoted strings), else as a bare string.
-  const std::string source = "--set " + arg;
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value, source);
   } catch (const toml::parse_error&) {
-    parsed = toml::parse("v = \"\"\"" + value + "\"\"\"", source);
+    // Any text is a bare string, quotes and backslashes included.
+    parsed = toml::parse("v = \"\"", source);
+    parsed.get_as<std::string>("v")->get() = value;
   }
-  t->insert_or_assign(parts.back(), *parsed.get("v"));
+  t->insert_or_assign(toml::key(parts.back(), src), std::move(*parsed.get("v")));
 }
 
 }  // namespace
@@ -540,6 +548,9 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
+    // A file that cannot be opened is reported by toml++ as a parse error at line 0.
+    if (e.source().begin.line == 0)
+      throw ScenarioError(path + ": cannot read: " + std::string(e.description()));
     throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ": " +
                         std::string(e.description()));
   } catch (const std::exception& e) {

@@ -139,8 +139,10 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
     const double t = static_cast<double>(step) * T;
     const auto r = reference.at(t);
     if (config.mode == Mode::kSampled) {
+      // Every channel is sampled with the commands held over the period that ends at t,
+      // before any controller replaces its own.
+      for (int c = 0; c < nc; ++c) samples[c] = plant.sample(c, t, plant_state(y), u);
       for (int c = 0; c < nc; ++c) {
-        samples[c] = plant.sample(c, t, plant_state(y), u);
         const ChannelSample& cs = samples[c];
         auto* ctl = controllers[c];
         const Measurement<double> m{cs.y, ctl->needs_rate() ? cs.y_dot : NAN, cs.e3};

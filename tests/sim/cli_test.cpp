@@ -1,0 +1,465 @@
+// The adrcsm command as a user runs it: check, run (trace, metrics.json, summary.md,
+// figures, --set, --decimate, an early stop) and reaching-time against a quadrature
+// written here.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef ADRCSM_CLI
+#error "ADRCSM_CLI must name the adrcsm binary"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "adrcsm-cli-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs `adrcsm ARGS` in dir, capturing stdout and stderr.
+Result adrcsm(const TempDir& dir, const std::vector<std::string>& args) {
+  const fs::path out = dir.path() / ".stdout", err = dir.path() / ".stderr";
+  std::vector<std::string> words{"cd", quote(dir.path().string()), "&&", quote(ADRCSM_CLI)};
+  for (const auto& a : args) words.push_back(quote(a));
+  for (const std::string& w :
+       {std::string(">"), quote(out.string()), std::string("2>"), quote(err.string())})
+    words.push_back(w);
+  std::string cmd;
+  for (const auto& w : words) cmd.append(w).push_back(' ');
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read(out);
+  r.err = read(err);
+  return r;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::vector<double> fields(const std::string& line) {
+  std::vector<double> out;
+  std::istringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(std::strtod(f.c_str(), nullptr));
+  return out;
+}
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::istringstream in(path);
+  for (std::string dir; std::getline(in, dir, ':');)
+    if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+const std::string kScenario = R"(name = "clitest"
+description = "two controllers on the nominal plant"
+
+[simulation]
+duration = 1.0
+sample_time = 1e-3
+
+[plant]
+model = "paper-nominal"
+
+[reference]
+signal = "sine"
+
+[[controller]]
+name = "BRL"
+c1 = 30
+law = { type = "brl", epsilon = 100, a = 0.5 }
+
+[[controller]]
+name = "RESO"
+c1 = 10
+law = { type = "brl", epsilon = 30, a = 0.5 }
+observer = { type = "reso", omega0 = 10 }
+)";
+
+// x2' = x2^3 + u with |u| <= 0.1 from x2(0) = 1: finite-time blow-up near t = 0.52.
+const std::string kDiverging = R"(name = "blowup"
+
+[simulation]
+duration = 2.0
+sample_time = 1e-3
+
+[plant]
+model = "expression"
+h = "x2*x2*x2"
+x0 = [0.0, 1.0]
+
+[reference]
+signal = "step"
+value = 0.0
+
+[[controller]]
+name = "CRL"
+c1 = 1
+u_max = 0.1
+law = { type = "crl", epsilon = 1 }
+)";
+
+const char* kHeader = "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3";
+const std::vector<std::string> kMetricKeys{
+    "steady_error", "convergence_time", "iau",    "tv_u", "e_ave", "e_max", "ise",
+    "itae",         "reaching_time",    "samples"};
+const std::vector<std::string> kFigures{"output", "e1", "u", "phase", "e3"};
+
+// --- check -------------------------------------------------------------------------------
+
+TEST(CliCheck, GoodFilePrintsOkAndExitsZero) {
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  const Result r = adrcsm(dir, {"check", "s.toml"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "s.toml: ok (2 controllers)\n");
+  EXPECT_EQ(r.err, "");
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));  // check writes nothing
+}
+
+TEST(CliCheck, BadFileExitsTwoWithTheLocatedErrorOnStderr) {
+  TempDir dir;
+  std::string text = kScenario;
+  text.replace(text.find("epsilon = 30"), 12, "epsilno = 30");
+  dir.write("s.toml", text);
+  const Result r = adrcsm(dir, {"check", "s.toml"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "");
+  // The law of the second controller is on line 22.
+  EXPECT_EQ(r.err.rfind("s.toml:22: controller[1].law.epsilno: unknown key (did you mean "
+                        "\"epsilon\"?)",
+                        0),
+            0u)
+      << r.err;
+  EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+}
+
+TEST(CliCheck, BadSetValueExitsTwoNamingTheArgument) {
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  const Result r = adrcsm(dir, {"check", "s.toml", "--set", "simulation.sample_time=-1"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err,
+            "--set simulation.sample_time=-1: simulation.sample_time: -1 is outside the allowed "
+            "range (0, inf)\n");
+}
+
+TEST(CliCheck, MissingFileExitsTwo) {
+  TempDir dir;
+  const Result r = adrcsm(dir, {"check", "nope.toml"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("nope.toml: cannot read", 0), 0u) << r.err;
+}
+
+// --- run ---------------------------------------------------------------------------------
+
+// Metrics recomputed from a trace with the documented definitions.
+struct FromTrace {
+  double iau = 0, tv_u = 0, e_max = 0, ise = 0, itae = 0, sum_e1 = 0;
+  long samples = 0;
+};
+FromTrace recompute(const std::vector<std::string>& trace, double T) {
+  FromTrace m;
+  double last_u = 0.0;
+  for (std::size_t i = 1; i < trace.size(); ++i) {
+    const auto f = fields(trace[i]);
+    const double t = f[0], e1 = f[4], u = f[7];
+    m.iau += std::abs(u) * T;
+    if (i > 1) m.tv_u += std::abs(u - last_u);
+    m.e_max = std::max(m.e_max, std::abs(e1));
+    m.ise += e1 * e1 * T;
+    m.itae += t * std::abs(e1) * T;
+    m.sum_e1 += e1;
+    last_u = u;
+    ++m.samples;
+  }
+  return m;
+}
+
+TEST(CliRun, WritesTracesMetricsAndSummary) {
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path out = dir.path() / "out";
+  const double T = 1e-3;
+  for (const std::string name : {"BRL", "RESO"}) {
+    const auto trace = lines(read(out / ("trace-" + name + ".csv")));
+    ASSERT_EQ(trace.size(), 1u + 1000u) << name;  // N = round(1.0 / 1e-3)
+    EXPECT_EQ(trace[0], kHeader);
+    for (std::size_t k = 1; k < trace.size(); ++k) {
+      const auto f = fields(trace[k]);
+      ASSERT_EQ(f.size(), 10u) << trace[k];
+      ASSERT_NEAR(f[0], static_cast<double>(k - 1) * T, 1e-12);
+      // xd = sin(t), e1 = xd - x1, s = c1 e1 + e2.
+      ASSERT_NEAR(f[3], std::sin(f[0]), 1e-15);
+      ASSERT_EQ(f[4], f[3] - f[1]);
+      ASSERT_NEAR(f[6], (name == "BRL" ? 30.0 : 10.0) * f[4] + f[5], 1e-12 * (1 + std::abs(f[6])));
+    }
+  }
+  const json m = json::parse(read(out / "metrics.json"));
+  EXPECT_EQ(m.at("scenario"), "clitest");
+  ASSERT_EQ(m.at("controllers").size(), 2u);
+  for (const json& c : m.at("controllers")) {
+    const std::string name = c.at("name");
+    EXPECT_EQ(c.at("law"), "brl");
+    EXPECT_EQ(c.at("observer"), name == "BRL" ? "none" : "reso");
+    EXPECT_EQ(c.at("completed"), true);
+    EXPECT_FALSE(c.contains("stopped"));
+    for (const auto& k : kMetricKeys) EXPECT_TRUE(c.at("metrics").contains(k)) << k;
+    // The metrics agree with the same definitions applied to the trace written.
+    const json& mm = c.at("metrics");
+    const FromTrace ft = recompute(lines(read(out / ("trace-" + name + ".csv"))), T);
+    EXPECT_EQ(mm.at("samples"), ft.samples);
+    EXPECT_NEAR(mm.at("iau").get<double>(), ft.iau, 1e-9 * ft.iau);
+    EXPECT_NEAR(mm.at("tv_u").get<double>(), ft.tv_u, 1e-9 * ft.tv_u);
+    EXPECT_EQ(mm.at("e_max").get<double>(), ft.e_max);
+    EXPECT_NEAR(mm.at("ise").get<double>(), ft.ise, 1e-9 * ft.ise);
+    EXPECT_NEAR(mm.at("itae").get<double>(), ft.itae, 1e-9 * ft.itae);
+    EXPECT_NEAR(mm.at("e_ave").get<double>(), ft.sum_e1 / static_cast<double>(ft.samples), 1e-12);
+  }
+  const std::string summary = read(out / "summary.md");
+  EXPECT_EQ(summary.rfind("# clitest\n", 0), 0u) << summary;
+  EXPECT_NE(summary.find("two controllers on the nominal plant"), std::string::npos);
+  EXPECT_NE(summary.find("| BRL | brl | none |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| RESO | brl | reso |"), std::string::npos) << summary;
+  // No temporaries left behind.
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+}
+
+TEST(CliRun, NoFiguresWritesNoFigureFiles) {
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& e : fs::directory_iterator(dir.path() / "out")) {
+    const std::string ext = e.path().extension().string();
+    EXPECT_TRUE(ext != ".svg" && ext != ".png" && ext != ".gp") << e.path();
+  }
+}
+
+TEST(CliRun, FiguresAreWrittenWithGnuplot) {
+  if (!on_path("gnuplot")) GTEST_SKIP() << "gnuplot is not on PATH; figures cannot be drawn";
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& f : kFigures) {
+    for (const std::string ext : {".svg", ".png", ".gp"}) {
+      const fs::path p = dir.path() / "out" / ("clitest-" + f + ext);
+      ASSERT_TRUE(fs::exists(p)) << p;
+      EXPECT_GT(fs::file_size(p), 0u) << p;
+    }
+    EXPECT_NE(read(dir.path() / "out" / ("clitest-" + f + ".svg")).find("<svg"), std::string::npos);
+    const std::string png = read(dir.path() / "out" / ("clitest-" + f + ".png"));
+    EXPECT_EQ(png.substr(0, 4), "\x89PNG");
+  }
+}
+
+TEST(CliRun, DefaultOutputDirectoryIsOutSlashName) {
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "--no-figures"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "clitest" / "metrics.json"));
+}
+
+TEST(CliRun, SetDurationChangesTheRowCount) {
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
+                                "simulation.duration=0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(lines(read(dir.path() / "out" / "trace-BRL.csv")).size(), 1u + 500u);
+  const json m = json::parse(read(dir.path() / "out" / "metrics.json"));
+  EXPECT_EQ(m.at("controllers")[0].at("metrics").at("samples"), 500);
+}
+
+TEST(CliRun, DecimateKeepsEveryTenthRowAndTheSameMetrics) {
+  TempDir dir;
+  dir.write("s.toml", kScenario);
+  ASSERT_EQ(adrcsm(dir, {"-q", "run", "s.toml", "-o", "full", "--no-figures"}).code, 0);
+  const Result r =
+      adrcsm(dir, {"-q", "run", "s.toml", "-o", "dec", "--no-figures", "--decimate", "10"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto full = lines(read(dir.path() / "full" / "trace-RESO.csv"));
+  const auto dec = lines(read(dir.path() / "dec" / "trace-RESO.csv"));
+  ASSERT_EQ(dec.size(), 1u + 100u);
+  EXPECT_EQ(dec[0], kHeader);
+  for (std::size_t j = 0; j < 100; ++j) ASSERT_EQ(dec[1 + j], full[1 + 10 * j]) << "row " << j;
+  // Metrics use every sample, decimated or not.
+  EXPECT_EQ(json::parse(read(dir.path() / "dec" / "metrics.json")),
+            json::parse(read(dir.path() / "full" / "metrics.json")));
+}
+
+TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
+  TempDir dir;
+  dir.write("s.toml", kDiverging);
+  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("blowup: controller CRL: stopped at t = "), std::string::npos) << r.err;
+  const json m = json::parse(read(dir.path() / "out" / "metrics.json"));
+  const json& c = m.at("controllers")[0];
+  EXPECT_EQ(c.at("completed"), false);
+  const std::string stopped = c.at("stopped");
+  ASSERT_EQ(stopped.rfind("stopped at t = ", 0), 0u) << stopped;
+  EXPECT_TRUE(stopped.find("not finite") != std::string::npos ||
+              stopped.find("exceeds the bound") != std::string::npos)
+      << stopped;
+  const double t_stop = std::strtod(stopped.c_str() + 15, nullptr);
+  EXPECT_GT(t_stop, 0.3);
+  EXPECT_LT(t_stop, 0.7);
+  // Rows at t = 0 .. t_stop - T: the state after the last one is what was rejected.
+  const auto trace = lines(read(dir.path() / "out" / "trace-CRL.csv"));
+  EXPECT_EQ(trace[0], kHeader);
+  const long rows = static_cast<long>(trace.size()) - 1;
+  EXPECT_EQ(rows, std::lround(t_stop / 1e-3));
+  EXPECT_NEAR(fields(trace.back())[0], t_stop - 1e-3, 1e-9);
+  EXPECT_EQ(c.at("metrics").at("samples"), rows);
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.md"));
+  EXPECT_NE(read(dir.path() / "out" / "summary.md").find("**CRL** stopped at t = "),
+            std::string::npos);
+}
+
+// --- reaching-time -----------------------------------------------------------------------
+
+// Composite Simpson on [lo, hi] with n (even) intervals.
+double simpson(const std::function<double(double)>& f, double lo, double hi, int n) {
+  const double h = (hi - lo) / n;
+  double sum = f(lo) + f(hi);
+  for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * f(lo + i * h);
+  return sum * h / 3.0;
+}
+
+// The integrand of Theorem 1, sin u / (sin u - u + pi), with its limit 1/2 at u = pi.
+double cycloid(double u) {
+  const double v = std::numbers::pi - u;
+  if (v < 1e-6) return 0.5 - v * v / 24.0;  // sin v / (sin v + v) = 1/2 - v^2/24 + ...
+  return std::sin(u) / (std::sin(u) - u + std::numbers::pi);
+}
+
+double brl_c() {
+  const double c = simpson(cycloid, 0.0, std::numbers::pi, 20000);
+  EXPECT_NEAR(c, simpson(cycloid, 0.0, std::numbers::pi, 10000), 1e-12);
+  return c;
+}
+
+json reaching(const TempDir& dir, const std::vector<std::string>& args, int expect_code = 0) {
+  std::vector<std::string> full{"reaching-time"};
+  full.insert(full.end(), args.begin(), args.end());
+  const Result r = adrcsm(dir, full);
+  EXPECT_EQ(r.code, expect_code) << r.err;
+  return r.code == 0 ? json::parse(r.out) : json();
+}
+
+TEST(CliReachingTime, BrlAboveTwoAMatchesTheoremOne) {
+  TempDir dir;
+  const json j =
+      reaching(dir, {"--law", "brl", "--epsilon", "5", "--a", "0.5", "--s0", "6", "--json"});
+  const double C = brl_c();
+  const double expected = 2.0 / (std::numbers::pi * 5.0) * std::log(6.0 / 1.0) + C / 5.0;
+  EXPECT_EQ(j.at("kind"), "finite");
+  EXPECT_NEAR(j.at("brl_constant").get<double>(), C, 1e-10);
+  EXPECT_NEAR(j.at("analytic").get<double>(), expected, 1e-10);
+  EXPECT_NEAR(j.at("numeric").get<double>(), j.at("analytic").get<double>(), 1e-8);
+  EXPECT_EQ(j.at("s0").get<double>(), 6.0);
+}
+
+TEST(CliReachingTime, BrlBelowTwoAMatchesTheoremOne) {
+  TempDir dir;
+  const json j =
+      reaching(dir, {"--law", "brl", "--epsilon", "5", "--a", "0.5", "--s0", "0.3", "--json"});
+  const double u0 = std::acos((0.3 - 0.5) / 0.5);
+  const double expected = simpson(cycloid, u0, std::numbers::pi, 20000) / 5.0;
+  EXPECT_LT(expected, brl_c() / 5.0);
+  EXPECT_NEAR(j.at("analytic").get<double>(), expected, 1e-10);
+  EXPECT_NEAR(j.at("numeric").get<double>(), j.at("analytic").get<double>(), 1e-8);
+}
+
+TEST(CliReachingTime, SprlHasNoClosedForm) {
+  TempDir dir;
+  const json j = reaching(dir, {"--law", "sprl", "--s0", "6", "--json"});
+  EXPECT_TRUE(j.at("analytic").is_null()) << j.dump();
+  EXPECT_EQ(j.at("kind"), "asymptotic");
+}
+
+TEST(CliReachingTime, CrlIsSZeroOverEpsilon) {
+  TempDir dir;
+  const json j = reaching(dir, {"--law", "crl", "--epsilon", "4", "--s0", "-3", "--json"});
+  EXPECT_NEAR(j.at("analytic").get<double>(), 0.75, 1e-15);
+  EXPECT_NEAR(j.at("numeric").get<double>(), 0.75, 1e-8);
+}
+
+TEST(CliReachingTime, NegativeEpsilonExitsTwoNamingTheFlagAndRange) {
+  TempDir dir;
+  const Result r = adrcsm(dir, {"reaching-time", "--law", "brl", "--epsilon", "-1", "--json"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("--epsilon"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(0, inf)"), std::string::npos) << r.err;
+}
+
+TEST(CliReachingTime, UnknownLawExitsTwo) {
+  TempDir dir;
+  const Result r = adrcsm(dir, {"reaching-time", "--law", "xyz"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--law"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -1,0 +1,714 @@
+// Scenario files: every bad input is reported as one line FILE:LINE: KEY: message that
+// names the allowed values; valid files get their documented defaults.
+#include "scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace adrcsm::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A fresh directory per test, removed at the end.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "adrcsm-scenario-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  fs::path path_;
+};
+
+// The 1-based line of `text` that contains `marker` (the first one); 0 if none.
+int line_of(const std::string& text, const std::string& marker) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (line.find(marker) != std::string::npos) return n;
+  return 0;
+}
+
+// A valid scenario; tests replace or add single lines.
+const std::string kGood = R"(name = "good"
+description = "a valid scenario"
+
+[simulation]
+duration = 1.0
+sample_time = 1e-3
+
+[plant]
+model = "paper-nominal"
+
+[reference]
+signal = "sine"
+
+[[controller]]
+name = "BRL"
+c1 = 30
+law = { type = "brl", epsilon = 100, a = 0.5 }
+
+[[controller]]
+name = "RESO"
+c1 = 10
+law = { type = "brl", epsilon = 30, a = 0.5 }
+observer = { type = "reso", omega0 = 10 }
+)";
+
+// kGood with the first line containing `from` replaced by `to` (which may hold newlines).
+std::string replace_line(std::string text, const std::string& from, const std::string& to) {
+  const int n = line_of(text, from);
+  if (n == 0) throw std::logic_error("no line with " + from);
+  std::size_t begin = 0;
+  for (int i = 1; i < n; ++i) begin = text.find('\n', begin) + 1;
+  const std::size_t end = text.find('\n', begin);
+  return text.replace(begin, end - begin, to);
+}
+
+// The error text load() throws for `text`, or nullopt if it loads.
+struct Outcome {
+  std::optional<std::string> error;
+  fs::path file;
+};
+Outcome load_error(const TempDir& dir, const std::string& text,
+                   const std::vector<std::string>& overrides = {}) {
+  Outcome out;
+  out.file = dir.write("scenario.toml", text);
+  try {
+    load(out.file, overrides);
+  } catch (const ScenarioError& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
+// Asserts the error is the single line "FILE:LINE: KEY: ..." and returns the message part.
+std::string expect_error_at(const Outcome& o, int line, const std::string& key) {
+  EXPECT_TRUE(o.error.has_value()) << "expected an error at line " << line << " for " << key;
+  if (!o.error) return "";
+  const std::string& e = *o.error;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  const std::string prefix = o.file.string() + ":" + std::to_string(line) + ": " + key + ": ";
+  EXPECT_EQ(e.rfind(prefix, 0), 0u) << "error: " << e << "\nexpected prefix: " << prefix;
+  return e.size() >= prefix.size() ? e.substr(prefix.size()) : e;
+}
+
+// --- Unknown keys ---------------------------------------------------------------------------
+
+TEST(ScenarioUnknownKey, AtTopLevelIsReportedWithItsLineAndTheAllowedKeys) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "description", "descripton = \"x\"");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "descripton"), "descripton");
+  EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean \"description\""), std::string::npos) << msg;
+  for (const char* k : {"simulation", "plant", "reference", "controller", "metrics"})
+    EXPECT_NE(msg.find(k), std::string::npos) << k << " not listed: " << msg;
+}
+
+TEST(ScenarioUnknownKey, InSimulationSuggestsTheNearestKey) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "sample_time", "sample_time = 1e-3\nsubstep = 2");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "substep ="), "simulation.substep");
+  EXPECT_NE(msg.find("did you mean \"substeps\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("allowed here: duration, mode, sample_time, state_bound, substeps"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(ScenarioUnknownKey, InAControllerNamesTheControllerIndex) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "c1 = 10", "c1 = 10\numax = 5");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "umax"), "controller[1].umax");
+  EXPECT_NE(msg.find("did you mean \"u_max\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("b0, c1, law, name, observer, u_max"), std::string::npos) << msg;
+}
+
+TEST(ScenarioUnknownKey, InsideAnInlineLawTableSuggestsTheParameter) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "epsilon = 100", "law = { type = \"brl\", epsilno = 100, a = 0.5 }");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "epsilno"), "controller[0].law.epsilno");
+  EXPECT_NE(msg.find("did you mean \"epsilon\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a, epsilon, type"), std::string::npos) << msg;
+}
+
+TEST(ScenarioUnknownKey, FarFromEveryNameGetsNoSuggestion) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "sample_time", "sample_time = 1e-3\nxyzzyplugh = 1");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "xyzzyplugh"), "simulation.xyzzyplugh");
+  EXPECT_EQ(msg.find("did you mean"), std::string::npos) << msg;
+}
+
+// --- Types and missing keys -------------------------------------------------------------------
+
+TEST(ScenarioType, StringWhereANumberIsExpectedNamesTheRange) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "duration", "duration = \"10\"");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "duration"), "simulation.duration");
+  EXPECT_EQ(msg, "expected a number in (0, inf), got a string");
+}
+
+TEST(ScenarioType, FloatWhereAnIntegerIsExpectedNamesTheRange) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "sample_time", "sample_time = 1e-3\nsubsteps = 2.5");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "substeps"), "simulation.substeps");
+  EXPECT_EQ(msg, "expected an integer in [1, 10000], got a float");
+}
+
+TEST(ScenarioMissing, DurationIsReportedAtTheSimulationTable) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "duration", "");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "[simulation]"), "simulation.duration");
+  EXPECT_EQ(msg, "missing; required, a number in (0, inf)");
+}
+
+TEST(ScenarioMissing, PlantModelListsTheModels) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "model", "b = 1");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "[plant]"), "plant.model");
+  EXPECT_EQ(msg,
+            "missing; required, one of \"paper-nominal\", \"paper-matched\", "
+            "\"paper-unmatched\", \"expression\", \"joint-pair\"");
+}
+
+TEST(ScenarioMissing, ControllerC1IsReportedAtItsTable) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "c1 = 10", "");
+  // The second [[controller]] header.
+  const int header = line_of(text, "name = \"RESO\"") - 1;
+  const std::string msg = expect_error_at(load_error(dir, text), header, "controller[1].c1");
+  EXPECT_EQ(msg, "missing; required, a number in (0, inf)");
+}
+
+TEST(ScenarioMissing, LawTypeListsTheLaws) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "epsilon = 100", "law = { epsilon = 100 }");
+  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "law = { epsilon"),
+                                          "controller[0].law.type");
+  EXPECT_EQ(msg,
+            "missing; required, one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\"");
+}
+
+TEST(ScenarioMissing, ObserverBandwidthIsRequired) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "omega0 = 10", "observer = { type = \"reso\", method = \"zoh\" }");
+  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "observer ="),
+                                          "controller[1].observer.omega0");
+  EXPECT_EQ(msg, "missing; required, a number in (0, inf)");
+}
+
+TEST(ScenarioMissing, NoControllerAtAll) {
+  TempDir dir;
+  const std::string text = kGood.substr(0, kGood.find("[[controller]]"));
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  EXPECT_NE(o.error->find(": controller: expected one or more [[controller]] tables"),
+            std::string::npos)
+      << *o.error;
+}
+
+// --- Sample time and duration -----------------------------------------------------------------
+
+TEST(ScenarioSampleTime, NanZeroAndNegativeAreOutsideTheRange) {
+  for (const std::string v : {"nan", "0.0", "-1e-3", "inf"}) {
+    TempDir dir;
+    const std::string text = replace_line(kGood, "sample_time", "sample_time = " + v);
+    const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "sample_time"),
+                                            "simulation.sample_time");
+    EXPECT_NE(msg.find("is outside the allowed range (0, inf)"), std::string::npos)
+        << v << ": " << msg;
+  }
+}
+
+TEST(ScenarioSampleTime, MoreThanTheSampleLimitIsRejected) {
+  TempDir dir;
+  // duration / sample_time = 2 kMaxSamples, exactly representable.
+  std::ostringstream dur;
+  dur.precision(17);
+  dur << 2.0 * kMaxSamples;
+  const std::string text = replace_line(replace_line(kGood, "duration", "duration = " + dur.str()),
+                                        "sample_time", "sample_time = 1.0");
+  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "sample_time"),
+                                          "simulation.sample_time");
+  EXPECT_NE(msg.find("exceeds the limit"), std::string::npos) << msg;
+  std::ostringstream limit;
+  limit.precision(10);
+  limit << kMaxSamples;
+  EXPECT_NE(msg.find(limit.str()), std::string::npos) << msg;
+}
+
+TEST(ScenarioSampleTime, ExactlyTheSampleLimitIsAccepted) {
+  TempDir dir;
+  std::ostringstream dur;
+  dur.precision(17);
+  dur << kMaxSamples;
+  const std::string text = replace_line(replace_line(kGood, "duration", "duration = " + dur.str()),
+                                        "sample_time", "sample_time = 1.0");
+  const Outcome o = load_error(dir, text);
+  EXPECT_FALSE(o.error) << *o.error;
+}
+
+TEST(ScenarioSampleTime, DurationShorterThanOneSampleIsRejected) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "duration", "duration = 1e-4");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "duration"), "simulation.duration");
+  EXPECT_EQ(msg, "shorter than one sample_time");
+}
+
+// --- Laws and observers -----------------------------------------------------------------------
+
+TEST(ScenarioLaw, AlphaOutsideTheUnitIntervalIsRejected) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "epsilon = 100", "law = { type = \"prl\", epsilon = 5, alpha = 1.5 }");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "alpha"), "controller[0].law.alpha");
+  EXPECT_EQ(msg, "1.5 is outside the allowed range (0, 1)");
+}
+
+TEST(ScenarioLaw, NegativeEpsilonIsRejected) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "epsilon = 30", "law = { type = \"brl\", epsilon = -1, a = 0.5 }");
+  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "epsilon = -1"),
+                                          "controller[1].law.epsilon");
+  EXPECT_EQ(msg, "-1 is outside the allowed range (0, inf)");
+}
+
+TEST(ScenarioLaw, UnknownTypeSuggestsTheNearest) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "epsilon = 100", "law = { type = \"sprll\", epsilon = 5 }");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "sprll"), "controller[0].law.type");
+  EXPECT_EQ(msg,
+            "\"sprll\" is not one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\" (did "
+            "you mean \"sprl\"?)");
+}
+
+TEST(ScenarioObserver, UnknownTypeSuggestsTheNearest) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "omega0 = 10", "observer = { type = \"lesso\", omega0 = 10 }");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "lesso"), "controller[1].observer.type");
+  EXPECT_EQ(msg,
+            "\"lesso\" is not one of \"none\", \"model\", \"reso\", \"usde\", \"leso\" (did you "
+            "mean \"leso\"?)");
+}
+
+TEST(ScenarioObserver, UnknownDiscretisationListsBoth) {
+  TempDir dir;
+  const std::string text = replace_line(
+      kGood, "omega0 = 10", "observer = { type = \"reso\", omega0 = 10, method = \"rk4\" }");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "rk4"), "controller[1].observer.method");
+  EXPECT_NE(msg.find("one of \"euler\", \"zoh\""), std::string::npos) << msg;
+}
+
+TEST(ScenarioController, DuplicateNamesAreRejectedAtTheSecond) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "name = \"RESO\"", "name = \"BRL\"");
+  const std::size_t pos = text.find("name = \"BRL\"", text.find("name = \"BRL\"") + 1);
+  const int second = static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n')) + 1;
+  const std::string msg = expect_error_at(load_error(dir, text), second, "controller[1].name");
+  EXPECT_EQ(msg, "\"BRL\" is used by another controller");
+}
+
+// --- Expression plants ------------------------------------------------------------------------
+
+std::string expression_plant(const std::string& plant_lines) {
+  return replace_line(kGood, "model = \"paper-nominal\"", "model = \"expression\"\n" + plant_lines);
+}
+
+TEST(ScenarioExpressionPlant, HThatDoesNotParseNamesTheExpression) {
+  TempDir dir;
+  std::string text = expression_plant("h = \"sin(x1\"");
+  std::string msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
+  EXPECT_EQ(msg, "expression h = \"sin(x1\": Missing parenthesis");
+
+  text = expression_plant("h = \"x1 +* 2\"");
+  msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
+  EXPECT_EQ(msg.rfind("expression h = \"x1 +* 2\": ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("\"*\""), std::string::npos) << msg;
+}
+
+TEST(ScenarioExpressionPlant, UnknownVariableNamesTheTokenAndTheKnownNames) {
+  TempDir dir;
+  const std::string text = expression_plant("h = \"sin(x1) + x3\"");
+  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
+  EXPECT_EQ(msg.rfind("expression h = \"sin(x1) + x3\": ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("\"x3\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("known names: x1, x2, t"), std::string::npos) << msg;
+}
+
+TEST(ScenarioExpressionPlant, InputInHIsExplained) {
+  TempDir dir;
+  const std::string text = expression_plant("h = \"x1 + u\"");
+  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
+  EXPECT_NE(msg.find("u may not appear in h"), std::string::npos) << msg;
+}
+
+TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
+  TempDir dir;
+  const std::string text = expression_plant("h = \"k*sin(x1)\"\nparameters = { k = 2.0 }");
+  const Outcome o = load_error(dir, text);
+  ASSERT_FALSE(o.error) << *o.error;
+  const Scenario sc = load(o.file);
+  EXPECT_EQ(sc.plant.expression.parameters.at("k"), 2.0);
+  // The plant evaluates h with the parameter.
+  const auto plant = make_plant(sc.plant);
+  auto& two = dynamic_cast<sim::TwoStatePlant&>(*plant);
+  EXPECT_DOUBLE_EQ(two.h(0.3, 0.0, 0.0), 2.0 * std::sin(0.3));
+}
+
+TEST(ScenarioExpressionPlant, MissingHIsRequired) {
+  TempDir dir;
+  const std::string text = expression_plant("g = \"0\"");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "[plant]"), "plant.h");
+  EXPECT_EQ(msg, "missing; required, a string");
+}
+
+TEST(ScenarioExpressionPlant, ModelObserverNeedsGDotWhenGIsNotZero) {
+  TempDir dir;
+  const std::string plant = "g = \"0.1*sin(x1)\"\nh = \"x1\"";
+  std::string text =
+      replace_line(expression_plant(plant), "omega0 = 10", "observer = { type = \"model\" }");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "\"model\""), "controller[1].observer");
+  EXPECT_NE(msg.find("plant.g_dot"), std::string::npos) << msg;
+
+  // With g' given it loads, and the plant then knows e3 = -(g' + h).
+  text = replace_line(expression_plant(plant + "\ng_dot = \"0.1*cos(x1)*(x2 + 0.1*sin(x1))\""),
+                      "omega0 = 10", "observer = { type = \"model\" }");
+  const Outcome ok = load_error(dir, text);
+  ASSERT_FALSE(ok.error) << *ok.error;
+  const Scenario sc = load(ok.file);
+  EXPECT_TRUE(std::holds_alternative<sim::ModelObserverConfig>(sc.controllers[1].observer));
+  auto plant_obj = make_plant(sc.plant);
+  const std::vector<double> x{0.4, -0.2}, u{0.0};
+  const sim::ChannelSample cs = plant_obj->sample(0, 0.0, x, u);
+  const double g_dot = 0.1 * std::cos(0.4) * (-0.2 + 0.1 * std::sin(0.4));
+  EXPECT_NEAR(cs.e3, -(g_dot + 0.4), 1e-15);
+}
+
+TEST(ScenarioExpressionPlant, ModelObserverIsFineWhenGIsZero) {
+  TempDir dir;
+  const std::string text = replace_line(expression_plant("h = \"-x1 - x2\""), "omega0 = 10",
+                                        "observer = { type = \"model\" }");
+  const Outcome o = load_error(dir, text);
+  EXPECT_FALSE(o.error) << *o.error;
+}
+
+TEST(ScenarioExpressionReference, BadXdNamesTheExpression) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "signal = \"sine\"", "signal = \"expression\"\nxd = \"sin(q)\"");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "xd = "), "reference.xd");
+  EXPECT_EQ(msg.rfind("expression xd = \"sin(q)\": ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("\"q\""), std::string::npos) << msg;
+}
+
+TEST(ScenarioExpressionPlant, GDotMayUseTheInput) {
+  TempDir dir;
+  const std::string text = expression_plant("g = \"x1\"\ng_dot = \"q\"\nh = \"x1\"");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "g_dot"), "plant.g_dot");
+  EXPECT_NE(msg.find("known names: x1, x2, t, u"), std::string::npos) << msg;
+}
+
+// --- [reaching] scenarios ----------------------------------------------------------------
+
+const std::string kReaching = R"(name = "reach"
+
+[reaching]
+s0 = 6
+duration = 2
+laws = [
+  { name = "CRL", type = "crl", epsilon = 5 },
+  { name = "PRL", type = "prl", epsilon = 5, alpha = 0.25 },
+]
+)";
+
+TEST(ScenarioReaching, LawsAreRead) {
+  TempDir dir;
+  const Scenario sc = load(dir.write("r.toml", kReaching));
+  ASSERT_TRUE(sc.reaching);
+  EXPECT_EQ(sc.reaching->s0, 6.0);
+  EXPECT_EQ(sc.reaching->sample_time, 1e-3);
+  ASSERT_EQ(sc.reaching->laws.size(), 2u);
+  EXPECT_EQ(sc.reaching->laws[1].name, "PRL");
+  EXPECT_EQ(std::get<PrlParams<double>>(sc.reaching->laws[1].law).alpha, 0.25);
+}
+
+TEST(ScenarioReaching, BadLawParameterNamesItsIndex) {
+  TempDir dir;
+  const std::string text = replace_line(kReaching, "alpha = 0.25",
+                                        "  { name = \"PRL\", type = \"prl\", alhpa = 0.25 },");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "alhpa"), "reaching.laws[1].alhpa");
+  EXPECT_NE(msg.find("did you mean \"alpha\""), std::string::npos) << msg;
+}
+
+TEST(ScenarioReaching, SimulationTablesAreNotAllowedBesideIt) {
+  TempDir dir;
+  const std::string text = kReaching + "\n[simulation]\nduration = 1\n";
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "[simulation]"), "simulation");
+  EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
+}
+
+// --- --set overrides --------------------------------------------------------------------------
+
+TEST(ScenarioOverride, ValidOverrideChangesTheValue) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood);
+  ASSERT_FALSE(o.error);
+  const Scenario sc = load(o.file, {"simulation.duration=0.5", "controller.RESO.law.epsilon=50",
+                                    "controller.BRL.u_max=inf", "plant.x0=[0.25, -1]"});
+  EXPECT_EQ(sc.simulation.duration, 0.5);
+  EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[1].law).epsilon, 50.0);
+  EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[0].law).epsilon, 100.0);
+  EXPECT_EQ(sc.controllers[0].params.u_max, kInf);
+  EXPECT_EQ(sc.plant.x0[0], 0.25);
+  EXPECT_EQ(sc.plant.x0[1], -1.0);
+}
+
+TEST(ScenarioOverride, BareStringValueIsAccepted) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood);
+  const Scenario sc = load(o.file, {"plant.model=paper-matched", "simulation.mode=continuous"});
+  EXPECT_EQ(sc.plant.model, "paper-matched");
+  EXPECT_EQ(sc.simulation.mode, sim::Mode::kContinuous);
+}
+
+TEST(ScenarioOverride, ValueThatIsNeitherTomlNorASimpleStringIsTakenVerbatim) {
+  TempDir dir;
+  for (const std::string v : {"a\"\"\"b", "a\\q", "x = 1"}) {
+    const Outcome o = load_error(dir, kGood, {"plant.model=" + v});
+    ASSERT_TRUE(o.error) << v;
+    EXPECT_EQ(o.error->rfind("--set plant.model=" + v + ": plant.model: \"" + v +
+                                 "\" is not one of \"paper-nominal\"",
+                             0),
+              0u)
+        << *o.error;
+  }
+  // A string key accepts it as text.
+  const Scenario sc = load(dir.write("d.toml", kGood), {"description=say \"hi\" \\o/"});
+  EXPECT_EQ(sc.description, "say \"hi\" \\o/");
+}
+
+TEST(ScenarioOverride, UnknownControllerNameListsTheExistingNames) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood, {"controller.SPRL.law.epsilon=5"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(*o.error,
+            "--set controller.SPRL.law.epsilon=5: no controller named \"SPRL\"; the scenario "
+            "has: BRL, RESO");
+}
+
+TEST(ScenarioOverride, BadValueIsReportedAtTheSetArgument) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood, {"controller.RESO.law.epsilon=-5"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(*o.error,
+            "--set controller.RESO.law.epsilon=-5: controller[1].law.epsilon: -5 is outside the "
+            "allowed range (0, inf)");
+}
+
+TEST(ScenarioOverride, BadStringValueIsReportedAtTheSetArgument) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood, {"simulation.sample_time=fast"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(*o.error,
+            "--set simulation.sample_time=fast: simulation.sample_time: expected a number in (0, "
+            "inf), got a string");
+}
+
+TEST(ScenarioOverride, UnknownKeyIsReportedAtTheSetArgument) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood, {"simulation.duraton=2"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(o.error->rfind("--set simulation.duraton=2: simulation.duraton: unknown key (did you "
+                           "mean \"duration\"?)",
+                           0),
+            0u)
+      << *o.error;
+}
+
+TEST(ScenarioOverride, NewTableIsReportedAtTheSetArgument) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood, {"simulaton.duration=2"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(o.error->rfind("--set simulaton.duration=2: simulaton: unknown key (did you mean "
+                           "\"simulation\"?)",
+                           0),
+            0u)
+      << *o.error;
+}
+
+TEST(ScenarioOverride, WithoutEqualsSignShowsTheForm) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood, {"simulation.duration"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(*o.error, "--set simulation.duration: expected KEY=VALUE, e.g. simulation.duration=5");
+}
+
+// --- Files ------------------------------------------------------------------------------------
+
+TEST(ScenarioFile, TomlSyntaxErrorNamesFileAndLine) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "duration", "duration = = 1.0");
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::string prefix =
+      o.file.string() + ":" + std::to_string(line_of(text, "duration")) + ": ";
+  EXPECT_EQ(o.error->rfind(prefix, 0), 0u) << *o.error;
+  EXPECT_EQ(o.error->find('\n'), std::string::npos) << *o.error;
+}
+
+TEST(ScenarioFile, MissingFileIsReportedAsUnreadable) {
+  TempDir dir;
+  const fs::path missing = dir.path() / "no-such-file.toml";
+  try {
+    load(missing);
+    FAIL() << "loaded a missing file";
+  } catch (const ScenarioError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(missing.string() + ": cannot read", 0), 0u) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
+// --- Valid files ------------------------------------------------------------------------------
+
+TEST(ScenarioValid, DefaultsAreApplied) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood);
+  ASSERT_FALSE(o.error) << *o.error;
+  const Scenario sc = load(o.file);
+  EXPECT_EQ(sc.name, "good");
+  EXPECT_EQ(sc.description, "a valid scenario");
+  EXPECT_EQ(sc.simulation.substeps, 1);
+  EXPECT_EQ(sc.simulation.mode, sim::Mode::kSampled);
+  EXPECT_EQ(sc.simulation.state_bound, 1e8);
+  EXPECT_EQ(sc.plant.b, 1.0);
+  EXPECT_EQ(sc.plant.x0[0], 0.0);
+  EXPECT_EQ(sc.plant.x0[1], 0.0);
+  EXPECT_EQ(sc.reference.amplitude, 1.0);
+  EXPECT_EQ(sc.reference.omega, 1.0);
+  ASSERT_EQ(sc.controllers.size(), 2u);
+  EXPECT_EQ(sc.controllers[0].name, "BRL");
+  EXPECT_TRUE(std::holds_alternative<sim::NoObserverConfig>(sc.controllers[0].observer));
+  EXPECT_EQ(sc.controllers[0].params.b0, 1.0);
+  EXPECT_EQ(sc.controllers[0].params.u_max, kInf);
+  const auto& reso = std::get<ResoParams<double>>(sc.controllers[1].observer);
+  EXPECT_EQ(reso.omega0, 10.0);
+  EXPECT_EQ(reso.e3_hat0, 0.0);
+  EXPECT_EQ(reso.method, Discretization::kForwardEuler);
+  EXPECT_EQ(sc.metrics.steady_window, 2.0);
+  EXPECT_EQ(sc.metrics.window_start, 0.0);
+  EXPECT_EQ(sc.metrics.window_end, kInf);
+  EXPECT_FALSE(sc.reaching);
+}
+
+TEST(ScenarioValid, InfinityIsAcceptedForUMax) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "c1 = 30", "c1 = 30\nu_max = inf");
+  const Outcome o = load_error(dir, text);
+  ASSERT_FALSE(o.error) << *o.error;
+  EXPECT_EQ(load(o.file).controllers[0].params.u_max, kInf);
+  // but not -inf or 0
+  for (const std::string v : {"-inf", "0"}) {
+    const std::string bad = replace_line(kGood, "c1 = 30", "c1 = 30\nu_max = " + v);
+    const std::string msg =
+        expect_error_at(load_error(dir, bad), line_of(bad, "u_max"), "controller[0].u_max");
+    EXPECT_NE(msg.find("(0, inf]"), std::string::npos) << msg;
+  }
+}
+
+TEST(ScenarioValid, IntegerIsAcceptedWhereAFloatIsExpected) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "duration", "duration = 2");
+  const Outcome o = load_error(dir, text);
+  ASSERT_FALSE(o.error) << *o.error;
+  const Scenario sc = load(o.file);
+  EXPECT_EQ(sc.simulation.duration, 2.0);
+  EXPECT_EQ(sc.controllers[0].params.c1, 30.0);
+  EXPECT_EQ(sim::sample_count(sc.simulation), 2000);
+}
+
+TEST(ScenarioValid, MetricsWindowAndObserverMethodAreRead) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "omega0 = 10",
+                   "observer = { type = \"usde\", k = 0.1, method = \"zoh\" }") +
+      "\n[metrics]\nsteady_window = 0.5\nwindow = [0.2, 0.9]\n";
+  const Outcome o = load_error(dir, text);
+  ASSERT_FALSE(o.error) << *o.error;
+  const Scenario sc = load(o.file);
+  const auto& usde = std::get<UsdeParams<double>>(sc.controllers[1].observer);
+  EXPECT_EQ(usde.k, 0.1);
+  EXPECT_EQ(usde.method, Discretization::kZeroOrderHold);
+  EXPECT_EQ(sc.metrics.steady_window, 0.5);
+  EXPECT_EQ(sc.metrics.window_start, 0.2);
+  EXPECT_EQ(sc.metrics.window_end, 0.9);
+}
+
+TEST(ScenarioMetrics, ReversedWindowIsRejected) {
+  TempDir dir;
+  const std::string text = kGood + "\n[metrics]\nwindow = [0.9, 0.2]\n";
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "window ="), "metrics.window");
+  EXPECT_EQ(msg, "expected [start, end] with end > start");
+}
+
+TEST(ScenarioMetrics, SteadyWindowLongerThanTheRunIsRejected) {
+  TempDir dir;
+  const std::string text = kGood + "\n[metrics]\nsteady_window = 3.0\n";
+  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "steady_window"),
+                                          "metrics.steady_window");
+  EXPECT_EQ(msg, "3 is longer than simulation.duration = 1");
+}
+
+}  // namespace
+}  // namespace adrcsm::scenario
