@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -83,7 +84,12 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
         status.ok, status.message};
     for (int c = 0; c < nc; ++c) {
       if (trace_dir) traces[c]->commit();  // also after an early stop: what was computed is kept
-      result.channels.push_back({plant->channel_name(c), metrics[c].finish()});
+      sim::Metrics m = metrics[c].finish();
+      if (!status.ok) {
+        // The steady window lies at the planned end of the run, which was not reached.
+        m.steady_error = m.convergence_time = std::numeric_limits<double>::quiet_NaN();
+      }
+      result.channels.push_back({plant->channel_name(c), m});
     }
     results.push_back(std::move(result));
   }

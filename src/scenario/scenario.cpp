@@ -314,10 +314,14 @@ sim::ObserverConfig read_observer(Reader& r) {
   return out;
 }
 
-bool valid_name(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
+// A name used in file names: starts with a letter or digit; then letters, digits, '_',
+// '-' and, unless it names a controller (whose name is a segment of --set keys), '.'.
+bool valid_name(const std::string& s, bool allow_dot = true) {
+  return !s.empty() && std::isalnum(static_cast<unsigned char>(s[0])) &&
+         std::all_of(s.begin(), s.end(), [&](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
+                  (allow_dot && c == '.');
+         });
 }
 
 // --- Sections ------------------------------------------------------------------------------
@@ -400,9 +404,11 @@ void read_reference(Reader& r, ReferenceSpec& ref) {
 ControllerSpec read_controller(Reader& r, int channels) {
   ControllerSpec c;
   c.name = r.string("name", std::nullopt);
-  if (!valid_name(c.name))
+  if (!valid_name(c.name, false))
     r.fail(r.raw().get("name"), "name",
-           "\"" + c.name + "\" is not allowed; use letters, digits, '_', '-' or '.'");
+           "\"" + c.name +
+               "\" is not allowed; start with a letter or digit, then use letters, "
+               "digits, '_' or '-'");
   c.params.c1 = r.number("c1", std::nullopt, Domain::kPositive);
   if (const toml::node* n = r.raw().get("b0"); n && n->is_array()) {
     if (channels == 1) r.fail(n, "b0", "expected a number (the plant has one channel)");
@@ -445,7 +451,8 @@ void read_reaching(Reader& r, Scenario& sc) {
     NamedLaw nl;
     nl.name = lr.string("name", std::nullopt);
     if (!valid_name(nl.name))
-      lr.fail(t->get("name"), "name", "use letters, digits, '_', '-' or '.'");
+      lr.fail(t->get("name"), "name",
+              "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
     // read_law calls done(); "name" is then among the used keys.
     nl.law = read_law(lr);
     spec.laws.push_back(std::move(nl));
@@ -563,7 +570,8 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
   Reader r(root, "", path);
   sc.name = r.string("name", std::nullopt);
   if (!valid_name(sc.name))
-    r.fail(root.get("name"), "name", "use letters, digits, '_', '-' or '.'");
+    r.fail(root.get("name"), "name",
+           "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
   sc.description = r.string("description", "");
   if (const toml::table* paper = r.table("paper", false)) {
     Reader pr(*paper, "paper", path);

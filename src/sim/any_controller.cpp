@@ -27,9 +27,7 @@ class Model final : public AnyController {
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = in[i];
     ctl_.observer().set_state(x);
   }
-  void start_observer(const ObserverSignals<double>& sig) override {
-    ctl_.observer().start(sig);
-  }
+  void start_observer(const ObserverSignals<double>& sig) override { ctl_.observer().start(sig); }
   void observer_rates(const ObserverSignals<double>& sig, double u,
                       std::span<double> out) const override {
     const auto d = ctl_.observer().rates(sig, u);

@@ -59,7 +59,7 @@ struct ExpressionPlant::Impl {
       std::string msg = "expression " + which + " = \"" + expr + "\": " + e.GetMsg();
       const std::string token = e.GetToken();
       if (!allow_u && token == "u")
-        msg += " (u may not appear in " + which + "; it enters through b*u)";
+        msg += " (u may not appear in " + which + ": it enters only through b*u in x2')";
       else if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN)
         msg += " (known names: x1, x2, t" + std::string(allow_u ? ", u" : "") +
                (parameters.empty() ? "" : ", and the [plant.parameters] names") + ")";

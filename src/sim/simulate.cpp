@@ -86,7 +86,7 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
   y.resize(obs_offset[nc], 0.0);
   std::vector<double> k[4], tmp(y.size());
   for (auto& v : k) v.assign(y.size(), 0.0);
-  std::vector<double> u(nc, 0.0), u_stage(nc, 0.0);
+  std::vector<double> u(nc, 0.0), u_stage(nc, 0.0), u_prev_stage(nc, 0.0);
   std::vector<ChannelSample> samples(nc);
 
   SimStatus status;
@@ -100,13 +100,15 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
   // Continuous mode: the controllers' commands at (t, v), observers set from v.
   auto continuous_commands = [&](double t, std::span<const double> v,
                                  std::vector<AnyController::Evaluation>* evals) {
+    // Every channel sees the commands of the previous stage; the new ones apply together.
     const auto r = reference.at(t);
+    u_prev_stage = u_stage;
     for (int c = 0; c < nc; ++c) {
       auto* ctl = controllers[c];
       ctl->set_observer_state(v.subspan(obs_offset[c], obs_offset[c + 1] - obs_offset[c]));
-      const ChannelSample cs = plant.sample(c, t, plant_state(v), u_stage);
+      const ChannelSample cs = plant.sample(c, t, plant_state(v), u_prev_stage);
       const auto ev = ctl->evaluate(r, {cs.x1, cs.x1_dot, cs.e3});
-      u_stage[c] = ev.fault ? u_stage[c] : ev.state.u;
+      u_stage[c] = ev.fault ? u_prev_stage[c] : ev.state.u;
       if (evals) (*evals)[c] = ev;
     }
   };

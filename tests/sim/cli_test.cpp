@@ -372,6 +372,10 @@ TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
   EXPECT_EQ(rows, std::lround(t_stop / 1e-3));
   EXPECT_NEAR(fields(trace.back())[0], t_stop - 1e-3, 1e-9);
   EXPECT_EQ(c.at("metrics").at("samples"), rows);
+  // The steady window lies at the planned end, never reached: those two are undefined.
+  EXPECT_TRUE(c.at("metrics").at("steady_error").is_null());
+  EXPECT_TRUE(c.at("metrics").at("convergence_time").is_null());
+  EXPECT_FALSE(c.at("metrics").at("e_max").is_null());
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.md"));
   EXPECT_NE(read(dir.path() / "out" / "summary.md").find("**CRL** stopped at t = "),
             std::string::npos);

@@ -352,6 +352,25 @@ TEST(ScenarioController, DuplicateNamesAreRejectedAtTheSecond) {
   EXPECT_EQ(msg, "\"BRL\" is used by another controller");
 }
 
+TEST(ScenarioController, NameWithADotIsRejectedBecauseSetKeysSplitOnDots) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "name = \"RESO\"", "name = \"RE.SO\"");
+  const std::string msg =
+      expect_error_at(load_error(dir, text), line_of(text, "RE.SO"), "controller[1].name");
+  EXPECT_EQ(msg,
+            "\"RE.SO\" is not allowed; start with a letter or digit, then use letters, digits, "
+            "'_' or '-'");
+}
+
+TEST(ScenarioName, MustStartWithALetterOrDigit) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "name = \"good\"", "name = \"..\"");
+  const std::string msg = expect_error_at(load_error(dir, text), 1, "name");
+  EXPECT_NE(msg.find("letters, digits"), std::string::npos) << msg;
+  EXPECT_FALSE(load_error(dir, replace_line(kGood, "name = \"good\"", "name = \"t2-0.1ms\""))
+                   .error.has_value());
+}
+
 // --- Expression plants ------------------------------------------------------------------------
 
 std::string expression_plant(const std::string& plant_lines) {
