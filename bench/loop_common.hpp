@@ -56,6 +56,7 @@ inline sim::SimConfig loop_config() {
   cfg.sample_time = kSampleTime;
   cfg.substeps = 1;
   cfg.mode = sim::Mode::kSampled;
+  cfg.record_e3 = false;  // the trace's true-disturbance column: the fused loop has none
   return cfg;
 }
 

@@ -72,8 +72,10 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
       metrics.emplace_back(sc.metrics, sc.simulation.sample_time, end_time);
     }
     Progress progress(sc.name + " / " + spec.name, quiet);
+    sim::SimConfig config = sc.simulation;
+    config.record_e3 = trace_dir != nullptr;  // metrics alone never read the true e3
     const sim::SimStatus status = sim::simulate(
-        *plant, *reference, controllers, sc.simulation,
+        *plant, *reference, controllers, config,
         [&](int c, const sim::TraceRow& row) {
           if (trace_dir) traces[c]->write(row);
           metrics[c].add(row.t, row.e1, row.s, row.u);

@@ -10,12 +10,18 @@ class Model final : public AnyController {
   double update(const Reference<double>& r, const Measurement<double>& m, double dt) override {
     return ctl_.update(r, m, dt);
   }
+  Update update_sample(const Reference<double>& r, const Measurement<double>& m,
+                       double dt) override {
+    const double u = ctl_.update(r, m, dt);
+    return {u, ctl_.state().e3_hat, ctl_.faults()};
+  }
   const ControllerState<double>& state() const override { return ctl_.state(); }
   const ControllerParams<double>& params() const override { return ctl_.params(); }
   unsigned faults() const override { return ctl_.faults(); }
   void reset() override { ctl_.reset(); }
   double law(double s) const override { return ctl_.law()(s); }
   bool needs_rate() const override { return !Obs::kEstimatesRate; }
+  bool reads_model_e3() const override { return std::is_same_v<Obs, ModelObserver<double>>; }
 
   std::size_t observer_states() const override { return Obs::kStates; }
   void get_observer_state(std::span<double> out) const override {

@@ -40,15 +40,30 @@ class AnyController {
     unsigned fault;
   };
 
+  /// What one sampled update produced, in one call.
+  struct Update {
+    double u;
+    double e3_hat;
+    unsigned faults;
+  };
+
   virtual ~AnyController() = default;
   virtual double update(const Reference<double>& r, const Measurement<double>& m, double dt) = 0;
+  /// update() and the state it leaves in one call (implementations make it one virtual
+  /// call; this default composes the three).
+  virtual Update update_sample(const Reference<double>& r, const Measurement<double>& m,
+                               double dt) {
+    const double u = update(r, m, dt);
+    return {u, state().e3_hat, faults()};
+  }
   virtual const ControllerState<double>& state() const = 0;
   virtual const ControllerParams<double>& params() const = 0;
   virtual unsigned faults() const = 0;
   virtual void reset() = 0;
   /// s' that the law asks for at s.
   virtual double law(double s) const = 0;
-  virtual bool needs_rate() const = 0;  ///< false for output-only observers (LESO)
+  virtual bool needs_rate() const = 0;      ///< false for output-only observers (LESO)
+  virtual bool reads_model_e3() const = 0;  ///< true for the "model" observer
 
   // Continuous-time use: the observer's state vector and dynamics.
   virtual std::size_t observer_states() const = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -26,6 +27,17 @@ class TwoStatePlant : public Plant {
   double b() const { return b_; }
 
   virtual double g(double x1, double x2, double t) const = 0;
+
+ protected:
+  // g at the last sampled state: the next RK4 step starts there and reuses it.
+  struct GMemo {
+    double t = std::numeric_limits<double>::quiet_NaN(), x1 = 0.0, x2 = 0.0, g = 0.0;
+  };
+  mutable GMemo g_memo_;
+  template <class P>
+  friend void rk4_two_state(const P& p, double t, double h, std::span<double> x, double bu);
+
+ public:
   virtual double h(double x1, double x2, double t) const = 0;
   /// g' along the trajectory with input u; NaN where the plant does not know it.
   virtual double g_dot(double x1, double x2, double u, double t) const = 0;
@@ -48,6 +60,7 @@ class PaperPlant final : public TwoStatePlant {
   double g(double x1, double x2, double t) const override;
   double h(double x1, double x2, double t) const override;
   double g_dot(double x1, double x2, double u, double t) const override;
+  void step(double t, double h, std::span<double> x, std::span<const double> u) const override;
 
  private:
   PaperPlantKind kind_;
@@ -72,6 +85,7 @@ class ExpressionPlant final : public TwoStatePlant {
   double g(double x1, double x2, double t) const override;
   double h(double x1, double x2, double t) const override;
   double g_dot(double x1, double x2, double u, double t) const override;
+  void step(double t, double h, std::span<double> x, std::span<const double> u) const override;
 
  private:
   struct Impl;

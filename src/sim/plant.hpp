@@ -50,6 +50,20 @@ class Plant {
 
   /// Back to the initial state of any internal generator (noise), for a repeated run.
   virtual void reset() {}
+
+  /// One classic RK4 step of length h with u held: x <- x + h/6 (k1 + 2 k2 + 2 k3 + k4).
+  /// Plants override it with a fixed-size step; this one serves any state up to kMaxState.
+  virtual void step(double t, double h, std::span<double> x, std::span<const double> u) const;
+
+  /// Whether sample() must compute the true e3. Off, a plant may return NaN and skip its
+  /// cost; the simulator turns it on when the trace records e3 or an observer reads it.
+  void want_disturbance(bool on) { want_e3_ = on; }
+  bool disturbance_wanted() const { return want_e3_; }
+
+  static constexpr std::size_t kMaxState = 16;
+
+ private:
+  bool want_e3_ = true;
 };
 
 }  // namespace adrcsm::sim

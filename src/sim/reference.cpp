@@ -10,8 +10,9 @@ namespace adrcsm::sim {
 
 Reference<double> SineReference::at(double t) const {
   const double phi = omega_ * t + phase_;
-  return {offset_ + amplitude_ * std::sin(phi), amplitude_ * omega_ * std::cos(phi),
-          -amplitude_ * omega_ * omega_ * std::sin(phi)};
+  const double s = std::sin(phi);
+  return {offset_ + amplitude_ * s, amplitude_ * omega_ * std::cos(phi),
+          -amplitude_ * omega_ * omega_ * s};
 }
 
 struct ExpressionReference::Impl {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "paper_plants.hpp"
+
 namespace adrcsm::sim {
 namespace {
 
@@ -23,6 +25,13 @@ std::string time_text(double t) {
   os.precision(6);
   os << t;
   return os.str();
+}
+
+// Whether every state is finite and within the bound (the hot path's check).
+bool state_ok(std::span<const double> x, double bound) {
+  bool ok = true;
+  for (const double v : x) ok &= std::abs(v) <= bound;  // false for NaN too
+  return ok;
 }
 
 // Why x is unacceptable, or "" when it is fine.
@@ -60,15 +69,12 @@ void rk4_step(F&& f, double t, double h, std::vector<double>& y, std::vector<dou
     y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
 }
 
-}  // namespace
-
-long sample_count(const SimConfig& config) {
-  return std::lround(config.duration / config.sample_time);
-}
-
-SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
-                   const std::vector<AnyController*>& controllers, const SimConfig& config,
-                   const TraceSink& sink, const std::function<void(double)>& progress) {
+// The loop, for any plant type P: instantiated for Plant (virtual calls) and for the
+// paper's final PaperPlant, whose sample() and step() then inline into the loop.
+template <class P>
+SimStatus simulate_on(P& plant, const ReferenceSignal& reference,
+                      const std::vector<AnyController*>& controllers, const SimConfig& config,
+                      const TraceSink& sink, const std::function<void(double)>& progress) {
   const int nc = plant.channels();
   const std::size_t nx = plant.state_size();
   const long n = sample_count(config);
@@ -88,6 +94,10 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
   for (auto& v : k) v.assign(y.size(), 0.0);
   std::vector<double> u(nc, 0.0), u_stage(nc, 0.0), u_prev_stage(nc, 0.0);
   std::vector<ChannelSample> samples(nc);
+
+  bool want_e3 = config.record_e3;
+  for (const auto* c : controllers) want_e3 = want_e3 || c->reads_model_e3();
+  plant.want_disturbance(want_e3);
 
   SimStatus status;
   auto stop = [&](double t, const std::string& why) {
@@ -121,9 +131,6 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
           evals[c].signals, u_stage[c],
           std::span<double>(dv).subspan(obs_offset[c], obs_offset[c + 1] - obs_offset[c]));
   };
-  auto plant_rhs = [&](double t, const std::vector<double>& v, std::vector<double>& dv) {
-    plant.derivative(t, v, u, dv);
-  };
 
   if (config.mode == Mode::kContinuous) {
     // Start every observer from the first sample (RESO: z(0) = e3_hat(0) - w0 e2(0)).
@@ -137,30 +144,33 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
     }
   }
 
+  // Per-channel constants, read once rather than through a virtual call per sample.
+  std::vector<double> c1(nc), e3_hat(nc);
+  std::vector<char> needs_rate(nc);
+  for (int c = 0; c < nc; ++c) {
+    c1[c] = controllers[c]->params().c1;
+    needs_rate[c] = controllers[c]->needs_rate();
+  }
+  long until_progress = progress_every;
+
   for (long step = 0; step < n; ++step) {
     const double t = static_cast<double>(step) * T;
     const auto r = reference.at(t);
     if (config.mode == Mode::kSampled) {
-      // Every channel is sampled with the commands held over the period that ends at t,
-      // before any controller replaces its own.
+      // Every channel is sampled with the commands held over the period that just ended,
+      // before any controller computes its new one.
       for (int c = 0; c < nc; ++c) samples[c] = plant.sample(c, t, plant_state(y), u);
       for (int c = 0; c < nc; ++c) {
         const ChannelSample& cs = samples[c];
-        auto* ctl = controllers[c];
-        const Measurement<double> m{cs.y, ctl->needs_rate() ? cs.y_dot : NAN, cs.e3};
-        u[c] = ctl->update(r, m, T);
-        if (ctl->faults()) {
-          return stop(t,
-                      "controller " + std::to_string(c) + " fault: " + fault_text(ctl->faults()));
-        }
+        const Measurement<double> m{cs.y, needs_rate[c] ? cs.y_dot : NAN, cs.e3};
+        const AnyController::Update up = controllers[c]->update_sample(r, m, T);
+        if (up.faults)
+          return stop(t, "controller " + std::to_string(c) + " fault: " + fault_text(up.faults));
+        u[c] = up.u;
+        e3_hat[c] = up.e3_hat;
       }
-      for (int c = 0; c < nc; ++c) {
-        sink(c, make_row(t, r, samples[c], controllers[c]->params().c1, u[c],
-                         controllers[c]->state().e3_hat));
-      }
-      for (int s = 0; s < config.substeps; ++s) {
-        rk4_step(plant_rhs, t + s * h, h, y, k, tmp);
-      }
+      for (int c = 0; c < nc; ++c) sink(c, make_row(t, r, samples[c], c1[c], u[c], e3_hat[c]));
+      for (int s = 0; s < config.substeps; ++s) plant.step(t + s * h, h, y, u);
     } else {
       continuous_commands(t, y, &evals);
       for (int c = 0; c < nc; ++c) {
@@ -178,14 +188,27 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
     }
     status.samples = step + 1;
     status.stop_time = t;
-    if (const std::string why = check_state(y, config.state_bound); !why.empty()) {
-      return stop(t + T, why);
-    }
-    if (progress && (step + 1) % progress_every == 0) {
-      progress(static_cast<double>(step + 1) / static_cast<double>(n));
+    if (!state_ok(y, config.state_bound)) return stop(t + T, check_state(y, config.state_bound));
+    if (--until_progress == 0) {
+      until_progress = progress_every;
+      if (progress) progress(static_cast<double>(step + 1) / static_cast<double>(n));
     }
   }
   return status;
+}
+
+}  // namespace
+
+long sample_count(const SimConfig& config) {
+  return std::lround(config.duration / config.sample_time);
+}
+
+SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
+                   const std::vector<AnyController*>& controllers, const SimConfig& config,
+                   const TraceSink& sink, const std::function<void(double)>& progress) {
+  if (auto* paper = dynamic_cast<PaperPlant*>(&plant))
+    return simulate_on(*paper, reference, controllers, config, sink, progress);
+  return simulate_on(plant, reference, controllers, config, sink, progress);
 }
 
 }  // namespace adrcsm::sim

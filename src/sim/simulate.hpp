@@ -33,6 +33,9 @@ struct SimConfig {
   int substeps = 1;           ///< RK4 steps of the plant per period
   Mode mode = Mode::kSampled;
   double state_bound = 1e8;  ///< |x_i| above this stops the run as diverged
+  /// Record the true e3 in the trace. Off, the e3 column is NaN unless an observer reads
+  /// the model's e3, and the plant skips computing it (sweeps, benchmarks).
+  bool record_e3 = true;
 };
 
 /// Samples of a run: N = round(duration / sample_time).

@@ -563,6 +563,7 @@ class Spy final : public AnyController {
   void reset() override { inner_->reset(); }
   double law(double s) const override { return inner_->law(s); }
   bool needs_rate() const override { return inner_->needs_rate(); }
+  bool reads_model_e3() const override { return inner_->reads_model_e3(); }
   std::size_t observer_states() const override { return inner_->observer_states(); }
   void get_observer_state(std::span<double> out) const override { inner_->get_observer_state(out); }
   void set_observer_state(std::span<const double> in) override { inner_->set_observer_state(in); }
