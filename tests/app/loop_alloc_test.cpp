@@ -8,22 +8,13 @@
 #include <cstdlib>
 #include <new>
 
+#include "alloc_counter.hpp"
 #include "sim/any_controller.hpp"
 #include "sim/paper_plants.hpp"
 #include "sim/reference.hpp"
 #include "sim/simulate.hpp"
 
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using adrcsm_test::g_allocations;
 
 namespace adrcsm::sim {
 namespace {

@@ -10,19 +10,9 @@
 #include <new>
 #include <vector>
 
-// Counts every heap allocation of this test binary. GCC cannot see that this operator new
-// and operator delete are a malloc/free pair.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "alloc_counter.hpp"
+
+using adrcsm_test::g_allocations;
 
 namespace adrcsm {
 namespace {
