@@ -45,26 +45,12 @@ echo "== adrcsm_loop_bench"
   --benchmark_out="$results/loop.json" --benchmark_out_format=json | tee "$results/loop.txt"
 
 echo "== $results/bench.md"
-"$python" - "$build" "$results" "$load_before" <<'PY'
+PYTHONPATH="$here" "$python" - "$build" "$results" "$load_before" <<'PY'
 import json, os, platform, re, shlex, statistics, subprocess, sys
 
 build, results, load_before = sys.argv[1], sys.argv[2], sys.argv[3]
 
-def cpu_model():
-    """model name, with family/model/stepping (the hypervisor may hide the full name)."""
-    info = {}
-    with open("/proc/cpuinfo") as f:
-        for line in f:
-            if ":" in line:
-                k, v = line.split(":", 1)
-                info.setdefault(k.strip(), v.strip())
-            elif not line.strip() and info:
-                break
-    name = info.get("model name", platform.processor() or "unknown")
-    extra = [f"family {info[k2]}" if k2 == "cpu family" else f"{k2} {info[k2]}"
-             for k2 in ("cpu family", "model", "stepping") if k2 in info]
-    virt = " under a hypervisor" if "hypervisor" in info.get("flags", "").split() else ""
-    return f"{name} ({', '.join(extra)}){virt}"
+from machine import cpu_model  # bench/machine.py
 
 def cache_value(key):
     with open(os.path.join(build, "CMakeCache.txt")) as f:

@@ -86,7 +86,7 @@ for p in $peers; do
 done
 
 # --- table and agreement check --------------------------------------------------------------
-"$python" - "$results" "$tolerance" adrcsm $peers <<'PY'
+PYTHONPATH="$here/.." "$python" - "$results" "$tolerance" adrcsm $peers <<'PY'
 import os, platform, sys
 
 results, tol, names = sys.argv[1], float(sys.argv[2]), sys.argv[3:]
@@ -103,21 +103,7 @@ def read(name):
     except KeyError:
         sys.exit(f"peers/run.sh: {name} did not print final_e1 and seconds_per_sample")
 
-def cpu_model():
-    """model name, with family/model/stepping (the hypervisor may hide the full name)."""
-    info = {}
-    with open("/proc/cpuinfo") as f:
-        for line in f:
-            if ":" in line:
-                k, v = line.split(":", 1)
-                info.setdefault(k.strip(), v.strip())
-            elif not line.strip() and info:
-                break
-    name = info.get("model name", platform.processor() or "unknown")
-    extra = [f"family {info[k2]}" if k2 == "cpu family" else f"{k2} {info[k2]}"
-             for k2 in ("cpu family", "model", "stepping") if k2 in info]
-    virt = " under a hypervisor" if "hypervisor" in info.get("flags", "").split() else ""
-    return f"{name} ({', '.join(extra)}){virt}"
+from machine import cpu_model  # bench/machine.py
 
 data = {n: read(n) for n in names}
 ref_e1, ref_t, _ = data["adrcsm"]
