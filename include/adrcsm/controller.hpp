@@ -102,39 +102,28 @@ class SlidingModeController {
   /// The command for this instant; changes nothing. Continuous-time simulation calls it
   /// with the observer state set by set_state(); sampled use goes through update().
   Evaluation evaluate(const Reference<T>& r, const Measurement<T>& m) const noexcept {
-    Evaluation ev;
-    if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot)) {
-      ev.fault = kFaultReference;
+    auto fault = [](unsigned f) {
+      Evaluation ev{};
+      ev.fault = f;
       return ev;
-    }
-    if (!std::isfinite(m.y)) {
-      ev.fault = kFaultMeasurement;
-      return ev;
-    }
+    };
+    if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot))
+      return fault(kFaultReference);
+    if (!std::isfinite(m.y)) return fault(kFaultMeasurement);
     T y_dot = m.y_dot;
     if constexpr (Obs::kEstimatesRate) {
       y_dot = obs_.rate_estimate();
     } else if (!std::isfinite(y_dot)) {
-      ev.fault = kFaultMeasurement;
-      return ev;
+      return fault(kFaultMeasurement);
     }
-    ObserverSignals<T>& sig = ev.signals;
-    sig.y = m.y;
-    sig.e2 = r.xd_dot - y_dot;
-    sig.xd_ddot = r.xd_ddot;
-    sig.b0 = p_.b0;
-    sig.e3_model = m.e3_model;
-
+    const ObserverSignals<T> sig{m.y, r.xd_dot - y_dot, r.xd_ddot, p_.b0, m.e3_model};
     const T e1 = r.xd - m.y;
     const T s = SlidingSurface<T>{p_.c1}(e1, sig.e2);
     const T e3_hat = obs_.estimate(sig);
     const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - law_(s)) / p_.b0;
-    if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) {
-      ev.fault = kFaultEstimate;
-      return ev;
-    }
-    ev.state = {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)};
-    return ev;
+    if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
+    return {
+        sig, {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};
   }
 
   /// One sample: compute the command from the reference and measurement of this
