@@ -152,21 +152,26 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
   stepper.initialize(x, 0.0, 1e-6);
   const bool positive = s0 > 0;
   auto crossed = [&](double v) { return v == 0.0 || (v > 0) != positive; };
+  const double first_time_left = std::abs(s0) / std::abs(f(s0));
+  if (!std::isfinite(first_time_left)) return std::nullopt;  // s' overflows at s0
   while (stepper.current_time() < t_max) {
     const auto [t0, t1] = stepper.do_step(system);
     const double s = stepper.current_state()[0];
+    if (!std::isfinite(s)) return std::nullopt;
     if (crossed(s)) {
       double lo = t0, hi = t1;
       State mid;
-      while (hi - lo > 1e-15 * std::max(1.0, hi)) {
+      while (hi - lo > 1e-15 * hi) {
         const double tm = 0.5 * (lo + hi);
         stepper.calc_state(tm, mid);
         (crossed(mid[0]) ? hi : lo) = tm;
       }
       return hi;
     }
+    // Finite-time laws: |s| / |s'| -> 0 as s -> 0. Asymptotic ones keep it near 1/slope,
+    // so it must also have shrunk far below its value at s0.
     const double time_left = std::abs(s) / std::abs(f(s));
-    if (time_left < 1e-13) return t1 + time_left;
+    if (time_left < 1e-12 * t1 && time_left < 1e-6 * first_time_left) return t1 + time_left;
   }
   return std::nullopt;
 }
@@ -196,6 +201,10 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     std::vector<double> col(n);
     for (long k = 0; k < n; ++k) {
       const double t = static_cast<double>(k) * spec.sample_time;
+      if (k == 0) {
+        col[k] = spec.s0;
+        continue;
+      }
       if (numeric && t >= *numeric) {
         col[k] = 0.0;
         continue;
@@ -239,7 +248,8 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
   {
     report::AtomicFile f(opt.out_dir / "summary.md");
     auto& o = f.stream();
-    o << "# " << sc.name << "\n\n" << sc.description << "\n\n";
+    o << "# " << sc.name << "\n\n";
+    if (!sc.description.empty()) o << sc.description << "\n\n";
     o << "| law | type | closed form [s] | numeric (Odeint dopri5) [s] |\n|---|---|---|---|\n";
     for (const auto& r : out.reaching) {
       const std::string a = r.kind == ReachKind::kFinite       ? fmt::format("{:.9f}", r.analytic)

@@ -70,6 +70,7 @@ Axis parse_grid(const std::string& spec) {
     axis.values.push_back(n == 1 ? start
                                  : start + (stop - start) * static_cast<double>(i) /
                                                static_cast<double>(n - 1));
+  axis.values.back() = stop;  // exactly the given end point, whatever the rounding
   return axis;
 }
 

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -13,11 +14,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The shortest text that reads back as v: 0.9000000000000001 is not shown as 0.9.
 std::string number_text(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -439,6 +440,10 @@ void read_reaching(Reader& r, Scenario& sc) {
   spec.s0 = r.number("s0", std::nullopt, Domain::kFinite);
   spec.duration = r.number("duration", std::nullopt, Domain::kPositive);
   spec.sample_time = r.number("sample_time", 1e-3, Domain::kPositive);
+  if (const double samples = spec.duration / spec.sample_time; samples > kMaxReachingSamples)
+    r.fail(r.raw().get("sample_time"), "sample_time",
+           "duration / sample_time = " + number_text(samples) + " samples exceeds the limit " +
+               number_text(kMaxReachingSamples) + " of a [reaching] scenario");
   const toml::node* laws = r.find("laws");
   const toml::array* arr = laws ? laws->as_array() : nullptr;
   if (!arr || arr->empty())
@@ -634,10 +639,12 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
       sc.controllers.push_back(std::move(c));
     }
   }
+  // Default steady window: the last 2 s, or the whole run when it is shorter.
+  sc.metrics.steady_window = std::min(2.0, sc.simulation.duration);
   if (const toml::table* m = r.table("metrics", false)) {
     Reader mr(*m, "metrics", path);
     auto& mc = sc.metrics;
-    mc.steady_window = mr.number("steady_window", 2.0, Domain::kPositive);
+    mc.steady_window = mr.number("steady_window", mc.steady_window, Domain::kPositive);
     mc.reaching_tolerance = mr.number("reaching_tolerance", 1e-2, Domain::kPositive);
     if (mr.has("window")) {
       const auto w = mr.numbers("window", 2, Domain::kNonNegative);
@@ -645,6 +652,17 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
         mr.fail(m->get("window"), "window", "expected [start, end] with end > start");
       mc.window_start = w[0];
       mc.window_end = w[1];
+      const double last =
+          static_cast<double>(sim::sample_count(sc.simulation) - 1) * sc.simulation.sample_time;
+      if (w[0] > last)
+        mr.fail(m->get("window"), "window",
+                "starts at " + number_text(w[0]) + " s, after the last sample at " +
+                    number_text(last) + " s: no sample would be measured");
+      if (mc.steady_window > std::min(w[1], sc.simulation.duration) - w[0])
+        mr.fail(m->get("steady_window"), "steady_window",
+                number_text(mc.steady_window) + " is longer than the metrics window [" +
+                    number_text(w[0]) + ", " + number_text(std::min(w[1], sc.simulation.duration)) +
+                    "]");
     }
     if (mc.steady_window > sc.simulation.duration)
       mr.fail(m->get("steady_window"), "steady_window",

@@ -26,6 +26,8 @@ namespace adrcsm::scenario {
 
 /// Largest number of samples one run may have (duration / sample_time).
 inline constexpr double kMaxSamples = 1e9;
+/// Largest number of written samples of a [reaching] scenario (they are held in memory).
+inline constexpr double kMaxReachingSamples = 1e7;
 
 struct ScenarioError : std::runtime_error {
   using std::runtime_error::runtime_error;

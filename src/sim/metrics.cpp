@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace adrcsm::sim {
 
@@ -34,7 +35,13 @@ void MetricsAccumulator::add(double t, double e1, double s, double u) {
 
 Metrics MetricsAccumulator::finish() const {
   Metrics m = m_;
-  if (m.samples == 0) return m;
+  if (m.samples == 0) {
+    // No sample in the window: nothing is defined.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.steady_error = m.convergence_time = m.iau = m.tv_u = m.e_ave = m.e_max = m.ise = m.itae =
+        m.reaching_time = nan;
+    return m;
+  }
   m.e_ave = sum_e1_ / static_cast<double>(m.samples);
   m.steady_error = steady_max_;
   // The last sample with |e1| > steady_error is the last suffix maximum above it; the

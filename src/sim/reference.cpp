@@ -50,6 +50,15 @@ Reference<double> ExpressionReference::at(double t) const {
   constexpr double h = 1e-4;
   const Impl& m = *impl_;
   const double x = m.eval(m.xd, t);
+  if (t < h && !(m.has_dot && m.has_ddot)) {
+    // Near t = 0 a reference may be undefined for t < 0 (sqrt(t)): one-sided differences.
+    // Second-order accurate forward differences, O(h^2) like the central ones.
+    const double x1 = m.eval(m.xd, t + h), x2 = m.eval(m.xd, t + 2 * h),
+                 x3 = m.eval(m.xd, t + 3 * h);
+    Reference<double> r{x, m.has_dot ? m.eval(m.xd_dot, t) : (-3 * x + 4 * x1 - x2) / (2 * h), 0.0};
+    r.xd_ddot = m.has_ddot ? m.eval(m.xd_ddot, t) : (2 * x - 5 * x1 + 4 * x2 - x3) / (h * h);
+    return r;
+  }
   Reference<double> r{x, 0.0, 0.0};
   if (m.has_dot) {
     r.xd_dot = m.eval(m.xd_dot, t);

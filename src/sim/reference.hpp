@@ -37,7 +37,8 @@ class SineReference final : public ReferenceSignal {
 };
 
 /// xd, xd' and xd'' as muParser expressions in t. A derivative left empty is computed
-/// from xd by a central difference with step 1e-4 s (error O(1e-8) times xd''').
+/// from xd by a central difference with step 1e-4 s (error O(1e-8) times xd'''), one-sided
+/// for t < 1e-4 s so that a reference defined only for t >= 0 (sqrt(t)) works.
 class ExpressionReference final : public ReferenceSignal {
  public:
   /// Throws ExpressionError (paper_plants.hpp) naming "xd", "xd_dot" or "xd_ddot".

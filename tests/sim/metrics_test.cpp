@@ -151,8 +151,10 @@ TEST(Metrics, EmptyWindowGivesNoSamples) {
   const Metrics m = run(
       c, 0.1, 50, [](double) { return 1.0; }, zero, [](double) { return 1.0; });
   EXPECT_EQ(m.samples, 0);
-  EXPECT_EQ(m.iau, 0.0);
-  EXPECT_EQ(m.e_max, 0.0);
+  // Nothing is defined over no samples: every metric is NaN (null in metrics.json).
+  for (double v : {m.steady_error, m.convergence_time, m.iau, m.tv_u, m.e_ave, m.e_max, m.ise,
+                   m.itae, m.reaching_time})
+    EXPECT_TRUE(std::isnan(v));
 }
 
 // Brute force: the steady error as the max over the last `window` samples, and the first

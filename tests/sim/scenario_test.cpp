@@ -267,10 +267,8 @@ TEST(ScenarioSampleTime, MoreThanTheSampleLimitIsRejected) {
   const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "sample_time"),
                                           "simulation.sample_time");
   EXPECT_NE(msg.find("exceeds the limit"), std::string::npos) << msg;
-  std::ostringstream limit;
-  limit.precision(10);
-  limit << kMaxSamples;
-  EXPECT_NE(msg.find(limit.str()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("exceeds the limit 1e+09"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2e+09 samples"), std::string::npos) << msg;
 }
 
 TEST(ScenarioSampleTime, ExactlyTheSampleLimitIsAccepted) {
@@ -664,7 +662,8 @@ TEST(ScenarioValid, DefaultsAreApplied) {
   EXPECT_EQ(reso.omega0, 10.0);
   EXPECT_EQ(reso.e3_hat0, 0.0);
   EXPECT_EQ(reso.method, Discretization::kForwardEuler);
-  EXPECT_EQ(sc.metrics.steady_window, 2.0);
+  // The last 2 s, or the whole run when it is shorter (kGood runs 1 s).
+  EXPECT_EQ(sc.metrics.steady_window, 1.0);
   EXPECT_EQ(sc.metrics.window_start, 0.0);
   EXPECT_EQ(sc.metrics.window_end, kInf);
   EXPECT_FALSE(sc.reaching);
