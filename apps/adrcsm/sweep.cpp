@@ -174,6 +174,11 @@ int sweep(const SweepOptions& opt) {
     std::fprintf(stderr, "sweep: %ld runs exceed the limit of 10000000\n", total);
     return 2;
   }
+  if (opt.trace_run >= total) {
+    std::fprintf(stderr, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt.trace_run,
+                 total - 1);
+    return 2;
+  }
   std::vector<std::string> columns;
   for (const auto& a : axes) columns.push_back(a.key);
   for (const auto& v : varies) columns.push_back(v.key);
@@ -248,13 +253,8 @@ int sweep(const SweepOptions& opt) {
   }
 
   if (opt.trace_run >= 0) {
-    if (opt.trace_run >= total) {
-      std::fprintf(stderr, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt.trace_run,
-                   total - 1);
-      return 2;
-    }
     const auto dir = opt.out_dir / ("run-" + std::to_string(opt.trace_run));
-    run_scenario(scenarios[opt.trace_run], {dir, opt.figures, opt.quiet, 1});
+    ok = run_scenario(scenarios[opt.trace_run], {dir, opt.figures, opt.quiet, 1}).ok && ok;
   }
 
   if (opt.figures && !columns.empty() && columns.size() <= 2 && opt.samples == 0) {

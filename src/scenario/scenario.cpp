@@ -614,6 +614,22 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
     read_plant(pr, sc);
   }
   const int channels = sc.plant.model == "joint-pair" ? 2 : 1;
+  if (sc.plant.model == "joint-pair") {
+    // The joint pair's smoothed friction is stiff: its RK4 step has a stability limit.
+    const double step = sc.simulation.sample_time / sc.simulation.substeps;
+    const double limit = sim::JointPair(sc.plant.joint_pair).rk4_step_limit();
+    if (step > limit) {
+      const toml::table& sim_table = *root.get_as<toml::table>("simulation");
+      const toml::node* n = sim_table.get("substeps");
+      Reader(sim_table, "simulation", path)
+          .fail(
+              n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
+              "the RK4 step sample_time / substeps = " + number_text(step) +
+                  " s exceeds the joint pair's stable step " + number_text(limit) +
+                  " s (set by friction_smoothing_*); use substeps >= " +
+                  std::to_string(static_cast<long>(std::ceil(sc.simulation.sample_time / limit))));
+    }
+  }
   {
     Reader rr(*r.table("reference", true), "reference", path);
     read_reference(rr, sc.reference);

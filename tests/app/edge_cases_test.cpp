@@ -152,4 +152,34 @@ TEST_F(Edge, ExpressionReferenceDefinedOnlyForPositiveTimeRuns) {
   EXPECT_EQ(s.code, 0) << s.err;
 }
 
+TEST_F(Edge, JointPairStepAboveItsStabilityLimitIsRejected) {
+  const std::string f = write("j.toml", R"(name = "j"
+[simulation]
+duration = 1.0
+sample_time = 0.001
+substeps = 1
+[plant]
+model = "joint-pair"
+friction_smoothing_4 = 0.0005
+[reference]
+signal = "sine"
+[[controller]]
+name = "BRL"
+c1 = 10.0
+law = { type = "brl", epsilon = 30.0, a = 0.5 }
+)");
+  const Result r = run("check " + f);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(f + ":5: simulation.substeps: the RK4 step sample_time / substeps = 0.001 s "
+                           "exceeds the joint pair's stable step"),
+            std::string::npos)
+      << r.err;
+  // The suggested substeps is enough.
+  const auto pos = r.err.find("use substeps >= ");
+  ASSERT_NE(pos, std::string::npos);
+  const long n = std::strtol(r.err.c_str() + pos + 16, nullptr, 10);
+  EXPECT_EQ(run("check " + f + " --set simulation.substeps=" + std::to_string(n)).code, 0);
+  EXPECT_EQ(run("check " + f + " --set simulation.substeps=" + std::to_string(n - 1)).code, 2);
+}
+
 }  // namespace
