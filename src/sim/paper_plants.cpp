@@ -14,65 +14,6 @@ void TwoStatePlant::derivative(double t, std::span<const double> x, std::span<co
   dx[1] = h(x[0], x[1], t) + b_ * u[0];
 }
 
-ChannelSample TwoStatePlant::sample(int, double t, std::span<const double> x,
-                                    std::span<const double> u_prev) {
-  ChannelSample out;
-  out.x1 = out.y = x[0];
-  out.x2 = x[1];
-  const double gv = g(x[0], x[1], t);
-  g_memo_ = {t, x[0], x[1], gv};
-  out.x1_dot = out.y_dot = x[1] + gv;
-  if (disturbance_wanted()) out.e3 = -(g_dot(x[0], x[1], u_prev[0], t) + h(x[0], x[1], t));
-  return out;
-}
-
-// RK4 of x1' = x2 + g, x2' = h + b u on a plant of final type P, so that g and h are
-// called without virtual dispatch. The first stage reuses g of the last sample when the
-// step starts at the sampled state.
-template <class P>
-void rk4_two_state(const P& p, double t, double h, std::span<double> x, double bu) {
-  auto f = [&](double tt, double x1, double x2, double& d1, double& d2) {
-    d1 = x2 + p.P::g(x1, x2, tt);
-    d2 = p.P::h(x1, x2, tt) + bu;
-  };
-  double a1, a2, b1, b2, c1, c2, e1, e2;
-  const auto& memo = p.g_memo_;
-  if (memo.t == t && memo.x1 == x[0] && memo.x2 == x[1]) {
-    a1 = x[1] + memo.g;
-    a2 = p.P::h(x[0], x[1], t) + bu;
-  } else {
-    f(t, x[0], x[1], a1, a2);
-  }
-  f(t + 0.5 * h, x[0] + 0.5 * h * a1, x[1] + 0.5 * h * a2, b1, b2);
-  f(t + 0.5 * h, x[0] + 0.5 * h * b1, x[1] + 0.5 * h * b2, c1, c2);
-  f(t + h, x[0] + h * c1, x[1] + h * c2, e1, e2);
-  x[0] += h / 6.0 * (a1 + 2.0 * b1 + 2.0 * c1 + e1);
-  x[1] += h / 6.0 * (a2 + 2.0 * b2 + 2.0 * c2 + e2);
-}
-
-void PaperPlant::step(double t, double h, std::span<double> x, std::span<const double> u) const {
-  rk4_two_state(*this, t, h, x, b() * u[0]);
-}
-
-void ExpressionPlant::step(double t, double h, std::span<double> x,
-                           std::span<const double> u) const {
-  rk4_two_state(*this, t, h, x, b() * u[0]);
-}
-
-double PaperPlant::g(double x1, double, double) const {
-  return kind_ == PaperPlantKind::kUnmatched ? std::sin(x1) : 0.0;
-}
-
-double PaperPlant::h(double x1, double x2, double) const {
-  if (kind_ == PaperPlantKind::kNominal) return std::sin(x1) + x2;
-  return 10.0 * std::sin(0.5 * x1) + std::cos(x2);
-}
-
-double PaperPlant::g_dot(double x1, double x2, double, double) const {
-  // g = sin(x1): g' = cos(x1) x1' = cos(x1) (x2 + sin(x1)).
-  return kind_ == PaperPlantKind::kUnmatched ? std::cos(x1) * (x2 + std::sin(x1)) : 0.0;
-}
-
 // ---------------------------------------------------------------------------------------
 struct ExpressionPlant::Impl {
   mutable double x1 = 0, x2 = 0, u = 0, t = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
@@ -22,27 +23,64 @@ class TwoStatePlant : public Plant {
   std::vector<double> initial_state() const override { return {x0_[0], x0_[1]}; }
   void derivative(double t, std::span<const double> x, std::span<const double> u,
                   std::span<double> dx) const override;
-  ChannelSample sample(int channel, double t, std::span<const double> x,
-                       std::span<const double> u_prev) override;
+  ChannelSample sample(int, double t, std::span<const double> x,
+                       std::span<const double> u_prev) override {
+    return sample_as(*this, t, x, u_prev);
+  }
+  void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
+    step_as(*this, t, h, x, u);
+  }
   double b() const { return b_; }
 
   virtual double g(double x1, double x2, double t) const = 0;
-
- protected:
-  // g at the last sampled state: the next RK4 step starts there and reuses it.
-  struct GMemo {
-    double t = std::numeric_limits<double>::quiet_NaN(), x1 = 0.0, x2 = 0.0, g = 0.0;
-  };
-  mutable GMemo g_memo_;
-  template <class P>
-  friend void rk4_two_state(const P& p, double t, double h, std::span<double> x, double bu);
-
- public:
   virtual double h(double x1, double x2, double t) const = 0;
   /// g' along the trajectory with input u; NaN where the plant does not know it.
   virtual double g_dot(double x1, double x2, double u, double t) const = 0;
 
+ protected:
+  // sample() and step() written once for any plant type P: a final P calls its g, h and
+  // g' without virtual dispatch (P is final), so the simulator's loop can inline them.
+  template <class P>
+  ChannelSample sample_as(const P& p, double t, std::span<const double> x,
+                          std::span<const double> u_prev) const {
+    ChannelSample out;
+    out.x1 = out.y = x[0];
+    out.x2 = x[1];
+    const double gv = p.g(x[0], x[1], t);
+    memo_ = {t, x[0], x[1], gv};
+    out.x1_dot = out.y_dot = x[1] + gv;
+    if (disturbance_wanted()) out.e3 = -(p.g_dot(x[0], x[1], u_prev[0], t) + p.h(x[0], x[1], t));
+    return out;
+  }
+  // Classic RK4 with u held; the first stage reuses g of the last sample when the step
+  // starts at the sampled state.
+  template <class P>
+  void step_as(const P& p, double t, double h, std::span<double> x,
+               std::span<const double> u) const {
+    const double bu = b_ * u[0];
+    auto f = [&](double tt, double x1, double x2, double& d1, double& d2) {
+      d1 = x2 + p.g(x1, x2, tt);
+      d2 = p.h(x1, x2, tt) + bu;
+    };
+    double a1, a2, b1, b2, c1, c2, e1, e2;
+    if (memo_.t == t && memo_.x1 == x[0] && memo_.x2 == x[1]) {
+      a1 = x[1] + memo_.g;
+      a2 = p.h(x[0], x[1], t) + bu;
+    } else {
+      f(t, x[0], x[1], a1, a2);
+    }
+    f(t + 0.5 * h, x[0] + 0.5 * h * a1, x[1] + 0.5 * h * a2, b1, b2);
+    f(t + 0.5 * h, x[0] + 0.5 * h * b1, x[1] + 0.5 * h * b2, c1, c2);
+    f(t + h, x[0] + h * c1, x[1] + h * c2, e1, e2);
+    x[0] += h / 6.0 * (a1 + 2.0 * b1 + 2.0 * c1 + e1);
+    x[1] += h / 6.0 * (a2 + 2.0 * b2 + 2.0 * c2 + e2);
+  }
+
  private:
+  struct GMemo {
+    double t = std::numeric_limits<double>::quiet_NaN(), x1 = 0.0, x2 = 0.0, g = 0.0;
+  };
+  mutable GMemo memo_;
   double b_;
   std::array<double, 2> x0_;
 };
@@ -57,10 +95,24 @@ class PaperPlant final : public TwoStatePlant {
  public:
   PaperPlant(PaperPlantKind kind, double b, std::array<double, 2> x0)
       : TwoStatePlant(b, x0), kind_(kind) {}
-  double g(double x1, double x2, double t) const override;
-  double h(double x1, double x2, double t) const override;
-  double g_dot(double x1, double x2, double u, double t) const override;
-  void step(double t, double h, std::span<double> x, std::span<const double> u) const override;
+  double g(double x1, double, double) const override {
+    return kind_ == PaperPlantKind::kUnmatched ? std::sin(x1) : 0.0;
+  }
+  double h(double x1, double x2, double) const override {
+    if (kind_ == PaperPlantKind::kNominal) return std::sin(x1) + x2;
+    return 10.0 * std::sin(0.5 * x1) + std::cos(x2);
+  }
+  /// g = sin(x1): g' = cos(x1) x1' = cos(x1) (x2 + sin(x1)).
+  double g_dot(double x1, double x2, double, double) const override {
+    return kind_ == PaperPlantKind::kUnmatched ? std::cos(x1) * (x2 + std::sin(x1)) : 0.0;
+  }
+  ChannelSample sample(int, double t, std::span<const double> x,
+                       std::span<const double> u_prev) override {
+    return sample_as(*this, t, x, u_prev);
+  }
+  void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
+    step_as(*this, t, h, x, u);
+  }
 
  private:
   PaperPlantKind kind_;
@@ -85,7 +137,13 @@ class ExpressionPlant final : public TwoStatePlant {
   double g(double x1, double x2, double t) const override;
   double h(double x1, double x2, double t) const override;
   double g_dot(double x1, double x2, double u, double t) const override;
-  void step(double t, double h, std::span<double> x, std::span<const double> u) const override;
+  ChannelSample sample(int, double t, std::span<const double> x,
+                       std::span<const double> u_prev) override {
+    return sample_as(*this, t, x, u_prev);
+  }
+  void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
+    step_as(*this, t, h, x, u);
+  }
 
  private:
   struct Impl;

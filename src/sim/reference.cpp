@@ -8,13 +8,6 @@
 
 namespace adrcsm::sim {
 
-Reference<double> SineReference::at(double t) const {
-  const double phi = omega_ * t + phase_;
-  const double s = std::sin(phi);
-  return {offset_ + amplitude_ * s, amplitude_ * omega_ * std::cos(phi),
-          -amplitude_ * omega_ * omega_ * s};
-}
-
 struct ExpressionReference::Impl {
   mutable double t = 0.0;
   mu::Parser xd, xd_dot, xd_ddot;

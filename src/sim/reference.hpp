@@ -1,6 +1,7 @@
 // adrcsm simulator: reference signals xd(t) with xd' and xd''.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -30,7 +31,12 @@ class SineReference final : public ReferenceSignal {
  public:
   SineReference(double amplitude, double omega, double phase, double offset)
       : amplitude_(amplitude), omega_(omega), phase_(phase), offset_(offset) {}
-  Reference<double> at(double t) const override;
+  Reference<double> at(double t) const override {
+    const double phi = omega_ * t + phase_;
+    const double s = std::sin(phi);
+    return {offset_ + amplitude_ * s, amplitude_ * omega_ * std::cos(phi),
+            -amplitude_ * omega_ * omega_ * s};
+  }
 
  private:
   double amplitude_, omega_, phase_, offset_;

@@ -69,12 +69,13 @@ void rk4_step(F&& f, double t, double h, std::vector<double>& y, std::vector<dou
     y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
 }
 
-// The loop, for any plant type P: instantiated for Plant (virtual calls) and for the
-// paper's final PaperPlant, whose sample() and step() then inline into the loop.
-template <class P>
-SimStatus simulate_on(P& plant, const ReferenceSignal& reference,
-                      const std::vector<AnyController*>& controllers, const SimConfig& config,
-                      const TraceSink& sink, const std::function<void(double)>& progress) {
+// The loop, for any plant type P and reference type R: instantiated for the interfaces
+// (virtual calls) and for the final PaperPlant and SineReference, whose sample(), step()
+// and at() then inline into the loop.
+template <class P, class R>
+SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyController*>& controllers,
+                      const SimConfig& config, const TraceSink& sink,
+                      const std::function<void(double)>& progress) {
   const int nc = plant.channels();
   const std::size_t nx = plant.state_size();
   const long n = sample_count(config);
@@ -206,9 +207,13 @@ long sample_count(const SimConfig& config) {
 SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
                    const std::vector<AnyController*>& controllers, const SimConfig& config,
                    const TraceSink& sink, const std::function<void(double)>& progress) {
-  if (auto* paper = dynamic_cast<PaperPlant*>(&plant))
-    return simulate_on(*paper, reference, controllers, config, sink, progress);
-  return simulate_on(plant, reference, controllers, config, sink, progress);
+  auto with_plant = [&](const auto& ref) {
+    if (auto* paper = dynamic_cast<PaperPlant*>(&plant))
+      return simulate_on(*paper, ref, controllers, config, sink, progress);
+    return simulate_on(plant, ref, controllers, config, sink, progress);
+  };
+  if (const auto* sine = dynamic_cast<const SineReference*>(&reference)) return with_plant(*sine);
+  return with_plant(reference);
 }
 
 }  // namespace adrcsm::sim
