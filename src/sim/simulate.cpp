@@ -1,6 +1,7 @@
 #include "simulate.hpp"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "paper_plants.hpp"
@@ -108,6 +109,13 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
   };
 
   auto plant_state = [&](std::span<const double> v) { return v.subspan(0, nx); };
+  // Continuous mode: the first controller fault at an RK4 stage (the step is then void).
+  struct StageFault {
+    int channel;
+    unsigned fault;
+    double t;
+  };
+  std::optional<StageFault> stage_fault;
   // Continuous mode: the controllers' commands at (t, v), observers set from v.
   auto continuous_commands = [&](double t, std::span<const double> v,
                                  std::vector<AnyController::Evaluation>* evals) {
@@ -120,6 +128,7 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
       const ChannelSample cs = plant.sample(c, t, plant_state(v), u_prev_stage);
       const auto ev = ctl->evaluate(r, {cs.x1, cs.x1_dot, cs.e3});
       u_stage[c] = ev.fault ? u_prev_stage[c] : ev.state.u;
+      if (ev.fault && !stage_fault) stage_fault = {c, ev.fault, t};
       if (evals) (*evals)[c] = ev;
     }
   };
@@ -185,6 +194,11 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
       }
       for (int s = 0; s < config.substeps; ++s) {
         rk4_step(continuous_rhs, t + s * h, h, y, k, tmp);
+        if (stage_fault) {
+          return stop(stage_fault->t,
+                      "controller " + std::to_string(stage_fault->channel) +
+                          " fault at an RK4 stage: " + fault_text(stage_fault->fault));
+        }
       }
     }
     status.samples = step + 1;

@@ -573,9 +573,13 @@ class Spy final : public AnyController {
     inner_->observer_rates(sig, u, out);
   }
   Evaluation evaluate(const Reference<double>& r, const Measurement<double>& m) override {
-    return inner_->evaluate(r, m);
+    Evaluation ev = inner_->evaluate(r, m);
+    if (evaluate_calls++ == fault_at_evaluate) ev.fault = kFaultEstimate;
+    return ev;
   }
   std::vector<Measurement<double>> seen;
+  long fault_at_evaluate = -1;  ///< evaluate() call that reports a fault, -1: none
+  long evaluate_calls = 0;
 
  private:
   std::unique_ptr<AnyController> inner_;
@@ -614,6 +618,29 @@ TEST(SimulateLeso, RateObserversGetTheMeasuredRate) {
   ASSERT_EQ(spy.seen.size(), rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k)
     ASSERT_EQ(spy.seen[k].y_dot, rows[k].x2 + std::sin(rows[k].x1)) << "row " << k;
+}
+
+TEST(SimulateContinuous, AFaultAtAnRk4StageStopsTheRun) {
+  // Continuous mode evaluates the controller at t = 0 (observer start), at each sample and
+  // at each of the 4 RK4 stages: call 1 + 5 k + 2 is the second stage of sample k.
+  PaperPlant plant(PaperPlantKind::kMatched, 1.0, {0.0, 0.0});
+  SineReference ref(1.0, 1.0, 0.0, 0.0);
+  Spy spy(make_controller({.c1 = 10}, BrlParams<double>{.epsilon = 30, .a = 0.5},
+                          ResoParams<double>{.omega0 = 10}));
+  spy.fault_at_evaluate = 1 + 5 * 3 + 2;
+  SimConfig cfg;
+  cfg.duration = 0.1;
+  cfg.sample_time = 1e-3;
+  cfg.mode = Mode::kContinuous;
+  SimStatus st;
+  const auto rows = collect(plant, ref, spy, cfg, &st);
+  EXPECT_FALSE(st.ok);
+  EXPECT_NE(st.message.find("controller 0 fault at an RK4 stage: non-finite disturbance "
+                            "estimate or command"),
+            std::string::npos)
+      << st.message;
+  EXPECT_NE(st.message.find("stopped at t = 0.0035 s"), std::string::npos) << st.message;
+  EXPECT_EQ(rows.size(), 4u);  // samples 0 .. 3 were delivered before the void step
 }
 
 // --- Several channels ----------------------------------------------------------------------
