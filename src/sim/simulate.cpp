@@ -192,6 +192,8 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
         const ChannelSample cs = plant.sample(c, t, plant_state(y), u);
         sink(c, make_row(t, r, cs, controllers[c]->params().c1, u[c], evals[c].state.e3_hat));
       }
+      status.samples = step + 1;  // the row is out; the step may still fail
+      status.stop_time = t;
       for (int s = 0; s < config.substeps; ++s) {
         rk4_step(continuous_rhs, t + s * h, h, y, k, tmp);
         if (stage_fault) {

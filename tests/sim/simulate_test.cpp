@@ -506,7 +506,12 @@ TEST(SimulateDivergence, ControllerFaultStopsAtTheBadSample) {
     SimStatus st;
     const auto rows = collect(plant, ref, *ctl, cfg, &st);
     EXPECT_FALSE(st.ok);
-    EXPECT_EQ(st.message, "stopped at t = 0.5 s: controller 0 fault: non-finite reference")
+    // Continuous mode meets the bad reference first at the last RK4 stage of the step
+    // that ends at t = 0.5; sampled mode at the sample t = 0.5.
+    EXPECT_EQ(st.message, mode == Mode::kSampled
+                              ? "stopped at t = 0.5 s: controller 0 fault: non-finite reference"
+                              : "stopped at t = 0.5 s: controller 0 fault at an RK4 stage: "
+                                "non-finite reference")
         << "mode " << static_cast<int>(mode);
     // Rows up to t = 0.49.
     EXPECT_EQ(static_cast<long>(rows.size()), st.samples);
