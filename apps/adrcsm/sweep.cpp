@@ -183,7 +183,7 @@ int sweep(const SweepOptions& opt) {
   for (const auto& a : axes) columns.push_back(a.key);
   for (const auto& v : varies) columns.push_back(v.key);
   std::vector<std::vector<double>> values(total);
-  std::vector<scenario::Scenario> scenarios(total);
+  std::vector<std::vector<std::string>> override_sets(total);
   for (long i = 0; i < total; ++i) {
     long rest = i / draws;
     std::vector<double> row(axes.size());
@@ -195,24 +195,27 @@ int sweep(const SweepOptions& opt) {
     Stream s = stream_for(opt.seed, i);
     for (const auto& v : varies)
       row.push_back(v.normal ? v.a + v.b * s.normal() : v.a + (v.b - v.a) * s.uniform());
-    std::vector<std::string> sets = opt.sets;
+    override_sets[i] = opt.sets;
     for (std::size_t c = 0; c < columns.size(); ++c)
-      sets.push_back(columns[c] + "=" + value_text(row[c]));
-    try {
-      scenarios[i] = scenario::load(opt.scenario, sets);
-    } catch (const scenario::ScenarioError& e) {
-      std::string which;
-      for (std::size_t c = 0; c < columns.size(); ++c)
-        which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(row[c]);
-      std::fprintf(stderr, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
-      return 2;
-    }
-    if (scenarios[i].reaching) {
-      std::fprintf(stderr, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
-                   opt.scenario.c_str());
-      return 2;
-    }
+      override_sets[i].push_back(columns[c] + "=" + value_text(row[c]));
     values[i] = std::move(row);
+  }
+  // The file is read once; each run validates its own copy with its overrides.
+  std::vector<scenario::Scenario> scenarios;
+  std::size_t failed = 0;
+  try {
+    scenarios = scenario::load_variants(opt.scenario, override_sets, &failed);
+  } catch (const scenario::ScenarioError& e) {
+    std::string which;
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(values[failed][c]);
+    std::fprintf(stderr, "sweep: run %zu (%s): %s\n", failed, which.c_str(), e.what());
+    return 2;
+  }
+  if (scenarios.front().reaching) {
+    std::fprintf(stderr, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
+                 opt.scenario.c_str());
+    return 2;
   }
 
   std::filesystem::create_directories(opt.out_dir);

@@ -552,13 +552,9 @@ void apply_override(toml::table& root, const std::string& arg) {
   t->insert_or_assign(toml::key(parts.back(), src), std::move(*parsed.get("v")));
 }
 
-}  // namespace
-
-Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  const std::string path = file.string();
-  toml::table root;
+toml::table parse(const std::string& path) {
   try {
-    root = toml::parse_file(path);
+    return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     // A file that cannot be opened is reported by toml++ as a parse error at line 0.
     if (e.source().begin.line == 0)
@@ -568,6 +564,12 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
   } catch (const std::exception& e) {
     throw ScenarioError(path + ": cannot read: " + e.what());
   }
+}
+
+// Validates one parsed file with the overrides applied to its (own copy of the) table.
+Scenario from_table(toml::table root, const std::filesystem::path& file,
+                    const std::vector<std::string>& overrides) {
+  const std::string path = file.string();
   for (const auto& o : overrides) apply_override(root, o);
 
   Scenario sc;
@@ -688,6 +690,25 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
   }
   r.done();
   return sc;
+}
+
+}  // namespace
+
+Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  return from_table(parse(file.string()), file, overrides);
+}
+
+std::vector<Scenario> load_variants(const std::filesystem::path& file,
+                                    const std::vector<std::vector<std::string>>& override_sets,
+                                    std::size_t* failed) {
+  const toml::table root = parse(file.string());
+  std::vector<Scenario> out;
+  out.reserve(override_sets.size());
+  for (const auto& overrides : override_sets) {
+    if (failed) *failed = out.size();
+    out.push_back(from_table(root, file, overrides));
+  }
+  return out;
 }
 
 std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec) {

@@ -93,6 +93,12 @@ struct Scenario {
 /// controller.BRL.law.epsilon=50). Throws ScenarioError.
 Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
+/// load() for many override sets of one file, which is read and parsed once (sweeps). On
+/// an error, *failed (if given) is the index of the set that caused it.
+std::vector<Scenario> load_variants(const std::filesystem::path& file,
+                                    const std::vector<std::vector<std::string>>& override_sets,
+                                    std::size_t* failed = nullptr);
+
 std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec);
 std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec);
 
