@@ -42,6 +42,7 @@ class LeanUnmatchedPlant final : public adrcsm::sim::Plant {
   std::string channel_name(int) const override { return ""; }
   std::size_t state_size() const override { return 2; }
   std::vector<double> initial_state() const override { return {0.0, 0.0}; }
+  double nominal_b(int) const override { return adrcsm::bench::kB; }
   void derivative(double, std::span<const double> x, std::span<const double> u,
                   std::span<double> dx) const override {
     dx[0] = x[1] + std::sin(x[0]);

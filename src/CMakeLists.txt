@@ -6,7 +6,8 @@ target_include_directories(adrcsm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adrcsm_sim PUBLIC adrcsm::adrcsm PRIVATE muparser::muparser adrcsm_warnings)
 
 # Scenario files.
-add_library(adrcsm_scenario STATIC scenario/scenario.cpp)
+add_library(adrcsm_scenario STATIC scenario/factories.cpp scenario/overrides.cpp
+            scenario/reader.cpp scenario/scenario.cpp)
 target_link_libraries(adrcsm_scenario PUBLIC adrcsm_sim PRIVATE tomlplusplus::tomlplusplus
                       adrcsm_warnings)
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "report/writers.hpp"
-#include "scenario/scenario.hpp"
+#include "scenario/factories.hpp"
 
 namespace adrcsm::app {
 

@@ -54,15 +54,9 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
   for (const auto& spec : sc.controllers) {
     auto plant = scenario::make_plant(sc.plant);
     const int nc = plant->channels();
-    std::vector<std::unique_ptr<sim::AnyController>> owned;
+    const auto owned = scenario::make_controllers(spec, *plant);
     std::vector<sim::AnyController*> controllers;
-    for (int c = 0; c < nc; ++c) {
-      ControllerParams<double> p = spec.params;
-      if (!spec.b0_per_channel.empty()) p.b0 = spec.b0_per_channel[c];
-      if (spec.b0_from_plant) p.b0 = dynamic_cast<sim::JointPair&>(*plant).nominal_b(c);
-      owned.push_back(sim::make_controller(p, spec.law, spec.observer));
-      controllers.push_back(owned.back().get());
-    }
+    for (const auto& c : owned) controllers.push_back(c.get());
     std::vector<std::unique_ptr<report::TraceWriter>> traces;
     std::vector<sim::MetricsAccumulator> metrics;
     for (int c = 0; c < nc; ++c) {
@@ -82,8 +76,8 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
         },
         [&](double f) { progress(f); });
     report::ControllerResult result{
-        spec.name, sim::law_type(spec.law), sim::observer_type(spec.observer), {},
-        status.ok, status.message};
+        spec.name,     sim::config_key(spec.law), sim::config_key(spec.observer), {}, status.ok,
+        status.message};
     for (int c = 0; c < nc; ++c) {
       if (trace_dir) traces[c]->commit();  // also after an early stop: what was computed is kept
       sim::Metrics m = metrics[c].finish();
@@ -192,7 +186,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
         nl.law, spec.s0,
         analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : spec.duration);
     out.reaching.push_back(
-        {nl.name, sim::law_type(nl.law), analytic.kind, analytic.seconds, numeric});
+        {nl.name, sim::config_key(nl.law), analytic.kind, analytic.seconds, numeric});
     const auto f = sim::law_function(nl.law);
     auto system = [&](const State& x, State& dx, double) { dx[0] = f(x[0]); };
     auto stepper = odeint::make_dense_output(1e-10, 1e-10, odeint::runge_kutta_dopri5<State>());

@@ -37,11 +37,20 @@ struct ControllerParams {
   T c1{T(10)};  ///< sliding-surface slope [1/s], (0, inf)
   T b0{T(1)};   ///< nominal input gain [x1'' units per u unit], finite and nonzero
   T u_max{std::numeric_limits<T>::infinity()};  ///< saturation |u| <= u_max, (0, inf]
-  ParamError validate() const noexcept {
-    return detail::first_of(detail::positive("controller", "c1", c1),
-                            detail::nonzero("controller", "b0", b0),
-                            detail::positive_or_inf("controller", "u_max", u_max));
-  }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<ControllerParams<T>> {
+  using P = ControllerParams<T>;
+  static constexpr const char* kKey = "";
+  static constexpr const char* kOwner = "controller";
+  static constexpr const char* kDoc = "u = sat((c1 e2 + xd'' + e3_hat + eps K(s)) / b0)";
+  static constexpr auto kFields = std::tuple{
+      number_field("c1", &P::c1, Domain::kPositive, "1/s", "sliding-surface slope", true),
+      number_field("b0", &P::b0, Domain::kNonZero, "x1'' per unit of u", "nominal input gain"),
+      number_field("u_max", &P::u_max, Domain::kPositiveOrInf, "unit of u",
+                   "saturation |u| <= u_max")};
 };
 
 /// The reference and its first two derivatives at one sample.

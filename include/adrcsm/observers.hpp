@@ -26,6 +26,7 @@
 #include <limits>
 #include <utility>
 
+#include "describe.hpp"
 #include "params.hpp"
 
 namespace adrcsm {
@@ -46,13 +47,48 @@ enum class Discretization {
   kZeroOrderHold,  ///< exact solution with inputs held over the period (linear observers)
 };
 
+/// The method field every stepped observer has.
+template <class P>
+constexpr auto method_field(Discretization P::*member) noexcept {
+  return choice_field(
+      "method", member,
+      {{"euler", Discretization::kForwardEuler}, {"zoh", Discretization::kZeroOrderHold}},
+      "discretisation over a sample: forward Euler, or exact zero-order hold");
+}
+
 // ---------------------------------------------------------------------------------------
+/// The no-observer's parameters: none.
+struct NoObserverParams {
+  ParamError validate() const noexcept { return {}; }
+};
+template <>
+struct Describe<NoObserverParams> {
+  static constexpr const char* kKey = "none";
+  static constexpr const char* kOwner = "no observer";
+  static constexpr const char* kDoc = "no observer: e3_hat = 0";
+  static constexpr std::tuple<> kFields{};
+};
+
+/// The model observer's parameters: none.
+struct ModelObserverParams {
+  ParamError validate() const noexcept { return {}; }
+};
+template <>
+struct Describe<ModelObserverParams> {
+  static constexpr const char* kKey = "model";
+  static constexpr const char* kOwner = "model observer";
+  static constexpr const char* kDoc = "e3_hat = the plant's true e3 (needs a plant that knows it)";
+  static constexpr std::tuple<> kFields{};
+};
+
 /// No observer: e3_hat = 0 (the paper's plain "BRL" curves of Figs 7-10).
 template <std::floating_point T>
 class NoObserver {
  public:
   using Scalar = T;
-  static constexpr const char* kName = "none";
+  using Params = NoObserverParams;
+  static constexpr const char* kName = Describe<Params>::kKey;
+  explicit NoObserver(const Params& = {}) noexcept {}
   static constexpr bool kEstimatesRate = false;
   static constexpr int kStates = 0;
   using State = std::array<T, kStates>;
@@ -71,7 +107,9 @@ template <std::floating_point T>
 class ModelObserver {
  public:
   using Scalar = T;
-  static constexpr const char* kName = "model";
+  using Params = ModelObserverParams;
+  static constexpr const char* kName = Describe<Params>::kKey;
+  explicit ModelObserver(const Params& = {}) noexcept {}
   static constexpr bool kEstimatesRate = false;
   static constexpr int kStates = 0;
   using State = std::array<T, kStates>;
@@ -90,10 +128,19 @@ struct ResoParams {
   T omega0{T(10)};  ///< observer bandwidth, the pole is at -omega0 [rad/s], (0, inf)
   T e3_hat0{T(0)};  ///< initial estimate e3_hat(0), finite
   Discretization method{Discretization::kForwardEuler};
-  ParamError validate() const noexcept {
-    return detail::first_of(detail::positive("RESO", "omega0", omega0),
-                            detail::finite("RESO", "e3_hat0", e3_hat0));
-  }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<ResoParams<T>> {
+  using P = ResoParams<T>;
+  static constexpr const char* kKey = "reso";
+  static constexpr const char* kOwner = "RESO";
+  static constexpr const char* kDoc = "reduced-order ESO: e3_hat' = omega0 (e3 - e3_hat)";
+  static constexpr auto kFields = std::tuple{
+      number_field("omega0", &P::omega0, Domain::kPositive, "rad/s", "bandwidth", true),
+      number_field("e3_hat0", &P::e3_hat0, Domain::kFinite, "unit of e3", "initial estimate"),
+      method_field(&P::method)};
 };
 
 /// Reduced-order extended state observer (paper eqs. 30-31), in the implementable
@@ -109,7 +156,7 @@ class Reso {
  public:
   using Scalar = T;
   using Params = ResoParams<T>;
-  static constexpr const char* kName = "reso";
+  static constexpr const char* kName = Describe<Params>::kKey;
   static constexpr bool kEstimatesRate = false;
   static constexpr int kStates = 1;
   using State = std::array<T, kStates>;
@@ -166,7 +213,18 @@ struct UsdeParams {
   T k{T(0.1)};  ///< filter time constant [s], (0, inf); the paper's "k = 10" is read
                 ///< as a bandwidth of 10 rad/s, k = 0.1 s (docs/maths.md, section 5)
   Discretization method{Discretization::kForwardEuler};
-  ParamError validate() const noexcept { return detail::positive("USDE", "k", k); }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<UsdeParams<T>> {
+  using P = UsdeParams<T>;
+  static constexpr const char* kKey = "usde";
+  static constexpr const char* kOwner = "USDE";
+  static constexpr const char* kDoc = "unknown-system-dynamics estimator, filters k v_f' + v_f = v";
+  static constexpr auto kFields =
+      std::tuple{number_field("k", &P::k, Domain::kPositive, "s", "filter time constant", true),
+                 method_field(&P::method)};
 };
 
 /// Unknown-system-dynamics estimator (Na et al., IEEE TIE 67(5), 2020), the paper's
@@ -182,7 +240,7 @@ class Usde {
  public:
   using Scalar = T;
   using Params = UsdeParams<T>;
-  static constexpr const char* kName = "usde";
+  static constexpr const char* kName = Describe<Params>::kKey;
   static constexpr bool kEstimatesRate = false;
   static constexpr int kStates = 3;  // e2_f, xd''_f, u_f
   using State = std::array<T, kStates>;
@@ -276,7 +334,18 @@ template <std::floating_point T>
 struct LesoParams {
   T omega0{T(50)};  ///< observer bandwidth: all three poles at -omega0 [rad/s], (0, inf)
   Discretization method{Discretization::kForwardEuler};
-  ParamError validate() const noexcept { return detail::positive("LESO", "omega0", omega0); }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<LesoParams<T>> {
+  using P = LesoParams<T>;
+  static constexpr const char* kKey = "leso";
+  static constexpr const char* kOwner = "LESO";
+  static constexpr const char* kDoc = "full-order linear ESO from y alone, poles at -omega0";
+  static constexpr auto kFields =
+      std::tuple{number_field("omega0", &P::omega0, Domain::kPositive, "rad/s", "bandwidth", true),
+                 method_field(&P::method)};
 };
 
 /// Full-order linear extended state observer (Gao's bandwidth parameterisation) that
@@ -293,7 +362,7 @@ class Leso {
  public:
   using Scalar = T;
   using Params = LesoParams<T>;
-  static constexpr const char* kName = "leso";
+  static constexpr const char* kName = Describe<Params>::kKey;
   static constexpr bool kEstimatesRate = true;
   static constexpr int kStates = 3;  // z1 ~ x1, z2 ~ x1', z3 ~ f
   using State = std::array<T, kStates>;
@@ -388,6 +457,20 @@ concept Observer = std::floating_point<typename O::Scalar> &&
   { obs.state() } -> std::same_as<typename O::State>;
   obs.set_state(obs.state());
   { obs.rates(sig, v) } -> std::same_as<typename O::State>;
-};
+  typename O::Params;
+} && Described<typename O::Params> && std::constructible_from<O, typename O::Params>;
+
+/// Every observer, in the order scenario files, the command and the docs list them.
+template <std::floating_point T>
+using AllObservers = TypeList<NoObserver<T>, ModelObserver<T>, Reso<T>, Usde<T>, Leso<T>>;
+
+namespace detail {
+template <class... O>
+constexpr bool valid_observers(TypeList<O...>) noexcept {
+  return (Observer<O> && ...) && keys_unique<typename O::Params...>();
+}
+static_assert(valid_observers(AllObservers<double>{}) && valid_observers(AllObservers<float>{}),
+              "every observer satisfies Observer, has a descriptor and a key of its own");
+}  // namespace detail
 
 }  // namespace adrcsm

@@ -23,6 +23,7 @@
 #include <limits>
 #include <numbers>
 
+#include "describe.hpp"
 #include "params.hpp"
 
 namespace adrcsm {
@@ -116,7 +117,17 @@ inline double brl_constant() noexcept {
 template <std::floating_point T>
 struct CrlParams {
   T epsilon{T(5)};  ///< gain [units of s per second], (0, inf)
-  ParamError validate() const noexcept { return detail::positive("CRL", "epsilon", epsilon); }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<CrlParams<T>> {
+  using P = CrlParams<T>;
+  static constexpr const char* kKey = "crl";
+  static constexpr const char* kOwner = "CRL";
+  static constexpr const char* kDoc = "constant-rate law s' = -eps sgn(s)";
+  static constexpr auto kFields =
+      std::tuple{number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "gain")};
 };
 
 template <std::floating_point T>
@@ -124,7 +135,7 @@ class Crl {
  public:
   using Scalar = T;
   using Params = CrlParams<T>;
-  static constexpr const char* kName = "CRL";
+  static constexpr const char* kName = Describe<Params>::kOwner;
 
   explicit Crl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -145,10 +156,18 @@ template <std::floating_point T>
 struct PrlParams {
   T epsilon{T(5)};  ///< gain [(units of s)^(1-alpha) per second], (0, inf)
   T alpha{T(0.5)};  ///< power, (0, 1)
-  ParamError validate() const noexcept {
-    return detail::first_of(detail::positive("PRL", "epsilon", epsilon),
-                            detail::open_unit("PRL", "alpha", alpha));
-  }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<PrlParams<T>> {
+  using P = PrlParams<T>;
+  static constexpr const char* kKey = "prl";
+  static constexpr const char* kOwner = "PRL";
+  static constexpr const char* kDoc = "power-rate law s' = -eps |s|^alpha sgn(s)";
+  static constexpr auto kFields = std::tuple{
+      number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)^(1-alpha)/s", "gain"),
+      number_field("alpha", &P::alpha, Domain::kOpenUnit, "", "power of |s|")};
 };
 
 template <std::floating_point T>
@@ -156,7 +175,7 @@ class Prl {
  public:
   using Scalar = T;
   using Params = PrlParams<T>;
-  static constexpr const char* kName = "PRL";
+  static constexpr const char* kName = Describe<Params>::kOwner;
 
   explicit Prl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -186,11 +205,21 @@ struct ErlParams {
   T alpha{T(0.5)};  ///< floor of D, (0, 1)
   T beta{T(2)};     ///< decay rate [(units of s)^-p], (0, inf)
   T p{T(1)};        ///< exponent of |s|, (0, inf)
-  ParamError validate() const noexcept {
-    return detail::first_of(detail::positive("ERL", "epsilon", epsilon),
-                            detail::open_unit("ERL", "alpha", alpha),
-                            detail::positive("ERL", "beta", beta), detail::positive("ERL", "p", p));
-  }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<ErlParams<T>> {
+  using P = ErlParams<T>;
+  static constexpr const char* kKey = "erl";
+  static constexpr const char* kOwner = "ERL";
+  static constexpr const char* kDoc =
+      "exponential law s' = -eps sgn(s) / (alpha + (1 - alpha) exp(-beta |s|^p))";
+  static constexpr auto kFields = std::tuple{
+      number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "gain"),
+      number_field("alpha", &P::alpha, Domain::kOpenUnit, "", "floor of the denominator"),
+      number_field("beta", &P::beta, Domain::kPositive, "(unit of s)^-p", "decay rate"),
+      number_field("p", &P::p, Domain::kPositive, "", "exponent of |s|")};
 };
 
 template <std::floating_point T>
@@ -198,7 +227,7 @@ class Erl {
  public:
   using Scalar = T;
   using Params = ErlParams<T>;
-  static constexpr const char* kName = "ERL";
+  static constexpr const char* kName = Describe<Params>::kOwner;
 
   explicit Erl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -230,11 +259,20 @@ struct SprlParams {
   T epsilon{T(5)};  ///< gain, (0, inf)
   T alpha{T(0.5)};  ///< power outside the linear band, (0, 1)
   T delta{T(0.5)};  ///< half-width of the linear band [units of s], (0, inf)
-  ParamError validate() const noexcept {
-    return detail::first_of(detail::positive("SPRL", "epsilon", epsilon),
-                            detail::open_unit("SPRL", "alpha", alpha),
-                            detail::positive("SPRL", "delta", delta));
-  }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<SprlParams<T>> {
+  using P = SprlParams<T>;
+  static constexpr const char* kKey = "sprl";
+  static constexpr const char* kOwner = "SPRL";
+  static constexpr const char* kDoc = "saturated power-rate law s' = -eps fal(s, alpha, delta)";
+  static constexpr auto kFields = std::tuple{
+      number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)^(1-alpha)/s", "gain"),
+      number_field("alpha", &P::alpha, Domain::kOpenUnit, "", "power outside the linear band"),
+      number_field("delta", &P::delta, Domain::kPositive, "unit of s",
+                   "half-width of the linear band")};
 };
 
 template <std::floating_point T>
@@ -242,7 +280,7 @@ class Sprl {
  public:
   using Scalar = T;
   using Params = SprlParams<T>;
-  static constexpr const char* kName = "SPRL";
+  static constexpr const char* kName = Describe<Params>::kOwner;
 
   explicit Sprl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -273,10 +311,22 @@ struct DhrlParams {
   T a{T(1)};     ///< tanh slope [1/(units of s)], (0, inf)
   T b{T(1)};     ///< sinh/cosh slope [1/(units of s)], (0, inf)
   DhrlForm form{DhrlForm::kSinh};
-  ParamError validate() const noexcept {
-    return detail::first_of(detail::positive("DHRL", "k1", k1), detail::positive("DHRL", "k2", k2),
-                            detail::positive("DHRL", "a", a), detail::positive("DHRL", "b", b));
-  }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<DhrlParams<T>> {
+  using P = DhrlParams<T>;
+  static constexpr const char* kKey = "dhrl";
+  static constexpr const char* kOwner = "DHRL";
+  static constexpr const char* kDoc = "double hyperbolic law s' = -k1 tanh(a s) - k2 sinh(b s)";
+  static constexpr auto kFields = std::tuple{
+      number_field("k1", &P::k1, Domain::kPositive, "(unit of s)/s", "tanh gain"),
+      number_field("k2", &P::k2, Domain::kPositive, "(unit of s)/s", "hyperbolic gain"),
+      number_field("a", &P::a, Domain::kPositive, "1/(unit of s)", "tanh slope"),
+      number_field("b", &P::b, Domain::kPositive, "1/(unit of s)", "sinh (or cosh) slope"),
+      choice_field("form", &P::form, {{"sinh", DhrlForm::kSinh}, {"s-cosh", DhrlForm::kSCosh}},
+                   "k2 term: sinh(b s), or s cosh(b s) as the extracted text reads")};
 };
 
 template <std::floating_point T>
@@ -284,7 +334,7 @@ class Dhrl {
  public:
   using Scalar = T;
   using Params = DhrlParams<T>;
-  static constexpr const char* kName = "DHRL";
+  static constexpr const char* kName = Describe<Params>::kOwner;
 
   explicit Dhrl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -327,10 +377,19 @@ template <std::floating_point T>
 struct BrlParams {
   T epsilon{T(5)};  ///< gain [1/s], (0, inf)
   T a{T(0.5)};      ///< cycloid radius: the branch spans |s| < 2a [units of s], (0, inf)
-  ParamError validate() const noexcept {
-    return detail::first_of(detail::positive("BRL", "epsilon", epsilon),
-                            detail::positive("BRL", "a", a));
-  }
+  ParamError validate() const noexcept { return validate_fields(*this); }
+};
+
+template <std::floating_point T>
+struct Describe<BrlParams<T>> {
+  using P = BrlParams<T>;
+  static constexpr const char* kKey = "brl";
+  static constexpr const char* kOwner = "BRL";
+  static constexpr const char* kDoc = "brachistochrone law s' = -eps B(s)";
+  static constexpr auto kFields =
+      std::tuple{number_field("epsilon", &P::epsilon, Domain::kPositive, "1/s", "gain"),
+                 number_field("a", &P::a, Domain::kPositive, "unit of s",
+                              "cycloid radius: the branch spans |s| < 2a")};
 };
 
 template <std::floating_point T>
@@ -338,7 +397,7 @@ class Brl {
  public:
   using Scalar = T;
   using Params = BrlParams<T>;
-  static constexpr const char* kName = "BRL";
+  static constexpr const char* kName = Describe<Params>::kOwner;
 
   explicit Brl(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
   const Params& params() const noexcept { return p_; }
@@ -378,6 +437,20 @@ concept ReachingLaw = std::floating_point<typename L::Scalar> &&
   { law.reaching_time(s) } -> std::same_as<ReachingTime<typename L::Scalar>>;
   { L::kName } -> std::convertible_to<const char*>;
   { law.params().validate() } -> std::same_as<ParamError>;
-};
+} && Described<typename L::Params>;
+
+/// Every reaching law, in the order scenario files, the command and the docs list them.
+/// A new law is added here, with its class and its Describe<Params> beside it.
+template <std::floating_point T>
+using AllLaws = TypeList<Crl<T>, Prl<T>, Erl<T>, Sprl<T>, Dhrl<T>, Brl<T>>;
+
+namespace detail {
+template <class... L>
+constexpr bool valid_laws(TypeList<L...>) noexcept {
+  return (ReachingLaw<L> && ...) && keys_unique<typename L::Params...>();
+}
+static_assert(valid_laws(AllLaws<double>{}) && valid_laws(AllLaws<float>{}),
+              "every law satisfies ReachingLaw, has a descriptor and a key of its own");
+}  // namespace detail
 
 }  // namespace adrcsm

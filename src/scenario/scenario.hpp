@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,6 +20,7 @@
 #include "../sim/paper_plants.hpp"
 #include "../sim/reference.hpp"
 #include "../sim/simulate.hpp"
+#include "error.hpp"
 
 namespace adrcsm::scenario {
 
@@ -29,24 +29,11 @@ inline constexpr double kMaxSamples = 1e9;
 /// Largest number of written samples of a [reaching] scenario (they are held in memory).
 inline constexpr double kMaxReachingSamples = 1e7;
 
-struct ScenarioError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-struct PlantSpec {
-  std::string model;  ///< paper-nominal | paper-matched | paper-unmatched | expression | joint-pair
-  double b = 1.0;
-  std::array<double, 2> x0{0.0, 0.0};
-  sim::ExpressionPlantConfig expression;
-  sim::JointPairParams joint_pair;
-};
-
-struct ReferenceSpec {
-  std::string signal = "step";                                     ///< step | sine | expression
-  double value = 1.0, time = 0.0;                                  // step
-  double amplitude = 1.0, omega = 1.0, phase = 0.0, offset = 0.0;  // sine
-  std::string xd, xd_dot, xd_ddot;                                 // expression
-};
+/// The plant a scenario names: its [plant] model key selects the alternative.
+using PlantSpec =
+    std::variant<sim::PaperPlantParams, sim::ExpressionPlantParams, sim::JointPairParams>;
+/// The reference a scenario names: its [reference] signal key selects the alternative.
+using ReferenceSpec = sim::ReferenceConfig;
 
 struct ControllerSpec {
   std::string name;
@@ -98,8 +85,5 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
 std::vector<Scenario> load_variants(const std::filesystem::path& file,
                                     const std::vector<std::vector<std::string>>& override_sets,
                                     std::size_t* failed = nullptr);
-
-std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec);
-std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec);
 
 }  // namespace adrcsm::scenario

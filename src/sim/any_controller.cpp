@@ -48,70 +48,31 @@ class Model final : public AnyController {
   SlidingModeController<Law, Obs> ctl_;
 };
 
-template <class P>
-struct LawOf;
-template <>
-struct LawOf<CrlParams<double>> {
-  using type = Crl<double>;
-};
-template <>
-struct LawOf<PrlParams<double>> {
-  using type = Prl<double>;
-};
-template <>
-struct LawOf<ErlParams<double>> {
-  using type = Erl<double>;
-};
-template <>
-struct LawOf<SprlParams<double>> {
-  using type = Sprl<double>;
-};
-template <>
-struct LawOf<DhrlParams<double>> {
-  using type = Dhrl<double>;
-};
-template <>
-struct LawOf<BrlParams<double>> {
-  using type = Brl<double>;
-};
+// The type of List whose Params is P.
+template <class P, class List>
+struct WithParams;
+template <class P, class First, class... Rest>
+struct WithParams<P, TypeList<First, Rest...>>
+    : std::conditional_t<std::is_same_v<P, typename First::Params>, std::type_identity<First>,
+                         WithParams<P, TypeList<Rest...>>> {};
 
-template <class C>
-auto make_observer(const C& c) {
-  if constexpr (std::is_same_v<C, NoObserverConfig>) return NoObserver<double>{};
-  if constexpr (std::is_same_v<C, ModelObserverConfig>) return ModelObserver<double>{};
-  if constexpr (std::is_same_v<C, ResoParams<double>>) return Reso<double>(c);
-  if constexpr (std::is_same_v<C, UsdeParams<double>>) return Usde<double>(c);
-  if constexpr (std::is_same_v<C, LesoParams<double>>) return Leso<double>(c);
-}
+template <class Config>
+using LawFor = typename WithParams<std::decay_t<Config>, AllLaws<double>>::type;
+template <class Config>
+using ObserverFor = typename WithParams<std::decay_t<Config>, AllObservers<double>>::type;
 
 }  // namespace
 
 std::function<double(double)> law_function(const LawConfig& law) {
   return std::visit(
       [](const auto& p) -> std::function<double(double)> {
-        using Law = typename LawOf<std::decay_t<decltype(p)>>::type;
-        return [l = Law(p)](double s) { return l(s); };
+        return [l = LawFor<decltype(p)>(p)](double s) { return l(s); };
       },
       law);
 }
 
 ReachingTime<double> reaching_time(const LawConfig& law, double s0) {
-  return std::visit(
-      [s0](const auto& p) {
-        using Law = typename LawOf<std::decay_t<decltype(p)>>::type;
-        return Law(p).reaching_time(s0);
-      },
-      law);
-}
-
-std::string law_type(const LawConfig& law) {
-  static const char* names[] = {"crl", "prl", "erl", "sprl", "dhrl", "brl"};
-  return names[law.index()];
-}
-
-std::string observer_type(const ObserverConfig& observer) {
-  static const char* names[] = {"none", "model", "reso", "usde", "leso"};
-  return names[observer.index()];
+  return std::visit([s0](const auto& p) { return LawFor<decltype(p)>(p).reaching_time(s0); }, law);
 }
 
 std::unique_ptr<AnyController> make_controller(const ControllerParams<double>& params,
@@ -119,9 +80,9 @@ std::unique_ptr<AnyController> make_controller(const ControllerParams<double>& p
                                                const ObserverConfig& observer) {
   return std::visit(
       [&](const auto& lp, const auto& oc) -> std::unique_ptr<AnyController> {
-        using Law = typename LawOf<std::decay_t<decltype(lp)>>::type;
-        auto obs = make_observer(oc);
-        return std::make_unique<Model<Law, decltype(obs)>>(params, Law(lp), obs);
+        using Law = LawFor<decltype(lp)>;
+        using Obs = ObserverFor<decltype(oc)>;
+        return std::make_unique<Model<Law, Obs>>(params, Law(lp), Obs(oc));
       },
       law, observer);
 }

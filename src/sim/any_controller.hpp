@@ -14,18 +14,24 @@
 
 namespace adrcsm::sim {
 
-using LawConfig = std::variant<CrlParams<double>, PrlParams<double>, ErlParams<double>,
-                               SprlParams<double>, DhrlParams<double>, BrlParams<double>>;
+/// The variant of the Params of every type in a TypeList.
+template <class List>
+struct ParamsVariant;
+template <class... Ts>
+struct ParamsVariant<TypeList<Ts...>> {
+  using type = std::variant<typename Ts::Params...>;
+};
 
-struct NoObserverConfig {};
-struct ModelObserverConfig {};
-using ObserverConfig = std::variant<NoObserverConfig, ModelObserverConfig, ResoParams<double>,
-                                    UsdeParams<double>, LesoParams<double>>;
+/// A law's or an observer's parameters; the alternative says which one.
+using LawConfig = ParamsVariant<AllLaws<double>>::type;
+using ObserverConfig = ParamsVariant<AllObservers<double>>::type;
 
-/// The law's scenario name: "crl", "prl", "erl", "sprl", "dhrl", "brl".
-std::string law_type(const LawConfig& law);
-/// The observer's scenario name: "none", "model", "reso", "usde", "leso".
-std::string observer_type(const ObserverConfig& observer);
+/// The key of the law or observer a config holds, as scenario files write it ("brl").
+template <class... Ps>
+const char* config_key(const std::variant<Ps...>& config) {
+  return std::visit([](const auto& p) { return Describe<std::decay_t<decltype(p)>>::kKey; },
+                    config);
+}
 
 /// s' = law(s) of a configured law.
 std::function<double(double)> law_function(const LawConfig& law);

@@ -13,113 +13,9 @@ namespace adrcsm::sim {
 namespace {
 
 constexpr const char* kOwner = "joint-pair";
-constexpr const char* kPositive = "(0, inf)";
-constexpr const char* kNonNegative = "[0, inf)";
-constexpr const char* kFinite = "(-inf, inf), finite";
-constexpr const char* kSeedAllowed = "integer in [0, 9007199254740992]";
 constexpr const char* kInertiaAllowed =
     "M(q) positive definite for all q5: (inertia_11 + rotor_inertia_4) (inertia_22 + "
     "rotor_inertia_5) - inertia_22^2 - inertia_12^2 - 2 inertia_12 rotor_inertia_5 > 0";
-constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: every integer up to it is a double
-
-using P = JointPairParams;
-
-constexpr JointPairField kFields[] = {
-    {"inertia_11", &P::inertia_11, "kg m^2", kNonNegative,
-     "a1 = I1 + I2 + m1 lc1^2 + m2 (l1^2 + lc2^2) of the notional links; typical value, not "
-     "identified from the paper's robot"},
-    {"inertia_12", &P::inertia_12, "kg m^2", kNonNegative,
-     "a2 = m2 l1 lc2, coupling through cos q5; typical value, not identified from the paper's "
-     "robot"},
-    {"inertia_22", &P::inertia_22, "kg m^2", kNonNegative,
-     "a3 = I2 + m2 lc2^2, link 2 about the joint-5 axis and the constant off-diagonal term; "
-     "typical value, not identified from the paper's robot"},
-    {"rotor_inertia_4", &P::rotor_inertia_4, "kg m^2", kPositive,
-     "joint-4 motor rotor and wave generator reflected through the 100:1 gear (100^2 * 1.5e-5); "
-     "typical value, not identified from the paper's robot"},
-    {"rotor_inertia_5", &P::rotor_inertia_5, "kg m^2", kPositive,
-     "joint-5 motor rotor and wave generator reflected through the 100:1 gear (100^2 * 1.0e-5); "
-     "typical value, not identified from the paper's robot"},
-    {"gravity_4", &P::gravity_4, "N m", kNonNegative,
-     "g4 in G4 = g4 cos q4 + g5 cos(q4 + q5): (m1 lc1 + m2 l1) 9.81 of the notional links, 0 = "
-     "off; typical value, not identified from the paper's robot"},
-    {"gravity_5", &P::gravity_5, "N m", kNonNegative,
-     "g5 in G = (..., g5 cos(q4 + q5)): m2 lc2 9.81 of the notional links, 0 = off; typical "
-     "value, not identified from the paper's robot"},
-    {"friction_coulomb_4", &P::friction_coulomb_4, "N m", kNonNegative,
-     "joint-4 Coulomb friction Fc at the output; typical value for a 100:1 strain-wave gear, "
-     "not identified from the paper's robot"},
-    {"friction_coulomb_5", &P::friction_coulomb_5, "N m", kNonNegative,
-     "joint-5 Coulomb friction Fc at the output; typical value for a 100:1 strain-wave gear, "
-     "not identified from the paper's robot"},
-    {"friction_static_4", &P::friction_static_4, "N m", kNonNegative,
-     "joint-4 static (breakaway) friction Fs, 1.5 Fc; typical value, not identified from the "
-     "paper's robot"},
-    {"friction_static_5", &P::friction_static_5, "N m", kNonNegative,
-     "joint-5 static (breakaway) friction Fs, 1.5 Fc; typical value, not identified from the "
-     "paper's robot"},
-    {"stribeck_velocity_4", &P::stribeck_velocity_4, "rad/s", kPositive,
-     "joint-4 Stribeck velocity vs at the output; typical value, not identified from the "
-     "paper's robot"},
-    {"stribeck_velocity_5", &P::stribeck_velocity_5, "rad/s", kPositive,
-     "joint-5 Stribeck velocity vs at the output; typical value, not identified from the "
-     "paper's robot"},
-    {"friction_viscous_4", &P::friction_viscous_4, "N m s/rad", kNonNegative,
-     "joint-4 viscous friction Fv at the output; typical value, not identified from the "
-     "paper's robot"},
-    {"friction_viscous_5", &P::friction_viscous_5, "N m s/rad", kNonNegative,
-     "joint-5 viscous friction Fv at the output; typical value, not identified from the "
-     "paper's robot"},
-    {"friction_smoothing_4", &P::friction_smoothing_4, "rad/s", kPositive,
-     "joint-4 width v_eps of the smooth sign tanh(v / v_eps); numerical choice of this project "
-     "(RK4-stable at 1 ms with the defaults)"},
-    {"friction_smoothing_5", &P::friction_smoothing_5, "rad/s", kPositive,
-     "joint-5 width v_eps of the smooth sign tanh(v / v_eps); numerical choice of this project "
-     "(RK4-stable at 1 ms with the defaults)"},
-    {"torque_max_4", &P::torque_max_4, "N m", kPositive,
-     "joint-4 torque limit, applied torque = clamp(u, -tau_max, tau_max); typical value, not "
-     "identified from the paper's robot"},
-    {"torque_max_5", &P::torque_max_5, "N m", kPositive,
-     "joint-5 torque limit, applied torque = clamp(u, -tau_max, tau_max); typical value, not "
-     "identified from the paper's robot"},
-    {"encoder_counts_4", &P::encoder_counts_4, "counts/rev", kNonNegative,
-     "joint-4 output encoder counts per revolution (2^17), 0 = no quantisation; typical value, "
-     "not identified from the paper's robot"},
-    {"encoder_counts_5", &P::encoder_counts_5, "counts/rev", kNonNegative,
-     "joint-5 output encoder counts per revolution (2^17), 0 = no quantisation; typical value, "
-     "not identified from the paper's robot"},
-    {"noise_position_4", &P::noise_position_4, "rad", kNonNegative,
-     "standard deviation of Gaussian noise on joint-4 y, 0 = off; off by default (choice of "
-     "this project)"},
-    {"noise_position_5", &P::noise_position_5, "rad", kNonNegative,
-     "standard deviation of Gaussian noise on joint-5 y, 0 = off; off by default (choice of "
-     "this project)"},
-    {"noise_velocity_4", &P::noise_velocity_4, "rad/s", kNonNegative,
-     "standard deviation of Gaussian noise on joint-4 y_dot, 0 = off; off by default (choice "
-     "of this project)"},
-    {"noise_velocity_5", &P::noise_velocity_5, "rad/s", kNonNegative,
-     "standard deviation of Gaussian noise on joint-5 y_dot, 0 = off; off by default (choice "
-     "of this project)"},
-    {"seed", &P::seed, "-", kSeedAllowed,
-     "seed of the noise generators (mt19937_64, one a channel); arbitrary choice of this "
-     "project"},
-    {"q0_4", &P::q0_4, "rad", kFinite, "initial q4; the paper's x(0) = 0 (section 4.2)"},
-    {"q0_5", &P::q0_5, "rad", kFinite, "initial q5; the paper's x(0) = 0 (section 4.2)"},
-};
-
-static_assert(sizeof(kFields) / sizeof(kFields[0]) * sizeof(double) == sizeof(JointPairParams),
-              "joint_pair_fields() must list every field of JointPairParams");
-
-// One field's check, chosen by its allowed range, so the table is the only list.
-ParamError check_field(const JointPairParams& p, const JointPairField& f) noexcept {
-  const double v = p.*(f.member);
-  if (f.allowed == kPositive) return detail::positive(kOwner, f.key, v);
-  if (f.allowed == kNonNegative) return detail::non_negative(kOwner, f.key, v);
-  if (f.allowed == kFinite) return detail::finite(kOwner, f.key, v);
-  // The seed: an integer that a double holds exactly.
-  if (std::isfinite(v) && v >= 0.0 && v <= kMaxSeed && std::floor(v) == v) return {};
-  return {kOwner, f.key, v, f.allowed};
-}
 
 // (a1 + J4)(a3 + J5) - a3^2 - a2^2 - 2 a2 J5: the smallest det M over q5 (det M is concave in
 // cos q5, so its minimum over [-1, 1] is at cos q5 = -1 for a2 >= 0).
@@ -163,14 +59,10 @@ double compute_rk4_step_limit(const JointPair& plant, const JointPairParams& p) 
 }  // namespace
 
 ParamError JointPairParams::validate() const noexcept {
-  for (const JointPairField& f : kFields) {
-    if (ParamError e = check_field(*this, f)) return e;
-  }
+  if (ParamError e = validate_fields(*this)) return e;
   if (!(min_det(*this) > 0.0)) return {kOwner, "inertia_11", inertia_11, kInertiaAllowed};
   return {};
 }
-
-std::span<const JointPairField> joint_pair_fields() noexcept { return kFields; }
 
 JointPair::JointPair(const JointPairParams& p) : params_(p), rk4_step_limit_(0.0), seeds_{} {
   enforce(p.validate());

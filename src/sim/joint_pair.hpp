@@ -28,13 +28,14 @@
 #include <string>
 #include <vector>
 
+#include "adrcsm/describe.hpp"
 #include "adrcsm/params.hpp"
 #include "plant.hpp"
 
 namespace adrcsm::sim {
 
 /// Parameters of the simulated joint pair. Every field is a scenario-file key (see
-/// joint_pair_fields()). Suffix _4 is joint 4 (channel 0), _5 is joint 5 (channel 1). Link
+/// Describe<JointPairParams>). Suffix _4 is joint 4 (channel 0), _5 is joint 5 (channel 1). Link
 /// values come from a notional two-link segment (link 1: 3 kg, centre of mass 0.1 m, length
 /// 0.2 m, 0.02 kg m^2 about its centre; link 2 with payload: 2 kg, centre of mass 0.1 m,
 /// 0.01 kg m^2), drive values are typical of a small arm joint with a 100:1 strain-wave gear.
@@ -90,7 +91,7 @@ struct JointPairParams {
   double friction_viscous_5 = 0.6;
   /// v_eps [rad/s], (0, inf): width of tanh(v / v_eps), the smooth sign (a numerical choice
   /// of this project, not a measured value). Small next to vs, large enough for RK4 at 1 ms:
-  /// see JointPair::rk4_step_limit().
+  /// see JointPair::max_stable_step().
   double friction_smoothing_4 = 0.005;
   /// v_eps [rad/s], (0, inf). Numerical choice of this project.
   double friction_smoothing_5 = 0.005;
@@ -128,21 +129,113 @@ struct JointPairParams {
   /// q5(0) [rad], finite. From the paper (section 4.2: x(0) = 0).
   double q0_5 = 0.0;
 
-  /// Empty, or the first bad field (in joint_pair_fields() order) with owner "joint-pair".
+  /// Empty, or the first bad field (in Describe<JointPairParams> order) with owner "joint-pair".
   ParamError validate() const noexcept;
 };
 
-/// One scenario-file key of JointPairParams.
-struct JointPairField {
-  const char* key;                  ///< TOML key, equal to the field's name
-  double JointPairParams::*member;  ///< the field
-  const char* unit;                 ///< e.g. "kg m^2"
-  const char* allowed;              ///< the allowed range, as validate() reports it
-  const char* doc;                  ///< meaning and source of the default
-};
+}  // namespace adrcsm::sim
 
-/// Every field of JointPairParams, in declaration (and validation) order.
-std::span<const JointPairField> joint_pair_fields() noexcept;
+namespace adrcsm {
+
+/// The scenario keys of JointPairParams, in declaration (and validation) order.
+template <>
+struct Describe<sim::JointPairParams> {
+  using P = sim::JointPairParams;
+  static constexpr const char* kKey = "joint-pair";
+  static constexpr const char* kOwner = "joint-pair";
+  static constexpr const char* kDoc = "simulated pair of coupled robot joints (docs/joint_pair.md)";
+  static constexpr auto kFields = std::tuple{
+      number_field("inertia_11", &P::inertia_11, Domain::kNonNegative, "kg m^2",
+                   "a1 = I1 + I2 + m1 lc1^2 + m2 (l1^2 + lc2^2) of the notional links; typical "
+                   "value, not identified from the paper's robot"),
+      number_field("inertia_12", &P::inertia_12, Domain::kNonNegative, "kg m^2",
+                   "a2 = m2 l1 lc2, coupling through cos q5; typical value, not identified from "
+                   "the paper's robot"),
+      number_field("inertia_22", &P::inertia_22, Domain::kNonNegative, "kg m^2",
+                   "a3 = I2 + m2 lc2^2, link 2 about the joint-5 axis and the constant "
+                   "off-diagonal term; typical value, not identified from the paper's robot"),
+      number_field("rotor_inertia_4", &P::rotor_inertia_4, Domain::kPositive, "kg m^2",
+                   "joint-4 motor rotor and wave generator reflected through the 100:1 gear (100^2 "
+                   "* 1.5e-5); typical value, not identified from the paper's robot"),
+      number_field("rotor_inertia_5", &P::rotor_inertia_5, Domain::kPositive, "kg m^2",
+                   "joint-5 motor rotor and wave generator reflected through the 100:1 gear (100^2 "
+                   "* 1.0e-5); typical value, not identified from the paper's robot"),
+      number_field("gravity_4", &P::gravity_4, Domain::kNonNegative, "N m",
+                   "g4 in G4 = g4 cos q4 + g5 cos(q4 + q5): (m1 lc1 + m2 l1) 9.81 of the notional "
+                   "links, 0 = off; typical value, not identified from the paper's robot"),
+      number_field("gravity_5", &P::gravity_5, Domain::kNonNegative, "N m",
+                   "g5 in G = (..., g5 cos(q4 + q5)): m2 lc2 9.81 of the notional links, 0 = off; "
+                   "typical value, not identified from the paper's robot"),
+      number_field("friction_coulomb_4", &P::friction_coulomb_4, Domain::kNonNegative, "N m",
+                   "joint-4 Coulomb friction Fc at the output; typical value for a 100:1 "
+                   "strain-wave gear, not identified from the paper's robot"),
+      number_field("friction_coulomb_5", &P::friction_coulomb_5, Domain::kNonNegative, "N m",
+                   "joint-5 Coulomb friction Fc at the output; typical value for a 100:1 "
+                   "strain-wave gear, not identified from the paper's robot"),
+      number_field("friction_static_4", &P::friction_static_4, Domain::kNonNegative, "N m",
+                   "joint-4 static (breakaway) friction Fs, 1.5 Fc; typical value, not identified "
+                   "from the paper's robot"),
+      number_field("friction_static_5", &P::friction_static_5, Domain::kNonNegative, "N m",
+                   "joint-5 static (breakaway) friction Fs, 1.5 Fc; typical value, not identified "
+                   "from the paper's robot"),
+      number_field("stribeck_velocity_4", &P::stribeck_velocity_4, Domain::kPositive, "rad/s",
+                   "joint-4 Stribeck velocity vs at the output; typical value, not identified from "
+                   "the paper's robot"),
+      number_field("stribeck_velocity_5", &P::stribeck_velocity_5, Domain::kPositive, "rad/s",
+                   "joint-5 Stribeck velocity vs at the output; typical value, not identified from "
+                   "the paper's robot"),
+      number_field("friction_viscous_4", &P::friction_viscous_4, Domain::kNonNegative, "N m s/rad",
+                   "joint-4 viscous friction Fv at the output; typical value, not identified from "
+                   "the paper's robot"),
+      number_field("friction_viscous_5", &P::friction_viscous_5, Domain::kNonNegative, "N m s/rad",
+                   "joint-5 viscous friction Fv at the output; typical value, not identified from "
+                   "the paper's robot"),
+      number_field("friction_smoothing_4", &P::friction_smoothing_4, Domain::kPositive, "rad/s",
+                   "joint-4 width v_eps of the smooth sign tanh(v / v_eps); numerical choice of "
+                   "this project (RK4-stable at 1 ms with the defaults)"),
+      number_field("friction_smoothing_5", &P::friction_smoothing_5, Domain::kPositive, "rad/s",
+                   "joint-5 width v_eps of the smooth sign tanh(v / v_eps); numerical choice of "
+                   "this project (RK4-stable at 1 ms with the defaults)"),
+      number_field("torque_max_4", &P::torque_max_4, Domain::kPositive, "N m",
+                   "joint-4 torque limit, applied torque = clamp(u, -tau_max, tau_max); typical "
+                   "value, not identified from the paper's robot"),
+      number_field("torque_max_5", &P::torque_max_5, Domain::kPositive, "N m",
+                   "joint-5 torque limit, applied torque = clamp(u, -tau_max, tau_max); typical "
+                   "value, not identified from the paper's robot"),
+      number_field("encoder_counts_4", &P::encoder_counts_4, Domain::kNonNegative, "counts/rev",
+                   "joint-4 output encoder counts per revolution (2^17), 0 = no quantisation; "
+                   "typical value, not identified from the paper's robot"),
+      number_field("encoder_counts_5", &P::encoder_counts_5, Domain::kNonNegative, "counts/rev",
+                   "joint-5 output encoder counts per revolution (2^17), 0 = no quantisation; "
+                   "typical value, not identified from the paper's robot"),
+      number_field("noise_position_4", &P::noise_position_4, Domain::kNonNegative, "rad",
+                   "standard deviation of Gaussian noise on joint-4 y, 0 = off; off by default "
+                   "(choice of this project)"),
+      number_field("noise_position_5", &P::noise_position_5, Domain::kNonNegative, "rad",
+                   "standard deviation of Gaussian noise on joint-5 y, 0 = off; off by default "
+                   "(choice of this project)"),
+      number_field("noise_velocity_4", &P::noise_velocity_4, Domain::kNonNegative, "rad/s",
+                   "standard deviation of Gaussian noise on joint-4 y_dot, 0 = off; off by default "
+                   "(choice of this project)"),
+      number_field("noise_velocity_5", &P::noise_velocity_5, Domain::kNonNegative, "rad/s",
+                   "standard deviation of Gaussian noise on joint-5 y_dot, 0 = off; off by default "
+                   "(choice of this project)"),
+      number_field("seed", &P::seed, Domain::kWholeNumber, "-",
+                   "seed of the noise generators (mt19937_64, one a channel); arbitrary choice of "
+                   "this project"),
+      number_field("q0_4", &P::q0_4, Domain::kFinite, "rad",
+                   "initial q4; the paper's x(0) = 0 (section 4.2)"),
+      number_field("q0_5", &P::q0_5, Domain::kFinite, "rad",
+                   "initial q5; the paper's x(0) = 0 (section 4.2)")};
+};
+static_assert(std::tuple_size_v<decltype(Describe<sim::JointPairParams>::kFields)> *
+                      sizeof(double) ==
+                  sizeof(sim::JointPairParams),
+              "the descriptor lists every field of JointPairParams");
+
+}  // namespace adrcsm
+
+namespace adrcsm::sim {
 
 /// The two joints as a Plant: channel 0 = "joint4", channel 1 = "joint5".
 class JointPair final : public Plant {
@@ -181,7 +274,7 @@ class JointPair final : public Plant {
 
   /// Nominal input gain b_c = 1 / M_cc(q = 0) [rad/s^2 per N m]: 1 / (a1 + J4 + 2 a2) for
   /// joint 4, 1 / (a3 + J5) for joint 5.
-  double nominal_b(int channel) const;
+  double nominal_b(int channel) const override;
 
   /// M at the given q5 (M does not depend on q4).
   Inertia mass_matrix(double q5) const noexcept;
@@ -199,7 +292,7 @@ class JointPair final : public Plant {
   /// Largest classic-RK4 step that is stable for the stiffest part of the model: the
   /// friction slope Fs / v_eps + Fv at rest, linearised, over every q5 [s]. A simulation
   /// step above it rings near zero velocity. Infinite without friction.
-  double rk4_step_limit() const noexcept { return rk4_step_limit_; }
+  double max_stable_step() const override { return rk4_step_limit_; }
 
  private:
   struct Normals {

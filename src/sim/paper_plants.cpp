@@ -59,6 +59,8 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantConfig& config, double b,
 
 ExpressionPlant::~ExpressionPlant() = default;
 
+bool ExpressionPlant::knows_e3() const { return impl_->has_g_dot || impl_->g_is_constant; }
+
 double ExpressionPlant::g(double x1, double x2, double t) const {
   impl_->x1 = x1, impl_->x2 = x2, impl_->t = t;
   return impl_->g.Eval();

@@ -31,6 +31,7 @@ class TwoStatePlant : public Plant {
     step_as(*this, t, h, x, u);
   }
   double b() const { return b_; }
+  double nominal_b(int) const override { return b_; }
 
   virtual double g(double x1, double x2, double t) const = 0;
   virtual double h(double x1, double x2, double t) const = 0;
@@ -137,6 +138,8 @@ class ExpressionPlant final : public TwoStatePlant {
   double g(double x1, double x2, double t) const override;
   double h(double x1, double x2, double t) const override;
   double g_dot(double x1, double x2, double u, double t) const override;
+  /// e3 needs g': known when g_dot is given or g is a constant.
+  bool knows_e3() const override;
   ChannelSample sample(int, double t, std::span<const double> x,
                        std::span<const double> u_prev) override {
     return sample_as(*this, t, x, u_prev);
@@ -148,6 +151,18 @@ class ExpressionPlant final : public TwoStatePlant {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+/// The parameters of the three plants of the paper and of the expression plant.
+struct PaperPlantParams {
+  PaperPlantKind kind = PaperPlantKind::kNominal;
+  double b = 1.0;
+  std::array<double, 2> x0{0.0, 0.0};
+};
+struct ExpressionPlantParams {
+  ExpressionPlantConfig expression;
+  double b = 1.0;
+  std::array<double, 2> x0{0.0, 0.0};
 };
 
 /// A user expression that did not parse: which one, where, and why.

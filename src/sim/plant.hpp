@@ -48,6 +48,14 @@ class Plant {
   virtual ChannelSample sample(int channel, double t, std::span<const double> x,
                                std::span<const double> u_prev) = 0;
 
+  /// The input gain b of channel's x2' = h + b u that a controller assumes when its
+  /// scenario gives no b0 (the joint pair: 1 / M_cc(0)).
+  virtual double nominal_b(int channel) const = 0;
+  /// Largest RK4 step that is stable on this plant; +inf where no limit is known.
+  virtual double max_stable_step() const { return std::numeric_limits<double>::infinity(); }
+  /// Whether sample() can report the true e3 (the "model" observer needs it).
+  virtual bool knows_e3() const { return true; }
+
   /// Back to the initial state of any internal generator (noise), for a repeated run.
   virtual void reset() {}
 

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <variant>
 
 #include "adrcsm/controller.hpp"
+#include "adrcsm/describe.hpp"
 
 namespace adrcsm::sim {
 
@@ -15,11 +17,64 @@ class ReferenceSignal {
   virtual Reference<double> at(double t) const = 0;
 };
 
+/// The parameters of each reference signal; a scenario names the signal by its key.
+struct StepParams {
+  double value = 1.0;  ///< xd after the step
+  double time = 0.0;   ///< [s], [0, inf)
+};
+struct SineParams {
+  double amplitude = 1.0, omega = 1.0, phase = 0.0, offset = 0.0;
+};
+/// xd, xd', xd'' as expressions in t; empty derivatives are differenced.
+struct ExpressionReferenceParams {
+  std::string xd, xd_dot, xd_ddot;
+};
+
+}  // namespace adrcsm::sim
+
+namespace adrcsm {
+template <>
+struct Describe<sim::StepParams> {
+  using P = sim::StepParams;
+  static constexpr const char* kKey = "step";
+  static constexpr const char* kOwner = "step";
+  static constexpr const char* kDoc = "xd = value for t >= time, 0 before; xd' = xd'' = 0";
+  static constexpr auto kFields =
+      std::tuple{number_field("value", &P::value, Domain::kFinite, "", "xd after the step"),
+                 number_field("time", &P::time, Domain::kNonNegative, "s", "time of the step")};
+};
+template <>
+struct Describe<sim::SineParams> {
+  using P = sim::SineParams;
+  static constexpr const char* kKey = "sine";
+  static constexpr const char* kOwner = "sine";
+  static constexpr const char* kDoc = "xd = offset + amplitude sin(omega t + phase)";
+  static constexpr auto kFields =
+      std::tuple{number_field("amplitude", &P::amplitude, Domain::kFinite, "", "amplitude"),
+                 number_field("omega", &P::omega, Domain::kFinite, "rad/s", "angular frequency"),
+                 number_field("phase", &P::phase, Domain::kFinite, "rad", "phase"),
+                 number_field("offset", &P::offset, Domain::kFinite, "", "offset")};
+};
+template <>
+struct Describe<sim::ExpressionReferenceParams> {
+  static constexpr const char* kKey = "expression";
+  static constexpr const char* kOwner = "expression";
+  static constexpr const char* kDoc =
+      "xd (required), xd_dot, xd_ddot: expressions in t; a missing derivative is a central "
+      "difference with step 1e-4 s (one-sided for t < 1e-4 s)";
+  static constexpr std::tuple<> kFields{};  // strings: read by the scenario reader
+};
+}  // namespace adrcsm
+
+namespace adrcsm::sim {
+
 /// xd = value for t >= time, 0 before; xd' = xd'' = 0 (the step's impulse is not fed
 /// forward, as in the paper's step tests).
 class StepReference final : public ReferenceSignal {
  public:
+  using Params = StepParams;
   StepReference(double value, double time) : value_(value), time_(time) {}
+  explicit StepReference(const StepParams& p) : StepReference(p.value, p.time) {}
   Reference<double> at(double t) const override { return {t >= time_ ? value_ : 0.0, 0.0, 0.0}; }
 
  private:
@@ -29,8 +84,11 @@ class StepReference final : public ReferenceSignal {
 /// xd = offset + amplitude sin(omega t + phase), with its exact derivatives.
 class SineReference final : public ReferenceSignal {
  public:
+  using Params = SineParams;
   SineReference(double amplitude, double omega, double phase, double offset)
       : amplitude_(amplitude), omega_(omega), phase_(phase), offset_(offset) {}
+  explicit SineReference(const SineParams& p)
+      : SineReference(p.amplitude, p.omega, p.phase, p.offset) {}
   Reference<double> at(double t) const override {
     const double phi = omega_ * t + phase_;
     const double s = std::sin(phi);
@@ -47,8 +105,11 @@ class SineReference final : public ReferenceSignal {
 /// for t < 1e-4 s so that a reference defined only for t >= 0 (sqrt(t)) works.
 class ExpressionReference final : public ReferenceSignal {
  public:
+  using Params = ExpressionReferenceParams;
   /// Throws ExpressionError (paper_plants.hpp) naming "xd", "xd_dot" or "xd_ddot".
   ExpressionReference(const std::string& xd, const std::string& xd_dot, const std::string& xd_ddot);
+  explicit ExpressionReference(const ExpressionReferenceParams& p)
+      : ExpressionReference(p.xd, p.xd_dot, p.xd_ddot) {}
   ~ExpressionReference() override;
   Reference<double> at(double t) const override;
 
@@ -56,5 +117,9 @@ class ExpressionReference final : public ReferenceSignal {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Every reference signal, in the order the docs list them.
+using AllReferences = TypeList<StepReference, SineReference, ExpressionReference>;
+using ReferenceConfig = std::variant<StepParams, SineParams, ExpressionReferenceParams>;
 
 }  // namespace adrcsm::sim

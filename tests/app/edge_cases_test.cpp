@@ -171,7 +171,7 @@ law = { type = "brl", epsilon = 30.0, a = 0.5 }
   const Result r = run("check " + f);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(f + ":5: simulation.substeps: the RK4 step sample_time / substeps = 0.001 s "
-                           "exceeds the joint pair's stable step"),
+                           "exceeds the plant's stable step"),
             std::string::npos)
       << r.err;
   // The suggested substeps is enough.

@@ -42,14 +42,14 @@ long allocations_of_run(long samples, const ObserverConfig& observer, Mode mode)
 
 TEST(Loop, AllocatesNothingPerSample) {
   const ObserverConfig observers[] = {
-      NoObserverConfig{}, ModelObserverConfig{}, ResoParams<double>{.omega0 = 10.0},
+      NoObserverParams{}, ModelObserverParams{}, ResoParams<double>{.omega0 = 10.0},
       UsdeParams<double>{.k = 0.1}, LesoParams<double>{.omega0 = 50.0}};
   for (const auto& obs : observers) {
     for (Mode mode : {Mode::kSampled, Mode::kContinuous}) {
       const long short_run = allocations_of_run(1000, obs, mode);
       const long long_run = allocations_of_run(20000, obs, mode);
       EXPECT_EQ(long_run, short_run)
-          << observer_type(obs) << (mode == Mode::kSampled ? " sampled" : " continuous");
+          << config_key(obs) << (mode == Mode::kSampled ? " sampled" : " continuous");
     }
   }
 }
@@ -68,7 +68,7 @@ TEST(Loop, SmoothLawEffortApproachesTheExactTrackingMinimum) {
   SineReference reference(1.0, 1.0, 0.0, 0.0);
   auto ctl = make_controller({.c1 = 30.0},
                              SprlParams<double>{.epsilon = 100.0, .alpha = 0.5, .delta = 0.5},
-                             ModelObserverConfig{});
+                             ModelObserverParams{});
   std::vector<AnyController*> controllers{ctl.get()};
   SimConfig config;
   config.duration = 10.0;

@@ -416,7 +416,7 @@ TEST(JointPair, E3IsMinusAccelerationLessNominalInput) {
 TEST(JointPair, DefaultsTrackThePaperReferenceWithinTheTorqueLimits) {
   const JointPairParams p;
   JointPair plant(p);
-  ASSERT_GT(plant.rk4_step_limit(), 1e-3);
+  ASSERT_GT(plant.max_stable_step(), 1e-3);
   constexpr double kT = 1e-3;
   const double period = 8.0 * kPi;
   const int n = static_cast<int>(std::lround(3.0 * period / kT));
@@ -449,13 +449,13 @@ TEST(JointPair, DefaultsTrackThePaperReferenceWithinTheTorqueLimits) {
   }
 }
 
-// rk4_step_limit(): below it the friction-dominated motion near rest decays for every q5;
+// max_stable_step(): below it the friction-dominated motion near rest decays for every q5;
 // just above it some configuration rings.
 TEST(JointPair, Rk4StepLimitSeparatesDecayFromRinging) {
   JointPairParams p;
   p.gravity_4 = p.gravity_5 = 0.0;
   const JointPair plant(p);
-  const double h_max = plant.rk4_step_limit();
+  const double h_max = plant.max_stable_step();
   ASSERT_TRUE(std::isfinite(h_max));
   auto residual = [&](double h, double q5) {
     State x{0.0, 0.3 * p.friction_smoothing_4, q5, -0.2 * p.friction_smoothing_5};
@@ -469,7 +469,7 @@ TEST(JointPair, Rk4StepLimitSeparatesDecayFromRinging) {
     rings = rings || residual(1.05 * h_max, q5) > 1e-6;
   }
   EXPECT_TRUE(rings);
-  EXPECT_EQ(JointPair(frictionless()).rk4_step_limit(), kInf);
+  EXPECT_EQ(JointPair(frictionless()).max_stable_step(), kInf);
 }
 
 // --- Parameters -------------------------------------------------------------------------
@@ -480,6 +480,22 @@ std::string value_text(double v) {
   return buf;
 }
 
+// The descriptor's fields as one list: key, member, unit, doc and allowed range.
+struct FieldRow {
+  const char* key;
+  double JointPairParams::*member;
+  const char* unit;
+  const char* allowed;
+  const char* doc;
+};
+std::vector<FieldRow> joint_pair_fields() {
+  std::vector<FieldRow> out;
+  for_each_field<JointPairParams>([&](const auto& f) {
+    out.push_back({f.name, f.member, f.unit, domain_text(f.domain), f.doc});
+  });
+  return out;
+}
+
 TEST(JointPairParams, DefaultsAreValidAndTheFieldListIsComplete) {
   EXPECT_FALSE(JointPairParams{}.validate());
   const auto fields = joint_pair_fields();
@@ -488,7 +504,7 @@ TEST(JointPairParams, DefaultsAreValidAndTheFieldListIsComplete) {
   JointPairParams marked;
   for (std::size_t i = 0; i < fields.size(); ++i) marked.*(fields[i].member) = double(i) + 0.5;
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    const JointPairField& f = fields[i];
+    const FieldRow& f = fields[i];
     EXPECT_TRUE(keys.insert(f.key).second) << f.key;
     EXPECT_EQ(marked.*(f.member), double(i) + 0.5) << f.key << ": member listed twice";
     EXPECT_GT(std::string(f.unit).size(), 0u) << f.key;
@@ -502,7 +518,7 @@ TEST(JointPairParams, DefaultsAreValidAndTheFieldListIsComplete) {
 // its range excludes them; the error and the constructor's message name the key.
 TEST(JointPairParams, EveryBadValueIsRejectedWithItsKey) {
   int checked = 0;
-  for (const JointPairField& f : joint_pair_fields()) {
+  for (const FieldRow& f : joint_pair_fields()) {
     const std::string allowed = f.allowed;
     std::vector<double> bad = {kNan, kInf, -kInf};
     if (allowed == "[0, inf)") bad.insert(bad.end(), {-1.0, -1e-12});

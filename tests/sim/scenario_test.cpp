@@ -1,7 +1,5 @@
 // Scenario files: every bad input is reported as one line FILE:LINE: KEY: message that
 // names the allowed values; valid files get their documented defaults.
-#include "scenario/scenario.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -16,6 +14,8 @@
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "scenario/factories.hpp"
 
 namespace adrcsm::scenario {
 namespace {
@@ -409,7 +409,7 @@ TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
   const Outcome o = load_error(dir, text);
   ASSERT_FALSE(o.error) << *o.error;
   const Scenario sc = load(o.file);
-  EXPECT_EQ(sc.plant.expression.parameters.at("k"), 2.0);
+  EXPECT_EQ(std::get<sim::ExpressionPlantParams>(sc.plant).expression.parameters.at("k"), 2.0);
   // The plant evaluates h with the parameter.
   const auto plant = make_plant(sc.plant);
   auto& two = dynamic_cast<sim::TwoStatePlant&>(*plant);
@@ -439,7 +439,7 @@ TEST(ScenarioExpressionPlant, ModelObserverNeedsGDotWhenGIsNotZero) {
   const Outcome ok = load_error(dir, text);
   ASSERT_FALSE(ok.error) << *ok.error;
   const Scenario sc = load(ok.file);
-  EXPECT_TRUE(std::holds_alternative<sim::ModelObserverConfig>(sc.controllers[1].observer));
+  EXPECT_TRUE(std::holds_alternative<ModelObserverParams>(sc.controllers[1].observer));
   auto plant_obj = make_plant(sc.plant);
   const std::vector<double> x{0.4, -0.2}, u{0.0};
   const sim::ChannelSample cs = plant_obj->sample(0, 0.0, x, u);
@@ -526,15 +526,15 @@ TEST(ScenarioOverride, ValidOverrideChangesTheValue) {
   EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[1].law).epsilon, 50.0);
   EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[0].law).epsilon, 100.0);
   EXPECT_EQ(sc.controllers[0].params.u_max, kInf);
-  EXPECT_EQ(sc.plant.x0[0], 0.25);
-  EXPECT_EQ(sc.plant.x0[1], -1.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[0], 0.25);
+  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[1], -1.0);
 }
 
 TEST(ScenarioOverride, BareStringValueIsAccepted) {
   TempDir dir;
   const Outcome o = load_error(dir, kGood);
   const Scenario sc = load(o.file, {"plant.model=paper-matched", "simulation.mode=continuous"});
-  EXPECT_EQ(sc.plant.model, "paper-matched");
+  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).kind, sim::PaperPlantKind::kMatched);
   EXPECT_EQ(sc.simulation.mode, sim::Mode::kContinuous);
 }
 
@@ -648,14 +648,14 @@ TEST(ScenarioValid, DefaultsAreApplied) {
   EXPECT_EQ(sc.simulation.substeps, 1);
   EXPECT_EQ(sc.simulation.mode, sim::Mode::kSampled);
   EXPECT_EQ(sc.simulation.state_bound, 1e8);
-  EXPECT_EQ(sc.plant.b, 1.0);
-  EXPECT_EQ(sc.plant.x0[0], 0.0);
-  EXPECT_EQ(sc.plant.x0[1], 0.0);
-  EXPECT_EQ(sc.reference.amplitude, 1.0);
-  EXPECT_EQ(sc.reference.omega, 1.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).b, 1.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[0], 0.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[1], 0.0);
+  EXPECT_EQ(std::get<sim::SineParams>(sc.reference).amplitude, 1.0);
+  EXPECT_EQ(std::get<sim::SineParams>(sc.reference).omega, 1.0);
   ASSERT_EQ(sc.controllers.size(), 2u);
   EXPECT_EQ(sc.controllers[0].name, "BRL");
-  EXPECT_TRUE(std::holds_alternative<sim::NoObserverConfig>(sc.controllers[0].observer));
+  EXPECT_TRUE(std::holds_alternative<NoObserverParams>(sc.controllers[0].observer));
   EXPECT_EQ(sc.controllers[0].params.b0, 1.0);
   EXPECT_EQ(sc.controllers[0].params.u_max, kInf);
   const auto& reso = std::get<ResoParams<double>>(sc.controllers[1].observer);

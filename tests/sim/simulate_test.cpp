@@ -172,7 +172,7 @@ TEST(SimulateSampled, SprlWithLesoMatchesTheDocumentedLoop) {
 TEST(SimulateSampled, ModelObserverMatchesTheDocumentedLoop) {
   const ControllerParams<double> p{.c1 = 10, .b0 = 1.0};
   const PrlParams<double> lp{.epsilon = 30, .alpha = 0.5};
-  compare_with_hand_loop(p, LawConfig(lp), ObserverConfig(ModelObserverConfig{}), Prl<double>(lp),
+  compare_with_hand_loop(p, LawConfig(lp), ObserverConfig(ModelObserverParams{}), Prl<double>(lp),
                          ModelObserver<double>{}, 1.0, {0.0, 0.5}, 1);
 }
 
@@ -185,7 +185,7 @@ TEST(SimulateSampled, RowCountIsRoundedDurationOverSampleTime) {
     EXPECT_EQ(sample_count(cfg), n);
     PaperPlant plant(PaperPlantKind::kNominal, 1.0, {0.0, 0.0});
     StepReference ref(1.0, 0.0);
-    auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverConfig{});
+    auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverParams{});
     SimStatus st;
     const auto rows = collect(plant, ref, *ctl, cfg, &st);
     EXPECT_TRUE(st.ok);
@@ -201,7 +201,7 @@ TEST(SimulateSampled, ProgressIsReportedUpToTheWholeRun) {
   cfg.sample_time = 1e-3;
   PaperPlant plant(PaperPlantKind::kNominal, 1.0, {0.0, 0.0});
   StepReference ref(1.0, 0.0);
-  auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverConfig{});
+  auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverParams{});
   std::vector<double> fractions;
   simulate(
       plant, ref, {ctl.get()}, cfg, [](int, const TraceRow&) {},
@@ -225,7 +225,7 @@ std::vector<TraceRow> matched_dhrl_run(int substeps, double T, Mode mode = Mode:
   SineReference ref(1.0, 2.0, 0.0, 0.0);
   // DHRL is smooth everywhere, so the closed loop is a smooth ODE between samples.
   auto ctl = make_controller({.c1 = 3}, DhrlParams<double>{.k1 = 5, .k2 = 0.5, .a = 1, .b = 0.5},
-                             NoObserverConfig{});
+                             NoObserverParams{});
   SimStatus st;
   auto rows = collect(plant, ref, *ctl, cfg, &st);
   EXPECT_TRUE(st.ok) << st.message;
@@ -430,7 +430,7 @@ TEST(SimulateDivergence, FiniteTimeBlowUpStopsWithTheTimeAndAllRowsDelivered) {
                         {0.0, 1.0});
   StepReference ref(0.0, 0.0);
   auto ctl =
-      make_controller({.c1 = 1, .u_max = 0.1}, CrlParams<double>{.epsilon = 1}, NoObserverConfig{});
+      make_controller({.c1 = 1, .u_max = 0.1}, CrlParams<double>{.epsilon = 1}, NoObserverParams{});
   SimConfig cfg;
   cfg.duration = 5.0;
   cfg.sample_time = 1e-3;
@@ -460,7 +460,7 @@ TEST(SimulateDivergence, WrongSignOfB0ExceedsTheBound) {
   PaperPlant plant(PaperPlantKind::kNominal, 1.0, {0.0, 0.0});
   StepReference ref(1.0, 0.0);
   auto ctl = make_controller({.c1 = 10, .b0 = -1.0}, BrlParams<double>{.epsilon = 30, .a = 0.5},
-                             NoObserverConfig{});
+                             NoObserverParams{});
   SimConfig cfg;
   cfg.duration = 10.0;
   cfg.sample_time = 1e-3;
@@ -478,7 +478,7 @@ TEST(SimulateDivergence, NonFiniteDerivativeIsReportedAsNotFinite) {
   ExpressionPlant plant({.g = "0", .h = "sqrt(x1 - 1)", .g_dot = "", .parameters = {}}, 1.0,
                         {0.0, 0.0});
   StepReference ref(0.0, 0.0);
-  auto ctl = make_controller({.c1 = 1}, CrlParams<double>{.epsilon = 1}, NoObserverConfig{});
+  auto ctl = make_controller({.c1 = 1}, CrlParams<double>{.epsilon = 1}, NoObserverParams{});
   SimConfig cfg;
   cfg.duration = 1.0;
   cfg.sample_time = 1e-2;
@@ -496,7 +496,7 @@ TEST(SimulateDivergence, ControllerFaultStopsAtTheBadSample) {
   // reaches past 0.5, so the controller faults there.
   PaperPlant plant(PaperPlantKind::kNominal, 1.0, {0.0, 0.0});
   ExpressionReference ref("sqrt(0.5 - t)", "", "");
-  auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverConfig{});
+  auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverParams{});
   for (const Mode mode : {Mode::kSampled, Mode::kContinuous}) {
     SimConfig cfg;
     cfg.duration = 1.0;
@@ -658,6 +658,7 @@ class TwoIntegrators final : public Plant {
   std::string channel_name(int c) const override { return c == 0 ? "a" : "b"; }
   std::size_t state_size() const override { return 4; }
   std::vector<double> initial_state() const override { return {0.5, 0.0, -0.5, 0.0}; }
+  double nominal_b(int) const override { return 1.0; }
   void derivative(double, std::span<const double> x, std::span<const double> u,
                   std::span<double> dx) const override {
     dx[0] = x[1];
@@ -685,8 +686,8 @@ class TwoIntegrators final : public Plant {
 TEST(SimulateChannels, EveryChannelIsSampledWithTheCommandsOfThePreviousPeriod) {
   TwoIntegrators plant;
   StepReference ref(1.0, 0.0);
-  auto c0 = make_controller({.c1 = 5}, BrlParams<double>{.epsilon = 5}, NoObserverConfig{});
-  auto c1 = make_controller({.c1 = 3}, CrlParams<double>{.epsilon = 2}, NoObserverConfig{});
+  auto c0 = make_controller({.c1 = 5}, BrlParams<double>{.epsilon = 5}, NoObserverParams{});
+  auto c1 = make_controller({.c1 = 3}, CrlParams<double>{.epsilon = 2}, NoObserverParams{});
   SimConfig cfg;
   cfg.duration = 0.2;
   cfg.sample_time = 1e-2;

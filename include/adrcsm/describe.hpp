@@ -1,0 +1,206 @@
+// adrcsm: descriptors of parameter structs, the one place that names their fields.
+//
+// Every parameter struct P of a law, an observer or the controller has a specialisation
+// `Describe<P>` (beside P) with
+//
+//   kKey     the name a scenario file and the command use ("brl"; "" where none)
+//   kOwner   the name errors use ("BRL")
+//   kFields  a tuple of number_field(...) and choice_field(...) entries, in the order
+//            validate() checks them
+//
+// From that table come validate() (domains), the scenario reader, the command's flags and
+// the scenario documentation, so a field is declared once. The default of a field is its
+// struct's default member initialiser. Standard library only; nothing here allocates.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+
+#include "params.hpp"
+
+namespace adrcsm {
+
+/// The set of values a number field accepts.
+enum class Domain {
+  kAny,
+  kFinite,
+  kPositive,
+  kPositiveOrInf,
+  kNonNegative,
+  kOpenUnit,
+  kNonZero,
+  kWholeNumber,  ///< an integer in [0, 2^53], each of which a double holds exactly
+};
+
+/// The allowed range as errors and documentation write it.
+constexpr const char* domain_text(Domain d) noexcept {
+  switch (d) {
+    case Domain::kAny:
+      return "any number";
+    case Domain::kFinite:
+      return "(-inf, inf), finite";
+    case Domain::kPositive:
+      return "(0, inf)";
+    case Domain::kPositiveOrInf:
+      return "(0, inf]";
+    case Domain::kNonNegative:
+      return "[0, inf)";
+    case Domain::kOpenUnit:
+      return "(0, 1)";
+    case Domain::kNonZero:
+      return "finite and nonzero";
+    case Domain::kWholeNumber:
+      return "integer in [0, 9007199254740992]";
+  }
+  return "";
+}
+
+/// Whether v lies in d. NaN lies in none.
+template <std::floating_point T>
+bool in_domain(T v, Domain d) noexcept {
+  switch (d) {
+    case Domain::kAny:
+      return !std::isnan(v);
+    case Domain::kFinite:
+      return std::isfinite(v);
+    case Domain::kPositive:
+      return std::isfinite(v) && v > T(0);
+    case Domain::kPositiveOrInf:
+      return !std::isnan(v) && v > T(0);
+    case Domain::kNonNegative:
+      return std::isfinite(v) && v >= T(0);
+    case Domain::kOpenUnit:
+      return std::isfinite(v) && v > T(0) && v < T(1);
+    case Domain::kNonZero:
+      return std::isfinite(v) && v != T(0);
+    case Domain::kWholeNumber:
+      return std::isfinite(v) && v >= T(0) && v <= T(9007199254740992.0) && std::floor(v) == v;
+  }
+  return false;
+}
+
+/// A floating-point field of P.
+template <class P, std::floating_point T>
+struct NumberField {
+  using Params = P;
+  using Value = T;
+  const char* name;  ///< key in files and flags, equal to the member's name
+  T P::*member;
+  Domain domain;
+  const char* unit;  ///< e.g. "1/s"; "" for a pure number
+  const char* doc;   ///< one line: what the field means
+  bool required;     ///< a scenario file must give it (it has no useful default)
+};
+
+/// One allowed text of a choice field and the value it stands for.
+template <class E>
+struct Choice {
+  const char* text;
+  E value;
+};
+
+/// An enumeration field of P, given in files and flags as one of its choices' texts.
+template <class P, class E, std::size_t N>
+struct ChoiceField {
+  using Params = P;
+  using Value = E;
+  const char* name;
+  E P::*member;
+  std::array<Choice<E>, N> choices;
+  const char* doc;
+
+  /// The text of value e ("" if it has none).
+  constexpr const char* text_of(E e) const noexcept {
+    for (const auto& c : choices)
+      if (c.value == e) return c.text;
+    return "";
+  }
+  /// The choice with this text, or nullptr.
+  constexpr const Choice<E>* find(std::string_view text) const noexcept {
+    for (const auto& c : choices)
+      if (text == c.text) return &c;
+    return nullptr;
+  }
+};
+
+template <class P, std::floating_point T>
+constexpr NumberField<P, T> number_field(const char* name, T P::*member, Domain domain,
+                                         const char* unit, const char* doc,
+                                         bool required = false) noexcept {
+  return {name, member, domain, unit, doc, required};
+}
+
+template <class P, class E, std::size_t N>
+constexpr ChoiceField<P, E, N> choice_field(const char* name, E P::*member,
+                                            const std::type_identity_t<Choice<E>> (&choices)[N],
+                                            const char* doc) noexcept {
+  std::array<Choice<E>, N> a{};
+  for (std::size_t i = 0; i < N; ++i) a[i] = choices[i];
+  return {name, member, a, doc};
+}
+
+/// Specialised beside each parameter struct; the primary template is never defined, so a
+/// struct without a descriptor fails to compile wherever one is needed.
+template <class P>
+struct Describe;
+
+template <class F>
+inline constexpr bool kIsNumberField = false;
+template <class P, class T>
+inline constexpr bool kIsNumberField<NumberField<P, T>> = true;
+
+template <class P>
+concept Described = requires {
+  { Describe<P>::kKey } -> std::convertible_to<const char*>;
+  { Describe<P>::kOwner } -> std::convertible_to<const char*>;
+  Describe<P>::kFields;
+};
+
+/// Calls f(field) for every field of P's descriptor, in order.
+template <Described P, class F>
+constexpr void for_each_field(F&& f) {
+  std::apply([&](const auto&... field) { (f(field), ...); }, Describe<P>::kFields);
+}
+
+/// The first number field of p outside its domain, or an empty error.
+template <Described P>
+ParamError validate_fields(const P& p) noexcept {
+  ParamError out{};
+  for_each_field<P>([&](const auto& f) {
+    if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {
+      if (!out && !in_domain(p.*(f.member), f.domain))
+        out = {Describe<P>::kOwner, f.name, static_cast<double>(p.*(f.member)),
+               domain_text(f.domain)};
+    }
+  });
+  return out;
+}
+
+/// A compile-time list of types (laws or observers).
+template <class... Ts>
+struct TypeList {
+  static constexpr std::size_t size = sizeof...(Ts);
+};
+
+namespace detail {
+constexpr bool same_text(const char* a, const char* b) noexcept {
+  return std::string_view(a) == std::string_view(b);
+}
+}  // namespace detail
+
+/// Whether the keys of the parameter structs Ps are all different.
+template <class... Ps>
+constexpr bool keys_unique() noexcept {
+  const std::array<const char*, sizeof...(Ps)> keys{Describe<Ps>::kKey...};
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t j = i + 1; j < keys.size(); ++j)
+      if (detail::same_text(keys[i], keys[j])) return false;
+  return true;
+}
+
+}  // namespace adrcsm

@@ -1,0 +1,43 @@
+#include "factories.hpp"
+
+namespace adrcsm::scenario {
+
+std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec) {
+  return std::visit(
+      []<class P>(const P& p) -> std::unique_ptr<sim::Plant> {
+        if constexpr (std::is_same_v<P, sim::PaperPlantParams>)
+          return std::make_unique<sim::PaperPlant>(p.kind, p.b, p.x0);
+        else if constexpr (std::is_same_v<P, sim::ExpressionPlantParams>)
+          return std::make_unique<sim::ExpressionPlant>(p.expression, p.b, p.x0);
+        else
+          return std::make_unique<sim::JointPair>(p);
+      },
+      spec);
+}
+
+std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec) {
+  return std::visit(
+      []<class P>(const P& p) -> std::unique_ptr<sim::ReferenceSignal> {
+        if constexpr (std::is_same_v<P, sim::StepParams>)
+          return std::make_unique<sim::StepReference>(p);
+        else if constexpr (std::is_same_v<P, sim::SineParams>)
+          return std::make_unique<sim::SineReference>(p);
+        else
+          return std::make_unique<sim::ExpressionReference>(p);
+      },
+      spec);
+}
+
+std::vector<std::unique_ptr<sim::AnyController>> make_controllers(const ControllerSpec& spec,
+                                                                  const sim::Plant& plant) {
+  std::vector<std::unique_ptr<sim::AnyController>> out;
+  for (int c = 0; c < plant.channels(); ++c) {
+    ControllerParams<double> p = spec.params;
+    if (!spec.b0_per_channel.empty()) p.b0 = spec.b0_per_channel[static_cast<std::size_t>(c)];
+    if (spec.b0_from_plant) p.b0 = plant.nominal_b(c);
+    out.push_back(sim::make_controller(p, spec.law, spec.observer));
+  }
+  return out;
+}
+
+}  // namespace adrcsm::scenario

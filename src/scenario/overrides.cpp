@@ -1,0 +1,85 @@
+#include "overrides.hpp"
+
+#include <string>
+#include <vector>
+
+#include "reader.hpp"
+
+namespace adrcsm::scenario {
+
+void apply_override(toml::table& root, const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError("--set " + arg + ": expected KEY=VALUE, e.g. simulation.duration=5");
+  const std::string key = arg.substr(0, eq), value = arg.substr(eq + 1);
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  // Every node and key the override creates carries the --set argument as its source, so
+  // that an error in it names the argument (a copied toml node loses its source; a moved
+  // one keeps it).
+  const std::string source = "--set " + arg;
+  const toml::table source_holder = toml::parse("v = {}", source);
+  const toml::source_region src = source_holder.get("v")->source();
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (parts[i] == "controller") {
+      toml::array* arr = t->get_as<toml::array>("controller");
+      if (!arr || i + 2 >= parts.size())
+        throw ScenarioError("--set " + arg + ": expected controller.NAME.KEY=VALUE");
+      toml::table* found = nullptr;
+      std::vector<std::string> names;
+      for (auto& e : *arr) {
+        toml::table* ct = e.as_table();
+        if (!ct) continue;
+        const auto n = ct->get_as<std::string>("name");
+        if (n) names.push_back(n->get());
+        if (n && n->get() == parts[i + 1]) found = ct;
+      }
+      if (!found)
+        throw ScenarioError("--set " + arg + ": no controller named \"" + parts[i + 1] +
+                            "\"; the scenario has: " + join(names));
+      t = found;
+      ++i;
+      continue;
+    }
+    toml::node* n = t->get(parts[i]);
+    if (!n) {
+      toml::table created = toml::parse("v = {}", source);
+      t->insert(toml::key(parts[i], src), std::move(*created.get("v")));
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) throw ScenarioError("--set " + arg + ": " + parts[i] + " is not a table");
+    t = n->as_table();
+  }
+  // The value as TOML (numbers, inf, arrays, quoted strings), else as a bare string.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, source);
+  } catch (const toml::parse_error&) {
+    // Any text is a bare string, quotes and backslashes included.
+    parsed = toml::parse("v = \"\"", source);
+    parsed.get_as<std::string>("v")->get() = value;
+  }
+  t->insert_or_assign(toml::key(parts.back(), src), std::move(*parsed.get("v")));
+}
+
+toml::table parse(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    // A file that cannot be opened is reported by toml++ as a parse error at line 0.
+    if (e.source().begin.line == 0)
+      throw ScenarioError(path + ": cannot read: " + std::string(e.description()));
+    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ": " +
+                        std::string(e.description()));
+  } catch (const std::exception& e) {
+    throw ScenarioError(path + ": cannot read: " + e.what());
+  }
+}
+
+}  // namespace adrcsm::scenario

@@ -1,0 +1,18 @@
+// adrcsm scenario files: reading a file into a TOML table and applying --set overrides.
+#pragma once
+
+#include <toml++/toml.h>
+
+#include <string>
+
+namespace adrcsm::scenario {
+
+/// Parses a scenario file; throws ScenarioError "FILE:LINE: what" or "FILE: cannot read".
+toml::table parse(const std::string& path);
+
+/// Applies one "KEY=VALUE" override to root (a controller is named by its name:
+/// controller.BRL.law.epsilon=50). Every node it creates carries the argument as its
+/// source, so an error in it names the argument. Throws ScenarioError.
+void apply_override(toml::table& root, const std::string& arg);
+
+}  // namespace adrcsm::scenario

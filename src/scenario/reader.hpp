@@ -1,0 +1,222 @@
+// adrcsm scenario files: a reader of one TOML table that knows where each value came from.
+//
+// Every error it raises is one line, FILE:LINE: KEY: what is wrong; allowed: ..., and a
+// key nobody read is rejected with the nearest valid name suggested. read_fields() reads
+// a parameter struct through its descriptor (adrcsm/describe.hpp), read_one_of() a
+// { type = KEY, ... } table of any type of a TypeList.
+#pragma once
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <limits>
+#include <optional>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "adrcsm/describe.hpp"
+#include "error.hpp"
+
+namespace adrcsm::scenario {
+
+/// The shortest text that reads back as v: 0.9000000000000001 is not shown as 0.9.
+std::string number_text(double v);
+std::size_t edit_distance(const std::string& a, const std::string& b);
+std::string join(const std::vector<std::string>& items, const char* sep = ", ");
+/// Where a node came from: "FILE:LINE", or the --set argument that made it.
+std::string where(const toml::source_region& src, const std::string& file);
+
+// Reads one table, remembering which keys were used, so that done() can reject the rest.
+class Reader {
+ public:
+  Reader(const toml::table& table, std::string prefix, const std::string& file)
+      : t_(table), prefix_(std::move(prefix)), file_(file) {}
+
+  [[noreturn]] void fail(const toml::node* node, const std::string& key,
+                         const std::string& message) const {
+    const auto& src = node ? node->source() : t_.source();
+    throw ScenarioError(where(src, file_) + ": " + full(key) + ": " + message);
+  }
+  std::string full(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
+  const toml::node* find(const std::string& key) {
+    used_.insert(key);
+    return t_.get(key);
+  }
+  bool has(const std::string& key) const { return t_.contains(key); }
+
+  double number(const std::string& key, std::optional<double> def, Domain d,
+                const char* unit = "") {
+    const toml::node* n = find(key);
+    if (!n) {
+      if (def) return *def;
+      fail(nullptr, key, "missing; required, a number in " + std::string(domain_text(d)));
+    }
+    const auto v = n->value<double>();
+    if (!n->is_number() || !v)
+      fail(n, key,
+           "expected a number in " + std::string(domain_text(d)) +
+               (*unit ? std::string(" [") + unit + "]" : "") + ", got " + type_name(*n));
+    if (!in_domain(*v, d))
+      fail(n, key, number_text(*v) + " is outside the allowed range " + domain_text(d));
+    return *v;
+  }
+  int integer(const std::string& key, int def, int lo, int hi) {
+    const toml::node* n = find(key);
+    if (!n) return def;
+    const auto v = n->value_exact<int64_t>();
+    const std::string allowed =
+        "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v) fail(n, key, "expected " + allowed + ", got " + type_name(*n));
+    if (*v < lo || *v > hi) fail(n, key, std::to_string(*v) + " is outside " + allowed);
+    return static_cast<int>(*v);
+  }
+  std::string string(const std::string& key, std::optional<std::string> def,
+                     const std::vector<std::string>& allowed = {}) {
+    const toml::node* n = find(key);
+    const std::string allowed_text =
+        allowed.empty() ? "a string" : "one of \"" + join(allowed, "\", \"") + "\"";
+    if (!n) {
+      if (def) return *def;
+      fail(nullptr, key, "missing; required, " + allowed_text);
+    }
+    const auto v = n->value_exact<std::string>();
+    if (!v) fail(n, key, "expected " + allowed_text + ", got " + type_name(*n));
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *v) == allowed.end()) {
+      std::string msg = "\"" + *v + "\" is not " + allowed_text;
+      if (const auto s = suggest(*v, allowed); !s.empty()) msg += " (did you mean \"" + s + "\"?)";
+      fail(n, key, msg);
+    }
+    return *v;
+  }
+  std::vector<double> numbers(const std::string& key, std::size_t size, Domain d) {
+    const toml::node* n = find(key);
+    const std::string allowed =
+        "an array of " + std::to_string(size) + " numbers in " + domain_text(d);
+    const toml::array* a = n ? n->as_array() : nullptr;
+    if (!a || a->size() != size) fail(n, key, "expected " + allowed);
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      const auto v = e.value<double>();
+      if (!e.is_number() || !v) fail(&e, key, "expected " + allowed + ", got " + type_name(e));
+      if (!in_domain(*v, d))
+        fail(&e, key, number_text(*v) + " is outside the allowed range " + domain_text(d));
+      out.push_back(*v);
+    }
+    return out;
+  }
+  const toml::table* table(const std::string& key, bool required) {
+    const toml::node* n = find(key);
+    if (!n) {
+      if (required) fail(nullptr, key, "missing; required, a table");
+      return nullptr;
+    }
+    if (!n->is_table()) fail(n, key, "expected a table, got " + type_name(*n));
+    return n->as_table();
+  }
+
+  /// Rejects every key that was not read, suggesting the nearest allowed one.
+  void done(const std::vector<std::string>& also_allowed = {}) const {
+    std::vector<std::string> allowed(used_.begin(), used_.end());
+    allowed.insert(allowed.end(), also_allowed.begin(), also_allowed.end());
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (used_.count(key) || std::count(also_allowed.begin(), also_allowed.end(), key)) continue;
+      std::string msg = "unknown key";
+      if (const auto s = suggest(key, allowed); !s.empty()) msg += " (did you mean \"" + s + "\"?)";
+      std::vector<std::string> sorted = allowed;
+      std::sort(sorted.begin(), sorted.end());
+      msg += "; allowed here: " + join(sorted);
+      throw ScenarioError(where(k.source(), file_) + ": " + full(key) + ": " + msg);
+    }
+  }
+
+  static std::string suggest(const std::string& word, const std::vector<std::string>& options) {
+    std::string best;
+    std::size_t best_d = std::numeric_limits<std::size_t>::max();
+    for (const auto& o : options) {
+      const std::size_t d = edit_distance(word, o);
+      if (d < best_d) best_d = d, best = o;
+    }
+    return best_d <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
+  }
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string:
+        return "a string";
+      case toml::node_type::integer:
+        return "an integer";
+      case toml::node_type::floating_point:
+        return "a float";
+      case toml::node_type::boolean:
+        return "a boolean";
+      case toml::node_type::array:
+        return "an array";
+      case toml::node_type::table:
+        return "a table";
+      default:
+        return "a date or time";
+    }
+  }
+  const toml::table& raw() const { return t_; }
+  const std::string& file() const { return file_; }
+  const std::string& prefix() const { return prefix_; }
+
+ private:
+  const toml::table& t_;
+  std::string prefix_;
+  const std::string& file_;
+  std::set<std::string> used_;
+};
+
+/// Reads every field of P's descriptor from r into p; a field that is absent keeps p's
+/// value (its default) unless the descriptor marks it required.
+template <Described P>
+void read_fields(Reader& r, P& p) {
+  for_each_field<P>([&](const auto& f) {
+    if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {
+      const auto def = f.required ? std::nullopt : std::optional<double>(p.*(f.member));
+      p.*(f.member) = static_cast<typename std::decay_t<decltype(f)>::Value>(
+          r.number(f.name, def, f.domain, f.unit));
+    } else {
+      std::vector<std::string> texts;
+      for (const auto& c : f.choices) texts.emplace_back(c.text);
+      p.*(f.member) = f.find(r.string(f.name, std::string(f.text_of(p.*(f.member))), texts))->value;
+    }
+  });
+}
+
+/// The keys of the Params of every type of a TypeList, in order.
+template <class... Ts>
+std::vector<std::string> keys_of(TypeList<Ts...>) {
+  return {Describe<typename Ts::Params>::kKey...};
+}
+
+/// Reads { TYPE_KEY = KEY, fields... } into the variant alternative of the type whose key
+/// it is, then calls extra(r, params) for what the descriptor cannot hold (strings). The
+/// allowed keys are exactly those of the list, so no type falls through to another.
+template <class Variant, class... Ts, class Extra>
+Variant read_one_of(Reader& r, TypeList<Ts...> list, const char* type_key, Extra&& extra) {
+  const std::string type = r.string(type_key, std::nullopt, keys_of(list));
+  std::optional<Variant> out;
+  auto try_one = [&]<class P>(std::type_identity<P>) {
+    if (out || type != Describe<P>::kKey) return;
+    P p{};
+    read_fields(r, p);
+    extra(r, p);
+    out = std::move(p);
+  };
+  (try_one(std::type_identity<typename Ts::Params>{}), ...);
+  r.done();
+  return std::move(*out);  // r.string() admitted only the keys of the list
+}
+
+template <class Variant, class... Ts>
+Variant read_one_of(Reader& r, TypeList<Ts...> list) {
+  return read_one_of<Variant>(r, list, "type", [](Reader&, auto&) {});
+}
+
+}  // namespace adrcsm::scenario
