@@ -16,3 +16,17 @@ add_library(adrcsm_writers STATIC report/writers.cpp)
 target_link_libraries(adrcsm_writers PUBLIC adrcsm_sim PRIVATE fmt::fmt nlohmann_json::nlohmann_json
                       adrcsm_warnings)
 add_subdirectory(report)
+
+# The runner: scenarios to outputs, reaching laws, sweeps (threads and MPI ranks) and the
+# reproduction report, as a library that the command and the tests call in-process.
+add_library(adrcsm_run STATIC run/law_options.cpp run/reproduce.cpp run/runner.cpp run/sweep.cpp
+            run/sweep_parallel.cpp)
+target_link_libraries(adrcsm_run PUBLIC adrcsm_scenario adrcsm_writers adrcsm_report
+                      PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+                              adrcsm_warnings)
+option(ADRCSM_WITH_MPI "Build adrcsm sweep with MPI" OFF)
+if(ADRCSM_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(adrcsm_run PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(adrcsm_run PRIVATE ADRCSM_WITH_MPI=1)
+endif()

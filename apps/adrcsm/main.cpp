@@ -13,8 +13,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "commands.hpp"
-#include "sweep_parallel.hpp"
+#include "run/law_options.hpp"
+#include "run/run.hpp"
+#include "run/sweep_parallel.hpp"
 
 #ifndef ADRCSM_SCENARIO_DIR
 #define ADRCSM_SCENARIO_DIR "scenarios/paper"
@@ -24,36 +25,30 @@ namespace {
 
 using namespace adrcsm;
 
+// --law KEY and one --NAME flag per field name of any law (run/law_options.hpp).
 struct LawFlags {
   std::string law = "brl";
-  double epsilon = 5.0, a = 0.5, alpha = 0.5, beta = 2.0, p = 1.0, delta = 0.5, k1 = 5.0, k2 = 0.5,
-         b = 1.0;
-  std::string form = "sinh";
+  std::map<std::string, std::string> values;  ///< every flag, given or not
+  CLI::App* command = nullptr;
+
+  void add_to(CLI::App* cmd) {
+    command = cmd;
+    std::string keys;
+    for (const auto& k : run::law_keys()) keys += (keys.empty() ? "" : " | ") + k;
+    cmd->add_option("--law", law, "the law: " + keys)->check(CLI::IsMember(run::law_keys()));
+    for (const auto& o : run::law_options()) cmd->add_option("--" + o.name, values[o.name], o.help);
+  }
+  /// The flags given on the command line.
+  std::map<std::string, std::string> given() const {
+    std::map<std::string, std::string> out;
+    for (const auto& [name, text] : values)
+      if (command->count("--" + name) > 0) out[name] = text;
+    return out;
+  }
 };
 
-// The law the flags describe, or the first bad parameter as "--name = v is outside ...".
-std::variant<sim::LawConfig, std::string> law_from_flags(const LawFlags& f) {
-  auto check = [](const auto& params) -> std::variant<sim::LawConfig, std::string> {
-    if (const ParamError e = params.validate()) {
-      char v[64];
-      std::snprintf(v, sizeof v, "%.17g", e.value);
-      return std::string("--") + e.name + " = " + v + " is outside the allowed range " + e.allowed +
-             " for " + e.owner;
-    }
-    return sim::LawConfig(params);
-  };
-  if (f.law == "crl") return check(CrlParams<double>{f.epsilon});
-  if (f.law == "prl") return check(PrlParams<double>{f.epsilon, f.alpha});
-  if (f.law == "erl") return check(ErlParams<double>{f.epsilon, f.alpha, f.beta, f.p});
-  if (f.law == "sprl") return check(SprlParams<double>{f.epsilon, f.alpha, f.delta});
-  if (f.law == "dhrl")
-    return check(DhrlParams<double>{f.k1, f.k2, f.a, f.b,
-                                    f.form == "sinh" ? DhrlForm::kSinh : DhrlForm::kSCosh});
-  return check(BrlParams<double>{f.epsilon, f.a});
-}
-
 int reaching_time_command(const LawFlags& flags, double s0, bool json) {
-  auto made = law_from_flags(flags);
+  auto made = run::law_from_values(flags.law, flags.given());
   if (auto* err = std::get_if<std::string>(&made)) {
     std::fprintf(stderr, "reaching-time: %s\n", err->c_str());
     return 2;
@@ -62,7 +57,7 @@ int reaching_time_command(const LawFlags& flags, double s0, bool json) {
   const auto analytic = sim::reaching_time(law, s0);
   const double horizon =
       analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : 100.0;
-  const auto numeric = app::numeric_reaching_time(law, s0, horizon);
+  const auto numeric = run::numeric_reaching_time(law, s0, horizon);
   if (json) {
     nlohmann::json j{{"law", flags.law}, {"s0", s0}, {"brl_constant", brl_constant()}};
     j["analytic"] =
@@ -97,7 +92,7 @@ int reaching_time_command(const LawFlags& flags, double s0, bool json) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  app::MpiSession mpi(&argc, &argv);
+  run::MpiSession mpi(&argc, &argv);
   CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
   app.require_subcommand(1);
   app.fallthrough();  // --quiet works before or after the subcommand
@@ -125,19 +120,8 @@ int main(int argc, char** argv) {
   double s0 = 6.0;
   bool json = false;
   auto* rt = app.add_subcommand("reaching-time", "closed-form and numerical reaching time");
-  rt->add_option("--law", lf.law, "crl | prl | erl | sprl | dhrl | brl")
-      ->check(CLI::IsMember({"crl", "prl", "erl", "sprl", "dhrl", "brl"}));
+  lf.add_to(rt);
   rt->add_option("--s0", s0, "initial sliding variable");
-  rt->add_option("--epsilon", lf.epsilon, "gain, (0, inf)");
-  rt->add_option("--a", lf.a, "BRL cycloid radius / DHRL tanh slope, (0, inf)");
-  rt->add_option("--alpha", lf.alpha, "PRL/ERL/SPRL power, (0, 1)");
-  rt->add_option("--beta", lf.beta, "ERL decay, (0, inf)");
-  rt->add_option("--p", lf.p, "ERL exponent, (0, inf)");
-  rt->add_option("--delta", lf.delta, "SPRL linear band, (0, inf)");
-  rt->add_option("--k1", lf.k1, "DHRL tanh gain, (0, inf)");
-  rt->add_option("--k2", lf.k2, "DHRL hyperbolic gain, (0, inf)");
-  rt->add_option("--b", lf.b, "DHRL sinh slope, (0, inf)");
-  rt->add_option("--form", lf.form, "DHRL form")->check(CLI::IsMember({"sinh", "s-cosh"}));
   rt->add_flag("--json", json, "print one JSON object");
 
   std::string scenario_dir = ADRCSM_SCENARIO_DIR;
@@ -146,7 +130,7 @@ int main(int argc, char** argv) {
   rep->add_option("-o,--output", reproduce_out, "output directory");
   rep->add_option("--scenarios", scenario_dir, "directory of scenario files");
 
-  app::SweepOptions sw;
+  run::SweepOptions sw;
   auto* swp = app.add_subcommand("sweep", "run a scenario over a grid and/or Monte Carlo draws");
   swp->add_option("scenario", sw.scenario, "scenario file (TOML)")->required();
   swp->add_option("--grid", sw.grids, "KEY=START:STOP:COUNT (inclusive); several make the product")
@@ -174,15 +158,15 @@ int main(int argc, char** argv) {
 
   try {
     if (*rt) return reaching_time_command(lf, s0, json);
-    if (*rep) return app::reproduce(scenario_dir, reproduce_out, quiet);
+    if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
     if (*swp) {
       sw.figures = !no_figures;
-      sw.quiet = quiet || app::mpi_rank() != 0;
+      sw.quiet = quiet || run::mpi_rank() != 0;
       if (sweep_out.empty())
         sweep_out =
             (std::filesystem::path("out") / (sw.scenario.stem().string() + "-sweep")).string();
       sw.out_dir = sweep_out;
-      return app::sweep(sw);
+      return run::sweep(sw);
     }
     const scenario::Scenario sc = scenario::load(scenario_file, sets);
     if (*check) {
@@ -191,10 +175,10 @@ int main(int argc, char** argv) {
                   sc.reaching ? "reaching law" : "controller", n == 1 ? "" : "s");
       return 0;
     }
-    app::RunOptions opt{
+    run::RunOptions opt{
         out_dir.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(out_dir),
         !no_figures, quiet, decimate};
-    const app::RunOutcome outcome = app::run_scenario(sc, opt);
+    const run::RunOutcome outcome = run::run_scenario(sc, opt);
     if (!quiet) std::fprintf(stderr, "%s: outputs in %s\n", sc.name.c_str(), opt.out_dir.c_str());
     return outcome.ok ? 0 : 1;
   } catch (const scenario::ScenarioError& e) {

@@ -10,7 +10,7 @@
 #include "report/writers.hpp"
 #include "scenario/factories.hpp"
 
-namespace adrcsm::app {
+namespace adrcsm::run {
 
 struct RunOptions {
   std::filesystem::path out_dir;
@@ -69,4 +69,4 @@ int sweep(const SweepOptions& options);
 int reproduce(const std::filesystem::path& scenario_dir, const std::filesystem::path& out_dir,
               bool quiet);
 
-}  // namespace adrcsm::app
+}  // namespace adrcsm::run

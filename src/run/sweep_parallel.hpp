@@ -6,7 +6,7 @@
 
 #include "report/writers.hpp"
 
-namespace adrcsm::app {
+namespace adrcsm::run {
 
 using RunResults = std::vector<report::ControllerResult>;
 
@@ -24,4 +24,4 @@ struct MpiSession {
   ~MpiSession();
 };
 
-}  // namespace adrcsm::app
+}  // namespace adrcsm::run

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <numbers>
 
-#include "commands.hpp"
+#include "run.hpp"
 
-namespace adrcsm::app {
+namespace adrcsm::run {
 namespace {
 
 std::string num(double v) {
@@ -130,4 +130,4 @@ int reproduce(const std::filesystem::path& scenario_dir, const std::filesystem::
   return ok ? 0 : 1;
 }
 
-}  // namespace adrcsm::app
+}  // namespace adrcsm::run

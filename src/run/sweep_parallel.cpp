@@ -9,7 +9,7 @@
 #include <mpi.h>
 #endif
 
-namespace adrcsm::app {
+namespace adrcsm::run {
 namespace {
 
 // Calls fn(i) for the given indices on `jobs` threads; results by position.
@@ -161,4 +161,4 @@ std::vector<RunResults> run_all(long total, int jobs, const std::function<RunRes
 #endif
 }
 
-}  // namespace adrcsm::app
+}  // namespace adrcsm::run

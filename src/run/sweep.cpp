@@ -15,11 +15,11 @@
 #include <regex>
 #include <thread>
 
-#include "commands.hpp"
 #include "report/figures.hpp"
+#include "run.hpp"
 #include "sweep_parallel.hpp"
 
-namespace adrcsm::app {
+namespace adrcsm::run {
 namespace {
 
 struct BadSpec : std::runtime_error {
@@ -297,4 +297,4 @@ int sweep(const SweepOptions& opt) {
   return ok ? 0 : 1;
 }
 
-}  // namespace adrcsm::app
+}  // namespace adrcsm::run

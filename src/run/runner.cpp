@@ -7,10 +7,10 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "commands.hpp"
 #include "report/figures.hpp"
+#include "run.hpp"
 
-namespace adrcsm::app {
+namespace adrcsm::run {
 namespace {
 
 // A progress line on stderr, shown only once a run has taken more than a second.
@@ -275,4 +275,4 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
 }
 
 }  // namespace
-}  // namespace adrcsm::app
+}  // namespace adrcsm::run
