@@ -17,6 +17,7 @@
 
 #include "report/figures.hpp"
 #include "run.hpp"
+#include "sim/random.hpp"
 #include "sweep_parallel.hpp"
 
 namespace adrcsm::run {
@@ -86,28 +87,6 @@ Vary parse_vary(const std::string& spec) {
   if (!v.normal && !(v.a < v.b)) throw BadSpec(where + ": uniform(A,B) needs A < B");
   if (v.normal && !(v.b > 0)) throw BadSpec(where + ": normal(MEAN,SD) needs SD > 0");
   return v;
-}
-
-// SplitMix64: a portable stream, the same on every platform and standard library.
-struct Stream {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double normal() {                                                           // Box-Muller
-    const double u1 = 1.0 - uniform(), u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-  }
-};
-
-Stream stream_for(std::uint64_t seed, long run) {
-  Stream s{seed};
-  const std::uint64_t mixed = s.next() ^ (static_cast<std::uint64_t>(run) * 0xD1B54A32D192ED03ull);
-  return Stream{mixed};
 }
 
 std::string value_text(double v) { return fmt::format("{}", v); }
@@ -192,7 +171,7 @@ int sweep(const SweepOptions& opt) {
       row[a] = axes[a].values[rest % n];
       rest /= n;
     }
-    Stream s = stream_for(opt.seed, i);
+    sim::SplitMix64 s = sim::stream_for(opt.seed, static_cast<std::uint64_t>(i));
     for (const auto& v : varies)
       row.push_back(v.normal ? v.a + v.b * s.normal() : v.a + (v.b - v.a) * s.uniform());
     override_sets[i] = opt.sets;

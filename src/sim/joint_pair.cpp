@@ -9,6 +9,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "random.hpp"
+
 namespace adrcsm::sim {
 namespace {
 
@@ -24,14 +26,6 @@ double min_det(const JointPairParams& p) {
   const double d = p.inertia_22 + p.rotor_inertia_5;
   return a * d - p.inertia_22 * p.inertia_22 - p.inertia_12 * p.inertia_12 -
          2.0 * p.inertia_12 * p.rotor_inertia_5;
-}
-
-// SplitMix64 (Steele, Lea, Flood 2014): spreads a seed over the 64 bits.
-std::uint64_t splitmix64(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
 }
 
 // Real-axis stability bound of classic RK4: |1 + z + z^2/2 + z^3/6 + z^4/24| <= 1 for
@@ -68,7 +62,8 @@ JointPair::JointPair(const JointPairParams& p) : params_(p), rk4_step_limit_(0.0
   enforce(p.validate());
   rk4_step_limit_ = compute_rk4_step_limit(*this, params_);
   const auto seed = static_cast<std::uint64_t>(params_.seed);
-  for (int c = 0; c < 2; ++c) seeds_[c] = splitmix64(seed * 2u + static_cast<std::uint64_t>(c));
+  for (int c = 0; c < 2; ++c)
+    seeds_[c] = SplitMix64{seed * 2u + static_cast<std::uint64_t>(c)}.next();
   reset();
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "plant.hpp"
+#include "rk4.hpp"
 
 namespace adrcsm::sim {
 
@@ -59,22 +60,15 @@ class TwoStatePlant : public Plant {
   void step_as(const P& p, double t, double h, std::span<double> x,
                std::span<const double> u) const {
     const double bu = b_ * u[0];
-    auto f = [&](double tt, double x1, double x2, double& d1, double& d2) {
-      d1 = x2 + p.g(x1, x2, tt);
-      d2 = p.h(x1, x2, tt) + bu;
+    using V = std::array<double, 2>;
+    auto f = [&](double tt, const auto& y, V& dy) {
+      dy[0] = y[1] + p.g(y[0], y[1], tt);
+      dy[1] = p.h(y[0], y[1], tt) + bu;
     };
-    double a1, a2, b1, b2, c1, c2, e1, e2;
-    if (memo_.t == t && memo_.x1 == x[0] && memo_.x2 == x[1]) {
-      a1 = x[1] + memo_.g;
-      a2 = p.h(x[0], x[1], t) + bu;
-    } else {
-      f(t, x[0], x[1], a1, a2);
-    }
-    f(t + 0.5 * h, x[0] + 0.5 * h * a1, x[1] + 0.5 * h * a2, b1, b2);
-    f(t + 0.5 * h, x[0] + 0.5 * h * b1, x[1] + 0.5 * h * b2, c1, c2);
-    f(t + h, x[0] + h * c1, x[1] + h * c2, e1, e2);
-    x[0] += h / 6.0 * (a1 + 2.0 * b1 + 2.0 * c1 + e1);
-    x[1] += h / 6.0 * (a2 + 2.0 * b2 + 2.0 * c2 + e2);
+    V k[4], tmp;
+    const bool memo = memo_.t == t && memo_.x1 == x[0] && memo_.x2 == x[1];
+    if (memo) k[0] = {x[1] + memo_.g, p.h(x[0], x[1], t) + bu};
+    rk4_step(f, t, h, 2, x, k, tmp, memo);
   }
 
  private:

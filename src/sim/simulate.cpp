@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "paper_plants.hpp"
+#include "rk4.hpp"
 
 namespace adrcsm::sim {
 namespace {
@@ -52,22 +53,6 @@ TraceRow make_row(double t, const Reference<double>& r, const ChannelSample& cs,
                   double u, double e3_hat) {
   const double e1 = r.xd - cs.x1, e2 = r.xd_dot - cs.x1_dot;
   return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3};
-}
-
-// Classic RK4 on y' = f(t, y) over one step h.
-template <class F>
-void rk4_step(F&& f, double t, double h, std::vector<double>& y, std::vector<double> (&k)[4],
-              std::vector<double>& tmp) {
-  const std::size_t n = y.size();
-  f(t, y, k[0]);
-  for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * h * k[0][i];
-  f(t + 0.5 * h, tmp, k[1]);
-  for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * h * k[1][i];
-  f(t + 0.5 * h, tmp, k[2]);
-  for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + h * k[2][i];
-  f(t + h, tmp, k[3]);
-  for (std::size_t i = 0; i < n; ++i)
-    y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
 }
 
 // The loop, for any plant type P and reference type R: instantiated for the interfaces
@@ -195,7 +180,7 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
       status.samples = step + 1;  // the row is out; the step may still fail
       status.stop_time = t;
       for (int s = 0; s < config.substeps; ++s) {
-        rk4_step(continuous_rhs, t + s * h, h, y, k, tmp);
+        rk4_step(continuous_rhs, t + s * h, h, y.size(), y, k, tmp);
         if (stage_fault) {
           return stop(stage_fault->t,
                       "controller " + std::to_string(stage_fault->channel) +
