@@ -72,7 +72,7 @@ inline LoopResult run_library(sim::Plant& plant, sim::AnyController& ctl,
         out.sum_abs_e1 += std::abs(row.e1);
         out.final_e1 = row.e1;
       });
-  out.samples = st.ok ? st.samples : -1;
+  out.samples = st.ok() ? st.samples : -1;
   return out;
 }
 

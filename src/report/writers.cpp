@@ -93,8 +93,8 @@ void write_metrics_json(const std::filesystem::path& path, const std::string& sc
     c["name"] = r.name;
     c["law"] = r.law;
     c["observer"] = r.observer;
-    c["completed"] = r.ok;
-    if (!r.ok) c["stopped"] = r.message;
+    c["completed"] = r.status.ok();
+    if (!r.status.ok()) c["stopped"] = r.status.message;
     if (!r.channels.empty()) c["metrics"] = metrics_json(r.channels.front().metrics);
     if (r.channels.size() > 1) {
       c["channels"] = nlohmann::json::array();
@@ -131,7 +131,7 @@ void write_summary(const std::filesystem::path& path, const std::string& scenari
     }
   }
   for (const auto& r : results)
-    if (!r.ok) o << "\n**" << r.name << "** " << r.message << '\n';
+    if (!r.status.ok()) o << "\n**" << r.name << "** " << r.status.message << '\n';
   f.commit();
 }
 

@@ -56,8 +56,7 @@ struct ControllerResult {
   std::string name;
   std::string law, observer;
   std::vector<ChannelMetrics> channels;
-  bool ok = true;
-  std::string message;  ///< why the run stopped early
+  sim::SimStatus status;  ///< how the run ended
 };
 
 /// metrics.json: {"scenario": ..., "controllers": [{"name": ..., "metrics": {...}}]}; a

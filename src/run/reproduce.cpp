@@ -58,7 +58,7 @@ void write_closed_loop(std::ostream& o, const scenario::Scenario& sc, const RunO
     }
   o << "\nAll metrics: [" << sc.name << "/summary.md](" << sc.name << "/summary.md).\n\n";
   for (const auto& r : run.results)
-    if (!r.ok) o << "**" << r.name << " stopped early:** " << r.message << "\n\n";
+    if (!r.status.ok()) o << "**" << r.name << " stopped early:** " << r.status.message << "\n\n";
 }
 
 void write_reaching(std::ostream& o, const RunOutcome& run) {

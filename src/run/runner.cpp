@@ -76,12 +76,11 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
         },
         [&](double f) { progress(f); });
     report::ControllerResult result{
-        spec.name,     sim::config_key(spec.law), sim::config_key(spec.observer), {}, status.ok,
-        status.message};
+        spec.name, sim::config_key(spec.law), sim::config_key(spec.observer), {}, status};
     for (int c = 0; c < nc; ++c) {
       if (trace_dir) traces[c]->commit();  // also after an early stop: what was computed is kept
       sim::Metrics m = metrics[c].finish();
-      if (!status.ok) {
+      if (!status.ok()) {
         // The steady window lies at the planned end of the run, which was not reached.
         m.steady_error = m.convergence_time = std::numeric_limits<double>::quiet_NaN();
       }
@@ -99,10 +98,10 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
   RunOutcome out;
   out.results = simulate_scenario(sc, &opt.out_dir, opt.decimate, opt.quiet);
   for (const auto& r : out.results) {
-    if (r.ok) continue;
+    if (r.status.ok()) continue;
     out.ok = false;
     std::fprintf(stderr, "%s: controller %s: %s (trace and metrics up to then are written)\n",
-                 sc.name.c_str(), r.name.c_str(), r.message.c_str());
+                 sc.name.c_str(), r.name.c_str(), r.status.message.c_str());
   }
   report::write_metrics_json(opt.out_dir / "metrics.json", sc.name, out.results);
   report::write_summary(opt.out_dir / "summary.md", sc.name, sc.description, out.results);

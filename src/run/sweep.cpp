@@ -212,14 +212,15 @@ int sweep(const SweepOptions& opt) {
   auto header = [&] {
     std::string h = "run";
     for (const auto& c : columns) h += "," + c;
-    h += ",controller,channel,completed";
+    h += ",controller,channel,completed,reason";
     for (const auto& m : metric_list) h += "," + m;
     return h;
   };
   auto row_text = [&](long i, const report::ControllerResult& r, const report::ChannelMetrics& ch) {
     std::string line = std::to_string(i);
     for (double v : values[i]) line += "," + value_text(v);
-    line += "," + r.name + "," + ch.channel + "," + (r.ok ? "true" : "false");
+    line += "," + r.name + "," + ch.channel + "," + (r.status.ok() ? "true" : "false") + "," +
+            sim::reason_key(r.status.reason);
     for (const auto& m : metric_list) line += "," + value_text(report::metric_value(ch.metrics, m));
     return line;
   };
@@ -228,7 +229,7 @@ int sweep(const SweepOptions& opt) {
     csv.stream() << header() << '\n';
     for (long i = 0; i < total; ++i)
       for (const auto& r : results[i]) {
-        ok = ok && r.ok;
+        ok = ok && r.status.ok();
         for (const auto& ch : r.channels) csv.stream() << row_text(i, r, ch) << '\n';
       }
     csv.commit();

@@ -56,9 +56,14 @@ void encode(std::string& b, const RunResults& rs) {
     put_string(b, r.name);
     put_string(b, r.law);
     put_string(b, r.observer);
-    put_string(b, r.message);
-    const std::uint8_t ok = r.ok;
-    put(b, &ok, 1);
+    put_string(b, r.status.message);
+    const sim::SimStatus& st = r.status;
+    put(b, &st.reason, sizeof st.reason);
+    put(b, &st.samples, sizeof st.samples);
+    put(b, &st.stop_time, sizeof st.stop_time);
+    put(b, &st.fault_time, sizeof st.fault_time);
+    put(b, &st.channel, sizeof st.channel);
+    put(b, &st.faults, sizeof st.faults);
     const std::uint64_t nc = r.channels.size();
     put(b, &nc, sizeof nc);
     for (const auto& ch : r.channels) {
@@ -74,8 +79,14 @@ RunResults decode(const char*& p) {
     r.name = get_string(p);
     r.law = get_string(p);
     r.observer = get_string(p);
-    r.message = get_string(p);
-    r.ok = get<std::uint8_t>(p) != 0;
+    sim::SimStatus& st = r.status;
+    st.message = get_string(p);
+    st.reason = get<sim::StopReason>(p);
+    st.samples = get<long>(p);
+    st.stop_time = get<double>(p);
+    st.fault_time = get<double>(p);
+    st.channel = get<int>(p);
+    st.faults = get<unsigned>(p);
     r.channels.resize(get<std::uint64_t>(p));
     for (auto& ch : r.channels) {
       ch.channel = get_string(p);

@@ -87,10 +87,18 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
   plant.want_disturbance(want_e3);
 
   SimStatus status;
-  auto stop = [&](double t, const std::string& why) {
-    status.ok = false;
+  auto stop = [&](double t, StopReason reason, const std::string& why) {
+    status.reason = reason;
+    status.fault_time = t;
     status.message = "stopped at t = " + time_text(t) + " s: " + why;
     return status;
+  };
+  auto fault_stop = [&](double t, int channel, unsigned faults, const char* where) {
+    status.channel = channel;
+    status.faults = faults;
+    return stop(
+        t, StopReason::kControllerFault,
+        "controller " + std::to_string(channel) + " fault" + where + ": " + fault_text(faults));
   };
 
   auto plant_state = [&](std::span<const double> v) { return v.subspan(0, nx); };
@@ -159,8 +167,7 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
         const ChannelSample& cs = samples[c];
         const Measurement<double> m{cs.y, needs_rate[c] ? cs.y_dot : NAN, cs.e3};
         const AnyController::Update up = controllers[c]->update_sample(r, m, T);
-        if (up.faults)
-          return stop(t, "controller " + std::to_string(c) + " fault: " + fault_text(up.faults));
+        if (up.faults) return fault_stop(t, c, up.faults, "");
         u[c] = up.u;
         e3_hat[c] = up.e3_hat;
       }
@@ -169,10 +176,7 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
     } else {
       continuous_commands(t, y, &evals);
       for (int c = 0; c < nc; ++c) {
-        if (evals[c].fault) {
-          return stop(t,
-                      "controller " + std::to_string(c) + " fault: " + fault_text(evals[c].fault));
-        }
+        if (evals[c].fault) return fault_stop(t, c, evals[c].fault, "");
         u[c] = evals[c].state.u;
         const ChannelSample cs = plant.sample(c, t, plant_state(y), u);
         sink(c, make_row(t, r, cs, controllers[c]->params().c1, u[c], evals[c].state.e3_hat));
@@ -181,16 +185,19 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
       status.stop_time = t;
       for (int s = 0; s < config.substeps; ++s) {
         rk4_step(continuous_rhs, t + s * h, h, y.size(), y, k, tmp);
-        if (stage_fault) {
-          return stop(stage_fault->t,
-                      "controller " + std::to_string(stage_fault->channel) +
-                          " fault at an RK4 stage: " + fault_text(stage_fault->fault));
-        }
+        if (stage_fault)
+          return fault_stop(stage_fault->t, stage_fault->channel, stage_fault->fault,
+                            " at an RK4 stage");
       }
     }
     status.samples = step + 1;
     status.stop_time = t;
-    if (!state_ok(y, config.state_bound)) return stop(t + T, check_state(y, config.state_bound));
+    if (!state_ok(y, config.state_bound)) {
+      bool finite = true;
+      for (const double v : y) finite = finite && std::isfinite(v);
+      return stop(t + T, finite ? StopReason::kStateBound : StopReason::kStateNotFinite,
+                  check_state(y, config.state_bound));
+    }
     if (--until_progress == 0) {
       until_progress = progress_every;
       if (progress) progress(static_cast<double>(step + 1) / static_cast<double>(n));
@@ -200,6 +207,20 @@ SimStatus simulate_on(P& plant, const R& reference, const std::vector<AnyControl
 }
 
 }  // namespace
+
+const char* reason_key(StopReason reason) {
+  switch (reason) {
+    case StopReason::kCompleted:
+      return "completed";
+    case StopReason::kStateNotFinite:
+      return "state-not-finite";
+    case StopReason::kStateBound:
+      return "state-bound";
+    case StopReason::kControllerFault:
+      return "controller-fault";
+  }
+  return "";
+}
 
 long sample_count(const SimConfig& config) {
   return std::lround(config.duration / config.sample_time);

@@ -48,11 +48,28 @@ struct TraceRow {
 /// Receives each channel's row at each sample, in time order.
 using TraceSink = std::function<void(int channel, const TraceRow& row)>;
 
+/// Why a run ended.
+enum class StopReason {
+  kCompleted,        ///< every sample was computed
+  kStateNotFinite,   ///< a plant or observer state became NaN or infinite
+  kStateBound,       ///< a state left |x_i| <= state_bound
+  kControllerFault,  ///< a controller reported a fault (see faults)
+};
+
+/// The reason's key as sweep.csv writes it: "completed", "state-not-finite",
+/// "state-bound", "controller-fault".
+const char* reason_key(StopReason reason);
+
 struct SimStatus {
-  bool ok = true;
-  long samples = 0;      ///< rows delivered per channel
-  double stop_time = 0;  ///< time of the last row delivered
-  std::string message;   ///< why the run stopped early
+  StopReason reason = StopReason::kCompleted;
+  long samples = 0;       ///< rows delivered per channel
+  double stop_time = 0;   ///< time of the last row delivered
+  double fault_time = 0;  ///< when the run stopped: the faulty sample or stage, or t + T
+  int channel = -1;       ///< the channel whose controller faulted, -1 otherwise
+  unsigned faults = 0;    ///< the controller's fault bits (Fault), 0 otherwise
+  std::string message;    ///< why the run stopped early, in one line
+
+  bool ok() const { return reason == StopReason::kCompleted; }
 };
 
 /// Runs one closed loop; controllers[c] drives channel c. Stops early, with the time and

@@ -34,7 +34,7 @@ long allocations_of_run(long samples, const ObserverConfig& observer, Mode mode)
   const SimStatus status = simulate(plant, reference, controllers, config,
                                     [&](int, const TraceRow& row) { sum += std::abs(row.e1); });
   const long count = g_allocations.load() - before;
-  EXPECT_TRUE(status.ok) << status.message;
+  EXPECT_TRUE(status.ok()) << status.message;
   EXPECT_EQ(status.samples, samples);
   EXPECT_TRUE(std::isfinite(sum));
   return count;

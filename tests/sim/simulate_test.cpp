@@ -136,7 +136,7 @@ void compare_with_hand_loop(const ControllerParams<double>& p, const LawP& lp, c
   auto ctl = make_controller(p, lp, op);
   SimStatus st;
   const auto rows = collect(plant, ref, *ctl, cfg, &st);
-  ASSERT_TRUE(st.ok) << st.message;
+  ASSERT_TRUE(st.ok()) << st.message;
   const long n = 2000;
   ASSERT_EQ(static_cast<long>(rows.size()), n);
   EXPECT_EQ(st.samples, n);
@@ -188,7 +188,7 @@ TEST(SimulateSampled, RowCountIsRoundedDurationOverSampleTime) {
     auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverParams{});
     SimStatus st;
     const auto rows = collect(plant, ref, *ctl, cfg, &st);
-    EXPECT_TRUE(st.ok);
+    EXPECT_TRUE(st.ok());
     ASSERT_EQ(static_cast<long>(rows.size()), n);
     for (long k = 0; k < n; ++k) EXPECT_DOUBLE_EQ(rows[k].t, static_cast<double>(k) * T);
     EXPECT_DOUBLE_EQ(st.stop_time, static_cast<double>(n - 1) * T);
@@ -228,7 +228,7 @@ std::vector<TraceRow> matched_dhrl_run(int substeps, double T, Mode mode = Mode:
                              NoObserverParams{});
   SimStatus st;
   auto rows = collect(plant, ref, *ctl, cfg, &st);
-  EXPECT_TRUE(st.ok) << st.message;
+  EXPECT_TRUE(st.ok()) << st.message;
   return rows;
 }
 
@@ -331,7 +331,7 @@ TEST(SimulateContinuous, MatchesTheClosedLoopOdeWithReso) {
                              ResoParams<double>{.omega0 = w0, .e3_hat0 = e3_hat0});
   SimStatus st;
   const auto rows = collect(pp, ref, *ctl, cfg, &st);
-  ASSERT_TRUE(st.ok) << st.message;
+  ASSERT_TRUE(st.ok()) << st.message;
   State x{0.0, 0.0, e3_hat0 - w0 * (sine(0.0, 1.0, 2.0).xd_dot - 0.0)};
   const double h = T / substeps;
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -384,7 +384,7 @@ TEST(SimulateContinuous, MatchesTheClosedLoopOdeWithLeso) {
                              LesoParams<double>{.omega0 = w0});
   SimStatus st;
   const auto rows = collect(pp, ref, *ctl, cfg, &st);
-  ASSERT_TRUE(st.ok) << st.message;
+  ASSERT_TRUE(st.ok()) << st.message;
   State x{0.4, 0.0, 0.4, 0.0, 0.0};
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const double t = static_cast<double>(k) * T;
@@ -436,7 +436,7 @@ TEST(SimulateDivergence, FiniteTimeBlowUpStopsWithTheTimeAndAllRowsDelivered) {
   cfg.sample_time = 1e-3;
   SimStatus st;
   const auto rows = collect(plant, ref, *ctl, cfg, &st);
-  EXPECT_FALSE(st.ok);
+  EXPECT_FALSE(st.ok());
   ASSERT_FALSE(rows.empty());
   EXPECT_EQ(static_cast<long>(rows.size()), st.samples);
   EXPECT_DOUBLE_EQ(rows.back().t, st.stop_time);
@@ -467,7 +467,10 @@ TEST(SimulateDivergence, WrongSignOfB0ExceedsTheBound) {
   cfg.state_bound = 1e3;
   SimStatus st;
   const auto rows = collect(plant, ref, *ctl, cfg, &st);
-  EXPECT_FALSE(st.ok);
+  EXPECT_FALSE(st.ok());
+  EXPECT_EQ(st.reason, StopReason::kStateBound);
+  EXPECT_EQ(st.channel, -1);
+  EXPECT_EQ(st.faults, 0u);
   EXPECT_NE(st.message.find("exceeds the bound 1000"), std::string::npos) << st.message;
   EXPECT_EQ(static_cast<long>(rows.size()), st.samples);
   EXPECT_LT(st.samples, sample_count(cfg));
@@ -484,9 +487,11 @@ TEST(SimulateDivergence, NonFiniteDerivativeIsReportedAsNotFinite) {
   cfg.sample_time = 1e-2;
   SimStatus st;
   const auto rows = collect(plant, ref, *ctl, cfg, &st);
-  EXPECT_FALSE(st.ok);
+  EXPECT_FALSE(st.ok());
   EXPECT_EQ(rows.size(), 1u);
   EXPECT_EQ(st.samples, 1);
+  EXPECT_EQ(st.reason, StopReason::kStateNotFinite);
+  EXPECT_EQ(st.fault_time, 0.01);
   EXPECT_NE(st.message.find("stopped at t = 0.01 s"), std::string::npos) << st.message;
   EXPECT_NE(st.message.find("is not finite"), std::string::npos) << st.message;
 }
@@ -505,7 +510,11 @@ TEST(SimulateDivergence, ControllerFaultStopsAtTheBadSample) {
     ctl->reset();
     SimStatus st;
     const auto rows = collect(plant, ref, *ctl, cfg, &st);
-    EXPECT_FALSE(st.ok);
+    EXPECT_FALSE(st.ok());
+    EXPECT_EQ(st.reason, StopReason::kControllerFault);
+    EXPECT_EQ(st.channel, 0);
+    EXPECT_EQ(st.faults, static_cast<unsigned>(kFaultReference));
+    EXPECT_NEAR(st.fault_time, 0.5, 1e-12);
     // Continuous mode meets the bad reference first at the last RK4 stage of the step
     // that ends at t = 0.5; sampled mode at the sample t = 0.5.
     EXPECT_EQ(st.message, mode == Mode::kSampled
@@ -600,7 +609,7 @@ TEST(SimulateLeso, LoopPassesNoRateAndTheLoopStillTracks) {
   cfg.sample_time = 1e-3;
   SimStatus st;
   const auto rows = collect(plant, ref, spy, cfg, &st);
-  ASSERT_TRUE(st.ok) << st.message;
+  ASSERT_TRUE(st.ok()) << st.message;
   ASSERT_EQ(spy.seen.size(), rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     ASSERT_TRUE(std::isnan(spy.seen[k].y_dot)) << "row " << k;
@@ -639,7 +648,7 @@ TEST(SimulateContinuous, AFaultAtAnRk4StageStopsTheRun) {
   cfg.mode = Mode::kContinuous;
   SimStatus st;
   const auto rows = collect(plant, ref, spy, cfg, &st);
-  EXPECT_FALSE(st.ok);
+  EXPECT_FALSE(st.ok());
   EXPECT_NE(st.message.find("controller 0 fault at an RK4 stage: non-finite disturbance "
                             "estimate or command"),
             std::string::npos)
@@ -694,7 +703,7 @@ TEST(SimulateChannels, EveryChannelIsSampledWithTheCommandsOfThePreviousPeriod) 
   std::vector<std::vector<TraceRow>> rows(2);
   const SimStatus st = simulate(plant, ref, {c0.get(), c1.get()}, cfg,
                                 [&](int c, const TraceRow& r) { rows[c].push_back(r); });
-  ASSERT_TRUE(st.ok) << st.message;
+  ASSERT_TRUE(st.ok()) << st.message;
   ASSERT_EQ(rows[0].size(), 20u);
   ASSERT_EQ(rows[1].size(), 20u);
   ASSERT_EQ(plant.seen.size(), 40u);
