@@ -6,6 +6,8 @@
 //   adrcsm reproduce [-o DIR] [--scenarios DIR]
 //   adrcsm sweep SCENARIO --grid KEY=START:STOP:COUNT ... [--samples N --vary KEY=uniform(A,B)
 //                [--seed S]] [--jobs J] [-o DIR] [--metric NAME] [--trace-run K]
+//   adrcsm keys [laws | observers | controller | reference | joint-pair]
+//                the scenario key tables of docs/scenarios.md, from the descriptors
 // Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "run/law_options.hpp"
 #include "run/run.hpp"
 #include "run/sweep_parallel.hpp"
+#include "scenario/schema_docs.hpp"
 
 #ifndef ADRCSM_SCENARIO_DIR
 #define ADRCSM_SCENARIO_DIR "scenarios/paper"
@@ -89,6 +92,24 @@ int reaching_time_command(const LawFlags& flags, double s0, bool json) {
   return 0;
 }
 
+// The key tables of one section, or of all under ### headings when none is given.
+int keys_command(const std::string* section) {
+  try {
+    if (section) {
+      std::cout << scenario::schema_markdown(*section);
+      return 0;
+    }
+    std::string all;
+    for (const auto& s : scenario::schema_sections())
+      all += (all.empty() ? "### " : "\n### ") + s + "\n\n" + scenario::schema_markdown(s);
+    std::cout << all;
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "keys: %s\n", e.what());
+    return 2;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,6 +170,11 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   swp->add_flag("--no-figures", no_figures, "skip the figure");
 
+  std::string keys_section;
+  auto* keys = app.add_subcommand("keys", "print the scenario key tables (Markdown)");
+  keys->add_option("section", keys_section,
+                   "laws, observers, controller, reference or joint-pair (default: all)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -157,6 +183,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*keys) return keys_command(keys->count("section") > 0 ? &keys_section : nullptr);
     if (*rt) return reaching_time_command(lf, s0, json);
     if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
     if (*swp) {

@@ -1,0 +1,118 @@
+#include "schema_docs.hpp"
+
+#include <stdexcept>
+#include <string_view>
+#include <type_traits>
+
+#include "adrcsm/controller.hpp"
+#include "adrcsm/describe.hpp"
+#include "adrcsm/observers.hpp"
+#include "adrcsm/reaching_laws.hpp"
+#include "reader.hpp"
+#include "sim/joint_pair.hpp"
+#include "sim/reference.hpp"
+
+namespace adrcsm::scenario {
+namespace {
+
+/// Text safe inside a table cell: a '|' would end the cell.
+std::string cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string quoted(const char* text) { return std::string("\"") + text + "\""; }
+
+/// "a" or "b"; "a", "b" or "c".
+template <class F>
+std::string choice_list(const F& f) {
+  std::string out;
+  for (std::size_t i = 0; i < f.choices.size(); ++i) {
+    if (i > 0) out += i + 1 == f.choices.size() ? " or " : ", ";
+    out += quoted(f.choices[i].text);
+  }
+  return out;
+}
+
+template <class F>
+constexpr bool is_number_field() {
+  return kIsNumberField<std::decay_t<F>>;
+}
+
+/// All keys of P on one line: `epsilon` (5) in (0, inf) [1/s]; `form` ("a" or "b", default "a").
+template <Described P>
+std::string keys_cell() {
+  const P defaults{};
+  std::string out;
+  for_each_field<P>([&](const auto& f) {
+    if (!out.empty()) out += "; ";
+    out += std::string("`") + f.name + "` (";
+    if constexpr (is_number_field<decltype(f)>()) {
+      out += f.required ? std::string("required")
+                        : number_text(static_cast<double>(defaults.*(f.member)));
+      out += std::string(") in ") + domain_text(f.domain);
+      if (*f.unit) out += std::string(" [") + f.unit + "]";
+    } else {
+      out += choice_list(f) + ", default " + quoted(f.text_of(defaults.*(f.member))) + ")";
+    }
+  });
+  return cell(out);
+}
+
+/// One row per type of the list: key, description, keys.
+template <class... Ts>
+std::string types_table(const char* key_header, TypeList<Ts...>) {
+  std::string out = std::string("| ") + key_header + " | description | keys |\n|---|---|---|\n";
+  auto row = [&]<class P>(std::type_identity<P>) {
+    const std::string keys = keys_cell<P>();  // empty for a type without number or choice keys
+    out += std::string("| `") + Describe<P>::kKey + "` | " + cell(Describe<P>::kDoc) + " |" +
+           (keys.empty() ? "" : " " + keys) + " |\n";
+  };
+  (row(std::type_identity<typename Ts::Params>{}), ...);
+  return out;
+}
+
+/// One row per field of P: key, unit, allowed, default, meaning.
+template <Described P>
+std::string fields_table() {
+  const P defaults{};
+  std::string out = "| key | unit | allowed | default | meaning |\n|---|---|---|---|---|\n";
+  for_each_field<P>([&](const auto& f) {
+    std::string unit, allowed, def;
+    if constexpr (is_number_field<decltype(f)>()) {
+      unit = f.unit;
+      allowed = domain_text(f.domain);
+      def = f.required ? std::string("required")
+                       : number_text(static_cast<double>(defaults.*(f.member)));
+    } else {
+      allowed = choice_list(f);
+      def = quoted(f.text_of(defaults.*(f.member)));
+    }
+    out += std::string("| `") + f.name + "` | " + cell(unit) + " | " + cell(allowed) + " | " +
+           cell(def) + " | " + cell(f.doc) + " |\n";
+  });
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> schema_sections() {
+  return {"laws", "observers", "controller", "reference", "joint-pair"};
+}
+
+std::string schema_markdown(const std::string& section) {
+  if (section == "laws") return types_table("type", AllLaws<double>{});
+  if (section == "observers") return types_table("type", AllObservers<double>{});
+  if (section == "controller") return fields_table<ControllerParams<double>>();
+  if (section == "reference") return types_table("signal", sim::AllReferences{});
+  if (section == "joint-pair") return fields_table<sim::JointPairParams>();
+  std::string allowed;
+  for (const auto& s : schema_sections()) allowed += (allowed.empty() ? "" : ", ") + s;
+  throw std::invalid_argument("unknown section \"" + section + "\"; allowed: " + allowed);
+}
+
+}  // namespace adrcsm::scenario

@@ -1,0 +1,28 @@
+// adrcsm scenario files: the key tables of docs/scenarios.md, generated from the
+// descriptors (adrcsm/describe.hpp) so that they cannot drift from the code.
+//
+//   adrcsm keys laws        prints schema_markdown("laws")
+//
+// The test tests/scenario/schema_docs_test.cpp checks that the text between the markers
+// <!-- adrcsm keys SECTION: generated, do not edit --> and <!-- end adrcsm keys SECTION -->
+// of docs/scenarios.md is exactly schema_markdown(SECTION).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace adrcsm::scenario {
+
+/// The sections schema_markdown() knows, in document order:
+/// "laws", "observers", "controller", "reference", "joint-pair".
+std::vector<std::string> schema_sections();
+
+/// The Markdown table of one section, every line ending in '\n'. laws, observers and
+/// reference have a row per type (key, description, keys with defaults, ranges and units);
+/// controller and joint-pair a row per field (key, unit, allowed, default, meaning).
+/// Defaults are those of a value-initialised parameter struct, written as the shortest text
+/// that reads back as the same double. Throws std::invalid_argument naming the allowed
+/// sections if section is not one of them.
+std::string schema_markdown(const std::string& section);
+
+}  // namespace adrcsm::scenario

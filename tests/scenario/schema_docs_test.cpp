@@ -1,0 +1,144 @@
+// The key tables of docs/scenarios.md are exactly what the descriptors generate.
+#include "scenario/schema_docs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "adrcsm/describe.hpp"
+#include "adrcsm/observers.hpp"
+#include "adrcsm/reaching_laws.hpp"
+#include "sim/joint_pair.hpp"
+#include "sim/reference.hpp"
+
+#ifndef ADRCSM_DOCS_DIR
+#error "ADRCSM_DOCS_DIR must name the docs directory"
+#endif
+
+namespace {
+
+using adrcsm::scenario::schema_markdown;
+using adrcsm::scenario::schema_sections;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string scenarios_md() { return read_text(std::string(ADRCSM_DOCS_DIR) + "/scenarios.md"); }
+
+std::size_t count_of(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1))
+    ++n;
+  return n;
+}
+
+/// Every key and field name of the Params of every type of a list, with the key first.
+template <class... Ts>
+std::vector<std::vector<std::string>> names_of(adrcsm::TypeList<Ts...>) {
+  std::vector<std::vector<std::string>> out;
+  auto one = [&]<class P>(std::type_identity<P>) {
+    std::vector<std::string> names{adrcsm::Describe<P>::kKey};
+    adrcsm::for_each_field<P>([&](const auto& f) { names.emplace_back(f.name); });
+    out.push_back(names);
+  };
+  (one(std::type_identity<typename Ts::Params>{}), ...);
+  return out;
+}
+
+TEST(SchemaDocs, EverySectionHasItsMarkersOnce) {
+  const std::string doc = scenarios_md();
+  ASSERT_FALSE(doc.empty()) << "cannot read " << ADRCSM_DOCS_DIR << "/scenarios.md";
+  for (const auto& s : schema_sections()) {
+    EXPECT_EQ(count_of(doc, "<!-- adrcsm keys " + s + ": generated, do not edit -->\n"), 1u) << s;
+    EXPECT_EQ(count_of(doc, "<!-- end adrcsm keys " + s + " -->\n"), 1u) << s;
+  }
+}
+
+TEST(SchemaDocs, DocumentTablesAreTheGeneratedOnes) {
+  const std::string doc = scenarios_md();
+  for (const auto& s : schema_sections()) {
+    const std::string begin = "<!-- adrcsm keys " + s + ": generated, do not edit -->\n";
+    const std::string end = "<!-- end adrcsm keys " + s + " -->\n";
+    const auto b = doc.find(begin);
+    ASSERT_NE(b, std::string::npos) << "docs/scenarios.md has no line " << begin;
+    const auto from = b + begin.size();
+    const auto e = doc.find(end, from);
+    ASSERT_NE(e, std::string::npos)
+        << "docs/scenarios.md has no line " << end << " after " << begin;
+    EXPECT_EQ(doc.substr(from, e - from), schema_markdown(s))
+        << "the " << s << " table of docs/scenarios.md is out of date: run `build/apps/adrcsm/"
+        << "adrcsm keys " << s << "` and paste its output between the " << s << " markers";
+  }
+}
+
+TEST(SchemaDocs, EveryLawKeyAndFieldIsInTheLawsTable) {
+  const std::string table = schema_markdown("laws");
+  const auto laws = names_of(adrcsm::AllLaws<double>{});
+  ASSERT_EQ(laws.size(), adrcsm::AllLaws<double>::size);
+  for (const auto& names : laws) {
+    const std::string row_start = "| `" + names[0] + "` |";
+    const auto row = table.find(row_start);
+    ASSERT_NE(row, std::string::npos) << "no row for law " << names[0];
+    const std::string line = table.substr(row, table.find('\n', row) - row);
+    for (std::size_t i = 1; i < names.size(); ++i)
+      EXPECT_NE(line.find("`" + names[i] + "` ("), std::string::npos)
+          << "law " << names[0] << ": field " << names[i] << " missing from " << line;
+  }
+}
+
+TEST(SchemaDocs, EveryObserverKeyIsInTheObserversTable) {
+  const std::string table = schema_markdown("observers");
+  for (const auto& names : names_of(adrcsm::AllObservers<double>{}))
+    EXPECT_EQ(count_of(table, "| `" + names[0] + "` |"), 1u) << "observer " << names[0];
+}
+
+TEST(SchemaDocs, EveryReferenceSignalIsInTheReferenceTable) {
+  const std::string table = schema_markdown("reference");
+  for (const auto& names : names_of(adrcsm::sim::AllReferences{}))
+    EXPECT_EQ(count_of(table, "| `" + names[0] + "` |"), 1u) << "signal " << names[0];
+}
+
+TEST(SchemaDocs, JointPairTableHasARowPerField) {
+  const std::string table = schema_markdown("joint-pair");
+  std::size_t fields = 0;
+  adrcsm::for_each_field<adrcsm::sim::JointPairParams>([&](const auto& f) {
+    ++fields;
+    EXPECT_EQ(count_of(table, std::string("| `") + f.name + "` |"), 1u) << f.name;
+  });
+  EXPECT_EQ(fields, 28u);
+  EXPECT_EQ(count_of(table, "\n"), fields + 2);  // header, rule, a row per field
+}
+
+TEST(SchemaDocs, CellsShowDefaultsChoicesAndEscapedPipes) {
+  const std::string controller = schema_markdown("controller");
+  EXPECT_NE(controller.find("| `c1` | 1/s | (0, inf) | required |"), std::string::npos)
+      << controller;
+  EXPECT_NE(controller.find("| `u_max` | unit of u | (0, inf] | inf |"), std::string::npos)
+      << controller;
+  const std::string laws = schema_markdown("laws");
+  EXPECT_NE(laws.find("`form` (\"sinh\" or \"s-cosh\", default \"sinh\")"), std::string::npos)
+      << laws;
+  // A '|' in a description is escaped so that it does not end the cell.
+  EXPECT_NE(laws.find("\\|s\\|^alpha"), std::string::npos) << laws;
+}
+
+TEST(SchemaDocs, UnknownSectionThrowsNamingTheAllowedOnes) {
+  try {
+    (void)schema_markdown("law");
+    FAIL() << "no exception for an unknown section";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("\"law\""), std::string::npos) << what;
+    for (const auto& s : schema_sections()) EXPECT_NE(what.find(s), std::string::npos) << what;
+  }
+}
+
+}  // namespace
