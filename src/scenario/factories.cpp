@@ -9,8 +9,10 @@ std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec) {
           return std::make_unique<sim::PaperPlant>(p.kind, p.b, p.x0);
         else if constexpr (std::is_same_v<P, sim::ExpressionPlantParams>)
           return std::make_unique<sim::ExpressionPlant>(p.expression, p.b, p.x0);
-        else
+        else if constexpr (std::is_same_v<P, sim::JointPairParams>)
           return std::make_unique<sim::JointPair>(p);
+        else
+          static_assert(sizeof(P) == 0, "make_plant: a PlantSpec alternative without a plant");
       },
       spec);
 }
@@ -22,8 +24,10 @@ std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec) 
           return std::make_unique<sim::StepReference>(p);
         else if constexpr (std::is_same_v<P, sim::SineParams>)
           return std::make_unique<sim::SineReference>(p);
-        else
+        else if constexpr (std::is_same_v<P, sim::ExpressionReferenceParams>)
           return std::make_unique<sim::ExpressionReference>(p);
+        else
+          static_assert(sizeof(P) == 0, "make_reference: an alternative without a reference");
       },
       spec);
 }
