@@ -66,9 +66,7 @@ int reaching_time_command(const LawFlags& flags, double s0, bool json) {
     j["analytic"] =
         analytic.kind == ReachKind::kFinite ? nlohmann::json(analytic.seconds) : nullptr;
     j["numeric"] = numeric ? nlohmann::json(*numeric) : nullptr;
-    j["kind"] = analytic.kind == ReachKind::kFinite       ? "finite"
-                : analytic.kind == ReachKind::kAsymptotic ? "asymptotic"
-                                                          : "no-closed-form";
+    j["kind"] = reach_kind_key(analytic.kind);
     std::cout << j.dump() << '\n';
     return 0;
   }

@@ -35,6 +35,19 @@ enum class ReachKind {
   kNoClosedForm,  ///< finite, but this law has no closed form for these parameters
 };
 
+/// The kind's key in JSON outputs: "finite", "asymptotic", "no-closed-form".
+constexpr const char* reach_kind_key(ReachKind kind) noexcept {
+  switch (kind) {
+    case ReachKind::kFinite:
+      return "finite";
+    case ReachKind::kAsymptotic:
+      return "asymptotic";
+    case ReachKind::kNoClosedForm:
+      return "no-closed-form";
+  }
+  return "";
+}
+
 template <std::floating_point T>
 struct ReachingTime {
   ReachKind kind = ReachKind::kFinite;

@@ -38,14 +38,21 @@ void AtomicFile::commit() {
 
 TraceWriter::TraceWriter(const std::filesystem::path& path, long decimate)
     : file_(path), decimate_(decimate < 1 ? 1 : decimate) {
-  file_.stream() << kTraceHeader << '\n';
+  file_.stream() << trace_header() << '\n';
+}
+
+std::string trace_header() {
+  std::string out;
+  for (const auto& c : sim::kTraceColumns) out += (out.empty() ? "" : ",") + std::string(c.name);
+  return out;
 }
 
 void TraceWriter::write(const sim::TraceRow& r) {
   if (count_++ % decimate_ != 0) return;
   line_.clear();
-  fmt::format_to(std::back_inserter(line_), "{},{},{},{},{},{},{},{},{},{}\n", r.t, r.x1, r.x2,
-                 r.xd, r.e1, r.e2, r.s, r.u, r.e3_hat, r.e3);
+  for (const auto& c : sim::kTraceColumns)
+    fmt::format_to(std::back_inserter(line_), "{}{}", line_.empty() ? "" : ",", r.*(c.member));
+  line_ += '\n';
   file_.stream() << line_;
 }
 

@@ -30,8 +30,8 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-/// Header of every trace file.
-inline constexpr const char* kTraceHeader = "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3";
+/// Header of every trace file: the names of sim::kTraceColumns, comma-separated.
+std::string trace_header();
 
 /// Streams trace rows as CSV in full double precision (shortest round-trip form),
 /// keeping every decimate-th row.

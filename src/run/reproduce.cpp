@@ -65,9 +65,7 @@ void write_reaching(std::ostream& o, const RunOutcome& run) {
   o << "| law | closed form [s] | numeric, Boost.Odeint [s] | difference [s] |\n"
        "|---|---|---|---|\n";
   for (const auto& r : run.reaching) {
-    const std::string a = r.kind == ReachKind::kFinite       ? fmt::format("{:.9f}", r.analytic)
-                          : r.kind == ReachKind::kAsymptotic ? "asymptotic"
-                                                             : "no closed form";
+    const std::string a = closed_form_text(r);
     const std::string n = r.numeric ? fmt::format("{:.9f}", *r.numeric) : "not reached";
     const std::string d = r.kind == ReachKind::kFinite && r.numeric
                               ? fmt::format("{:.2e}", *r.numeric - r.analytic)

@@ -26,6 +26,10 @@ struct ReachingRow {
   std::optional<double> numeric;  ///< none: not reached within the horizon
 };
 
+/// The closed-form column of a reaching-time table: seconds to 9 decimals, "asymptotic"
+/// or "no closed form".
+std::string closed_form_text(const ReachingRow& row);
+
 struct RunOutcome {
   bool ok = true;  ///< every run completed and every output was written
   std::vector<report::ControllerResult> results;

@@ -129,6 +129,18 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
 
 // --- Reaching laws ---------------------------------------------------------------------------
 
+std::string closed_form_text(const ReachingRow& row) {
+  switch (row.kind) {
+    case ReachKind::kFinite:
+      return fmt::format("{:.9f}", row.analytic);
+    case ReachKind::kAsymptotic:
+      return "asymptotic";
+    case ReachKind::kNoClosedForm:
+      return "no closed form";
+  }
+  return "";
+}
+
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
   // Dormand-Prince with relative error control only: near a finite-time law's zero the
   // steps shrink with the remaining time instead of stepping over it. s has reached 0 when
@@ -245,9 +257,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     if (!sc.description.empty()) o << sc.description << "\n\n";
     o << "| law | type | closed form [s] | numeric (Odeint dopri5) [s] |\n|---|---|---|---|\n";
     for (const auto& r : out.reaching) {
-      const std::string a = r.kind == ReachKind::kFinite       ? fmt::format("{:.9f}", r.analytic)
-                            : r.kind == ReachKind::kAsymptotic ? "asymptotic"
-                                                               : "no closed form";
+      const std::string a = closed_form_text(r);
       const std::string nu = r.numeric ? fmt::format("{:.9f}", *r.numeric) : "not reached";
       o << "| " << r.name << " | " << r.type << " | " << a << " | " << nu << " |\n";
     }

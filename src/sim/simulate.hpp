@@ -45,6 +45,19 @@ struct TraceRow {
   double t, x1, x2, xd, e1, e2, s, u, e3_hat, e3;
 };
 
+/// The trace schema: each column's name in trace files and its member, in file order.
+struct TraceColumn {
+  const char* name;
+  double TraceRow::*member;
+};
+inline constexpr TraceColumn kTraceColumns[] = {
+    {"t", &TraceRow::t},   {"x1", &TraceRow::x1}, {"x2", &TraceRow::x2},
+    {"xd", &TraceRow::xd}, {"e1", &TraceRow::e1}, {"e2", &TraceRow::e2},
+    {"s", &TraceRow::s},   {"u", &TraceRow::u},   {"e3_hat", &TraceRow::e3_hat},
+    {"e3", &TraceRow::e3}};
+static_assert(sizeof(kTraceColumns) / sizeof(kTraceColumns[0]) * sizeof(double) == sizeof(TraceRow),
+              "every TraceRow member is a trace column");
+
 /// Receives each channel's row at each sample, in time order.
 using TraceSink = std::function<void(int channel, const TraceRow& row)>;
 
