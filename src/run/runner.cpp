@@ -42,6 +42,15 @@ std::string trace_name(const std::string& controller, const std::string& channel
 
 RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt);
 
+// Records the figures drawn, or why they are missing (also on stderr).
+void add_figures(const scenario::Scenario& sc, const report::FigureResult& fig, RunOutcome& out) {
+  for (const auto& f : fig.files) out.figures.push_back(f.filename().string());
+  if (fig.ok) return;
+  out.ok = false;
+  out.figure_message = fig.message;
+  std::fprintf(stderr, "%s: figures: %s\n", sc.name.c_str(), fig.message.c_str());
+}
+
 }  // namespace
 
 std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario& sc,
@@ -115,13 +124,7 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
                           spec.params.c1});
       const std::string channel = plant->channel_name(c);
       const std::string stem = sc.name + (channel.empty() ? "" : "-" + channel);
-      const auto fig = report::draw_trace_figures(opt.out_dir, stem, series);
-      for (const auto& f : fig.files) out.figures.push_back(f.filename().string());
-      if (!fig.ok) {
-        out.ok = false;
-        out.figure_message = fig.message;
-        std::fprintf(stderr, "%s: figures: %s\n", sc.name.c_str(), fig.message.c_str());
-      }
+      add_figures(sc, report::draw_trace_figures(opt.out_dir, stem, series), out);
     }
   }
   return out;
@@ -272,13 +275,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     plot.y_label = "s";
     for (const auto& nl : spec.laws)
       plot.series.push_back({nl.name, opt.out_dir / "reaching.csv", "t", nl.name});
-    const auto fig = report::draw(opt.out_dir, plot);
-    for (const auto& file : fig.files) out.figures.push_back(file.filename().string());
-    if (!fig.ok) {
-      out.ok = false;
-      out.figure_message = fig.message;
-      std::fprintf(stderr, "%s: figures: %s\n", sc.name.c_str(), fig.message.c_str());
-    }
+    add_figures(sc, report::draw(opt.out_dir, plot), out);
   }
   return out;
 }

@@ -46,7 +46,7 @@ struct ExpressionPlant::Impl {
 
 ExpressionPlant::ExpressionPlant(const ExpressionPlantConfig& config, double b,
                                  std::array<double, 2> x0)
-    : TwoStatePlant(b, x0), impl_(std::make_unique<Impl>()) {
+    : TwoStatePlantOf(b, x0), impl_(std::make_unique<Impl>()) {
   impl_->parameters = config.parameters;
   impl_->define(impl_->g, "g", config.g, false);
   impl_->define(impl_->h, "h", config.h, false);

@@ -80,16 +80,31 @@ class TwoStatePlant : public Plant {
   std::array<double, 2> x0_;
 };
 
+/// A final two-state plant P: sample() and step() call P's g, h and g' directly, so the
+/// simulator's loop can inline them.
+template <class P>
+class TwoStatePlantOf : public TwoStatePlant {
+ public:
+  using TwoStatePlant::TwoStatePlant;
+  ChannelSample sample(int, double t, std::span<const double> x,
+                       std::span<const double> u_prev) override {
+    return sample_as(static_cast<const P&>(*this), t, x, u_prev);
+  }
+  void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
+    step_as(static_cast<const P&>(*this), t, h, x, u);
+  }
+};
+
 /// The paper's plants (b = 1, x(0) = 0 in the paper):
 ///   nominal   x1' = x2,            x2' = sin(x1) + x2 + b u                    (eq. 57)
 ///   matched   x1' = x2,            x2' = 10 sin(0.5 x1) + cos(x2) + b u        (eq. 58)
 ///   unmatched x1' = x2 + sin(x1),  x2' = 10 sin(0.5 x1) + cos(x2) + b u        (eq. 59)
 enum class PaperPlantKind { kNominal, kMatched, kUnmatched };
 
-class PaperPlant final : public TwoStatePlant {
+class PaperPlant final : public TwoStatePlantOf<PaperPlant> {
  public:
   PaperPlant(PaperPlantKind kind, double b, std::array<double, 2> x0)
-      : TwoStatePlant(b, x0), kind_(kind) {}
+      : TwoStatePlantOf(b, x0), kind_(kind) {}
   double g(double x1, double, double) const override {
     return kind_ == PaperPlantKind::kUnmatched ? std::sin(x1) : 0.0;
   }
@@ -100,13 +115,6 @@ class PaperPlant final : public TwoStatePlant {
   /// g = sin(x1): g' = cos(x1) x1' = cos(x1) (x2 + sin(x1)).
   double g_dot(double x1, double x2, double, double) const override {
     return kind_ == PaperPlantKind::kUnmatched ? std::cos(x1) * (x2 + std::sin(x1)) : 0.0;
-  }
-  ChannelSample sample(int, double t, std::span<const double> x,
-                       std::span<const double> u_prev) override {
-    return sample_as(*this, t, x, u_prev);
-  }
-  void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
-    step_as(*this, t, h, x, u);
   }
 
  private:
@@ -123,7 +131,7 @@ struct ExpressionPlantConfig {
   std::map<std::string, double> parameters;
 };
 
-class ExpressionPlant final : public TwoStatePlant {
+class ExpressionPlant final : public TwoStatePlantOf<ExpressionPlant> {
  public:
   /// Throws ExpressionError naming the expression ("g", "h", "g_dot"), the position and
   /// the offending token when one does not parse or uses an unknown name.
@@ -134,13 +142,6 @@ class ExpressionPlant final : public TwoStatePlant {
   double g_dot(double x1, double x2, double u, double t) const override;
   /// e3 needs g': known when g_dot is given or g is a constant.
   bool knows_e3() const override;
-  ChannelSample sample(int, double t, std::span<const double> x,
-                       std::span<const double> u_prev) override {
-    return sample_as(*this, t, x, u_prev);
-  }
-  void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
-    step_as(*this, t, h, x, u);
-  }
 
  private:
   struct Impl;
