@@ -30,7 +30,7 @@ using namespace adrcsm;
 
 // --law KEY and one --NAME flag per field name of any law (run/law_options.hpp).
 struct LawFlags {
-  std::string law = "brl";
+  std::string law = Describe<BrlParams<double>>::kKey;  ///< the default law
   std::map<std::string, std::string> values;  ///< every flag, given or not
   CLI::App* command = nullptr;
 
