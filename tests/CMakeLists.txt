@@ -1,11 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# tests/support/: the helpers and fixtures the tests share, included as "support/NAME.hpp".
+add_library(adrcsm_test_support INTERFACE)
+target_include_directories(adrcsm_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # One executable per test file: tests/<area>/<name>_test.cpp -> adrcsm_<name>_test.
 function(adrcsm_test name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE adrcsm::adrcsm adrcsm_warnings GTest::gtest_main ${ARGN})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE adrcsm::adrcsm adrcsm_warnings adrcsm_test_support
+                        GTest::gtest_main ${ARGN})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 

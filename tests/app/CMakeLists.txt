@@ -9,8 +9,8 @@ endif()
 gtest_discover_tests(sweep_test DISCOVERY_TIMEOUT 30)
 
 add_executable(loop_alloc_test loop_alloc_test.cpp)
-target_link_libraries(loop_alloc_test PRIVATE adrcsm_sim GTest::gtest_main)
-target_include_directories(loop_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(loop_alloc_test PRIVATE adrcsm_sim adrcsm_test_support GTest::gtest_main)
+target_include_directories(loop_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(loop_alloc_test DISCOVERY_TIMEOUT 30)
 
 add_executable(edge_cases_test edge_cases_test.cpp)

@@ -8,11 +8,11 @@
 #include <cstdlib>
 #include <new>
 
-#include "alloc_counter.hpp"
 #include "sim/any_controller.hpp"
 #include "sim/paper_plants.hpp"
 #include "sim/reference.hpp"
 #include "sim/simulate.hpp"
+#include "support/alloc_counter.hpp"
 
 using adrcsm_test::g_allocations;
 

@@ -10,7 +10,7 @@
 #include <new>
 #include <vector>
 
-#include "alloc_counter.hpp"
+#include "support/alloc_counter.hpp"
 
 using adrcsm_test::g_allocations;
 

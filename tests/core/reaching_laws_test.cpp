@@ -6,7 +6,7 @@
 #include <numbers>
 #include <tuple>
 
-#include "support.hpp"
+#include "support/numerics.hpp"
 
 namespace adrcsm {
 namespace {
