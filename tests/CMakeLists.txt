@@ -4,6 +4,7 @@ include(GoogleTest)
 # tests/support/: the helpers and fixtures the tests share, included as "support/NAME.hpp".
 add_library(adrcsm_test_support INTERFACE)
 target_include_directories(adrcsm_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(adrcsm_test_support INTERFACE cxx_std_20)
 
 # One executable per test file: tests/<area>/<name>_test.cpp -> adrcsm_<name>_test.
 function(adrcsm_test name source)

@@ -1,4 +1,11 @@
 # Tests that run the adrcsm command as a user does.
+add_executable(cli_test cli_test.cpp)
+target_link_libraries(cli_test PRIVATE adrcsm_warnings adrcsm_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+add_dependencies(cli_test adrcsm_cli)
+target_compile_definitions(cli_test PRIVATE ADRCSM_CLI="$<TARGET_FILE:adrcsm_cli>")
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 30)
+
 add_executable(sweep_test sweep_test.cpp)
 target_link_libraries(sweep_test PRIVATE GTest::gtest_main)
 add_dependencies(sweep_test adrcsm_cli)

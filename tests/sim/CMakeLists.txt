@@ -8,10 +8,7 @@ endfunction()
 
 adrcsm_sim_test(joint_pair_test)
 
-# Scenario files, the closed loop, metrics and the adrcsm command.
+# Scenario files, the closed loop and metrics.
 adrcsm_sim_test(scenario_test adrcsm_scenario)
 adrcsm_sim_test(simulate_test)
 adrcsm_sim_test(metrics_test)
-adrcsm_sim_test(cli_test nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_test PRIVATE ADRCSM_CLI="$<TARGET_FILE:adrcsm_cli>")
-add_dependencies(cli_test adrcsm_cli)
