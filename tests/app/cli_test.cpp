@@ -16,6 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
+
 #ifndef ADRCSM_CLI
 #error "ADRCSM_CLI must name the adrcsm binary"
 #endif
@@ -23,36 +26,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using adrcsm_test::lines;
+using adrcsm_test::read_file;
+using adrcsm_test::TempDir;
 using nlohmann::json;
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "adrcsm-cli-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string quote(const std::string& s) {
   std::string out = "'";
@@ -78,16 +55,9 @@ Result adrcsm(const TempDir& dir, const std::vector<std::string>& args) {
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read(out);
-  r.err = read(err);
+  r.out = read_file(out);
+  r.err = read_file(err);
   return r;
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
 }
 
 std::vector<double> fields(const std::string& line) {
@@ -239,7 +209,7 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
   const fs::path out = dir.path() / "out";
   const double T = 1e-3;
   for (const std::string name : {"BRL", "RESO"}) {
-    const auto trace = lines(read(out / ("trace-" + name + ".csv")));
+    const auto trace = lines(read_file(out / ("trace-" + name + ".csv")));
     ASSERT_EQ(trace.size(), 1u + 1000u) << name;  // N = round(1.0 / 1e-3)
     EXPECT_EQ(trace[0], kHeader);
     for (std::size_t k = 1; k < trace.size(); ++k) {
@@ -252,7 +222,7 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
       ASSERT_NEAR(f[6], (name == "BRL" ? 30.0 : 10.0) * f[4] + f[5], 1e-12 * (1 + std::abs(f[6])));
     }
   }
-  const json m = json::parse(read(out / "metrics.json"));
+  const json m = json::parse(read_file(out / "metrics.json"));
   EXPECT_EQ(m.at("scenario"), "clitest");
   ASSERT_EQ(m.at("controllers").size(), 2u);
   for (const json& c : m.at("controllers")) {
@@ -264,7 +234,7 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
     for (const auto& k : kMetricKeys) EXPECT_TRUE(c.at("metrics").contains(k)) << k;
     // The metrics agree with the same definitions applied to the trace written.
     const json& mm = c.at("metrics");
-    const FromTrace ft = recompute(lines(read(out / ("trace-" + name + ".csv"))), T);
+    const FromTrace ft = recompute(lines(read_file(out / ("trace-" + name + ".csv"))), T);
     EXPECT_EQ(mm.at("samples"), ft.samples);
     EXPECT_NEAR(mm.at("iau").get<double>(), ft.iau, 1e-9 * ft.iau);
     EXPECT_NEAR(mm.at("tv_u").get<double>(), ft.tv_u, 1e-9 * ft.tv_u);
@@ -273,7 +243,7 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
     EXPECT_NEAR(mm.at("itae").get<double>(), ft.itae, 1e-9 * ft.itae);
     EXPECT_NEAR(mm.at("e_ave").get<double>(), ft.sum_e1 / static_cast<double>(ft.samples), 1e-12);
   }
-  const std::string summary = read(out / "summary.md");
+  const std::string summary = read_file(out / "summary.md");
   EXPECT_EQ(summary.rfind("# clitest\n", 0), 0u) << summary;
   EXPECT_NE(summary.find("two controllers on the nominal plant"), std::string::npos);
   EXPECT_NE(summary.find("| BRL | brl | none |"), std::string::npos) << summary;
@@ -306,8 +276,9 @@ TEST(CliRun, FiguresAreWrittenWithGnuplot) {
       ASSERT_TRUE(fs::exists(p)) << p;
       EXPECT_GT(fs::file_size(p), 0u) << p;
     }
-    EXPECT_NE(read(dir.path() / "out" / ("clitest-" + f + ".svg")).find("<svg"), std::string::npos);
-    const std::string png = read(dir.path() / "out" / ("clitest-" + f + ".png"));
+    EXPECT_NE(read_file(dir.path() / "out" / ("clitest-" + f + ".svg")).find("<svg"),
+              std::string::npos);
+    const std::string png = read_file(dir.path() / "out" / ("clitest-" + f + ".png"));
     EXPECT_EQ(png.substr(0, 4), "\x89PNG");
   }
 }
@@ -326,8 +297,8 @@ TEST(CliRun, SetDurationChangesTheRowCount) {
   const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
                                 "simulation.duration=0.5"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(lines(read(dir.path() / "out" / "trace-BRL.csv")).size(), 1u + 500u);
-  const json m = json::parse(read(dir.path() / "out" / "metrics.json"));
+  EXPECT_EQ(lines(read_file(dir.path() / "out" / "trace-BRL.csv")).size(), 1u + 500u);
+  const json m = json::parse(read_file(dir.path() / "out" / "metrics.json"));
   EXPECT_EQ(m.at("controllers")[0].at("metrics").at("samples"), 500);
 }
 
@@ -338,14 +309,14 @@ TEST(CliRun, DecimateKeepsEveryTenthRowAndTheSameMetrics) {
   const Result r =
       adrcsm(dir, {"-q", "run", "s.toml", "-o", "dec", "--no-figures", "--decimate", "10"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto full = lines(read(dir.path() / "full" / "trace-RESO.csv"));
-  const auto dec = lines(read(dir.path() / "dec" / "trace-RESO.csv"));
+  const auto full = lines(read_file(dir.path() / "full" / "trace-RESO.csv"));
+  const auto dec = lines(read_file(dir.path() / "dec" / "trace-RESO.csv"));
   ASSERT_EQ(dec.size(), 1u + 100u);
   EXPECT_EQ(dec[0], kHeader);
   for (std::size_t j = 0; j < 100; ++j) ASSERT_EQ(dec[1 + j], full[1 + 10 * j]) << "row " << j;
   // Metrics use every sample, decimated or not.
-  EXPECT_EQ(json::parse(read(dir.path() / "dec" / "metrics.json")),
-            json::parse(read(dir.path() / "full" / "metrics.json")));
+  EXPECT_EQ(json::parse(read_file(dir.path() / "dec" / "metrics.json")),
+            json::parse(read_file(dir.path() / "full" / "metrics.json")));
 }
 
 TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
@@ -354,7 +325,7 @@ TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
   const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("blowup: controller CRL: stopped at t = "), std::string::npos) << r.err;
-  const json m = json::parse(read(dir.path() / "out" / "metrics.json"));
+  const json m = json::parse(read_file(dir.path() / "out" / "metrics.json"));
   const json& c = m.at("controllers")[0];
   EXPECT_EQ(c.at("completed"), false);
   const std::string stopped = c.at("stopped");
@@ -366,7 +337,7 @@ TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
   EXPECT_GT(t_stop, 0.3);
   EXPECT_LT(t_stop, 0.7);
   // Rows at t = 0 .. t_stop - T: the state after the last one is what was rejected.
-  const auto trace = lines(read(dir.path() / "out" / "trace-CRL.csv"));
+  const auto trace = lines(read_file(dir.path() / "out" / "trace-CRL.csv"));
   EXPECT_EQ(trace[0], kHeader);
   const long rows = static_cast<long>(trace.size()) - 1;
   EXPECT_EQ(rows, std::lround(t_stop / 1e-3));
@@ -377,7 +348,7 @@ TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
   EXPECT_TRUE(c.at("metrics").at("convergence_time").is_null());
   EXPECT_FALSE(c.at("metrics").at("e_max").is_null());
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.md"));
-  EXPECT_NE(read(dir.path() / "out" / "summary.md").find("**CRL** stopped at t = "),
+  EXPECT_NE(read_file(dir.path() / "out" / "summary.md").find("**CRL** stopped at t = "),
             std::string::npos);
 }
 

@@ -11,10 +11,14 @@
 #include <string>
 
 #include "adrcsm/reaching_laws.hpp"
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using adrcsm_test::read_file;
+using adrcsm_test::TempDir;
 
 struct Result {
   int code;
@@ -23,31 +27,16 @@ struct Result {
 
 class Edge : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("adrcsm-edge-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  std::string write(const std::string& name, const std::string& text) const {
+    return dir_.write(name, text).string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  Result run(const std::string& args) {
+  Result run(const std::string& args) const {
     const std::string cmd = std::string(ADRCSM_CLI) + " " + args + " >" + (dir_ / "o").string() +
                             " 2>" + (dir_ / "e").string();
     const int status = std::system(cmd.c_str());
-    return {WEXITSTATUS(status), slurp(dir_ / "o"), slurp(dir_ / "e")};
+    return {WEXITSTATUS(status), read_file(dir_ / "o"), read_file(dir_ / "e")};
   }
-  fs::path dir_;
+  TempDir dir_;
 };
 
 const char* kBase = R"(name = "base"
@@ -73,7 +62,7 @@ duration = 0.5
 laws = [{ name = "BRL", type = "brl", epsilon = 5.0, a = 0.5 }]
 )");
   ASSERT_EQ(run("run " + f + " -q --no-figures -o " + (dir_ / "out").string()).code, 0);
-  std::istringstream csv(slurp(dir_ / "out" / "reaching.csv"));
+  std::istringstream csv(read_file(dir_ / "out" / "reaching.csv"));
   std::string header, first;
   std::getline(csv, header);
   std::getline(csv, first);
@@ -109,7 +98,7 @@ TEST_F(Edge, GridEndPointIsExactlyTheGivenStop) {
                        "--no-figures -o " +
                        (dir_ / "sw").string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(slurp(dir_ / "sw" / "sweep.csv").find("\n2,0.9,"), std::string::npos);
+  EXPECT_NE(read_file(dir_ / "sw" / "sweep.csv").find("\n2,0.9,"), std::string::npos);
 }
 
 TEST_F(Edge, ReachingSampleCountIsLimited) {

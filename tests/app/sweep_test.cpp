@@ -12,9 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using adrcsm_test::read_csv;
+using adrcsm_test::read_file;
+using adrcsm_test::TempDir;
 
 struct Result {
   int code;
@@ -34,34 +40,10 @@ Result run(const std::string& args) {
   return {WEXITSTATUS(status), ss.str()};
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::vector<std::string>> rows(const fs::path& csv) {
-  std::vector<std::vector<std::string>> out;
-  std::ifstream in(csv);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    out.push_back(cells);
-  }
-  return out;
-}
-
 class Sweep : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("adrcsm-sweep-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "s.toml") << R"(name = "s"
+    dir_.write("s.toml", R"(name = "s"
 [simulation]
 duration = 0.5
 sample_time = 0.001
@@ -80,11 +62,10 @@ observer = { type = "reso", omega0 = 10.0 }
 name = "CRL"
 c1 = 10.0
 law = { type = "crl", epsilon = 30.0 }
-)";
+)");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string scenario() const { return (dir_ / "s.toml").string(); }
-  fs::path dir_;
+  TempDir dir_;
 };
 
 TEST_F(Sweep, RowsAreByteIdenticalForAnyNumberOfJobs) {
@@ -94,11 +75,11 @@ TEST_F(Sweep, RowsAreByteIdenticalForAnyNumberOfJobs) {
   ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j1").string() + " --jobs 1").code, 0);
   ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j2").string() + " --jobs 2").code, 0);
   ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j5").string() + " --jobs 5").code, 0);
-  const std::string one = read(dir_ / "j1" / "sweep.csv");
-  EXPECT_EQ(one, read(dir_ / "j2" / "sweep.csv"));
-  EXPECT_EQ(one, read(dir_ / "j5" / "sweep.csv"));
+  const std::string one = read_file(dir_ / "j1" / "sweep.csv");
+  EXPECT_EQ(one, read_file(dir_ / "j2" / "sweep.csv"));
+  EXPECT_EQ(one, read_file(dir_ / "j5" / "sweep.csv"));
   // 4 x 4 grid points, 2 draws each, 2 controllers: 64 rows plus the header.
-  EXPECT_EQ(rows(dir_ / "j1" / "sweep.csv").size(), 65u);
+  EXPECT_EQ(read_csv(dir_ / "j1" / "sweep.csv").size(), 65u);
 }
 
 TEST_F(Sweep, GridIsTheInclusiveProductWithTheFirstAxisSlowest) {
@@ -108,7 +89,7 @@ TEST_F(Sweep, GridIsTheInclusiveProductWithTheFirstAxisSlowest) {
                 (dir_ / "g").string())
                 .code,
             0);
-  const auto r = rows(dir_ / "g" / "sweep.csv");
+  const auto r = read_csv(dir_ / "g" / "sweep.csv");
   ASSERT_EQ(r.size(), 1u + 8u * 2u);
   EXPECT_EQ(r[0][1], "controller.BRL.law.epsilon");
   EXPECT_EQ(r[0][2], "controller.BRL.c1");
@@ -127,10 +108,10 @@ TEST_F(Sweep, MonteCarloDrawsAreSeededAndInRange) {
   ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "a").string() + " --seed 3").code, 0);
   ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "b").string() + " --seed 3").code, 0);
   ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "c").string() + " --seed 4").code, 0);
-  EXPECT_EQ(read(dir_ / "a" / "sweep.csv"), read(dir_ / "b" / "sweep.csv"));
-  EXPECT_NE(read(dir_ / "a" / "sweep.csv"), read(dir_ / "c" / "sweep.csv"));
+  EXPECT_EQ(read_file(dir_ / "a" / "sweep.csv"), read_file(dir_ / "b" / "sweep.csv"));
+  EXPECT_NE(read_file(dir_ / "a" / "sweep.csv"), read_file(dir_ / "c" / "sweep.csv"));
   double sum = 0, lo = 2, hi = 0;
-  const auto r = rows(dir_ / "a" / "sweep.csv");
+  const auto r = read_csv(dir_ / "a" / "sweep.csv");
   for (std::size_t i = 1; i < r.size(); i += 2) {
     const double b = std::stod(r[i][1]);
     sum += b, lo = std::min(lo, b), hi = std::max(hi, b);
@@ -192,7 +173,7 @@ TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
       " -n 2 --oversubscribe " + ADRCSM_CLI + " sweep " + scenario() + grid +
       (dir_ / "m").string() + " --jobs 1 >/dev/null 2>&1";
   ASSERT_EQ(std::system(mpi.c_str()), 0) << mpi;
-  EXPECT_EQ(read(dir_ / "t" / "sweep.csv"), read(dir_ / "m" / "sweep.csv"));
+  EXPECT_EQ(read_file(dir_ / "t" / "sweep.csv"), read_file(dir_ / "m" / "sweep.csv"));
 #endif
 }
 

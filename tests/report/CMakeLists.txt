@@ -1,6 +1,6 @@
 # Needs find_package(GTest) and include(GoogleTest) in the parent; gnuplot on PATH at run time.
 add_executable(figures_test figures_test.cpp)
-target_link_libraries(figures_test PRIVATE adrcsm_report GTest::gtest_main)
+target_link_libraries(figures_test PRIVATE adrcsm_report adrcsm_test_support GTest::gtest_main)
 if(TARGET adrcsm_warnings)
   target_link_libraries(figures_test PRIVATE adrcsm_warnings)
 endif()

@@ -1,33 +1,29 @@
 #include "report/figures.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
-#include <random>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using adrcsm::report::draw;
 using adrcsm::report::draw_trace_figures;
 using adrcsm::report::LinePlot;
 using adrcsm::report::TraceSeries;
+using adrcsm_test::read_file;
+using adrcsm_test::TempDir;
+using adrcsm_test::write_file;
 
 namespace {
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> names;
@@ -62,13 +58,7 @@ void write_trace(const fs::path& path, std::size_t rows, double c1, bool known_e
 class FiguresTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::random_device rd;
-    root_ = fs::temp_directory_path() / ("adrcsm-figures-" + std::string(info->name()) + "-" +
-                                         std::to_string(::getpid()) + "-" + std::to_string(rd()));
-    fs::create_directories(root_ / "in");
-    in_ = root_ / "in";
-    out_ = root_ / "out";
+    fs::create_directories(in_);
     std::ofstream csv(in_ / "two.csv");
     csv << "time,sine_wave,all_nan,cosine\n";
     for (int k = 0; k <= 100; ++k) {
@@ -77,7 +67,6 @@ class FiguresTest : public ::testing::Test {
           << '\n';
     }
   }
-  void TearDown() override { fs::remove_all(root_); }
 
   LinePlot two_series() const {
     return {.name = "two",
@@ -88,7 +77,8 @@ class FiguresTest : public ::testing::Test {
                        {"cosine curve", in_ / "two.csv", "time", "cosine"}}};
   }
 
-  fs::path root_, in_, out_;
+  TempDir root_;
+  fs::path in_ = root_ / "in", out_ = root_ / "out";
 };
 
 // Sets PATH for the lifetime of the guard.
@@ -255,7 +245,7 @@ TEST_F(FiguresTest, TraceFiguresOverlayTracesWithSlidingLines) {
 }
 
 TEST_F(FiguresTest, TraceWithoutAColumnDrawsNothing) {
-  std::ofstream(in_ / "short.csv") << "t,x1,x2,xd,e1,e2,s,u\n0,1,2,3,4,5,6,7\n";
+  write_file(in_ / "short.csv", "t,x1,x2,xd,e1,e2,s,u\n0,1,2,3,4,5,6,7\n");
   write_trace(in_ / "a.csv", 10, 10.0, true);
   const auto result =
       draw_trace_figures(out_, "bad", {{"A", in_ / "a.csv", 10.0}, {"B", in_ / "short.csv", 1}});

@@ -1,13 +1,10 @@
 // Scenario files: every bad input is reported as one line FILE:LINE: KEY: message that
 // names the allowed values; valid files get their documented defaults.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -16,35 +13,14 @@
 #include <vector>
 
 #include "scenario/factories.hpp"
+#include "support/temp_dir.hpp"
 
 namespace adrcsm::scenario {
 namespace {
 
 namespace fs = std::filesystem;
+using adrcsm_test::TempDir;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// A fresh directory per test, removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "adrcsm-scenario-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  fs::path path_;
-};
 
 // The 1-based line of `text` that contains `marker` (the first one); 0 if none.
 int line_of(const std::string& text, const std::string& marker) {
