@@ -1,14 +1,14 @@
 // The adrcsm command as a user runs it: check, run (trace, metrics.json, summary.md,
 // figures, --set, --decimate, an early stop) and reaching-time against a quadrature
 // written here.
+#include "support/cli.hpp"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -19,46 +19,15 @@
 #include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
-#ifndef ADRCSM_CLI
-#error "ADRCSM_CLI must name the adrcsm binary"
-#endif
-
 namespace {
 
 namespace fs = std::filesystem;
+using adrcsm_test::CliResult;
 using adrcsm_test::lines;
 using adrcsm_test::read_file;
+using adrcsm_test::run_cli;
 using adrcsm_test::TempDir;
 using nlohmann::json;
-
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs `adrcsm ARGS` in dir, capturing stdout and stderr.
-Result adrcsm(const TempDir& dir, const std::vector<std::string>& args) {
-  const fs::path out = dir.path() / ".stdout", err = dir.path() / ".stderr";
-  std::vector<std::string> words{"cd", quote(dir.path().string()), "&&", quote(ADRCSM_CLI)};
-  for (const auto& a : args) words.push_back(quote(a));
-  for (const std::string& w :
-       {std::string(">"), quote(out.string()), std::string("2>"), quote(err.string())})
-    words.push_back(w);
-  std::string cmd;
-  for (const auto& w : words) cmd.append(w).push_back(' ');
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(out);
-  r.err = read_file(err);
-  return r;
-}
 
 std::vector<double> fields(const std::string& line) {
   std::vector<double> out;
@@ -135,7 +104,7 @@ const std::vector<std::string> kFigures{"output", "e1", "u", "phase", "e3"};
 TEST(CliCheck, GoodFilePrintsOkAndExitsZero) {
   TempDir dir;
   dir.write("s.toml", kScenario);
-  const Result r = adrcsm(dir, {"check", "s.toml"});
+  const CliResult r = run_cli({"check", "s.toml"}, dir.path());
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "s.toml: ok (2 controllers)\n");
   EXPECT_EQ(r.err, "");
@@ -147,7 +116,7 @@ TEST(CliCheck, BadFileExitsTwoWithTheLocatedErrorOnStderr) {
   std::string text = kScenario;
   text.replace(text.find("epsilon = 30"), 12, "epsilno = 30");
   dir.write("s.toml", text);
-  const Result r = adrcsm(dir, {"check", "s.toml"});
+  const CliResult r = run_cli({"check", "s.toml"}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "");
   // The law of the second controller is on line 22.
@@ -162,7 +131,8 @@ TEST(CliCheck, BadFileExitsTwoWithTheLocatedErrorOnStderr) {
 TEST(CliCheck, BadSetValueExitsTwoNamingTheArgument) {
   TempDir dir;
   dir.write("s.toml", kScenario);
-  const Result r = adrcsm(dir, {"check", "s.toml", "--set", "simulation.sample_time=-1"});
+  const CliResult r =
+      run_cli({"check", "s.toml", "--set", "simulation.sample_time=-1"}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err,
             "--set simulation.sample_time=-1: simulation.sample_time: -1 is outside the allowed "
@@ -171,7 +141,7 @@ TEST(CliCheck, BadSetValueExitsTwoNamingTheArgument) {
 
 TEST(CliCheck, MissingFileExitsTwo) {
   TempDir dir;
-  const Result r = adrcsm(dir, {"check", "nope.toml"});
+  const CliResult r = run_cli({"check", "nope.toml"}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err.rfind("nope.toml: cannot read", 0), 0u) << r.err;
 }
@@ -204,7 +174,7 @@ FromTrace recompute(const std::vector<std::string>& trace, double T) {
 TEST(CliRun, WritesTracesMetricsAndSummary) {
   TempDir dir;
   dir.write("s.toml", kScenario);
-  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures"});
+  const CliResult r = run_cli({"-q", "run", "s.toml", "-o", "out", "--no-figures"}, dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path out = dir.path() / "out";
   const double T = 1e-3;
@@ -256,7 +226,7 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
 TEST(CliRun, NoFiguresWritesNoFigureFiles) {
   TempDir dir;
   dir.write("s.toml", kScenario);
-  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures"});
+  const CliResult r = run_cli({"-q", "run", "s.toml", "-o", "out", "--no-figures"}, dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const auto& e : fs::directory_iterator(dir.path() / "out")) {
     const std::string ext = e.path().extension().string();
@@ -268,7 +238,7 @@ TEST(CliRun, FiguresAreWrittenWithGnuplot) {
   if (!on_path("gnuplot")) GTEST_SKIP() << "gnuplot is not on PATH; figures cannot be drawn";
   TempDir dir;
   dir.write("s.toml", kScenario);
-  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out"});
+  const CliResult r = run_cli({"-q", "run", "s.toml", "-o", "out"}, dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const auto& f : kFigures) {
     for (const std::string ext : {".svg", ".png", ".gp"}) {
@@ -286,7 +256,7 @@ TEST(CliRun, FiguresAreWrittenWithGnuplot) {
 TEST(CliRun, DefaultOutputDirectoryIsOutSlashName) {
   TempDir dir;
   dir.write("s.toml", kScenario);
-  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "--no-figures"});
+  const CliResult r = run_cli({"-q", "run", "s.toml", "--no-figures"}, dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "clitest" / "metrics.json"));
 }
@@ -294,8 +264,9 @@ TEST(CliRun, DefaultOutputDirectoryIsOutSlashName) {
 TEST(CliRun, SetDurationChangesTheRowCount) {
   TempDir dir;
   dir.write("s.toml", kScenario);
-  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
-                                "simulation.duration=0.5"});
+  const CliResult r = run_cli(
+      {"-q", "run", "s.toml", "-o", "out", "--no-figures", "--set", "simulation.duration=0.5"},
+      dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(lines(read_file(dir.path() / "out" / "trace-BRL.csv")).size(), 1u + 500u);
   const json m = json::parse(read_file(dir.path() / "out" / "metrics.json"));
@@ -305,9 +276,9 @@ TEST(CliRun, SetDurationChangesTheRowCount) {
 TEST(CliRun, DecimateKeepsEveryTenthRowAndTheSameMetrics) {
   TempDir dir;
   dir.write("s.toml", kScenario);
-  ASSERT_EQ(adrcsm(dir, {"-q", "run", "s.toml", "-o", "full", "--no-figures"}).code, 0);
-  const Result r =
-      adrcsm(dir, {"-q", "run", "s.toml", "-o", "dec", "--no-figures", "--decimate", "10"});
+  ASSERT_EQ(run_cli({"-q", "run", "s.toml", "-o", "full", "--no-figures"}, dir.path()).code, 0);
+  const CliResult r =
+      run_cli({"-q", "run", "s.toml", "-o", "dec", "--no-figures", "--decimate", "10"}, dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto full = lines(read_file(dir.path() / "full" / "trace-RESO.csv"));
   const auto dec = lines(read_file(dir.path() / "dec" / "trace-RESO.csv"));
@@ -322,7 +293,7 @@ TEST(CliRun, DecimateKeepsEveryTenthRowAndTheSameMetrics) {
 TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
   TempDir dir;
   dir.write("s.toml", kDiverging);
-  const Result r = adrcsm(dir, {"-q", "run", "s.toml", "-o", "out", "--no-figures"});
+  const CliResult r = run_cli({"-q", "run", "s.toml", "-o", "out", "--no-figures"}, dir.path());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("blowup: controller CRL: stopped at t = "), std::string::npos) << r.err;
   const json m = json::parse(read_file(dir.path() / "out" / "metrics.json"));
@@ -378,7 +349,7 @@ double brl_c() {
 json reaching(const TempDir& dir, const std::vector<std::string>& args, int expect_code = 0) {
   std::vector<std::string> full{"reaching-time"};
   full.insert(full.end(), args.begin(), args.end());
-  const Result r = adrcsm(dir, full);
+  const CliResult r = run_cli(full, dir.path());
   EXPECT_EQ(r.code, expect_code) << r.err;
   return r.code == 0 ? json::parse(r.out) : json();
 }
@@ -423,7 +394,8 @@ TEST(CliReachingTime, CrlIsSZeroOverEpsilon) {
 
 TEST(CliReachingTime, NegativeEpsilonExitsTwoNamingTheFlagAndRange) {
   TempDir dir;
-  const Result r = adrcsm(dir, {"reaching-time", "--law", "brl", "--epsilon", "-1", "--json"});
+  const CliResult r =
+      run_cli({"reaching-time", "--law", "brl", "--epsilon", "-1", "--json"}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "");
   EXPECT_NE(r.err.find("--epsilon"), std::string::npos) << r.err;
@@ -432,7 +404,7 @@ TEST(CliReachingTime, NegativeEpsilonExitsTwoNamingTheFlagAndRange) {
 
 TEST(CliReachingTime, UnknownLawExitsTwo) {
   TempDir dir;
-  const Result r = adrcsm(dir, {"reaching-time", "--law", "xyz"});
+  const CliResult r = run_cli({"reaching-time", "--law", "xyz"}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--law"), std::string::npos) << r.err;
 }

@@ -1,41 +1,31 @@
 // Edge cases of the command found in review: each once accepted or mis-computed.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "adrcsm/reaching_laws.hpp"
+#include "support/cli.hpp"
 #include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
+using adrcsm_test::CliResult;
 using adrcsm_test::read_file;
+using adrcsm_test::run_cli;
 using adrcsm_test::TempDir;
-
-struct Result {
-  int code;
-  std::string out, err;
-};
 
 class Edge : public ::testing::Test {
  protected:
+  // Writes `text` to the file `name` in the test's directory and returns its path.
   std::string write(const std::string& name, const std::string& text) const {
     return dir_.write(name, text).string();
   }
-  Result run(const std::string& args) const {
-    const std::string cmd = std::string(ADRCSM_CLI) + " " + args + " >" + (dir_ / "o").string() +
-                            " 2>" + (dir_ / "e").string();
-    const int status = std::system(cmd.c_str());
-    return {WEXITSTATUS(status), read_file(dir_ / "o"), read_file(dir_ / "e")};
-  }
+  // The path of `name` in the test's directory.
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   TempDir dir_;
 };
 
@@ -61,7 +51,7 @@ s0 = 3.0
 duration = 0.5
 laws = [{ name = "BRL", type = "brl", epsilon = 5.0, a = 0.5 }]
 )");
-  ASSERT_EQ(run("run " + f + " -q --no-figures -o " + (dir_ / "out").string()).code, 0);
+  ASSERT_EQ(run_cli({"run", f, "-q", "--no-figures", "-o", path("out")}).code, 0);
   std::istringstream csv(read_file(dir_ / "out" / "reaching.csv"));
   std::string header, first;
   std::getline(csv, header);
@@ -73,8 +63,8 @@ laws = [{ name = "BRL", type = "brl", epsilon = 5.0, a = 0.5 }]
 TEST_F(Edge, NumericReachingTimeIsRelativeForTinyS0AndNullOnOverflow) {
   // BRL below 2a: t_r = (1/eps) int_0^v0 sin v/(sin v + v) dv, ~ v0 / (2 eps) for tiny s0.
   for (double s0 : {1e-20, 1e-16, 1e-8}) {
-    const Result r = run("reaching-time --law brl --epsilon 5 --a 0.5 --s0 " +
-                         (std::ostringstream() << s0).str() + " --json");
+    const CliResult r = run_cli({"reaching-time", "--law", "brl", "--epsilon", "5", "--a", "0.5",
+                                 "--s0", (std::ostringstream() << s0).str(), "--json"});
     ASSERT_EQ(r.code, 0) << r.err;
     const double analytic =
         adrcsm::Brl<double>({.epsilon = 5.0, .a = 0.5}).reaching_time(s0).seconds;
@@ -84,19 +74,19 @@ TEST_F(Edge, NumericReachingTimeIsRelativeForTinyS0AndNullOnOverflow) {
     EXPECT_NEAR(numeric, analytic, 1e-9 * analytic) << "s0 = " << s0;
   }
   // sinh(1000) overflows: no reaching time, not a spurious one.
-  const Result r = run("reaching-time --law dhrl --s0 1000 --json");
+  const CliResult r = run_cli({"reaching-time", "--law", "dhrl", "--s0", "1000", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"numeric\":null"), std::string::npos) << r.out;
-  const Result big = run("reaching-time --law dhrl --k1 1e15 --s0 6 --json");
+  const CliResult big =
+      run_cli({"reaching-time", "--law", "dhrl", "--k1", "1e15", "--s0", "6", "--json"});
   EXPECT_NE(big.out.find("\"numeric\":null"), std::string::npos) << big.out;
 }
 
 TEST_F(Edge, GridEndPointIsExactlyTheGivenStop) {
   const std::string f = write("b.toml", kBase);
-  const Result r = run("sweep " + f +
-                       " --set simulation.duration=0.9 --grid metrics.steady_window=0.3:0.9:3 -q "
-                       "--no-figures -o " +
-                       (dir_ / "sw").string());
+  const CliResult r =
+      run_cli({"sweep", f, "--set", "simulation.duration=0.9", "--grid",
+               "metrics.steady_window=0.3:0.9:3", "-q", "--no-figures", "-o", path("sw")});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(read_file(dir_ / "sw" / "sweep.csv").find("\n2,0.9,"), std::string::npos);
 }
@@ -109,7 +99,7 @@ duration = 2.0
 sample_time = 1e-12
 laws = [{ name = "BRL", type = "brl" }]
 )");
-  const Result r = run("check " + f);
+  const CliResult r = run_cli({"check", f});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(f + ":5: reaching.sample_time: duration / sample_time = 2e+12 samples "
                            "exceeds the limit 1e+07 of a [reaching] scenario"),
@@ -120,7 +110,7 @@ laws = [{ name = "BRL", type = "brl" }]
 TEST_F(Edge, MetricsWindowAfterTheLastSampleIsRejected) {
   const std::string f =
       write("w.toml", std::string(kBase) + "[metrics]\nsteady_window = 1.0\nwindow = [5.0, 8.0]\n");
-  const Result r = run("check " + f);
+  const CliResult r = run_cli({"check", f});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("metrics.window: starts at 5 s, after the last sample at 0.999 s"),
             std::string::npos)
@@ -129,16 +119,12 @@ TEST_F(Edge, MetricsWindowAfterTheLastSampleIsRejected) {
 
 TEST_F(Edge, ExpressionReferenceDefinedOnlyForPositiveTimeRuns) {
   const std::string f = write("b.toml", kBase);
-  const Result r = run("run " + f +
-                       " --set reference.signal=expression --set 'reference.xd=\"sqrt(t+0.01)\"' "
-                       "-q --no-figures -o " +
-                       (dir_ / "x").string());
-  EXPECT_EQ(r.code, 0) << r.err;
-  const Result s = run("run " + f +
-                       " --set reference.signal=expression --set 'reference.xd=\"t*sqrt(t)\"' -q "
-                       "--no-figures -o " +
-                       (dir_ / "y").string());
-  EXPECT_EQ(s.code, 0) << s.err;
+  for (const auto& [xd, out] : {std::pair{"sqrt(t+0.01)", "x"}, std::pair{"t*sqrt(t)", "y"}}) {
+    const CliResult r = run_cli({"run", f, "--set", "reference.signal=expression", "--set",
+                                 std::string("reference.xd=\"") + xd + "\"", "-q", "--no-figures",
+                                 "-o", path(out)});
+    EXPECT_EQ(r.code, 0) << xd << ": " << r.err;
+  }
 }
 
 TEST_F(Edge, JointPairStepAboveItsStabilityLimitIsRejected) {
@@ -157,7 +143,7 @@ name = "BRL"
 c1 = 10.0
 law = { type = "brl", epsilon = 30.0, a = 0.5 }
 )");
-  const Result r = run("check " + f);
+  const CliResult r = run_cli({"check", f});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(f + ":5: simulation.substeps: the RK4 step sample_time / substeps = 0.001 s "
                            "exceeds the plant's stable step"),
@@ -167,8 +153,8 @@ law = { type = "brl", epsilon = 30.0, a = 0.5 }
   const auto pos = r.err.find("use substeps >= ");
   ASSERT_NE(pos, std::string::npos);
   const long n = std::strtol(r.err.c_str() + pos + 16, nullptr, 10);
-  EXPECT_EQ(run("check " + f + " --set simulation.substeps=" + std::to_string(n)).code, 0);
-  EXPECT_EQ(run("check " + f + " --set simulation.substeps=" + std::to_string(n - 1)).code, 2);
+  EXPECT_EQ(run_cli({"check", f, "--set", "simulation.substeps=" + std::to_string(n)}).code, 0);
+  EXPECT_EQ(run_cli({"check", f, "--set", "simulation.substeps=" + std::to_string(n - 1)}).code, 2);
 }
 
 }  // namespace

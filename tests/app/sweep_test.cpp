@@ -2,43 +2,26 @@
 // and Monte Carlo semantics, and the error line each bad spec gets.
 #include <gtest/gtest.h>
 
-#include <array>
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/cli.hpp"
 #include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using adrcsm_test::CliResult;
+using adrcsm_test::command_line;
 using adrcsm_test::read_csv;
 using adrcsm_test::read_file;
+using adrcsm_test::run_cli;
 using adrcsm_test::TempDir;
-
-struct Result {
-  int code;
-  std::string err;
-};
-
-// Runs the command with stderr captured; stdout is discarded.
-Result run(const std::string& args) {
-  const fs::path err =
-      fs::temp_directory_path() / ("adrcsm-sweep-err-" + std::to_string(::getpid()));
-  const std::string cmd = std::string(ADRCSM_CLI) + " " + args + " >/dev/null 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  fs::remove(err);
-  return {WEXITSTATUS(status), ss.str()};
-}
+using Args = std::vector<std::string>;
 
 class Sweep : public ::testing::Test {
  protected:
@@ -65,16 +48,31 @@ law = { type = "crl", epsilon = 30.0 }
 )");
   }
   std::string scenario() const { return (dir_ / "s.toml").string(); }
+  // The path of `name` in the test's directory.
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  // `adrcsm sweep SCENARIO ARGS... MORE...`.
+  Args sweep_args(const Args& args, const Args& more = {}) const {
+    Args words{"sweep", scenario()};
+    words.insert(words.end(), args.begin(), args.end());
+    words.insert(words.end(), more.begin(), more.end());
+    return words;
+  }
+  CliResult sweep(const Args& args, const Args& more = {}) const {
+    return run_cli(sweep_args(args, more));
+  }
   TempDir dir_;
 };
 
 TEST_F(Sweep, RowsAreByteIdenticalForAnyNumberOfJobs) {
-  const std::string grid =
-      " --grid controller.BRL.law.epsilon=10:80:4 --grid controller.BRL.observer.omega0=5:20:4"
-      " --samples 2 --vary 'plant.b=uniform(0.8,1.2)' --seed 11 -q --no-figures -o ";
-  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j1").string() + " --jobs 1").code, 0);
-  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j2").string() + " --jobs 2").code, 0);
-  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "j5").string() + " --jobs 5").code, 0);
+  const Args grid = {"--grid",    "controller.BRL.law.epsilon=10:80:4",
+                     "--grid",    "controller.BRL.observer.omega0=5:20:4",
+                     "--samples", "2",
+                     "--vary",    "plant.b=uniform(0.8,1.2)",
+                     "--seed",    "11",
+                     "-q",        "--no-figures"};
+  ASSERT_EQ(sweep(grid, {"-o", path("j1"), "--jobs", "1"}).code, 0);
+  ASSERT_EQ(sweep(grid, {"-o", path("j2"), "--jobs", "2"}).code, 0);
+  ASSERT_EQ(sweep(grid, {"-o", path("j5"), "--jobs", "5"}).code, 0);
   const std::string one = read_file(dir_ / "j1" / "sweep.csv");
   EXPECT_EQ(one, read_file(dir_ / "j2" / "sweep.csv"));
   EXPECT_EQ(one, read_file(dir_ / "j5" / "sweep.csv"));
@@ -83,10 +81,8 @@ TEST_F(Sweep, RowsAreByteIdenticalForAnyNumberOfJobs) {
 }
 
 TEST_F(Sweep, GridIsTheInclusiveProductWithTheFirstAxisSlowest) {
-  ASSERT_EQ(run("sweep " + scenario() +
-                " --grid controller.BRL.law.epsilon=10:40:4 --grid controller.BRL.c1=2:3:2 -q"
-                " --no-figures -o " +
-                (dir_ / "g").string())
+  ASSERT_EQ(sweep({"--grid", "controller.BRL.law.epsilon=10:40:4", "--grid",
+                   "controller.BRL.c1=2:3:2", "-q", "--no-figures", "-o", path("g")})
                 .code,
             0);
   const auto r = read_csv(dir_ / "g" / "sweep.csv");
@@ -104,10 +100,11 @@ TEST_F(Sweep, GridIsTheInclusiveProductWithTheFirstAxisSlowest) {
 }
 
 TEST_F(Sweep, MonteCarloDrawsAreSeededAndInRange) {
-  const std::string common = " --samples 200 --vary 'plant.b=uniform(0.8,1.2)' -q --no-figures -o ";
-  ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "a").string() + " --seed 3").code, 0);
-  ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "b").string() + " --seed 3").code, 0);
-  ASSERT_EQ(run("sweep " + scenario() + common + (dir_ / "c").string() + " --seed 4").code, 0);
+  const Args common = {"--samples", "200",         "--vary", "plant.b=uniform(0.8,1.2)",
+                       "-q",        "--no-figures"};
+  ASSERT_EQ(sweep(common, {"-o", path("a"), "--seed", "3"}).code, 0);
+  ASSERT_EQ(sweep(common, {"-o", path("b"), "--seed", "3"}).code, 0);
+  ASSERT_EQ(sweep(common, {"-o", path("c"), "--seed", "4"}).code, 0);
   EXPECT_EQ(read_file(dir_ / "a" / "sweep.csv"), read_file(dir_ / "b" / "sweep.csv"));
   EXPECT_NE(read_file(dir_ / "a" / "sweep.csv"), read_file(dir_ / "c" / "sweep.csv"));
   double sum = 0, lo = 2, hi = 0;
@@ -124,37 +121,39 @@ TEST_F(Sweep, MonteCarloDrawsAreSeededAndInRange) {
 
 TEST_F(Sweep, BadSpecsGetOneClearErrorLine) {
   struct Case {
-    std::string args, expected;
+    Args args;
+    std::string expected;
   };
   const std::vector<Case> cases = {
-      {"--grid controller.BRL.law.epsilon=10:100",
+      {{"--grid", "controller.BRL.law.epsilon=10:100"},
        "sweep: --grid controller.BRL.law.epsilon=10:100: expected KEY=START:STOP:COUNT"},
-      {"--grid controller.BRL.law.epsilon=10:100:2.5",
+      {{"--grid", "controller.BRL.law.epsilon=10:100:2.5"},
        "sweep: --grid controller.BRL.law.epsilon=10:100:2.5: COUNT = 2.5 must be an integer in "
        "[1, 1000000]"},
-      {"--grid controller.BRL.law.epsilon=ten:100:3",
+      {{"--grid", "controller.BRL.law.epsilon=ten:100:3"},
        "sweep: --grid controller.BRL.law.epsilon=ten:100:3: START \"ten\" is not a finite number"},
-      {"--grid controller.BRL.law.epsilon=-10:10:3",
+      {{"--grid", "controller.BRL.law.epsilon=-10:10:3"},
        "sweep: run 0 (controller.BRL.law.epsilon = -10): --set controller.BRL.law.epsilon=-10: "
        "controller[0].law.epsilon: -10 is outside the allowed range (0, inf)"},
-      {"--grid controller.PID.c1=1:2:2", "no controller named \"PID\"; the scenario has: BRL, CRL"},
-      {"--grid controller.BRL.law.epsilno=1:2:2",
+      {{"--grid", "controller.PID.c1=1:2:2"},
+       "no controller named \"PID\"; the scenario has: BRL, CRL"},
+      {{"--grid", "controller.BRL.law.epsilno=1:2:2"},
        "controller[0].law.epsilno: unknown key (did you mean \"epsilon\"?)"},
-      {"--samples 3 --vary 'plant.b=uniform(1.2,0.8)'",
+      {{"--samples", "3", "--vary", "plant.b=uniform(1.2,0.8)"},
        "sweep: --vary plant.b=uniform(1.2,0.8): uniform(A,B) needs A < B"},
-      {"--samples 3 --vary 'plant.b=normal(1,0)'",
+      {{"--samples", "3", "--vary", "plant.b=normal(1,0)"},
        "sweep: --vary plant.b=normal(1,0): normal(MEAN,SD) needs SD > 0"},
-      {"--samples 3 --vary 'plant.b=gauss(1,0.1)'",
+      {{"--samples", "3", "--vary", "plant.b=gauss(1,0.1)"},
        "sweep: --vary plant.b=gauss(1,0.1): expected KEY=uniform(A,B) or KEY=normal(MEAN,SD)"},
-      {"--vary 'plant.b=uniform(0.8,1.2)'", "sweep: --vary needs --samples N with N >= 1"},
-      {"", "sweep: nothing to sweep"},
+      {{"--vary", "plant.b=uniform(0.8,1.2)"}, "sweep: --vary needs --samples N with N >= 1"},
+      {{}, "sweep: nothing to sweep"},
   };
   for (const auto& c : cases) {
-    const Result r =
-        run("sweep " + scenario() + " " + c.args + " -q -o " + (dir_ / "bad").string());
-    EXPECT_EQ(r.code, 2) << c.args;
-    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << "\n  got: " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+    const CliResult r = sweep(c.args, {"-q", "-o", path("bad")});
+    const std::string args = command_line(c.args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << args << "\n  got: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
   }
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "sweep.csv"));
 }
@@ -164,15 +163,23 @@ TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
   GTEST_SKIP() << "adrcsm was built without MPI (configure with -DADRCSM_WITH_MPI=ON and "
                   "install libopenmpi-dev to run this test)";
 #else
-  const std::string grid =
-      " --grid controller.BRL.law.epsilon=10:80:3 --samples 3 --vary 'plant.b=normal(1,0.05)'"
-      " --seed 5 -q --no-figures -o ";
-  ASSERT_EQ(run("sweep " + scenario() + grid + (dir_ / "t").string() + " --jobs 2").code, 0);
-  const std::string mpi =
-      std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + ADRCSM_MPIRUN +
-      " -n 2 --oversubscribe " + ADRCSM_CLI + " sweep " + scenario() + grid +
-      (dir_ / "m").string() + " --jobs 1 >/dev/null 2>&1";
-  ASSERT_EQ(std::system(mpi.c_str()), 0) << mpi;
+  const Args grid = {"--grid",    "controller.BRL.law.epsilon=10:80:3",
+                     "--samples", "3",
+                     "--vary",    "plant.b=normal(1,0.05)",
+                     "--seed",    "5",
+                     "-q",        "--no-figures"};
+  ASSERT_EQ(sweep(grid, {"-o", path("t"), "--jobs", "2"}).code, 0);
+  Args mpi = {"env",
+              "OMPI_ALLOW_RUN_AS_ROOT=1",
+              "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
+              ADRCSM_MPIRUN,
+              "-n",
+              "2",
+              "--oversubscribe",
+              ADRCSM_CLI};
+  for (const std::string& w : sweep_args(grid, {"-o", path("m"), "--jobs", "1"})) mpi.push_back(w);
+  const CliResult m = adrcsm_test::run_command(mpi);
+  ASSERT_EQ(m.code, 0) << command_line(mpi) << "\n" << m.err;
   EXPECT_EQ(read_file(dir_ / "t" / "sweep.csv"), read_file(dir_ / "m" / "sweep.csv"));
 #endif
 }
