@@ -17,12 +17,14 @@
 #include <vector>
 
 #include "support/files.hpp"
+#include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using adrcsm_test::CliResult;
+using adrcsm_test::kBlowUp;
 using adrcsm_test::lines;
 using adrcsm_test::read_file;
 using adrcsm_test::run_cli;
@@ -45,53 +47,8 @@ bool on_path(const std::string& program) {
   return false;
 }
 
-const std::string kScenario = R"(name = "clitest"
-description = "two controllers on the nominal plant"
-
-[simulation]
-duration = 1.0
-sample_time = 1e-3
-
-[plant]
-model = "paper-nominal"
-
-[reference]
-signal = "sine"
-
-[[controller]]
-name = "BRL"
-c1 = 30
-law = { type = "brl", epsilon = 100, a = 0.5 }
-
-[[controller]]
-name = "RESO"
-c1 = 10
-law = { type = "brl", epsilon = 30, a = 0.5 }
-observer = { type = "reso", omega0 = 10 }
-)";
-
-// x2' = x2^3 + u with |u| <= 0.1 from x2(0) = 1: finite-time blow-up near t = 0.52.
-const std::string kDiverging = R"(name = "blowup"
-
-[simulation]
-duration = 2.0
-sample_time = 1e-3
-
-[plant]
-model = "expression"
-h = "x2*x2*x2"
-x0 = [0.0, 1.0]
-
-[reference]
-signal = "step"
-value = 0.0
-
-[[controller]]
-name = "CRL"
-c1 = 1
-u_max = 0.1
-law = { type = "crl", epsilon = 1 }
-)";
+const std::string kScenario =
+    adrcsm_test::nominal_pair("clitest", "two controllers on the nominal plant");
 
 const char* kHeader = "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3";
 const std::vector<std::string> kMetricKeys{
@@ -292,7 +249,7 @@ TEST(CliRun, DecimateKeepsEveryTenthRowAndTheSameMetrics) {
 
 TEST(CliRun, DivergingRunExitsOneAndKeepsItsTraceAndMetrics) {
   TempDir dir;
-  dir.write("s.toml", kDiverging);
+  dir.write("s.toml", kBlowUp);
   const CliResult r = run_cli({"-q", "run", "s.toml", "-o", "out", "--no-figures"}, dir.path());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("blowup: controller CRL: stopped at t = "), std::string::npos) << r.err;

@@ -10,6 +10,7 @@
 
 #include "support/cli.hpp"
 #include "support/files.hpp"
+#include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -25,28 +26,7 @@ using Args = std::vector<std::string>;
 
 class Sweep : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_.write("s.toml", R"(name = "s"
-[simulation]
-duration = 0.5
-sample_time = 0.001
-[plant]
-model = "paper-unmatched"
-[reference]
-signal = "sine"
-[metrics]
-steady_window = 0.2
-[[controller]]
-name = "BRL"
-c1 = 10.0
-law = { type = "brl", epsilon = 30.0, a = 0.5 }
-observer = { type = "reso", omega0 = 10.0 }
-[[controller]]
-name = "CRL"
-c1 = 10.0
-law = { type = "crl", epsilon = 30.0 }
-)");
-  }
+  void SetUp() override { dir_.write("s.toml", adrcsm_test::kUnmatchedPair); }
   std::string scenario() const { return (dir_ / "s.toml").string(); }
   // The path of `name` in the test's directory.
   std::string path(const std::string& name) const { return (dir_ / name).string(); }

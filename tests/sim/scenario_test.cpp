@@ -13,12 +13,14 @@
 #include <vector>
 
 #include "scenario/factories.hpp"
+#include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
 
 namespace adrcsm::scenario {
 namespace {
 
 namespace fs = std::filesystem;
+using adrcsm_test::kReachingPair;
 using adrcsm_test::TempDir;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -31,31 +33,8 @@ int line_of(const std::string& text, const std::string& marker) {
   return 0;
 }
 
-// A valid scenario; tests replace or add single lines.
-const std::string kGood = R"(name = "good"
-description = "a valid scenario"
-
-[simulation]
-duration = 1.0
-sample_time = 1e-3
-
-[plant]
-model = "paper-nominal"
-
-[reference]
-signal = "sine"
-
-[[controller]]
-name = "BRL"
-c1 = 30
-law = { type = "brl", epsilon = 100, a = 0.5 }
-
-[[controller]]
-name = "RESO"
-c1 = 10
-law = { type = "brl", epsilon = 30, a = 0.5 }
-observer = { type = "reso", omega0 = 10 }
-)";
+// A valid scenario (two controllers on the nominal plant); tests replace or add single lines.
+const std::string kGood = adrcsm_test::nominal_pair("good", "a valid scenario");
 
 // kGood with the first line containing `from` replaced by `to` (which may hold newlines).
 std::string replace_line(std::string text, const std::string& from, const std::string& to) {
@@ -451,20 +430,9 @@ TEST(ScenarioExpressionPlant, GDotMayUseTheInput) {
 
 // --- [reaching] scenarios ----------------------------------------------------------------
 
-const std::string kReaching = R"(name = "reach"
-
-[reaching]
-s0 = 6
-duration = 2
-laws = [
-  { name = "CRL", type = "crl", epsilon = 5 },
-  { name = "PRL", type = "prl", epsilon = 5, alpha = 0.25 },
-]
-)";
-
 TEST(ScenarioReaching, LawsAreRead) {
   TempDir dir;
-  const Scenario sc = load(dir.write("r.toml", kReaching));
+  const Scenario sc = load(dir.write("r.toml", kReachingPair));
   ASSERT_TRUE(sc.reaching);
   EXPECT_EQ(sc.reaching->s0, 6.0);
   EXPECT_EQ(sc.reaching->sample_time, 1e-3);
@@ -475,7 +443,7 @@ TEST(ScenarioReaching, LawsAreRead) {
 
 TEST(ScenarioReaching, BadLawParameterNamesItsIndex) {
   TempDir dir;
-  const std::string text = replace_line(kReaching, "alpha = 0.25",
+  const std::string text = replace_line(kReachingPair, "alpha = 0.25",
                                         "  { name = \"PRL\", type = \"prl\", alhpa = 0.25 },");
   const std::string msg =
       expect_error_at(load_error(dir, text), line_of(text, "alhpa"), "reaching.laws[1].alhpa");
@@ -484,7 +452,7 @@ TEST(ScenarioReaching, BadLawParameterNamesItsIndex) {
 
 TEST(ScenarioReaching, SimulationTablesAreNotAllowedBesideIt) {
   TempDir dir;
-  const std::string text = kReaching + "\n[simulation]\nduration = 1\n";
+  const std::string text = kReachingPair + "\n[simulation]\nduration = 1\n";
   const std::string msg =
       expect_error_at(load_error(dir, text), line_of(text, "[simulation]"), "simulation");
   EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
