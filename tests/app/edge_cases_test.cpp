@@ -9,11 +9,13 @@
 #include "adrcsm/reaching_laws.hpp"
 #include "support/cli.hpp"
 #include "support/files.hpp"
+#include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
 
 using adrcsm_test::CliResult;
+using adrcsm_test::kNominalBrl;
 using adrcsm_test::read_file;
 using adrcsm_test::run_cli;
 using adrcsm_test::TempDir;
@@ -26,23 +28,15 @@ class Edge : public ::testing::Test {
   }
   // The path of `name` in the test's directory.
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  // Expects `adrcsm check FILE` to exit 2 with `expected` on stderr; returns its stderr.
+  static std::string check_fails_with(const std::string& file, const std::string& expected) {
+    const CliResult r = run_cli({"check", file});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    return r.err;
+  }
   TempDir dir_;
 };
-
-const char* kBase = R"(name = "base"
-[simulation]
-duration = 1.0
-sample_time = 0.001
-[plant]
-model = "paper-nominal"
-[reference]
-signal = "sine"
-[[controller]]
-name = "BRL"
-c1 = 10.0
-law = { type = "brl", epsilon = 30.0, a = 0.5 }
-observer = { type = "model" }
-)";
 
 TEST_F(Edge, ReachingCsvStartsAtS0) {
   const std::string f = write("r.toml", R"(name = "r"
@@ -83,7 +77,7 @@ TEST_F(Edge, NumericReachingTimeIsRelativeForTinyS0AndNullOnOverflow) {
 }
 
 TEST_F(Edge, GridEndPointIsExactlyTheGivenStop) {
-  const std::string f = write("b.toml", kBase);
+  const std::string f = write("b.toml", kNominalBrl);
   const CliResult r =
       run_cli({"sweep", f, "--set", "simulation.duration=0.9", "--grid",
                "metrics.steady_window=0.3:0.9:3", "-q", "--no-figures", "-o", path("sw")});
@@ -99,26 +93,18 @@ duration = 2.0
 sample_time = 1e-12
 laws = [{ name = "BRL", type = "brl" }]
 )");
-  const CliResult r = run_cli({"check", f});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find(f + ":5: reaching.sample_time: duration / sample_time = 2e+12 samples "
-                           "exceeds the limit 1e+07 of a [reaching] scenario"),
-            std::string::npos)
-      << r.err;
+  check_fails_with(f, f + ":5: reaching.sample_time: duration / sample_time = 2e+12 samples "
+                          "exceeds the limit 1e+07 of a [reaching] scenario");
 }
 
 TEST_F(Edge, MetricsWindowAfterTheLastSampleIsRejected) {
   const std::string f =
-      write("w.toml", std::string(kBase) + "[metrics]\nsteady_window = 1.0\nwindow = [5.0, 8.0]\n");
-  const CliResult r = run_cli({"check", f});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("metrics.window: starts at 5 s, after the last sample at 0.999 s"),
-            std::string::npos)
-      << r.err;
+      write("w.toml", kNominalBrl + "[metrics]\nsteady_window = 1.0\nwindow = [5.0, 8.0]\n");
+  check_fails_with(f, "metrics.window: starts at 5 s, after the last sample at 0.999 s");
 }
 
 TEST_F(Edge, ExpressionReferenceDefinedOnlyForPositiveTimeRuns) {
-  const std::string f = write("b.toml", kBase);
+  const std::string f = write("b.toml", kNominalBrl);
   for (const auto& [xd, out] : {std::pair{"sqrt(t+0.01)", "x"}, std::pair{"t*sqrt(t)", "y"}}) {
     const CliResult r = run_cli({"run", f, "--set", "reference.signal=expression", "--set",
                                  std::string("reference.xd=\"") + xd + "\"", "-q", "--no-figures",
@@ -143,16 +129,13 @@ name = "BRL"
 c1 = 10.0
 law = { type = "brl", epsilon = 30.0, a = 0.5 }
 )");
-  const CliResult r = run_cli({"check", f});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find(f + ":5: simulation.substeps: the RK4 step sample_time / substeps = 0.001 s "
-                           "exceeds the plant's stable step"),
-            std::string::npos)
-      << r.err;
+  const std::string err =
+      check_fails_with(f, f + ":5: simulation.substeps: the RK4 step sample_time / substeps = "
+                              "0.001 s exceeds the plant's stable step");
   // The suggested substeps is enough.
-  const auto pos = r.err.find("use substeps >= ");
+  const auto pos = err.find("use substeps >= ");
   ASSERT_NE(pos, std::string::npos);
-  const long n = std::strtol(r.err.c_str() + pos + 16, nullptr, 10);
+  const long n = std::strtol(err.c_str() + pos + 16, nullptr, 10);
   EXPECT_EQ(run_cli({"check", f, "--set", "simulation.substeps=" + std::to_string(n)}).code, 0);
   EXPECT_EQ(run_cli({"check", f, "--set", "simulation.substeps=" + std::to_string(n - 1)}).code, 2);
 }
