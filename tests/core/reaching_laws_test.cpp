@@ -15,39 +15,18 @@ constexpr double kPi = std::numbers::pi;
 
 // --- One property over every law ---------------------------------------------------------
 
+// The law of type Law that the properties below are checked on.
 template <class Law>
-Law make_law();
-template <>
-Crl<double> make_law() {
-  return Crl<double>({.epsilon = 5.0});
-}
-template <>
-Prl<double> make_law() {
-  return Prl<double>({.epsilon = 5.0, .alpha = 0.5});
-}
-template <>
-Erl<double> make_law() {
-  return Erl<double>({.epsilon = 5.0, .alpha = 0.5, .beta = 2.0, .p = 1.0});
-}
-template <>
-Sprl<double> make_law() {
-  return Sprl<double>({.epsilon = 5.0, .alpha = 0.5, .delta = 0.5});
-}
-template <>
-Dhrl<double> make_law() {
-  return Dhrl<double>({.k1 = 5.0, .k2 = 0.5, .a = 1.0, .b = 1.0});
-}
-template <>
-Brl<double> make_law() {
-  return Brl<double>({.epsilon = 5.0, .a = 0.5});
-}
-template <>
-Crl<float> make_law() {
-  return Crl<float>({.epsilon = 5.0f});
-}
-template <>
-Brl<float> make_law() {
-  return Brl<float>({.epsilon = 5.0f, .a = 0.5f});
+Law make_law() {
+  const std::tuple laws{Crl<double>({.epsilon = 5.0}),
+                        Prl<double>({.epsilon = 5.0, .alpha = 0.5}),
+                        Erl<double>({.epsilon = 5.0, .alpha = 0.5, .beta = 2.0, .p = 1.0}),
+                        Sprl<double>({.epsilon = 5.0, .alpha = 0.5, .delta = 0.5}),
+                        Dhrl<double>({.k1 = 5.0, .k2 = 0.5, .a = 1.0, .b = 1.0}),
+                        Brl<double>({.epsilon = 5.0, .a = 0.5}),
+                        Crl<float>({.epsilon = 5.0f}),
+                        Brl<float>({.epsilon = 5.0f, .a = 0.5f})};
+  return std::get<Law>(laws);
 }
 
 template <class Law>
