@@ -50,20 +50,25 @@ struct Matched {
   }
 };
 
+// One classic RK4 step of x' = f(t, x) from time t with step h.
+template <std::size_t N, class F>
+std::array<double, N> rk4_step(const F& f, double t, std::array<double, N> x, double h) {
+  auto add = [](std::array<double, N> a, const std::array<double, N>& d, double c) {
+    for (std::size_t i = 0; i < N; ++i) a[i] += c * d[i];
+    return a;
+  };
+  const auto k1 = f(t, x);
+  const auto k2 = f(t + 0.5 * h, add(x, k1, 0.5 * h));
+  const auto k3 = f(t + 0.5 * h, add(x, k2, 0.5 * h));
+  const auto k4 = f(t + h, add(x, k3, h));
+  for (std::size_t i = 0; i < N; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  return x;
+}
+
 // Classic RK4 with u held.
 template <class Plant>
 std::array<double, 2> rk4(const Plant& p, std::array<double, 2> x, double u, double h) {
-  auto add = [](std::array<double, 2> a, const std::array<double, 2>& d, double k) {
-    a[0] += k * d[0];
-    a[1] += k * d[1];
-    return a;
-  };
-  const auto k1 = p.f(x, u);
-  const auto k2 = p.f(add(x, k1, 0.5 * h), u);
-  const auto k3 = p.f(add(x, k2, 0.5 * h), u);
-  const auto k4 = p.f(add(x, k3, h), u);
-  for (int i = 0; i < 2; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-  return x;
+  return rk4_step([&](double, const std::array<double, 2>& y) { return p.f(y, u); }, 0.0, x, h);
 }
 
 // xd = A sin(w t) with its derivatives, written here.
@@ -80,6 +85,14 @@ std::vector<TraceRow> collect(Plant& plant, const ReferenceSignal& ref, AnyContr
   });
   if (status) *status = st;
   return rows;
+}
+
+// A run of `duration` s sampled every `sample_time` s, the other settings at their defaults.
+SimConfig run_config(double duration, double sample_time) {
+  SimConfig cfg;
+  cfg.duration = duration;
+  cfg.sample_time = sample_time;
+  return cfg;
 }
 
 void expect_rows_near(const TraceRow& a, const TraceRow& b, double tol, long k) {
@@ -127,9 +140,7 @@ void compare_with_hand_loop(const ControllerParams<double>& p, const LawP& lp, c
                             const Law& law, const Obs& obs, double b, std::array<double, 2> x0,
                             int substeps) {
   const double T = 1e-3;
-  SimConfig cfg;
-  cfg.duration = 2.0;
-  cfg.sample_time = T;
+  SimConfig cfg = run_config(2.0, T);
   cfg.substeps = substeps;
   PaperPlant plant(PaperPlantKind::kUnmatched, b, x0);
   SineReference ref(1.0, 1.0, 0.0, 0.0);
@@ -179,9 +190,7 @@ TEST(SimulateSampled, ModelObserverMatchesTheDocumentedLoop) {
 TEST(SimulateSampled, RowCountIsRoundedDurationOverSampleTime) {
   for (const auto& [duration, T, n] : std::vector<std::tuple<double, double, long>>{
            {1.0, 1e-3, 1000}, {0.3, 0.1, 3}, {1.04, 0.1, 10}, {1.06, 0.1, 11}}) {
-    SimConfig cfg;
-    cfg.duration = duration;
-    cfg.sample_time = T;
+    const SimConfig cfg = run_config(duration, T);
     EXPECT_EQ(sample_count(cfg), n);
     PaperPlant plant(PaperPlantKind::kNominal, 1.0, {0.0, 0.0});
     StepReference ref(1.0, 0.0);
@@ -196,9 +205,7 @@ TEST(SimulateSampled, RowCountIsRoundedDurationOverSampleTime) {
 }
 
 TEST(SimulateSampled, ProgressIsReportedUpToTheWholeRun) {
-  SimConfig cfg;
-  cfg.duration = 1.0;
-  cfg.sample_time = 1e-3;
+  const SimConfig cfg = run_config(1.0, 1e-3);
   PaperPlant plant(PaperPlantKind::kNominal, 1.0, {0.0, 0.0});
   StepReference ref(1.0, 0.0);
   auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverParams{});
@@ -216,9 +223,7 @@ TEST(SimulateSampled, ProgressIsReportedUpToTheWholeRun) {
 
 std::vector<TraceRow> matched_dhrl_run(int substeps, double T, Mode mode = Mode::kSampled,
                                        double duration = 2.0) {
-  SimConfig cfg;
-  cfg.duration = duration;
-  cfg.sample_time = T;
+  SimConfig cfg = run_config(duration, T);
   cfg.substeps = substeps;
   cfg.mode = mode;
   PaperPlant plant(PaperPlantKind::kMatched, 1.0, {0.0, 0.0});
@@ -280,19 +285,7 @@ TEST(SimulateContinuous, MatchesTheClosedLoopOdeWithoutObserver) {
     ASSERT_NEAR(rows[k].x1, x[0], 1e-12 * (1 + std::abs(x[0]))) << "row " << k;
     ASSERT_NEAR(rows[k].x2, x[1], 1e-12 * (1 + std::abs(x[1]))) << "row " << k;
     ASSERT_NEAR(rows[k].u, u_of(t, x), 1e-10 * (1 + std::abs(rows[k].u))) << "row " << k;
-    for (int j = 0; j < substeps; ++j) {
-      const double ts = t + j * h;
-      auto add = [](std::array<double, 2> a, const std::array<double, 2>& d, double c) {
-        a[0] += c * d[0];
-        a[1] += c * d[1];
-        return a;
-      };
-      const auto k1 = f(ts, x);
-      const auto k2 = f(ts + 0.5 * h, add(x, k1, 0.5 * h));
-      const auto k3 = f(ts + 0.5 * h, add(x, k2, 0.5 * h));
-      const auto k4 = f(ts + h, add(x, k3, h));
-      for (int i = 0; i < 2; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
+    for (int j = 0; j < substeps; ++j) x = rk4_step(f, t + j * h, x, h);
   }
 }
 
@@ -320,9 +313,7 @@ TEST(SimulateContinuous, MatchesTheClosedLoopOdeWithReso) {
     const auto d = plant.f({x[0], x[1]}, u);
     return State{d[0], d[1], -w0 * x[2] - w0 * w0 * e2 + w0 * (b0 * u - r.xd_ddot)};
   };
-  SimConfig cfg;
-  cfg.duration = 2.0;
-  cfg.sample_time = T;
+  SimConfig cfg = run_config(2.0, T);
   cfg.substeps = substeps;
   cfg.mode = Mode::kContinuous;
   PaperPlant pp(PaperPlantKind::kMatched, 1.0, {0.0, 0.0});
@@ -340,18 +331,7 @@ TEST(SimulateContinuous, MatchesTheClosedLoopOdeWithReso) {
     ASSERT_NEAR(rows[k].e3_hat, o.e3_hat, 1e-9 * (1 + std::abs(o.e3_hat))) << "row " << k;
     ASSERT_NEAR(rows[k].x1, x[0], 1e-12 * (1 + std::abs(x[0]))) << "row " << k;
     ASSERT_NEAR(rows[k].u, o.u, 1e-9 * (1 + std::abs(o.u))) << "row " << k;
-    for (int j = 0; j < substeps; ++j) {
-      const double ts = t + j * h;
-      auto add = [](State a, const State& d, double c) {
-        for (int i = 0; i < 3; ++i) a[i] += c * d[i];
-        return a;
-      };
-      const auto k1 = f(ts, x);
-      const auto k2 = f(ts + 0.5 * h, add(x, k1, 0.5 * h));
-      const auto k3 = f(ts + 0.5 * h, add(x, k2, 0.5 * h));
-      const auto k4 = f(ts + h, add(x, k3, h));
-      for (int i = 0; i < 3; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
+    for (int j = 0; j < substeps; ++j) x = rk4_step(f, t + j * h, x, h);
   }
 }
 
@@ -374,9 +354,7 @@ TEST(SimulateContinuous, MatchesTheClosedLoopOdeWithLeso) {
     return State{d[0], d[1], x[3] + 3 * w0 * innovation, x[4] + b0 * u + 3 * w0 * w0 * innovation,
                  w0 * w0 * w0 * innovation};
   };
-  SimConfig cfg;
-  cfg.duration = 1.0;
-  cfg.sample_time = T;
+  SimConfig cfg = run_config(1.0, T);
   cfg.mode = Mode::kContinuous;
   PaperPlant pp(PaperPlantKind::kMatched, 1.0, {0.4, 0.0});
   SineReference ref(1.0, 1.0, 0.0, 0.0);
@@ -393,15 +371,7 @@ TEST(SimulateContinuous, MatchesTheClosedLoopOdeWithLeso) {
     ASSERT_NEAR(rows[k].x1, x[0], 1e-12) << "row " << k;
     // The trace's e2 is the true one, not the estimate.
     ASSERT_NEAR(rows[k].e2, sine(t).xd_dot - x[1], 1e-12) << "row " << k;
-    auto add = [](State a, const State& d, double c) {
-      for (int i = 0; i < 5; ++i) a[i] += c * d[i];
-      return a;
-    };
-    const auto k1 = f(t, x);
-    const auto k2 = f(t + 0.5 * T, add(x, k1, 0.5 * T));
-    const auto k3 = f(t + 0.5 * T, add(x, k2, 0.5 * T));
-    const auto k4 = f(t + T, add(x, k3, T));
-    for (int i = 0; i < 5; ++i) x[i] += T / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    x = rk4_step(f, t, x, T);
   }
 }
 
@@ -431,9 +401,7 @@ TEST(SimulateDivergence, FiniteTimeBlowUpStopsWithTheTimeAndAllRowsDelivered) {
   StepReference ref(0.0, 0.0);
   auto ctl =
       make_controller({.c1 = 1, .u_max = 0.1}, CrlParams<double>{.epsilon = 1}, NoObserverParams{});
-  SimConfig cfg;
-  cfg.duration = 5.0;
-  cfg.sample_time = 1e-3;
+  const SimConfig cfg = run_config(5.0, 1e-3);
   SimStatus st;
   const auto rows = collect(plant, ref, *ctl, cfg, &st);
   EXPECT_FALSE(st.ok());
@@ -461,9 +429,7 @@ TEST(SimulateDivergence, WrongSignOfB0ExceedsTheBound) {
   StepReference ref(1.0, 0.0);
   auto ctl = make_controller({.c1 = 10, .b0 = -1.0}, BrlParams<double>{.epsilon = 30, .a = 0.5},
                              NoObserverParams{});
-  SimConfig cfg;
-  cfg.duration = 10.0;
-  cfg.sample_time = 1e-3;
+  SimConfig cfg = run_config(10.0, 1e-3);
   cfg.state_bound = 1e3;
   SimStatus st;
   const auto rows = collect(plant, ref, *ctl, cfg, &st);
@@ -482,9 +448,7 @@ TEST(SimulateDivergence, NonFiniteDerivativeIsReportedAsNotFinite) {
                         {0.0, 0.0});
   StepReference ref(0.0, 0.0);
   auto ctl = make_controller({.c1 = 1}, CrlParams<double>{.epsilon = 1}, NoObserverParams{});
-  SimConfig cfg;
-  cfg.duration = 1.0;
-  cfg.sample_time = 1e-2;
+  const SimConfig cfg = run_config(1.0, 1e-2);
   SimStatus st;
   const auto rows = collect(plant, ref, *ctl, cfg, &st);
   EXPECT_FALSE(st.ok());
@@ -503,9 +467,7 @@ TEST(SimulateDivergence, ControllerFaultStopsAtTheBadSample) {
   ExpressionReference ref("sqrt(0.5 - t)", "", "");
   auto ctl = make_controller({.c1 = 5}, CrlParams<double>{.epsilon = 5}, NoObserverParams{});
   for (const Mode mode : {Mode::kSampled, Mode::kContinuous}) {
-    SimConfig cfg;
-    cfg.duration = 1.0;
-    cfg.sample_time = 1e-2;
+    SimConfig cfg = run_config(1.0, 1e-2);
     cfg.mode = mode;
     ctl->reset();
     SimStatus st;
@@ -536,9 +498,7 @@ TEST(SimulateUnmatched, TraceE3IsMinusGDotPlusH) {
   SineReference ref(1.0, 1.0, 0.0, 0.0);
   auto ctl = make_controller({.c1 = 10}, BrlParams<double>{.epsilon = 30, .a = 0.5},
                              ResoParams<double>{.omega0 = 10});
-  SimConfig cfg;
-  cfg.duration = 3.0;
-  cfg.sample_time = 1e-3;
+  const SimConfig cfg = run_config(3.0, 1e-3);
   const auto rows = collect(plant, ref, *ctl, cfg);
   ASSERT_EQ(rows.size(), 3000u);
   double max_dev = 0.0;
@@ -599,16 +559,25 @@ class Spy final : public AnyController {
   std::unique_ptr<AnyController> inner_;
 };
 
-TEST(SimulateLeso, LoopPassesNoRateAndTheLoopStillTracks) {
-  PaperPlant plant(PaperPlantKind::kMatched, 1.0, {0.0, 0.0});
+// A spy on BRL (c1 = 10, eps = 30, a = 0.5) with `observer`.
+Spy brl_spy(const ObserverConfig& observer) {
+  return Spy(make_controller({.c1 = 10}, BrlParams<double>{.epsilon = 30, .a = 0.5}, observer));
+}
+
+// The rows of `spy` on the paper plant `kind` tracking sin(t) for `duration` s at 1 ms.
+std::vector<TraceRow> spied_run(Spy& spy, PaperPlantKind kind, double duration,
+                                Mode mode = Mode::kSampled, SimStatus* status = nullptr) {
+  PaperPlant plant(kind, 1.0, {0.0, 0.0});
   SineReference ref(1.0, 1.0, 0.0, 0.0);
-  Spy spy(make_controller({.c1 = 10}, BrlParams<double>{.epsilon = 30, .a = 0.5},
-                          LesoParams<double>{.omega0 = 50}));
-  SimConfig cfg;
-  cfg.duration = 6.0;
-  cfg.sample_time = 1e-3;
+  SimConfig cfg = run_config(duration, 1e-3);
+  cfg.mode = mode;
+  return collect(plant, ref, spy, cfg, status);
+}
+
+TEST(SimulateLeso, LoopPassesNoRateAndTheLoopStillTracks) {
+  Spy spy = brl_spy(LesoParams<double>{.omega0 = 50});
   SimStatus st;
-  const auto rows = collect(plant, ref, spy, cfg, &st);
+  const auto rows = spied_run(spy, PaperPlantKind::kMatched, 6.0, Mode::kSampled, &st);
   ASSERT_TRUE(st.ok()) << st.message;
   ASSERT_EQ(spy.seen.size(), rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -621,14 +590,8 @@ TEST(SimulateLeso, LoopPassesNoRateAndTheLoopStillTracks) {
 }
 
 TEST(SimulateLeso, RateObserversGetTheMeasuredRate) {
-  PaperPlant plant(PaperPlantKind::kUnmatched, 1.0, {0.0, 0.0});
-  SineReference ref(1.0, 1.0, 0.0, 0.0);
-  Spy spy(make_controller({.c1 = 10}, BrlParams<double>{.epsilon = 30, .a = 0.5},
-                          ResoParams<double>{.omega0 = 10}));
-  SimConfig cfg;
-  cfg.duration = 0.5;
-  cfg.sample_time = 1e-3;
-  const auto rows = collect(plant, ref, spy, cfg);
+  Spy spy = brl_spy(ResoParams<double>{.omega0 = 10});
+  const auto rows = spied_run(spy, PaperPlantKind::kUnmatched, 0.5);
   ASSERT_EQ(spy.seen.size(), rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k)
     ASSERT_EQ(spy.seen[k].y_dot, rows[k].x2 + std::sin(rows[k].x1)) << "row " << k;
@@ -637,17 +600,10 @@ TEST(SimulateLeso, RateObserversGetTheMeasuredRate) {
 TEST(SimulateContinuous, AFaultAtAnRk4StageStopsTheRun) {
   // Continuous mode evaluates the controller at t = 0 (observer start), at each sample and
   // at each of the 4 RK4 stages: call 1 + 5 k + 2 is the second stage of sample k.
-  PaperPlant plant(PaperPlantKind::kMatched, 1.0, {0.0, 0.0});
-  SineReference ref(1.0, 1.0, 0.0, 0.0);
-  Spy spy(make_controller({.c1 = 10}, BrlParams<double>{.epsilon = 30, .a = 0.5},
-                          ResoParams<double>{.omega0 = 10}));
+  Spy spy = brl_spy(ResoParams<double>{.omega0 = 10});
   spy.fault_at_evaluate = 1 + 5 * 3 + 2;
-  SimConfig cfg;
-  cfg.duration = 0.1;
-  cfg.sample_time = 1e-3;
-  cfg.mode = Mode::kContinuous;
   SimStatus st;
-  const auto rows = collect(plant, ref, spy, cfg, &st);
+  const auto rows = spied_run(spy, PaperPlantKind::kMatched, 0.1, Mode::kContinuous, &st);
   EXPECT_FALSE(st.ok());
   EXPECT_NE(st.message.find("controller 0 fault at an RK4 stage: non-finite disturbance "
                             "estimate or command"),
@@ -697,9 +653,7 @@ TEST(SimulateChannels, EveryChannelIsSampledWithTheCommandsOfThePreviousPeriod) 
   StepReference ref(1.0, 0.0);
   auto c0 = make_controller({.c1 = 5}, BrlParams<double>{.epsilon = 5}, NoObserverParams{});
   auto c1 = make_controller({.c1 = 3}, CrlParams<double>{.epsilon = 2}, NoObserverParams{});
-  SimConfig cfg;
-  cfg.duration = 0.2;
-  cfg.sample_time = 1e-2;
+  const SimConfig cfg = run_config(0.2, 1e-2);
   std::vector<std::vector<TraceRow>> rows(2);
   const SimStatus st = simulate(plant, ref, {c0.get(), c1.get()}, cfg,
                                 [&](int c, const TraceRow& r) { rows[c].push_back(r); });
