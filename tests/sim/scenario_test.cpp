@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <variant>
@@ -74,92 +75,206 @@ std::string expect_error_at(const Outcome& o, int line, const std::string& key) 
   return e.size() >= prefix.size() ? e.substr(prefix.size()) : e;
 }
 
+// kGood on an expression plant defined by `plant_lines`.
+std::string expression_plant(const std::string& plant_lines) {
+  return replace_line(kGood, "model = \"paper-nominal\"", "model = \"expression\"\n" + plant_lines);
+}
+
+// --- One fault, one error line ----------------------------------------------------------------
+//
+// Each case is a scenario with one fault, which load() reports as the single line
+// "FILE:LINE: KEY: MESSAGE", LINE the first line of the text that holds `at`. A case is named
+// Suite_Name after the TEST(ScenarioSuite, Name) it was before the cases became parameters.
+
+// load()'s MESSAGE for `text`, once the error is checked to be that line.
+std::string message_at(const std::string& text, const std::string& at, const std::string& key) {
+  TempDir dir;
+  return expect_error_at(load_error(dir, text), line_of(text, at), key);
+}
+
+// A case's test name: its `name`.
+template <class Case>
+std::string case_name(const ::testing::TestParamInfo<Case>& c) {
+  return c.param.name;
+}
+
+// A fault whose MESSAGE is known exactly.
+struct ExactError {
+  std::string name, text, at, key, message;
+};
+void PrintTo(const ExactError& c, std::ostream* os) { *os << c.name; }
+
+std::vector<ExactError> exact_errors() {
+  return {
+      // Types and missing keys
+      {"Type_StringWhereANumberIsExpectedNamesTheRange",
+       replace_line(kGood, "duration", "duration = \"10\""), "duration", "simulation.duration",
+       "expected a number in (0, inf), got a string"},
+      {"Type_FloatWhereAnIntegerIsExpectedNamesTheRange",
+       replace_line(kGood, "sample_time", "sample_time = 1e-3\nsubsteps = 2.5"), "substeps",
+       "simulation.substeps", "expected an integer in [1, 10000], got a float"},
+      {"Missing_DurationIsReportedAtTheSimulationTable", replace_line(kGood, "duration", ""),
+       "[simulation]", "simulation.duration", "missing; required, a number in (0, inf)"},
+      {"Missing_PlantModelListsTheModels", replace_line(kGood, "model", "b = 1"), "[plant]",
+       "plant.model",
+       "missing; required, one of \"paper-nominal\", \"paper-matched\", \"paper-unmatched\", "
+       "\"expression\", \"joint-pair\""},
+      {"Missing_LawTypeListsTheLaws",
+       replace_line(kGood, "epsilon = 100", "law = { epsilon = 100 }"), "law = { epsilon",
+       "controller[0].law.type",
+       "missing; required, one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\""},
+      {"Missing_ObserverBandwidthIsRequired",
+       replace_line(kGood, "omega0 = 10", "observer = { type = \"reso\", method = \"zoh\" }"),
+       "observer =", "controller[1].observer.omega0", "missing; required, a number in (0, inf)"},
+      // Sample time and duration
+      {"SampleTime_DurationShorterThanOneSampleIsRejected",
+       replace_line(kGood, "duration", "duration = 1e-4"), "duration", "simulation.duration",
+       "shorter than one sample_time"},
+      // Laws and observers
+      {"Law_AlphaOutsideTheUnitIntervalIsRejected",
+       replace_line(kGood, "epsilon = 100", "law = { type = \"prl\", epsilon = 5, alpha = 1.5 }"),
+       "alpha", "controller[0].law.alpha", "1.5 is outside the allowed range (0, 1)"},
+      {"Law_NegativeEpsilonIsRejected",
+       replace_line(kGood, "epsilon = 30", "law = { type = \"brl\", epsilon = -1, a = 0.5 }"),
+       "epsilon = -1", "controller[1].law.epsilon", "-1 is outside the allowed range (0, inf)"},
+      {"Law_UnknownTypeSuggestsTheNearest",
+       replace_line(kGood, "epsilon = 100", "law = { type = \"sprll\", epsilon = 5 }"), "sprll",
+       "controller[0].law.type",
+       "\"sprll\" is not one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\" (did you "
+       "mean \"sprl\"?)"},
+      {"Observer_UnknownTypeSuggestsTheNearest",
+       replace_line(kGood, "omega0 = 10", "observer = { type = \"lesso\", omega0 = 10 }"), "lesso",
+       "controller[1].observer.type",
+       "\"lesso\" is not one of \"none\", \"model\", \"reso\", \"usde\", \"leso\" (did you mean "
+       "\"leso\"?)"},
+      {"Controller_NameWithADotIsRejectedBecauseSetKeysSplitOnDots",
+       replace_line(kGood, "name = \"RESO\"", "name = \"RE.SO\""), "RE.SO", "controller[1].name",
+       "\"RE.SO\" is not allowed; start with a letter or digit, then use letters, digits, '_' or "
+       "'-'"},
+      // Expression plants
+      {"ExpressionPlant_MissingHIsRequired", expression_plant("g = \"0\""), "[plant]", "plant.h",
+       "missing; required, a string"},
+      // Metrics
+      {"Metrics_ReversedWindowIsRejected", kGood + "\n[metrics]\nwindow = [0.9, 0.2]\n",
+       "window =", "metrics.window", "expected [start, end] with end > start"},
+      {"Metrics_SteadyWindowLongerThanTheRunIsRejected",
+       kGood + "\n[metrics]\nsteady_window = 3.0\n", "steady_window", "metrics.steady_window",
+       "3 is longer than simulation.duration = 1"},
+  };
+}
+
+class ScenarioFault : public ::testing::TestWithParam<ExactError> {};
+
+TEST_P(ScenarioFault, IsReportedWithItsMessage) {
+  const ExactError& c = GetParam();
+  EXPECT_EQ(message_at(c.text, c.at, c.key), c.message);
+}
+
+INSTANTIATE_TEST_SUITE_P(OneFault, ScenarioFault, ::testing::ValuesIn(exact_errors()),
+                         case_name<ExactError>);
+
+// A fault whose MESSAGE holds `parts` and, if `starts` is not empty, starts with it.
+struct PartialError {
+  std::string name, text, at, key;
+  std::vector<std::string> parts;
+  std::string starts = "";
+};
+void PrintTo(const PartialError& c, std::ostream* os) { *os << c.name; }
+
+std::vector<PartialError> partial_errors() {
+  return {
+      // Unknown keys
+      {"UnknownKey_AtTopLevelIsReportedWithItsLineAndTheAllowedKeys",
+       replace_line(kGood, "description", "descripton = \"x\""),
+       "descripton",
+       "descripton",
+       {"unknown key", "did you mean \"description\"", "simulation", "plant", "reference",
+        "controller", "metrics"}},
+      {"UnknownKey_InSimulationSuggestsTheNearestKey",
+       replace_line(kGood, "sample_time", "sample_time = 1e-3\nsubstep = 2"),
+       "substep =",
+       "simulation.substep",
+       {"did you mean \"substeps\"",
+        "allowed here: duration, mode, sample_time, state_bound, substeps"}},
+      {"UnknownKey_InAControllerNamesTheControllerIndex",
+       replace_line(kGood, "c1 = 10", "c1 = 10\numax = 5"),
+       "umax",
+       "controller[1].umax",
+       {"did you mean \"u_max\"", "b0, c1, law, name, observer, u_max"}},
+      {"UnknownKey_InsideAnInlineLawTableSuggestsTheParameter",
+       replace_line(kGood, "epsilon = 100", "law = { type = \"brl\", epsilno = 100, a = 0.5 }"),
+       "epsilno",
+       "controller[0].law.epsilno",
+       {"did you mean \"epsilon\"", "a, epsilon, type"}},
+      // Laws and observers
+      {"Observer_UnknownDiscretisationListsBoth",
+       replace_line(kGood, "omega0 = 10",
+                    "observer = { type = \"reso\", omega0 = 10, method = \"rk4\" }"),
+       "rk4",
+       "controller[1].observer.method",
+       {"one of \"euler\", \"zoh\""}},
+      // Expression plants and references
+      {"ExpressionPlant_UnknownVariableNamesTheTokenAndTheKnownNames",
+       expression_plant("h = \"sin(x1) + x3\""),
+       "h = ",
+       "plant.h",
+       {"\"x3\"", "known names: x1, x2, t"},
+       "expression h = \"sin(x1) + x3\": "},
+      {"ExpressionPlant_InputInHIsExplained",
+       expression_plant("h = \"x1 + u\""),
+       "h = ",
+       "plant.h",
+       {"u may not appear in h"}},
+      {"ExpressionReference_BadXdNamesTheExpression",
+       replace_line(kGood, "signal = \"sine\"", "signal = \"expression\"\nxd = \"sin(q)\""),
+       "xd = ",
+       "reference.xd",
+       {"\"q\""},
+       "expression xd = \"sin(q)\": "},
+      {"ExpressionPlant_GDotMayUseTheInput",
+       expression_plant("g = \"x1\"\ng_dot = \"q\"\nh = \"x1\""),
+       "g_dot",
+       "plant.g_dot",
+       {"known names: x1, x2, t, u"}},
+      // [reaching] scenarios
+      {"Reaching_BadLawParameterNamesItsIndex",
+       replace_line(kReachingPair, "alpha = 0.25",
+                    "  { name = \"PRL\", type = \"prl\", alhpa = 0.25 },"),
+       "alhpa",
+       "reaching.laws[1].alhpa",
+       {"did you mean \"alpha\""}},
+      {"Reaching_SimulationTablesAreNotAllowedBesideIt",
+       kReachingPair + "\n[simulation]\nduration = 1\n",
+       "[simulation]",
+       "simulation",
+       {"unknown key"}},
+  };
+}
+
+class ScenarioFaultParts : public ::testing::TestWithParam<PartialError> {};
+
+TEST_P(ScenarioFaultParts, IsReportedWithTheParts) {
+  const PartialError& c = GetParam();
+  const std::string msg = message_at(c.text, c.at, c.key);
+  if (!c.starts.empty()) {
+    EXPECT_EQ(msg.rfind(c.starts, 0), 0u) << msg;
+  }
+  for (const std::string& part : c.parts)
+    EXPECT_NE(msg.find(part), std::string::npos) << part << " not in: " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(OneFault, ScenarioFaultParts, ::testing::ValuesIn(partial_errors()),
+                         case_name<PartialError>);
+
 // --- Unknown keys ---------------------------------------------------------------------------
 
-TEST(ScenarioUnknownKey, AtTopLevelIsReportedWithItsLineAndTheAllowedKeys) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "description", "descripton = \"x\"");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "descripton"), "descripton");
-  EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("did you mean \"description\""), std::string::npos) << msg;
-  for (const char* k : {"simulation", "plant", "reference", "controller", "metrics"})
-    EXPECT_NE(msg.find(k), std::string::npos) << k << " not listed: " << msg;
-}
-
-TEST(ScenarioUnknownKey, InSimulationSuggestsTheNearestKey) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "sample_time", "sample_time = 1e-3\nsubstep = 2");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "substep ="), "simulation.substep");
-  EXPECT_NE(msg.find("did you mean \"substeps\""), std::string::npos) << msg;
-  EXPECT_NE(msg.find("allowed here: duration, mode, sample_time, state_bound, substeps"),
-            std::string::npos)
-      << msg;
-}
-
-TEST(ScenarioUnknownKey, InAControllerNamesTheControllerIndex) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "c1 = 10", "c1 = 10\numax = 5");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "umax"), "controller[1].umax");
-  EXPECT_NE(msg.find("did you mean \"u_max\""), std::string::npos) << msg;
-  EXPECT_NE(msg.find("b0, c1, law, name, observer, u_max"), std::string::npos) << msg;
-}
-
-TEST(ScenarioUnknownKey, InsideAnInlineLawTableSuggestsTheParameter) {
-  TempDir dir;
-  const std::string text =
-      replace_line(kGood, "epsilon = 100", "law = { type = \"brl\", epsilno = 100, a = 0.5 }");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "epsilno"), "controller[0].law.epsilno");
-  EXPECT_NE(msg.find("did you mean \"epsilon\""), std::string::npos) << msg;
-  EXPECT_NE(msg.find("a, epsilon, type"), std::string::npos) << msg;
-}
-
 TEST(ScenarioUnknownKey, FarFromEveryNameGetsNoSuggestion) {
-  TempDir dir;
   const std::string text = replace_line(kGood, "sample_time", "sample_time = 1e-3\nxyzzyplugh = 1");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "xyzzyplugh"), "simulation.xyzzyplugh");
+  const std::string msg = message_at(text, "xyzzyplugh", "simulation.xyzzyplugh");
   EXPECT_EQ(msg.find("did you mean"), std::string::npos) << msg;
 }
 
-// --- Types and missing keys -------------------------------------------------------------------
-
-TEST(ScenarioType, StringWhereANumberIsExpectedNamesTheRange) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "duration", "duration = \"10\"");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "duration"), "simulation.duration");
-  EXPECT_EQ(msg, "expected a number in (0, inf), got a string");
-}
-
-TEST(ScenarioType, FloatWhereAnIntegerIsExpectedNamesTheRange) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "sample_time", "sample_time = 1e-3\nsubsteps = 2.5");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "substeps"), "simulation.substeps");
-  EXPECT_EQ(msg, "expected an integer in [1, 10000], got a float");
-}
-
-TEST(ScenarioMissing, DurationIsReportedAtTheSimulationTable) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "duration", "");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "[simulation]"), "simulation.duration");
-  EXPECT_EQ(msg, "missing; required, a number in (0, inf)");
-}
-
-TEST(ScenarioMissing, PlantModelListsTheModels) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "model", "b = 1");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "[plant]"), "plant.model");
-  EXPECT_EQ(msg,
-            "missing; required, one of \"paper-nominal\", \"paper-matched\", "
-            "\"paper-unmatched\", \"expression\", \"joint-pair\"");
-}
+// --- Missing keys -----------------------------------------------------------------------------
 
 TEST(ScenarioMissing, ControllerC1IsReportedAtItsTable) {
   TempDir dir;
@@ -167,24 +282,6 @@ TEST(ScenarioMissing, ControllerC1IsReportedAtItsTable) {
   // The second [[controller]] header.
   const int header = line_of(text, "name = \"RESO\"") - 1;
   const std::string msg = expect_error_at(load_error(dir, text), header, "controller[1].c1");
-  EXPECT_EQ(msg, "missing; required, a number in (0, inf)");
-}
-
-TEST(ScenarioMissing, LawTypeListsTheLaws) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "epsilon = 100", "law = { epsilon = 100 }");
-  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "law = { epsilon"),
-                                          "controller[0].law.type");
-  EXPECT_EQ(msg,
-            "missing; required, one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\"");
-}
-
-TEST(ScenarioMissing, ObserverBandwidthIsRequired) {
-  TempDir dir;
-  const std::string text =
-      replace_line(kGood, "omega0 = 10", "observer = { type = \"reso\", method = \"zoh\" }");
-  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "observer ="),
-                                          "controller[1].observer.omega0");
   EXPECT_EQ(msg, "missing; required, a number in (0, inf)");
 }
 
@@ -202,25 +299,26 @@ TEST(ScenarioMissing, NoControllerAtAll) {
 
 TEST(ScenarioSampleTime, NanZeroAndNegativeAreOutsideTheRange) {
   for (const std::string v : {"nan", "0.0", "-1e-3", "inf"}) {
-    TempDir dir;
     const std::string text = replace_line(kGood, "sample_time", "sample_time = " + v);
-    const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "sample_time"),
-                                            "simulation.sample_time");
+    const std::string msg = message_at(text, "sample_time", "simulation.sample_time");
     EXPECT_NE(msg.find("is outside the allowed range (0, inf)"), std::string::npos)
         << v << ": " << msg;
   }
 }
 
-TEST(ScenarioSampleTime, MoreThanTheSampleLimitIsRejected) {
-  TempDir dir;
-  // duration / sample_time = 2 kMaxSamples, exactly representable.
+// kGood with sample_time = 1 s and a duration of `samples` s, written exactly.
+std::string good_with_samples(double samples) {
   std::ostringstream dur;
   dur.precision(17);
-  dur << 2.0 * kMaxSamples;
-  const std::string text = replace_line(replace_line(kGood, "duration", "duration = " + dur.str()),
-                                        "sample_time", "sample_time = 1.0");
-  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "sample_time"),
-                                          "simulation.sample_time");
+  dur << samples;
+  return replace_line(replace_line(kGood, "duration", "duration = " + dur.str()), "sample_time",
+                      "sample_time = 1.0");
+}
+
+TEST(ScenarioSampleTime, MoreThanTheSampleLimitIsRejected) {
+  // duration / sample_time = 2 kMaxSamples, exactly representable.
+  const std::string text = good_with_samples(2.0 * kMaxSamples);
+  const std::string msg = message_at(text, "sample_time", "simulation.sample_time");
   EXPECT_NE(msg.find("exceeds the limit"), std::string::npos) << msg;
   EXPECT_NE(msg.find("exceeds the limit 1e+09"), std::string::npos) << msg;
   EXPECT_NE(msg.find("2e+09 samples"), std::string::npos) << msg;
@@ -228,73 +326,11 @@ TEST(ScenarioSampleTime, MoreThanTheSampleLimitIsRejected) {
 
 TEST(ScenarioSampleTime, ExactlyTheSampleLimitIsAccepted) {
   TempDir dir;
-  std::ostringstream dur;
-  dur.precision(17);
-  dur << kMaxSamples;
-  const std::string text = replace_line(replace_line(kGood, "duration", "duration = " + dur.str()),
-                                        "sample_time", "sample_time = 1.0");
-  const Outcome o = load_error(dir, text);
+  const Outcome o = load_error(dir, good_with_samples(kMaxSamples));
   EXPECT_FALSE(o.error) << *o.error;
 }
 
-TEST(ScenarioSampleTime, DurationShorterThanOneSampleIsRejected) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "duration", "duration = 1e-4");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "duration"), "simulation.duration");
-  EXPECT_EQ(msg, "shorter than one sample_time");
-}
-
-// --- Laws and observers -----------------------------------------------------------------------
-
-TEST(ScenarioLaw, AlphaOutsideTheUnitIntervalIsRejected) {
-  TempDir dir;
-  const std::string text =
-      replace_line(kGood, "epsilon = 100", "law = { type = \"prl\", epsilon = 5, alpha = 1.5 }");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "alpha"), "controller[0].law.alpha");
-  EXPECT_EQ(msg, "1.5 is outside the allowed range (0, 1)");
-}
-
-TEST(ScenarioLaw, NegativeEpsilonIsRejected) {
-  TempDir dir;
-  const std::string text =
-      replace_line(kGood, "epsilon = 30", "law = { type = \"brl\", epsilon = -1, a = 0.5 }");
-  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "epsilon = -1"),
-                                          "controller[1].law.epsilon");
-  EXPECT_EQ(msg, "-1 is outside the allowed range (0, inf)");
-}
-
-TEST(ScenarioLaw, UnknownTypeSuggestsTheNearest) {
-  TempDir dir;
-  const std::string text =
-      replace_line(kGood, "epsilon = 100", "law = { type = \"sprll\", epsilon = 5 }");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "sprll"), "controller[0].law.type");
-  EXPECT_EQ(msg,
-            "\"sprll\" is not one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\" (did "
-            "you mean \"sprl\"?)");
-}
-
-TEST(ScenarioObserver, UnknownTypeSuggestsTheNearest) {
-  TempDir dir;
-  const std::string text =
-      replace_line(kGood, "omega0 = 10", "observer = { type = \"lesso\", omega0 = 10 }");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "lesso"), "controller[1].observer.type");
-  EXPECT_EQ(msg,
-            "\"lesso\" is not one of \"none\", \"model\", \"reso\", \"usde\", \"leso\" (did you "
-            "mean \"leso\"?)");
-}
-
-TEST(ScenarioObserver, UnknownDiscretisationListsBoth) {
-  TempDir dir;
-  const std::string text = replace_line(
-      kGood, "omega0 = 10", "observer = { type = \"reso\", omega0 = 10, method = \"rk4\" }");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "rk4"), "controller[1].observer.method");
-  EXPECT_NE(msg.find("one of \"euler\", \"zoh\""), std::string::npos) << msg;
-}
+// --- Controllers and the scenario name --------------------------------------------------------
 
 TEST(ScenarioController, DuplicateNamesAreRejectedAtTheSecond) {
   TempDir dir;
@@ -303,16 +339,6 @@ TEST(ScenarioController, DuplicateNamesAreRejectedAtTheSecond) {
   const int second = static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n')) + 1;
   const std::string msg = expect_error_at(load_error(dir, text), second, "controller[1].name");
   EXPECT_EQ(msg, "\"BRL\" is used by another controller");
-}
-
-TEST(ScenarioController, NameWithADotIsRejectedBecauseSetKeysSplitOnDots) {
-  TempDir dir;
-  const std::string text = replace_line(kGood, "name = \"RESO\"", "name = \"RE.SO\"");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "RE.SO"), "controller[1].name");
-  EXPECT_EQ(msg,
-            "\"RE.SO\" is not allowed; start with a letter or digit, then use letters, digits, "
-            "'_' or '-'");
 }
 
 TEST(ScenarioName, MustStartWithALetterOrDigit) {
@@ -326,36 +352,15 @@ TEST(ScenarioName, MustStartWithALetterOrDigit) {
 
 // --- Expression plants ------------------------------------------------------------------------
 
-std::string expression_plant(const std::string& plant_lines) {
-  return replace_line(kGood, "model = \"paper-nominal\"", "model = \"expression\"\n" + plant_lines);
-}
-
 TEST(ScenarioExpressionPlant, HThatDoesNotParseNamesTheExpression) {
-  TempDir dir;
   std::string text = expression_plant("h = \"sin(x1\"");
-  std::string msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
+  std::string msg = message_at(text, "h = ", "plant.h");
   EXPECT_EQ(msg, "expression h = \"sin(x1\": Missing parenthesis");
 
   text = expression_plant("h = \"x1 +* 2\"");
-  msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
+  msg = message_at(text, "h = ", "plant.h");
   EXPECT_EQ(msg.rfind("expression h = \"x1 +* 2\": ", 0), 0u) << msg;
   EXPECT_NE(msg.find("\"*\""), std::string::npos) << msg;
-}
-
-TEST(ScenarioExpressionPlant, UnknownVariableNamesTheTokenAndTheKnownNames) {
-  TempDir dir;
-  const std::string text = expression_plant("h = \"sin(x1) + x3\"");
-  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
-  EXPECT_EQ(msg.rfind("expression h = \"sin(x1) + x3\": ", 0), 0u) << msg;
-  EXPECT_NE(msg.find("\"x3\""), std::string::npos) << msg;
-  EXPECT_NE(msg.find("known names: x1, x2, t"), std::string::npos) << msg;
-}
-
-TEST(ScenarioExpressionPlant, InputInHIsExplained) {
-  TempDir dir;
-  const std::string text = expression_plant("h = \"x1 + u\"");
-  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "h = "), "plant.h");
-  EXPECT_NE(msg.find("u may not appear in h"), std::string::npos) << msg;
 }
 
 TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
@@ -369,14 +374,6 @@ TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
   const auto plant = make_plant(sc.plant);
   auto& two = dynamic_cast<sim::TwoStatePlant&>(*plant);
   EXPECT_DOUBLE_EQ(two.h(0.3, 0.0, 0.0), 2.0 * std::sin(0.3));
-}
-
-TEST(ScenarioExpressionPlant, MissingHIsRequired) {
-  TempDir dir;
-  const std::string text = expression_plant("g = \"0\"");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "[plant]"), "plant.h");
-  EXPECT_EQ(msg, "missing; required, a string");
 }
 
 TEST(ScenarioExpressionPlant, ModelObserverNeedsGDotWhenGIsNotZero) {
@@ -410,24 +407,6 @@ TEST(ScenarioExpressionPlant, ModelObserverIsFineWhenGIsZero) {
   EXPECT_FALSE(o.error) << *o.error;
 }
 
-TEST(ScenarioExpressionReference, BadXdNamesTheExpression) {
-  TempDir dir;
-  const std::string text =
-      replace_line(kGood, "signal = \"sine\"", "signal = \"expression\"\nxd = \"sin(q)\"");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "xd = "), "reference.xd");
-  EXPECT_EQ(msg.rfind("expression xd = \"sin(q)\": ", 0), 0u) << msg;
-  EXPECT_NE(msg.find("\"q\""), std::string::npos) << msg;
-}
-
-TEST(ScenarioExpressionPlant, GDotMayUseTheInput) {
-  TempDir dir;
-  const std::string text = expression_plant("g = \"x1\"\ng_dot = \"q\"\nh = \"x1\"");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "g_dot"), "plant.g_dot");
-  EXPECT_NE(msg.find("known names: x1, x2, t, u"), std::string::npos) << msg;
-}
-
 // --- [reaching] scenarios ----------------------------------------------------------------
 
 TEST(ScenarioReaching, LawsAreRead) {
@@ -439,23 +418,6 @@ TEST(ScenarioReaching, LawsAreRead) {
   ASSERT_EQ(sc.reaching->laws.size(), 2u);
   EXPECT_EQ(sc.reaching->laws[1].name, "PRL");
   EXPECT_EQ(std::get<PrlParams<double>>(sc.reaching->laws[1].law).alpha, 0.25);
-}
-
-TEST(ScenarioReaching, BadLawParameterNamesItsIndex) {
-  TempDir dir;
-  const std::string text = replace_line(kReachingPair, "alpha = 0.25",
-                                        "  { name = \"PRL\", type = \"prl\", alhpa = 0.25 },");
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "alhpa"), "reaching.laws[1].alhpa");
-  EXPECT_NE(msg.find("did you mean \"alpha\""), std::string::npos) << msg;
-}
-
-TEST(ScenarioReaching, SimulationTablesAreNotAllowedBesideIt) {
-  TempDir dir;
-  const std::string text = kReachingPair + "\n[simulation]\nduration = 1\n";
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "[simulation]"), "simulation");
-  EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
 }
 
 // --- --set overrides --------------------------------------------------------------------------
@@ -498,61 +460,50 @@ TEST(ScenarioOverride, ValueThatIsNeitherTomlNorASimpleStringIsTakenVerbatim) {
   EXPECT_EQ(sc.description, "say \"hi\" \\o/");
 }
 
-TEST(ScenarioOverride, UnknownControllerNameListsTheExistingNames) {
-  TempDir dir;
-  const Outcome o = load_error(dir, kGood, {"controller.SPRL.law.epsilon=5"});
-  ASSERT_TRUE(o.error);
-  EXPECT_EQ(*o.error,
-            "--set controller.SPRL.law.epsilon=5: no controller named \"SPRL\"; the scenario "
-            "has: BRL, RESO");
+// A --set that kGood rejects with `error`: the whole error, or with `prefix` its start.
+struct BadOverride {
+  std::string name, set, error;
+  bool prefix = false;
+};
+void PrintTo(const BadOverride& c, std::ostream* os) { *os << c.name; }
+
+std::vector<BadOverride> bad_overrides() {
+  return {
+      {"UnknownControllerNameListsTheExistingNames", "controller.SPRL.law.epsilon=5",
+       "--set controller.SPRL.law.epsilon=5: no controller named \"SPRL\"; the scenario has: BRL, "
+       "RESO"},
+      {"BadValueIsReportedAtTheSetArgument", "controller.RESO.law.epsilon=-5",
+       "--set controller.RESO.law.epsilon=-5: controller[1].law.epsilon: -5 is outside the "
+       "allowed range (0, inf)"},
+      {"BadStringValueIsReportedAtTheSetArgument", "simulation.sample_time=fast",
+       "--set simulation.sample_time=fast: simulation.sample_time: expected a number in (0, inf), "
+       "got a string"},
+      {"UnknownKeyIsReportedAtTheSetArgument", "simulation.duraton=2",
+       "--set simulation.duraton=2: simulation.duraton: unknown key (did you mean \"duration\"?)",
+       true},
+      {"NewTableIsReportedAtTheSetArgument", "simulaton.duration=2",
+       "--set simulaton.duration=2: simulaton: unknown key (did you mean \"simulation\"?)", true},
+      {"WithoutEqualsSignShowsTheForm", "simulation.duration",
+       "--set simulation.duration: expected KEY=VALUE, e.g. simulation.duration=5"},
+  };
 }
 
-TEST(ScenarioOverride, BadValueIsReportedAtTheSetArgument) {
+class ScenarioOverrideError : public ::testing::TestWithParam<BadOverride> {};
+
+TEST_P(ScenarioOverrideError, IsReportedAtTheSetArgument) {
+  const BadOverride& c = GetParam();
   TempDir dir;
-  const Outcome o = load_error(dir, kGood, {"controller.RESO.law.epsilon=-5"});
+  const Outcome o = load_error(dir, kGood, {c.set});
   ASSERT_TRUE(o.error);
-  EXPECT_EQ(*o.error,
-            "--set controller.RESO.law.epsilon=-5: controller[1].law.epsilon: -5 is outside the "
-            "allowed range (0, inf)");
+  if (c.prefix) {
+    EXPECT_EQ(o.error->rfind(c.error, 0), 0u) << *o.error;
+  } else {
+    EXPECT_EQ(*o.error, c.error);
+  }
 }
 
-TEST(ScenarioOverride, BadStringValueIsReportedAtTheSetArgument) {
-  TempDir dir;
-  const Outcome o = load_error(dir, kGood, {"simulation.sample_time=fast"});
-  ASSERT_TRUE(o.error);
-  EXPECT_EQ(*o.error,
-            "--set simulation.sample_time=fast: simulation.sample_time: expected a number in (0, "
-            "inf), got a string");
-}
-
-TEST(ScenarioOverride, UnknownKeyIsReportedAtTheSetArgument) {
-  TempDir dir;
-  const Outcome o = load_error(dir, kGood, {"simulation.duraton=2"});
-  ASSERT_TRUE(o.error);
-  EXPECT_EQ(o.error->rfind("--set simulation.duraton=2: simulation.duraton: unknown key (did you "
-                           "mean \"duration\"?)",
-                           0),
-            0u)
-      << *o.error;
-}
-
-TEST(ScenarioOverride, NewTableIsReportedAtTheSetArgument) {
-  TempDir dir;
-  const Outcome o = load_error(dir, kGood, {"simulaton.duration=2"});
-  ASSERT_TRUE(o.error);
-  EXPECT_EQ(o.error->rfind("--set simulaton.duration=2: simulaton: unknown key (did you mean "
-                           "\"simulation\"?)",
-                           0),
-            0u)
-      << *o.error;
-}
-
-TEST(ScenarioOverride, WithoutEqualsSignShowsTheForm) {
-  TempDir dir;
-  const Outcome o = load_error(dir, kGood, {"simulation.duration"});
-  ASSERT_TRUE(o.error);
-  EXPECT_EQ(*o.error, "--set simulation.duration: expected KEY=VALUE, e.g. simulation.duration=5");
-}
+INSTANTIATE_TEST_SUITE_P(Override, ScenarioOverrideError, ::testing::ValuesIn(bad_overrides()),
+                         case_name<BadOverride>);
 
 // --- Files ------------------------------------------------------------------------------------
 
@@ -654,22 +605,6 @@ TEST(ScenarioValid, MetricsWindowAndObserverMethodAreRead) {
   EXPECT_EQ(sc.metrics.steady_window, 0.5);
   EXPECT_EQ(sc.metrics.window_start, 0.2);
   EXPECT_EQ(sc.metrics.window_end, 0.9);
-}
-
-TEST(ScenarioMetrics, ReversedWindowIsRejected) {
-  TempDir dir;
-  const std::string text = kGood + "\n[metrics]\nwindow = [0.9, 0.2]\n";
-  const std::string msg =
-      expect_error_at(load_error(dir, text), line_of(text, "window ="), "metrics.window");
-  EXPECT_EQ(msg, "expected [start, end] with end > start");
-}
-
-TEST(ScenarioMetrics, SteadyWindowLongerThanTheRunIsRejected) {
-  TempDir dir;
-  const std::string text = kGood + "\n[metrics]\nsteady_window = 3.0\n";
-  const std::string msg = expect_error_at(load_error(dir, text), line_of(text, "steady_window"),
-                                          "metrics.steady_window");
-  EXPECT_EQ(msg, "3 is longer than simulation.duration = 1");
 }
 
 }  // namespace
