@@ -24,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using adrcsm_test::CliResult;
+using adrcsm_test::csv_cells;
 using adrcsm_test::kBlowUp;
 using adrcsm_test::lines;
 using adrcsm_test::read_file;
@@ -31,10 +32,10 @@ using adrcsm_test::run_cli;
 using adrcsm_test::TempDir;
 using nlohmann::json;
 
+// The numbers of one CSV row.
 std::vector<double> fields(const std::string& line) {
   std::vector<double> out;
-  std::istringstream in(line);
-  for (std::string f; std::getline(in, f, ',');) out.push_back(std::strtod(f.c_str(), nullptr));
+  for (const std::string& f : csv_cells(line)) out.push_back(std::strtod(f.c_str(), nullptr));
   return out;
 }
 
