@@ -3,17 +3,17 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "adrcsm/describe.hpp"
 #include "adrcsm/observers.hpp"
 #include "adrcsm/reaching_laws.hpp"
 #include "sim/joint_pair.hpp"
 #include "sim/reference.hpp"
+#include "support/files.hpp"
 
 #ifndef ADRCSM_DOCS_DIR
 #error "ADRCSM_DOCS_DIR must name the docs directory"
@@ -24,14 +24,9 @@ namespace {
 using adrcsm::scenario::schema_markdown;
 using adrcsm::scenario::schema_sections;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string scenarios_md() {
+  return adrcsm_test::read_file(std::string(ADRCSM_DOCS_DIR) + "/scenarios.md");
 }
-
-std::string scenarios_md() { return read_text(std::string(ADRCSM_DOCS_DIR) + "/scenarios.md"); }
 
 std::size_t count_of(const std::string& text, const std::string& needle) {
   std::size_t n = 0;
