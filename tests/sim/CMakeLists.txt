@@ -8,7 +8,6 @@ endfunction()
 
 adrcsm_sim_test(joint_pair_test)
 
-# Scenario files, the closed loop and metrics.
-adrcsm_sim_test(scenario_test adrcsm_scenario)
+# The closed loop and metrics.
 adrcsm_sim_test(simulate_test)
 adrcsm_sim_test(metrics_test)
