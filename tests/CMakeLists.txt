@@ -14,6 +14,16 @@ function(adrcsm_test name source)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 
+# A test of a library under src/ (adrcsm_sim, adrcsm_scenario, ...): <dir>/<name>.cpp links
+# `library` and the further targets given, and includes src/ headers as "sim/...", "scenario/...".
+function(adrcsm_src_test name library)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${library} adrcsm_warnings adrcsm_test_support
+                        GTest::gtest_main ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
+endfunction()
+
 adrcsm_test(reaching_laws_test core/reaching_laws_test.cpp)
 adrcsm_test(observers_test core/observers_test.cpp)
 adrcsm_test(controller_test core/controller_test.cpp)
