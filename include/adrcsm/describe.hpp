@@ -5,6 +5,7 @@
 //
 //   kKey     the name a scenario file and the command use ("brl"; "" where none)
 //   kOwner   the name errors use ("BRL")
+//   kDoc     one line for the documentation tables: the law's equation, say
 //   kFields  a tuple of number_field(...) and choice_field(...) entries, in the order
 //            validate() checks them
 //
@@ -158,6 +159,7 @@ template <class P>
 concept Described = requires {
   { Describe<P>::kKey } -> std::convertible_to<const char*>;
   { Describe<P>::kOwner } -> std::convertible_to<const char*>;
+  { Describe<P>::kDoc } -> std::convertible_to<const char*>;
   Describe<P>::kFields;
 };
 

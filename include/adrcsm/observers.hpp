@@ -454,6 +454,7 @@ concept Observer = std::floating_point<typename O::Scalar> &&
   obs.reset();
   { O::kName } -> std::convertible_to<const char*>;
   { O::kEstimatesRate } -> std::convertible_to<bool>;
+  { O::kStates } -> std::convertible_to<int>;
   { obs.state() } -> std::same_as<typename O::State>;
   obs.set_state(obs.state());
   { obs.rates(sig, v) } -> std::same_as<typename O::State>;

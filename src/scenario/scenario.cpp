@@ -38,12 +38,6 @@ bool valid_name(const std::string& s, bool allow_dot = true) {
 
 // --- Sections ------------------------------------------------------------------------------
 
-// The [plant] model keys and the alternative each selects.
-constexpr const char* kPaperModels[] = {"paper-nominal", "paper-matched", "paper-unmatched"};
-constexpr sim::PaperPlantKind kPaperKinds[] = {
-    sim::PaperPlantKind::kNominal, sim::PaperPlantKind::kMatched, sim::PaperPlantKind::kUnmatched};
-constexpr const char* kExpressionModel = "expression";
-
 // b and x0 of a two-state plant.
 template <class P>
 void read_two_state(Reader& r, P& p) {
@@ -79,31 +73,50 @@ void read_expression_plant(Reader& r, sim::ExpressionPlantParams& p) {
   }
 }
 
+template <sim::PaperPlantKind kKind>
+PlantSpec read_paper_plant(Reader& r) {
+  sim::PaperPlantParams p;
+  p.kind = kKind;
+  read_two_state(r, p);
+  return p;
+}
+
+PlantSpec read_expression(Reader& r) {
+  sim::ExpressionPlantParams p;
+  read_expression_plant(r, p);
+  return p;
+}
+
+PlantSpec read_joint_pair(Reader& r) {
+  sim::JointPairParams p;
+  read_fields(r, p);
+  if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
+    const toml::node* n = r.raw().get(e.name);
+    r.fail(n, e.name, number_text(e.value) + " is outside the allowed range " + e.allowed);
+  }
+  return p;
+}
+
+// Every [plant] model key and its reader, in one table: the allowed keys are the table's.
+struct PlantModel {
+  const char* key;
+  PlantSpec (*read)(Reader&);
+};
+constexpr PlantModel kPlantModels[] = {
+    {"paper-nominal", read_paper_plant<sim::PaperPlantKind::kNominal>},
+    {"paper-matched", read_paper_plant<sim::PaperPlantKind::kMatched>},
+    {"paper-unmatched", read_paper_plant<sim::PaperPlantKind::kUnmatched>},
+    {"expression", read_expression},
+    {Describe<sim::JointPairParams>::kKey, read_joint_pair},
+};
+
 PlantSpec read_plant(Reader& r) {
-  std::vector<std::string> models(std::begin(kPaperModels), std::end(kPaperModels));
-  models.push_back(kExpressionModel);
-  models.push_back(Describe<sim::JointPairParams>::kKey);
+  std::vector<std::string> models;
+  for (const auto& m : kPlantModels) models.emplace_back(m.key);
   const std::string model = r.string("model", std::nullopt, models);
   PlantSpec out;
-  if (model == Describe<sim::JointPairParams>::kKey) {
-    sim::JointPairParams p;
-    read_fields(r, p);
-    if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
-      const toml::node* n = r.raw().get(e.name);
-      r.fail(n, e.name, number_text(e.value) + " is outside the allowed range " + e.allowed);
-    }
-    out = p;
-  } else if (model == kExpressionModel) {
-    sim::ExpressionPlantParams p;
-    read_expression_plant(r, p);
-    out = std::move(p);
-  } else {
-    sim::PaperPlantParams p;
-    for (std::size_t i = 0; i < std::size(kPaperModels); ++i)
-      if (model == kPaperModels[i]) p.kind = kPaperKinds[i];
-    read_two_state(r, p);
-    out = p;
-  }
+  for (const auto& m : kPlantModels)
+    if (model == m.key) out = m.read(r);
   r.done();
   return out;
 }
