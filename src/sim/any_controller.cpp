@@ -1,5 +1,8 @@
 #include "any_controller.hpp"
 
+#include "loop.hpp"
+#include "paper_plants.hpp"
+
 namespace adrcsm::sim {
 namespace {
 
@@ -43,6 +46,15 @@ class Model final : public AnyController {
     const auto ev = ctl_.evaluate(r, m);
     return {ev.signals, ev.state, ev.fault};
   }
+  SimStatus simulate_alone(Plant& plant, const ReferenceSignal& reference, const SimConfig& config,
+                           const TraceSink& sink, const Progress& progress) override {
+    return std::visit(
+        [&](auto* p) {
+          return detail::sampled_loop(*p, reference, detail::OneController<Model>{this}, config,
+                                      sink, progress);
+        },
+        plant.ref());
+  }
 
  private:
   SlidingModeController<Law, Obs> ctl_;
@@ -62,6 +74,13 @@ template <class Config>
 using ObserverFor = typename WithParams<std::decay_t<Config>, AllObservers<double>>::type;
 
 }  // namespace
+
+SimStatus AnyController::simulate_alone(Plant& plant, const ReferenceSignal& reference,
+                                        const SimConfig& config, const TraceSink& sink,
+                                        const Progress& progress) {
+  return detail::sampled_loop(plant, reference, detail::OneController<AnyController>{this}, config,
+                              sink, progress);
+}
 
 std::function<double(double)> law_function(const LawConfig& law) {
   return std::visit(

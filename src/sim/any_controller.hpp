@@ -11,6 +11,9 @@
 #include <variant>
 
 #include "adrcsm/adrcsm.hpp"
+#include "plant.hpp"
+#include "reference.hpp"
+#include "run_types.hpp"
 
 namespace adrcsm::sim {
 
@@ -80,6 +83,14 @@ class AnyController {
   virtual void observer_rates(const ObserverSignals<double>& sig, double u,
                               std::span<double> out) const = 0;
   virtual Evaluation evaluate(const Reference<double>& r, const Measurement<double>& m) = 0;
+
+  /// simulate() in mode kSampled with this controller alone on a single-channel plant.
+  /// make_controller's controllers run the loop compiled for their law and observer and
+  /// for the plant's type in PlantRef (no virtual call in it but the reference and the
+  /// sink); this default runs it through this interface.
+  virtual SimStatus simulate_alone(Plant& plant, const ReferenceSignal& reference,
+                                   const SimConfig& config, const TraceSink& sink,
+                                   const Progress& progress);
 };
 
 /// Throws std::invalid_argument (with the core's message) on a bad parameter.

@@ -93,6 +93,8 @@ class TwoStatePlantOf : public TwoStatePlant {
   void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
     step_as(static_cast<const P&>(*this), t, h, x, u);
   }
+  /// P* when PlantRef lists P, Plant* otherwise (the variant picks the exact match).
+  PlantRef ref() override { return static_cast<P*>(this); }
 };
 
 /// The paper's plants (b = 1, x(0) = 0 in the paper):

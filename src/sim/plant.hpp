@@ -10,9 +10,17 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace adrcsm::sim {
+
+class Plant;
+class PaperPlant;
+class ExpressionPlant;
+/// A plant as its most derived type where the simulator has a loop compiled for it, as
+/// Plant* otherwise (every plant runs; the listed ones run with sample() and step() inlined).
+using PlantRef = std::variant<Plant*, PaperPlant*, ExpressionPlant*>;
 
 /// What a channel's sensors report at one sample, and what only the simulator knows.
 struct ChannelSample {
@@ -62,6 +70,10 @@ class Plant {
   /// One classic RK4 step of length h with u held: x <- x + h/6 (k1 + 2 k2 + 2 k3 + k4).
   /// Plants override it with a fixed-size step; this one serves any state up to kMaxState.
   virtual void step(double t, double h, std::span<double> x, std::span<const double> u) const;
+
+  /// This plant as its most derived type in PlantRef (TwoStatePlantOf<P> gives P* when P
+  /// is listed there).
+  virtual PlantRef ref() { return this; }
 
   /// Whether sample() must compute the true e3. Off, a plant may return NaN and skip its
   /// cost; the simulator turns it on when the trace records e3 or an observer reads it.

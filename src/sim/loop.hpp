@@ -1,0 +1,136 @@
+// adrcsm simulator: the sampled-data loop, written once for any plant and controller types.
+//
+// simulate() (simulate.hpp) runs it with the Plant and AnyController interfaces, or, for one
+// controller on a single-channel plant, AnyController::simulate_alone() runs it with the
+// controller's own law and observer types and the plant's most derived type (PlantRef):
+// dispatch once per run, every call of the loop inlined. Both instantiations execute the
+// same arithmetic in the same order, so their traces are identical bit for bit.
+#pragma once
+
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "plant.hpp"
+#include "reference.hpp"
+#include "run_types.hpp"
+
+namespace adrcsm::sim::detail {
+
+/// The faults' names, "non-finite measurement, bad sample time".
+std::string fault_text(unsigned faults);
+
+/// How a run ends: the status it returns, with the message filled in.
+class RunEnd {
+ public:
+  SimStatus& status() { return status_; }
+
+  /// Marks the sample whose row reached the sink.
+  void delivered(long step, double t) {
+    status_.samples = step + 1;
+    status_.stop_time = t;
+  }
+  SimStatus stop(double t, StopReason reason, const std::string& why);
+  /// Controller `channel` reported `faults` at t ("where" adds " at an RK4 stage").
+  SimStatus fault(double t, int channel, unsigned faults, const char* where);
+  /// After a step to t_next: whether every state is finite and within the bound (the hot
+  /// path's check, false for NaN too); use bad_state() for the status when it is not.
+  static bool state_ok(std::span<const double> x, double bound) {
+    bool ok = true;
+    for (const double v : x) ok &= std::abs(v) <= bound;
+    return ok;
+  }
+  SimStatus bad_state(std::span<const double> x, double t_next, double bound);
+
+ private:
+  SimStatus status_;
+};
+
+/// Calls progress about every 1% of n steps.
+class ProgressTicker {
+ public:
+  ProgressTicker(const Progress& progress, long n)
+      : progress_(progress), n_(n), every_(std::max(1L, n / 100)), left_(every_) {}
+  void tick(long step) {
+    if (--left_ != 0) return;
+    left_ = every_;
+    if (progress_) progress_(static_cast<double>(step + 1) / static_cast<double>(n_));
+  }
+
+ private:
+  const Progress& progress_;
+  long n_, every_, left_;
+};
+
+inline TraceRow make_row(double t, const Reference<double>& r, const ChannelSample& cs, double c1,
+                         double u, double e3_hat) {
+  const double e1 = r.xd - cs.x1, e2 = r.xd_dot - cs.x1_dot;
+  return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3};
+}
+
+/// One controller, as the loop indexes controllers.
+template <class Ctl>
+struct OneController {
+  Ctl* ctl;
+  static constexpr std::size_t size() { return 1; }
+  Ctl* operator[](std::size_t) const { return ctl; }
+};
+
+/// Whether the trace or a controller needs the plant's true e3.
+template <class Ctls>
+bool wants_e3(const Ctls& controllers, const SimConfig& config) {
+  bool want = config.record_e3;
+  for (std::size_t c = 0; c < controllers.size(); ++c)
+    want = want || controllers[c]->reads_model_e3();
+  return want;
+}
+
+/// The sampled-data loop (simulate.hpp, mode kSampled) for plant type P, reference type R
+/// and a controller range Ctls (controllers[c] points to channel c's controller).
+template <class P, class R, class Ctls>
+SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
+                       const SimConfig& config, const TraceSink& sink, const Progress& progress) {
+  const int nc = plant.channels();
+  const long n = sample_count(config);
+  const double T = config.sample_time;
+  const double h = T / config.substeps;
+
+  std::vector<double> y = plant.initial_state();
+  std::vector<double> u(nc, 0.0), c1(nc), e3_hat(nc);
+  std::vector<ChannelSample> samples(nc);
+  std::vector<char> needs_rate(nc);
+  // Per-channel constants, read once.
+  for (int c = 0; c < nc; ++c) {
+    c1[c] = controllers[c]->params().c1;
+    needs_rate[c] = controllers[c]->needs_rate();
+  }
+  plant.want_disturbance(wants_e3(controllers, config));
+
+  RunEnd end;
+  ProgressTicker ticker(progress, n);
+  for (long step = 0; step < n; ++step) {
+    const double t = static_cast<double>(step) * T;
+    const auto r = reference.at(t);
+    // Every channel is sampled with the commands held over the period that just ended,
+    // before any controller computes its new one.
+    for (int c = 0; c < nc; ++c) samples[c] = plant.sample(c, t, y, u);
+    for (int c = 0; c < nc; ++c) {
+      const ChannelSample& cs = samples[c];
+      const Measurement<double> m{cs.y, needs_rate[c] ? cs.y_dot : NAN, cs.e3};
+      const auto up = controllers[c]->update_sample(r, m, T);
+      if (up.faults) return end.fault(t, c, up.faults, "");
+      u[c] = up.u;
+      e3_hat[c] = up.e3_hat;
+    }
+    for (int c = 0; c < nc; ++c) sink(c, make_row(t, r, samples[c], c1[c], u[c], e3_hat[c]));
+    for (int s = 0; s < config.substeps; ++s) plant.step(t + s * h, h, y, u);
+    end.delivered(step, t);
+    if (!RunEnd::state_ok(y, config.state_bound))
+      return end.bad_state(y, t + T, config.state_bound);
+    ticker.tick(step);
+  }
+  return end.status();
+}
+
+}  // namespace adrcsm::sim::detail
