@@ -12,7 +12,7 @@ target_link_libraries(adrcsm_scenario PUBLIC adrcsm_sim PRIVATE tomlplusplus::to
                       adrcsm_warnings)
 
 # Traces, metrics.json, summary.md; figures through gnuplot.
-add_library(adrcsm_writers STATIC report/writers.cpp)
+add_library(adrcsm_writers STATIC report/output_dir.cpp report/writers.cpp)
 target_link_libraries(adrcsm_writers PUBLIC adrcsm_sim PRIVATE fmt::fmt nlohmann_json::nlohmann_json
                       adrcsm_warnings)
 add_subdirectory(report)

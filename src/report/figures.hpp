@@ -1,9 +1,10 @@
 // adrcsm report: figures drawn by gnuplot.
 //
 // Each figure is a gnuplot script written next to its outputs (<out_dir>/<name>.gp) and run
-// by the `gnuplot` executable found on PATH at run time. Every output (<name>.svg,
-// <name>.png, <name>.gp) is written to a temporary name in out_dir and renamed only when
-// gnuplot succeeded, so a file is either whole or absent. Failures (no gnuplot, a gnuplot
+// in out_dir by the `gnuplot` executable found on PATH at run time. The script names its
+// data and outputs by paths relative to out_dir, so the folder can be moved and re-plotted.
+// The three outputs (<name>.svg, <name>.png, <name>.gp) are kept only when gnuplot
+// succeeded; on a failure the ones written are removed. Failures (no gnuplot, a gnuplot
 // error, an unreadable CSV, an unknown column) are reported in FigureResult, never thrown.
 #pragma once
 

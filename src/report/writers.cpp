@@ -1,40 +1,12 @@
 #include "writers.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace adrcsm::report {
-
-AtomicFile::AtomicFile(std::filesystem::path final_path) : final_(std::move(final_path)) {
-  temp_ = final_.parent_path() /
-          ("." + final_.filename().string() + ".tmp" + std::to_string(::getpid()));
-  out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + temp_.string());
-}
-
-AtomicFile::~AtomicFile() {
-  if (committed_) return;
-  out_.close();
-  std::error_code ec;
-  std::filesystem::remove(temp_, ec);
-}
-
-void AtomicFile::commit() {
-  out_.flush();
-  const bool good = static_cast<bool>(out_);
-  out_.close();
-  if (!good) throw std::runtime_error("error writing " + final_.string());
-  std::error_code ec;
-  std::filesystem::rename(temp_, final_, ec);
-  if (ec)
-    throw std::runtime_error("cannot rename " + temp_.string() + " to " + final_.string() + ": " +
-                             ec.message());
-  committed_ = true;
-}
 
 TraceWriter::TraceWriter(const std::filesystem::path& path, long decimate)
     : file_(path), decimate_(decimate < 1 ? 1 : decimate) {
@@ -110,14 +82,14 @@ void write_metrics_json(const std::filesystem::path& path, const std::string& sc
     }
     root["controllers"].push_back(std::move(c));
   }
-  AtomicFile f(path);
+  OutputFile f(path);
   f.stream() << root.dump(2) << '\n';
   f.commit();
 }
 
 void write_summary(const std::filesystem::path& path, const std::string& scenario,
                    const std::string& description, const std::vector<ControllerResult>& results) {
-  AtomicFile f(path);
+  OutputFile f(path);
   auto& o = f.stream();
   o << "# " << scenario << "\n\n";
   if (!description.empty()) o << description << "\n\n";

@@ -1,34 +1,15 @@
-// adrcsm outputs: traces, metrics.json and summary.md, each written whole or not at all.
+// adrcsm outputs: traces, metrics.json and summary.md (written into an OutputDir).
 #pragma once
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "../sim/metrics.hpp"
 #include "../sim/simulate.hpp"
+#include "output_dir.hpp"
 
 namespace adrcsm::report {
-
-/// A file written under a temporary name in its final directory and renamed on commit().
-/// Destroyed without commit(), it removes the temporary and leaves no trace.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::filesystem::path final_path);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  std::ostream& stream() { return out_; }
-  /// Flushes, closes and renames; throws std::runtime_error naming the file on failure.
-  void commit();
-  const std::filesystem::path& path() const { return final_; }
-
- private:
-  std::filesystem::path final_, temp_;
-  std::ofstream out_;
-  bool committed_ = false;
-};
 
 /// Header of every trace file: the names of sim::kTraceColumns, comma-separated.
 std::string trace_header();
@@ -42,7 +23,7 @@ class TraceWriter {
   void commit() { file_.commit(); }
 
  private:
-  AtomicFile file_;
+  OutputFile file_;
   long decimate_, count_ = 0;
   std::string line_;
 };

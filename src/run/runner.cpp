@@ -100,10 +100,9 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
   return results;
 }
 
-RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
-  std::filesystem::create_directories(opt.out_dir);
-  if (sc.reaching) return run_reaching(sc, opt);
+namespace {
 
+RunOutcome run_closed_loop(const scenario::Scenario& sc, const RunOptions& opt) {
   RunOutcome out;
   out.results = simulate_scenario(sc, &opt.out_dir, opt.decimate, opt.quiet);
   for (const auto& r : out.results) {
@@ -127,6 +126,17 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
       add_figures(sc, report::draw_trace_figures(opt.out_dir, stem, series), out);
     }
   }
+  return out;
+}
+
+}  // namespace
+
+RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& opt) {
+  report::OutputDir dir(opt.out_dir);
+  RunOptions staged = opt;
+  staged.out_dir = dir.path();
+  RunOutcome out = sc.reaching ? run_reaching(sc, staged) : run_closed_loop(sc, staged);
+  dir.publish();
   return out;
 }
 
@@ -225,7 +235,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     columns.push_back(std::move(col));
   }
   {
-    report::AtomicFile csv(opt.out_dir / "reaching.csv");
+    report::OutputFile csv(opt.out_dir / "reaching.csv");
     auto& o = csv.stream();
     o << "t";
     for (const auto& nl : spec.laws) o << ',' << nl.name;
@@ -249,12 +259,12 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
       j["numeric"] = r.numeric ? nlohmann::json(*r.numeric) : nullptr;
       root["laws"].push_back(j);
     }
-    report::AtomicFile f(opt.out_dir / "metrics.json");
+    report::OutputFile f(opt.out_dir / "metrics.json");
     f.stream() << root.dump(2) << '\n';
     f.commit();
   }
   {
-    report::AtomicFile f(opt.out_dir / "summary.md");
+    report::OutputFile f(opt.out_dir / "summary.md");
     auto& o = f.stream();
     o << "# " << sc.name << "\n\n";
     if (!sc.description.empty()) o << sc.description << "\n\n";

@@ -197,7 +197,6 @@ int sweep(const SweepOptions& opt) {
     return 2;
   }
 
-  std::filesystem::create_directories(opt.out_dir);
   SweepProgress progress(total, opt.quiet);
   std::vector<std::vector<report::ControllerResult>> results =
       run_all(total, opt.jobs, [&](long i) {
@@ -206,6 +205,8 @@ int sweep(const SweepOptions& opt) {
         return r;
       });
   if (results.empty()) return 0;  // a worker rank: rank 0 writes
+  report::OutputDir dir(opt.out_dir);
+  const std::filesystem::path& out_dir = dir.path();
 
   bool ok = true;
   const auto& metric_list = report::metric_names();
@@ -225,7 +226,7 @@ int sweep(const SweepOptions& opt) {
     return line;
   };
   {
-    report::AtomicFile csv(opt.out_dir / "sweep.csv");
+    report::OutputFile csv(out_dir / "sweep.csv");
     csv.stream() << header() << '\n';
     for (long i = 0; i < total; ++i)
       for (const auto& r : results[i]) {
@@ -236,8 +237,8 @@ int sweep(const SweepOptions& opt) {
   }
 
   if (opt.trace_run >= 0) {
-    const auto dir = opt.out_dir / ("run-" + std::to_string(opt.trace_run));
-    ok = run_scenario(scenarios[opt.trace_run], {dir, opt.figures, opt.quiet, 1}).ok && ok;
+    const auto run_dir = out_dir / ("run-" + std::to_string(opt.trace_run));
+    ok = run_scenario(scenarios[opt.trace_run], {run_dir, opt.figures, opt.quiet, 1}).ok && ok;
   }
 
   if (opt.figures && !columns.empty() && columns.size() <= 2 && opt.samples == 0) {
@@ -245,9 +246,9 @@ int sweep(const SweepOptions& opt) {
     const auto& names = results.front();
     for (std::size_t c = 0; c < names.size(); ++c) {
       const std::string& ctl = names[c].name;
-      const auto file = opt.out_dir / ("sweep-" + ctl + ".csv");
+      const auto file = out_dir / ("sweep-" + ctl + ".csv");
       {
-        report::AtomicFile f(file);
+        report::OutputFile f(file);
         f.stream() << (columns.size() == 1 ? "x," : "x,y,") << opt.metric << '\n';
         for (long i = 0; i < total; ++i) {
           for (double v : values[i]) f.stream() << value_text(v) << ',';
@@ -264,13 +265,14 @@ int sweep(const SweepOptions& opt) {
       plot.y_label = columns.size() == 1 ? opt.metric : columns[1];
       plot.series.push_back({ctl, file, "x", columns.size() == 1 ? opt.metric : "y",
                              columns.size() == 1 ? "" : opt.metric});
-      const auto fig = report::draw(opt.out_dir, plot);
+      const auto fig = report::draw(out_dir, plot);
       if (!fig.ok) {
         ok = false;
         std::fprintf(stderr, "sweep: figure: %s\n", fig.message.c_str());
       }
     }
   }
+  dir.publish();
   if (!opt.quiet)
     std::fprintf(stderr, "sweep: %ld runs, results in %s\n", total,
                  (opt.out_dir / "sweep.csv").c_str());

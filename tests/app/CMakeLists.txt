@@ -27,3 +27,7 @@ gtest_discover_tests(loop_alloc_test DISCOVERY_TIMEOUT 30)
 add_executable(edge_cases_test edge_cases_test.cpp)
 target_link_libraries(edge_cases_test PRIVATE adrcsm::adrcsm adrcsm_test_cli GTest::gtest_main)
 gtest_discover_tests(edge_cases_test DISCOVERY_TIMEOUT 30)
+
+add_executable(output_folder_test output_folder_test.cpp)
+target_link_libraries(output_folder_test PRIVATE adrcsm_test_cli GTest::gtest_main)
+gtest_discover_tests(output_folder_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

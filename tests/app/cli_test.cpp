@@ -176,9 +176,14 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
   EXPECT_NE(summary.find("two controllers on the nominal plant"), std::string::npos);
   EXPECT_NE(summary.find("| BRL | brl | none |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| RESO | brl | reso |"), std::string::npos) << summary;
-  // No temporaries left behind.
+  // No temporaries left behind: the marker is the one dot file, and no staging folder
+  // remains beside the output folder.
   for (const auto& e : fs::directory_iterator(out))
-    EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+    if (e.path().filename() != ".adrcsm-output")
+      EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+  EXPECT_TRUE(fs::exists(out / ".adrcsm-output"));
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos) << e.path();
 }
 
 TEST(CliRun, NoFiguresWritesNoFigureFiles) {
