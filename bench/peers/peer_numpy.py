@@ -10,11 +10,10 @@ xd = sin(t); T = 1 ms; one classic RK4 step a period; 10 s = 10000 samples.
 
 Prints final_e1 (17 significant digits), seconds_per_sample (fastest run / 10000), runs.
 """
-import math
-import sys
-import time
 
 import numpy as np
+
+import peer_timing  # bench/peers/peer_timing.py
 
 T = 1e-3
 N = 10000
@@ -63,19 +62,5 @@ def run():
     return float(e1)
 
 
-def main():
-    min_seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 1.0
-    e1 = run()
-    best, total, runs = math.inf, 0.0, 0
-    while runs < 1 or total < min_seconds:
-        t0 = time.perf_counter()
-        run()
-        dt = time.perf_counter() - t0
-        best, total, runs = min(best, dt), total + dt, runs + 1
-    print("final_e1 = %.17g" % e1)
-    print("seconds_per_sample = %.6g" % (best / N))
-    print("runs = %d" % runs)
-
-
 if __name__ == "__main__":
-    main()
+    peer_timing.report(run, N)
