@@ -36,6 +36,13 @@ target_compile_options(embedded_check PRIVATE -fno-exceptions -fno-rtti -Wall -W
                        -Wconversion -Wdouble-promotion)
 add_test(NAME embedded_check COMMAND embedded_check)
 
+# A type on a law list that is not a law is a compile error naming it.
+add_test(NAME core_lists_name_a_bad_law
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/core/lists_compile_fail.cpp)
+set_tests_properties(core_lists_name_a_bad_law PROPERTIES
+  PASS_REGULAR_EXPRESSION "valid_law<NotALaw>")
+
 # Another project finds the installed core with find_package(adrcsm).
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND}

@@ -458,12 +458,19 @@ template <std::floating_point T>
 using AllLaws = TypeList<Crl<T>, Prl<T>, Erl<T>, Sprl<T>, Dhrl<T>, Brl<T>>;
 
 namespace detail {
+// Constrained on the concept, so that a law that does not satisfy it is named in the
+// compiler's message ("constraints not satisfied ... [with L = ...]") with the requirement
+// it misses.
+template <ReachingLaw L>
+constexpr bool valid_law() noexcept {
+  return true;
+}
 template <class... L>
 constexpr bool valid_laws(TypeList<L...>) noexcept {
-  return (ReachingLaw<L> && ...) && keys_unique<typename L::Params...>();
+  return (valid_law<L>() && ...) && keys_unique<typename L::Params...>();
 }
 static_assert(valid_laws(AllLaws<double>{}) && valid_laws(AllLaws<float>{}),
-              "every law satisfies ReachingLaw, has a descriptor and a key of its own");
+              "two laws in AllLaws share a key (Describe<Params>::kKey)");
 }  // namespace detail
 
 }  // namespace adrcsm

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <tuple>
 #include <vector>
 
 #include "support/alloc_counter.hpp"
+#include "support/type_lists.hpp"
 
 using adrcsm_test::g_allocations;
 
@@ -86,21 +88,19 @@ double sampling_band(const Law& law, double dt) {
 
 template <class Law>
 class EveryLawClosedLoop : public ::testing::Test {};
-using Laws = ::testing::Types<Crl<double>, Prl<double>, Erl<double>, Sprl<double>, Dhrl<double>,
-                              Brl<double>>;
+using Laws = adrcsm_test::TypesOf<AllLaws<double>>;
 TYPED_TEST_SUITE(EveryLawClosedLoop, Laws);
 
+// Table 1's gains; a law without an entry here does not compile.
 template <class Law>
 Law table1_law() {
-  if constexpr (std::is_same_v<Law, Crl<double>>) return Law({.epsilon = 100});
-  if constexpr (std::is_same_v<Law, Prl<double>>) return Law({.epsilon = 100, .alpha = 0.5});
-  if constexpr (std::is_same_v<Law, Erl<double>>)
-    return Law({.epsilon = 100, .alpha = 0.5, .beta = 2, .p = 1});
-  if constexpr (std::is_same_v<Law, Sprl<double>>)
-    return Law({.epsilon = 100, .alpha = 0.5, .delta = 0.5});
-  if constexpr (std::is_same_v<Law, Dhrl<double>>)
-    return Law({.k1 = 100, .k2 = 10, .a = 1, .b = 0.1});
-  if constexpr (std::is_same_v<Law, Brl<double>>) return Law({.epsilon = 100, .a = 0.5});
+  const std::tuple laws{Crl<double>({.epsilon = 100}),
+                        Prl<double>({.epsilon = 100, .alpha = 0.5}),
+                        Erl<double>({.epsilon = 100, .alpha = 0.5, .beta = 2, .p = 1}),
+                        Sprl<double>({.epsilon = 100, .alpha = 0.5, .delta = 0.5}),
+                        Dhrl<double>({.k1 = 100, .k2 = 10, .a = 1, .b = 0.1}),
+                        Brl<double>({.epsilon = 100, .a = 0.5})};
+  return std::get<Law>(laws);
 }
 
 TYPED_TEST(EveryLawClosedLoop, DrivesTheNominalPlantToTheSurface) {

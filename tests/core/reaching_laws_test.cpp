@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "support/numerics.hpp"
+#include "support/type_lists.hpp"
 
 namespace adrcsm {
 namespace {
@@ -31,8 +32,8 @@ Law make_law() {
 
 template <class Law>
 class EveryLaw : public ::testing::Test {};
-using Laws = ::testing::Types<Crl<double>, Prl<double>, Erl<double>, Sprl<double>, Dhrl<double>,
-                              Brl<double>, Crl<float>, Brl<float>>;
+// Every law in double (a law without an entry in make_law() does not compile), two in float.
+using Laws = adrcsm_test::TypesOf<AllLaws<double>, TypeList<Crl<float>, Brl<float>>>;
 TYPED_TEST_SUITE(EveryLaw, Laws);
 
 template <class T>
