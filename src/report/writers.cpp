@@ -13,6 +13,14 @@ TraceWriter::TraceWriter(const std::filesystem::path& path, long decimate)
   file_.stream() << trace_header() << '\n';
 }
 
+void append_number(std::string& out, double v) {
+  if (std::isnan(v)) {
+    out += "nan";  // fmt writes a NaN with its sign bit set as -nan
+    return;
+  }
+  fmt::format_to(std::back_inserter(out), "{}", v);
+}
+
 std::string trace_header() {
   std::string out;
   for (const auto& c : sim::kTraceColumns) out += (out.empty() ? "" : ",") + std::string(c.name);
@@ -22,29 +30,26 @@ std::string trace_header() {
 void TraceWriter::write(const sim::TraceRow& r) {
   if (count_++ % decimate_ != 0) return;
   line_.clear();
-  for (const auto& c : sim::kTraceColumns)
-    fmt::format_to(std::back_inserter(line_), "{}{}", line_.empty() ? "" : ",", r.*(c.member));
+  for (const auto& c : sim::kTraceColumns) {
+    if (!line_.empty()) line_ += ',';
+    append_number(line_, r.*(c.member));
+  }
   line_ += '\n';
   file_.stream() << line_;
 }
 
 const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names{
-      "steady_error", "convergence_time", "iau", "tv_u", "e_ave", "e_max", "ise",
-      "itae",         "reaching_time"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& c : sim::kMetricColumns) out.emplace_back(c.name);
+    return out;
+  }();
   return names;
 }
 
 double metric_value(const sim::Metrics& m, const std::string& name) {
-  if (name == "steady_error") return m.steady_error;
-  if (name == "convergence_time") return m.convergence_time;
-  if (name == "iau") return m.iau;
-  if (name == "tv_u") return m.tv_u;
-  if (name == "e_ave") return m.e_ave;
-  if (name == "e_max") return m.e_max;
-  if (name == "ise") return m.ise;
-  if (name == "itae") return m.itae;
-  if (name == "reaching_time") return m.reaching_time;
+  for (const auto& c : sim::kMetricColumns)
+    if (name == c.name) return m.*(c.member);
   throw std::invalid_argument("unknown metric " + name);
 }
 

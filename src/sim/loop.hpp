@@ -32,8 +32,10 @@ class RunEnd {
     status_.stop_time = t;
   }
   SimStatus stop(double t, StopReason reason, const std::string& why);
-  /// Controller `channel` reported `faults` at t ("where" adds " at an RK4 stage").
-  SimStatus fault(double t, int channel, unsigned faults, const char* where);
+  /// The controller of `channel` (named `channel_name`, "" on a single-channel plant)
+  /// reported `faults` at t ("where" adds " at an RK4 stage").
+  SimStatus fault(double t, int channel, const std::string& channel_name, unsigned faults,
+                  const char* where);
   /// After a step to t_next: whether every state is finite and within the bound (the hot
   /// path's check, false for NaN too); use bad_state() for the status when it is not.
   static bool state_ok(std::span<const double> x, double bound) {
@@ -119,7 +121,7 @@ SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
       const ChannelSample& cs = samples[c];
       const Measurement<double> m{cs.y, needs_rate[c] ? cs.y_dot : NAN, cs.e3};
       const auto up = controllers[c]->update_sample(r, m, T);
-      if (up.faults) return end.fault(t, c, up.faults, "");
+      if (up.faults) return end.fault(t, c, plant.channel_name(c), up.faults, "");
       u[c] = up.u;
       e3_hat[c] = up.e3_hat;
     }

@@ -34,6 +34,24 @@ struct Metrics {
   long samples = 0;  ///< samples inside the window
 };
 
+/// The metrics' names in output order (metrics.json, sweep.csv, summary.md) and members.
+struct MetricColumn {
+  const char* name;
+  double Metrics::*member;
+};
+inline constexpr MetricColumn kMetricColumns[] = {{"steady_error", &Metrics::steady_error},
+                                                  {"convergence_time", &Metrics::convergence_time},
+                                                  {"iau", &Metrics::iau},
+                                                  {"tv_u", &Metrics::tv_u},
+                                                  {"e_ave", &Metrics::e_ave},
+                                                  {"e_max", &Metrics::e_max},
+                                                  {"ise", &Metrics::ise},
+                                                  {"itae", &Metrics::itae},
+                                                  {"reaching_time", &Metrics::reaching_time}};
+static_assert(sizeof(kMetricColumns) / sizeof(kMetricColumns[0]) * sizeof(double) + sizeof(long) ==
+                  sizeof(Metrics),
+              "every double member of Metrics is a metric column");
+
 class MetricsAccumulator {
  public:
   /// end_time: the time of the run's last sample (the steady window ends there, or at

@@ -38,12 +38,13 @@ SimStatus RunEnd::stop(double t, StopReason reason, const std::string& why) {
   return status_;
 }
 
-SimStatus RunEnd::fault(double t, int channel, unsigned faults, const char* where) {
+SimStatus RunEnd::fault(double t, int channel, const std::string& channel_name, unsigned faults,
+                        const char* where) {
   status_.channel = channel;
   status_.faults = faults;
-  return stop(
-      t, StopReason::kControllerFault,
-      "controller " + std::to_string(channel) + " fault" + where + ": " + fault_text(faults));
+  const std::string who =
+      channel_name.empty() ? "controller" : "controller of channel " + channel_name;
+  return stop(t, StopReason::kControllerFault, who + " fault" + where + ": " + fault_text(faults));
 }
 
 SimStatus RunEnd::bad_state(std::span<const double> x, double t_next, double bound) {
@@ -134,7 +135,7 @@ SimStatus continuous_loop(Plant& plant, const ReferenceSignal& reference,
     const auto r = reference.at(t);
     commands(t, y);
     for (int c = 0; c < nc; ++c) {
-      if (evals[c].fault) return end.fault(t, c, evals[c].fault, "");
+      if (evals[c].fault) return end.fault(t, c, plant.channel_name(c), evals[c].fault, "");
       u[c] = evals[c].state.u;
       const ChannelSample cs = plant.sample(c, t, plant_state(y), u);
       sink(c, detail::make_row(t, r, cs, controllers[c]->params().c1, u[c], evals[c].state.e3_hat));
@@ -143,7 +144,8 @@ SimStatus continuous_loop(Plant& plant, const ReferenceSignal& reference,
     for (int s = 0; s < config.substeps; ++s) {
       rk4_step(rhs, t + s * h, h, y.size(), y, k, tmp);
       if (stage_fault)
-        return end.fault(stage_fault->t, stage_fault->channel, stage_fault->fault,
+        return end.fault(stage_fault->t, stage_fault->channel,
+                         plant.channel_name(stage_fault->channel), stage_fault->fault,
                          " at an RK4 stage");
     }
     if (!detail::RunEnd::state_ok(y, config.state_bound))

@@ -480,8 +480,8 @@ TEST(SimulateDivergence, ControllerFaultStopsAtTheBadSample) {
     // Continuous mode meets the bad reference first at the last RK4 stage of the step
     // that ends at t = 0.5; sampled mode at the sample t = 0.5.
     EXPECT_EQ(st.message, mode == Mode::kSampled
-                              ? "stopped at t = 0.5 s: controller 0 fault: non-finite reference"
-                              : "stopped at t = 0.5 s: controller 0 fault at an RK4 stage: "
+                              ? "stopped at t = 0.5 s: controller fault: non-finite reference"
+                              : "stopped at t = 0.5 s: controller fault at an RK4 stage: "
                                 "non-finite reference")
         << "mode " << static_cast<int>(mode);
     // Rows up to t = 0.49.
@@ -605,7 +605,7 @@ TEST(SimulateContinuous, AFaultAtAnRk4StageStopsTheRun) {
   SimStatus st;
   const auto rows = spied_run(spy, PaperPlantKind::kMatched, 0.1, Mode::kContinuous, &st);
   EXPECT_FALSE(st.ok());
-  EXPECT_NE(st.message.find("controller 0 fault at an RK4 stage: non-finite disturbance "
+  EXPECT_NE(st.message.find("controller fault at an RK4 stage: non-finite disturbance "
                             "estimate or command"),
             std::string::npos)
       << st.message;
@@ -671,6 +671,43 @@ TEST(SimulateChannels, EveryChannelIsSampledWithTheCommandsOfThePreviousPeriod) 
   EXPECT_EQ(rows[1][0].x1, -0.5);
   // s = 3 (1 + 0.5) > 0 and e2 = xd'' = 0: u = -law(s) = eps = 2.
   EXPECT_EQ(rows[1][0].u, 2.0);
+}
+
+TEST(SimulateChannels, AFaultNamesTheChannelWhoseControllerFaulted) {
+  // Channel b's measurement turns NaN at t = 0.05 s: its controller holds and faults.
+  class NanOnB final : public Plant {
+   public:
+    int channels() const override { return 2; }
+    std::string channel_name(int c) const override { return c == 0 ? "a" : "b"; }
+    std::size_t state_size() const override { return 4; }
+    std::vector<double> initial_state() const override { return {0.0, 0.0, 0.0, 0.0}; }
+    double nominal_b(int) const override { return 1.0; }
+    void derivative(double, std::span<const double> x, std::span<const double> u,
+                    std::span<double> dx) const override {
+      dx[0] = x[1];
+      dx[1] = u[0];
+      dx[2] = x[3];
+      dx[3] = u[1];
+    }
+    ChannelSample sample(int c, double t, std::span<const double> x,
+                         std::span<const double>) override {
+      ChannelSample s;
+      const auto i = static_cast<std::size_t>(2 * c);
+      s.y = s.x1 = x[i];
+      s.y_dot = s.x1_dot = s.x2 = x[i + 1];
+      if (c == 1 && t >= 0.05) s.y = NAN;
+      return s;
+    }
+  } plant;
+  StepReference ref(1.0, 0.0);
+  auto c0 = make_controller({.c1 = 5}, BrlParams<double>{.epsilon = 5}, NoObserverParams{});
+  auto c1 = make_controller({.c1 = 5}, BrlParams<double>{.epsilon = 5}, NoObserverParams{});
+  const SimStatus st = simulate(plant, ref, {c0.get(), c1.get()}, run_config(0.2, 1e-2),
+                                [](int, const TraceRow&) {});
+  EXPECT_EQ(st.reason, StopReason::kControllerFault);
+  EXPECT_EQ(st.channel, 1);
+  EXPECT_EQ(st.message,
+            "stopped at t = 0.05 s: controller of channel b fault: non-finite measurement");
 }
 
 // --- References --------------------------------------------------------------------------
