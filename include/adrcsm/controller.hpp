@@ -13,7 +13,7 @@
 //                                     adrcsm::Reso<double>({.omega0 = 10}));
 //   for (;;) {                                   // every T seconds
 //     double u = ctl.update({xd, xd_dot, xd_ddot}, {y, y_dot}, T);
-//     if (ctl.faults()) { /* a bad sample was held over */ }
+//     if (ctl.faults()) { /* a bad sample was held over, or the observer restarted */ }
 //     apply(u);
 //   }
 //
@@ -77,6 +77,10 @@ enum Fault : unsigned {
   kFaultReference = 1u << 1,    ///< xd, xd' or xd'' not finite: last command held
   kFaultSampleTime = 1u << 2,   ///< dt < 0 or not finite: last command held
   kFaultEstimate = 1u << 3,     ///< e3_hat or the command not finite: last command held
+  /// The observer's state went non-finite after a finite but extreme sample (e.g.
+  /// xd'' = 1.7e308): that sample's command was applied, and the observer restarts from the
+  /// next good sample's measurement, as on its first sample.
+  kFaultObserverRestart = 1u << 4,
 };
 
 /// What the controller computed at its last good sample.
@@ -139,12 +143,15 @@ class SlidingModeController {
   /// instant, then step the observer over dt_s [s] (the period the command is held).
   /// dt_s == 0 returns the last command and leaves every state as it is. A bad input
   /// (see Fault) holds the last command, leaves the observer as it is and sets a fault.
+  /// A step that leaves the observer's state non-finite sets kFaultObserverRestart: the
+  /// observer restarts from the next sample, so one extreme sample cannot hold the command
+  /// for ever (a non-finite state would make every later estimate a kFaultEstimate).
   T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
     if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
     if (dt_s == T(0)) return state_.u;
     const Evaluation ev = evaluate(r, m);
     if (ev.fault != kFaultNone) return hold(static_cast<Fault>(ev.fault));
-    obs_.advance(ev.signals, ev.state.u, dt_s);
+    if (!obs_.advance(ev.signals, ev.state.u, dt_s)) faults_ |= kFaultObserverRestart;
     state_ = ev.state;
     return state_.u;
   }

@@ -18,6 +18,14 @@
 // For continuous-time simulation every observer also exposes its state vector
 // (kStates entries, state() / set_state()) and its continuous dynamics rates(sig, u);
 // forward-Euler advance() is state += dt * rates.
+//
+// A state that stays sane: advance() returns false when the step left a non-finite state
+// (a finite but extreme sample, e.g. xd'' = 1.7e308 into RESO or y = DBL_MAX into LESO,
+// overflows). The observer has then reset itself to its unstarted state, as reset() does,
+// so that the next sample's estimate() is the started observer's and the next advance()
+// starts it again from that sample's measurement (start()); the controller reports it as
+// kFaultObserverRestart. set_state() takes what it is given: a simulator that integrates
+// rates() checks the states itself.
 #pragma once
 
 #include <array>
@@ -30,6 +38,16 @@
 #include "params.hpp"
 
 namespace adrcsm {
+
+namespace detail {
+/// Whether every entry of x is finite (false for inf and NaN).
+template <std::floating_point T, std::size_t N>
+constexpr bool all_finite(const std::array<T, N>& x) noexcept {
+  for (const T v : x)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+}  // namespace detail
 
 /// The signals of one sample that an observer may read.
 template <std::floating_point T>
@@ -94,7 +112,7 @@ class NoObserver {
   using State = std::array<T, kStates>;
   T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
   void start(const ObserverSignals<T>&) noexcept {}
-  void advance(const ObserverSignals<T>&, T, T) noexcept {}
+  bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
   void reset() noexcept {}
   State state() const noexcept { return {}; }
   void set_state(const State&) noexcept {}
@@ -115,7 +133,7 @@ class ModelObserver {
   using State = std::array<T, kStates>;
   T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
   void start(const ObserverSignals<T>&) noexcept {}
-  void advance(const ObserverSignals<T>&, T, T) noexcept {}
+  bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
   void reset() noexcept {}
   State state() const noexcept { return {}; }
   void set_state(const State&) noexcept {}
@@ -172,7 +190,8 @@ class Reso {
     z_ = p_.e3_hat0 - p_.omega0 * sig.e2;
     started_ = true;
   }
-  void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+  /// false: z went non-finite, the observer restarts from the next sample (file comment).
+  bool advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     if (!started_) start(sig);
     if (p_.method == Discretization::kZeroOrderHold) {
       const T w = p_.omega0;
@@ -181,6 +200,9 @@ class Reso {
     } else {
       z_ += dt * rates(sig, u)[0];
     }
+    if (std::isfinite(z_)) return true;
+    reset();
+    return false;
   }
   void reset() noexcept {
     z_ = T(0);
@@ -252,13 +274,17 @@ class Usde {
     return (sig.e2 - e2_f_) / p_.k - xdd_f_ + sig.b0 * u_f_;
   }
   void start(const ObserverSignals<T>&) noexcept {}  // the filters start at zero
-  void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+  /// false: a filter went non-finite; all restart from zero (file comment).
+  bool advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     // Every filter has the same pole; its step fraction is shared.
     const T gain =
         p_.method == Discretization::kZeroOrderHold ? -std::expm1(-dt / p_.k) : dt / p_.k;
     e2_f_ += gain * (sig.e2 - e2_f_);
     xdd_f_ += gain * (sig.xd_ddot - xdd_f_);
     u_f_ += gain * (u - u_f_);
+    if (detail::all_finite(state())) return true;
+    reset();
+    return false;
   }
   void reset() noexcept { e2_f_ = xdd_f_ = u_f_ = T(0); }
   State state() const noexcept { return {e2_f_, xdd_f_, u_f_}; }
@@ -379,7 +405,8 @@ class Leso {
     z_[1] = z_[2] = T(0);
     started_ = true;
   }
-  void advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
+  /// false: z went non-finite, the observer restarts from the next sample's y (file comment).
+  bool advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     if (!started_) start(sig);
     if (p_.method == Discretization::kZeroOrderHold) {
       const T w = p_.omega0;
@@ -394,6 +421,9 @@ class Leso {
       const State d = rates(sig, u);
       for (int i = 0; i < 3; ++i) z_[i] += dt * d[i];
     }
+    if (detail::all_finite(state())) return true;
+    reset();
+    return false;
   }
   State state() const noexcept { return {z_[0], z_[1], z_[2]}; }
   void set_state(const State& x) noexcept {
@@ -450,7 +480,7 @@ concept Observer = std::floating_point<typename O::Scalar> &&
     requires(O& obs, const ObserverSignals<typename O::Scalar>& sig, typename O::Scalar v) {
   { std::as_const(obs).estimate(sig) } -> std::same_as<typename O::Scalar>;
   obs.start(sig);
-  obs.advance(sig, v, v);
+  { obs.advance(sig, v, v) } -> std::same_as<bool>;  // false: state non-finite, restarted
   obs.reset();
   { O::kName } -> std::convertible_to<const char*>;
   { O::kEstimatesRate } -> std::convertible_to<bool>;

@@ -19,6 +19,7 @@ std::string fault_text(unsigned f) {
   add(kFaultReference, "non-finite reference");
   add(kFaultSampleTime, "bad sample time");
   add(kFaultEstimate, "non-finite disturbance estimate or command");
+  add(kFaultObserverRestart, "observer state not finite, restarted");
   return out;
 }
 
