@@ -309,49 +309,20 @@ class Usde {
 // ---------------------------------------------------------------------------------------
 namespace detail {
 
-/// exp(A) of a small square matrix by scaling and squaring with a Taylor series.
-template <class T, int N>
-void expm(const T (&a)[N][N], T (&out)[N][N]) noexcept {
-  T norm = T(0);
-  for (int i = 0; i < N; ++i) {
-    T row = T(0);
-    for (int j = 0; j < N; ++j) row += std::abs(a[i][j]);
-    norm = row > norm ? row : norm;
+/// g2(h) = int_0^1 exp(-h s) s^2 / 2 ds = (1 - exp(-h) (1 + h + h^2 / 2)) / h^3, h >= 0,
+/// without the cancellation of that difference for small h (docs/maths.md, LESO).
+template <std::floating_point T>
+T leso_g2(T h) noexcept {
+  if (h >= T(1)) return (T(1) - std::exp(-h) * (T(1) + h + h * h / T(2))) / (h * h * h);
+  // sum_m (-h)^m / (2 m! (m + 3)): alternating, |terms| <= h^m / m!, h < 1.
+  T sum = T(0), power = T(1);
+  for (int m = 0; m < 40; ++m) {
+    const T term = power / (T(2) * T(m + 3));
+    sum += term;
+    if (std::abs(term) <= std::numeric_limits<T>::epsilon() * std::abs(sum) * T(0.01)) break;
+    power *= -h / T(m + 1);
   }
-  int squarings = 0;
-  T scale = T(1);
-  while (norm * scale > T(0.25) && squarings < 60) {
-    scale /= T(2);
-    ++squarings;
-  }
-  T term[N][N], sum[N][N], tmp[N][N];
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) term[i][j] = sum[i][j] = (i == j) ? T(1) : T(0);
-  for (int k = 1; k <= 18; ++k) {
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) {
-        T acc = T(0);
-        for (int m = 0; m < N; ++m) acc += term[i][m] * a[m][j] * scale;
-        tmp[i][j] = acc / T(k);
-      }
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) {
-        term[i][j] = tmp[i][j];
-        sum[i][j] += tmp[i][j];
-      }
-  }
-  for (int s = 0; s < squarings; ++s) {
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) {
-        T acc = T(0);
-        for (int m = 0; m < N; ++m) acc += sum[i][m] * sum[m][j];
-        tmp[i][j] = acc;
-      }
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) sum[i][j] = tmp[i][j];
-  }
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) out[i][j] = sum[i][j];
+  return sum;
 }
 
 }  // namespace detail
@@ -409,9 +380,7 @@ class Leso {
   bool advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     if (!started_) start(sig);
     if (p_.method == Discretization::kZeroOrderHold) {
-      const T w = p_.omega0;
-      if (dt != zoh_dt_ || sig.b0 != zoh_b0_)
-        build_zoh(dt, sig.b0, T(3) * w, T(3) * w * w, w * w * w);
+      if (dt != zoh_dt_ || sig.b0 != zoh_b0_) build_zoh(dt, sig.b0);
       T next[3];
       for (int i = 0; i < 3; ++i)
         next[i] = phi_[i][0] * z_[0] + phi_[i][1] * z_[1] + phi_[i][2] * z_[2] + gamma_[i][0] * u +
@@ -445,21 +414,32 @@ class Leso {
   T z3() const noexcept { return z_[2]; }
 
  private:
-  // exp([[M, N], [0, 0]] dt) = [[Phi, Gamma], [0, I]] with z' = M z + N (u, y).
-  void build_zoh(T dt, T b0, T l1, T l2, T l3) noexcept {
-    T aug[5][5] = {};
-    const T m[3][3] = {{-l1, T(1), T(0)}, {-l2, T(0), T(1)}, {-l3, T(0), T(0)}};
-    const T n[3][2] = {{T(0), l1}, {b0, l2}, {T(0), l3}};
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) aug[i][j] = m[i][j] * dt;
-      for (int j = 0; j < 2; ++j) aug[i][3 + j] = n[i][j] * dt;
-    }
-    T e[5][5];
-    detail::expm(aug, e);
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) phi_[i][j] = e[i][j];
-      for (int j = 0; j < 2; ++j) gamma_[i][j] = e[i][3 + j];
-    }
+  // exp([[M, N], [0, 0]] dt) = [[Phi, Gamma], [0, I]] with z' = M z + N (u, y), in closed
+  // form: M + w0 I is nilpotent (all poles at -w0), so exp(M dt) is exp(-h) times a
+  // polynomial of h = w0 dt, and Gamma is its integral (derived in docs/maths.md). A generic
+  // matrix exponential of this unbalanced matrix (entries from dt to w0^3 dt) was off by
+  // 7e-11 relative at w0 dt = 5 and had no correct digit in the exp(-50)-sized entries at
+  // w0 dt = 50.
+  void build_zoh(T dt, T b0) noexcept {
+    const T w = p_.omega0, h = w * dt, d = std::exp(-h);
+    phi_[0][0] = d * (T(1) - T(2) * h + h * h / T(2));
+    phi_[0][1] = d * dt * (T(1) - h / T(2));
+    phi_[0][2] = d * dt * dt / T(2);
+    phi_[1][0] = -d * w * h * (T(3) - h);
+    phi_[1][1] = d * (T(1) + h - h * h);
+    phi_[1][2] = d * dt * (T(1) + h);
+    phi_[2][0] = -d * w * w * h * (T(1) - h / T(2));
+    phi_[2][1] = -d * w * h * h / T(2);
+    phi_[2][2] = d * (T(1) + h + h * h / T(2));
+    // u enters z2 with b0: b0 int_0^dt exp(M t) dt e2.
+    gamma_[0][0] = b0 * phi_[0][2];
+    gamma_[1][0] = b0 * phi_[1][2];
+    gamma_[2][0] = -b0 * h * h * h * detail::leso_g2(h);
+    // y enters through L = -M e1: Gamma_y = (I - Phi) e1, 1 - Phi00 written as two terms
+    // of one sign for h < 4 (and a small second one beyond).
+    gamma_[0][1] = -std::expm1(-h) + d * h * (T(2) - h / T(2));
+    gamma_[1][1] = -phi_[1][0];
+    gamma_[2][1] = -phi_[2][0];
     zoh_dt_ = dt;
     zoh_b0_ = b0;
   }
