@@ -18,6 +18,7 @@
 #include "run/law_options.hpp"
 #include "run/run.hpp"
 #include "run/sweep_parallel.hpp"
+#include "scenario/reader.hpp"
 #include "scenario/schema_docs.hpp"
 
 #ifndef ADRCSM_SCENARIO_DIR
@@ -31,7 +32,7 @@ using namespace adrcsm;
 // --law KEY and one --NAME flag per field name of any law (run/law_options.hpp).
 struct LawFlags {
   std::string law = Describe<BrlParams<double>>::kKey;  ///< the default law
-  std::map<std::string, std::string> values;  ///< every flag, given or not
+  std::map<std::string, std::string> values;            ///< every flag, given or not
   CLI::App* command = nullptr;
 
   void add_to(CLI::App* cmd) {
@@ -57,6 +58,11 @@ int reaching_time_command(const LawFlags& flags, double s0, bool json) {
     return 2;
   }
   const auto& law = std::get<sim::LawConfig>(made);
+  if (!in_domain(s0, Domain::kZeroOrNormal)) {
+    std::fprintf(stderr, "reaching-time: --s0 = %s is outside the allowed range %s\n",
+                 scenario::number_text(s0).c_str(), domain_text(Domain::kZeroOrNormal));
+    return 2;
+  }
   const auto analytic = sim::reaching_time(law, s0);
   const double horizon =
       analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : 100.0;
@@ -140,7 +146,8 @@ int main(int argc, char** argv) {
   bool json = false;
   auto* rt = app.add_subcommand("reaching-time", "closed-form and numerical reaching time");
   lf.add_to(rt);
-  rt->add_option("--s0", s0, "initial sliding variable");
+  rt->add_option("--s0", s0,
+                 std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal));
   rt->add_flag("--json", json, "print one JSON object");
 
   std::string scenario_dir = ADRCSM_SCENARIO_DIR;

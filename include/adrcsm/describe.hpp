@@ -18,6 +18,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <limits>
 #include <string_view>
 #include <tuple>
 #include <type_traits>
@@ -35,7 +36,8 @@ enum class Domain {
   kNonNegative,
   kOpenUnit,
   kNonZero,
-  kWholeNumber,  ///< an integer in [0, 2^53], each of which a double holds exactly
+  kWholeNumber,   ///< an integer in [0, 2^53], each of which a double holds exactly
+  kZeroOrNormal,  ///< 0 or a finite normal number: no subnormal (|x| < the type's min())
 };
 
 /// The allowed range as errors and documentation write it.
@@ -57,6 +59,9 @@ constexpr const char* domain_text(Domain d) noexcept {
       return "finite and nonzero";
     case Domain::kWholeNumber:
       return "integer in [0, 9007199254740992]";
+    case Domain::kZeroOrNormal:  // the bound of double, which every reader uses
+      return "0 or a finite normal number, |x| >= 2.2250738585072014e-308 (subnormals are "
+             "rejected)";
   }
   return "";
 }
@@ -81,6 +86,8 @@ bool in_domain(T v, Domain d) noexcept {
       return std::isfinite(v) && v != T(0);
     case Domain::kWholeNumber:
       return std::isfinite(v) && v >= T(0) && v <= T(9007199254740992.0) && std::floor(v) == v;
+    case Domain::kZeroOrNormal:
+      return v == T(0) || (std::isfinite(v) && std::abs(v) >= std::numeric_limits<T>::min());
   }
   return false;
 }

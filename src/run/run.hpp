@@ -48,7 +48,8 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
 RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& options);
 
 /// First time s' = law(s) from s0 reaches 0, by Boost.Odeint's adaptive Dormand-Prince
-/// stepper with dense output and bisection on the crossing step; none before t_max.
+/// stepper with dense output and bisection on the crossing step; none before t_max, for a
+/// non-finite s0, or when it gives up after 1e6 steps (s running into the subnormals).
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max);
 
 struct SweepOptions {

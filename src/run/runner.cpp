@@ -1,11 +1,13 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "report/figures.hpp"
 #include "run.hpp"
@@ -144,33 +146,51 @@ std::string closed_form_text(const ReachingRow& row) {
   return "";
 }
 
+namespace {
+// Every loop of the reaching-time integrations ends. A finite-time law from s0 = 6 takes
+// about 2300 steps; the cap is reached only where s runs into the subnormals and no relative
+// accuracy is left. Bisecting a double interval down to adjacent doubles takes at most
+// log2(DBL_MAX / DBL_TRUE_MIN) < 2100 halvings.
+constexpr long kMaxReachingSteps = 1000000;
+constexpr int kMaxBisections = 2100;
+constexpr long kMaxTraceSteps = 10000000;
+}  // namespace
+
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
   // Dormand-Prince with relative error control only: near a finite-time law's zero the
   // steps shrink with the remaining time instead of stepping over it. s has reached 0 when
   // it changes sign (bisected on the dense output) or when the time left at the current
   // rate, |s| / |s'|, drops below 1e-13 s; an asymptotic law (|s'| / |s| bounded near 0)
-  // never meets that and runs to t_max.
+  // never meets that and runs to t_max. The absolute tolerance scales with |s0| below 1:
+  // a fixed 1e-300 was as large as s0 = 1e-299 and the steps stalled. None after
+  // kMaxReachingSteps steps (or for a non-finite s0).
   namespace odeint = boost::numeric::odeint;
   using State = std::array<double, 1>;
   if (s0 == 0.0) return 0.0;
+  if (!std::isfinite(s0)) return std::nullopt;
   const auto f = sim::law_function(law);
   auto system = [&](const State& x, State& dx, double) { dx[0] = f(x[0]); };
-  auto stepper = odeint::make_dense_output(1e-300, 1e-12, odeint::runge_kutta_dopri5<State>());
+  const double abs_tol =
+      std::max(1e-300 * std::min(1.0, std::abs(s0)), std::numeric_limits<double>::denorm_min());
+  auto stepper = odeint::make_dense_output(abs_tol, 1e-12, odeint::runge_kutta_dopri5<State>());
   State x{s0};
   stepper.initialize(x, 0.0, 1e-6);
   const bool positive = s0 > 0;
   auto crossed = [&](double v) { return v == 0.0 || (v > 0) != positive; };
   const double first_time_left = std::abs(s0) / std::abs(f(s0));
   if (!std::isfinite(first_time_left)) return std::nullopt;  // s' overflows at s0
-  while (stepper.current_time() < t_max) {
+  for (long step = 0; step < kMaxReachingSteps && stepper.current_time() < t_max; ++step) {
     const auto [t0, t1] = stepper.do_step(system);
     const double s = stepper.current_state()[0];
     if (!std::isfinite(s)) return std::nullopt;
     if (crossed(s)) {
+      // Down to 1e-15 relative, or to adjacent doubles where that is finer than their
+      // spacing (a subnormal crossing time).
       double lo = t0, hi = t1;
       State mid;
-      while (hi - lo > 1e-15 * hi) {
+      for (int i = 0; i < kMaxBisections && hi - lo > 1e-15 * hi; ++i) {
         const double tm = 0.5 * (lo + hi);
+        if (!(lo < tm && tm < hi)) break;
         stepper.calc_state(tm, mid);
         (crossed(mid[0]) ? hi : lo) = tm;
       }
@@ -207,6 +227,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     State x{spec.s0};
     stepper.initialize(x, 0.0, 1e-6);
     std::vector<double> col(n);
+    long steps = 0;
     for (long k = 0; k < n; ++k) {
       const double t = static_cast<double>(k) * spec.sample_time;
       if (k == 0) {
@@ -217,7 +238,13 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
         col[k] = 0.0;
         continue;
       }
-      while (stepper.current_time() < t) stepper.do_step(system);
+      while (stepper.current_time() < t) {
+        if (++steps > kMaxTraceSteps)
+          throw std::runtime_error(
+              "[reaching] law " + nl.name + ": s(t) from s0 = " + fmt::format("{}", spec.s0) +
+              " took more than " + std::to_string(kMaxTraceSteps) + " integration steps");
+        stepper.do_step(system);
+      }
       State v;
       stepper.calc_state(t, v);
       col[k] = v[0];

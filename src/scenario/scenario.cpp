@@ -172,7 +172,7 @@ ControllerSpec read_controller(Reader& r, int channels) {
 
 void read_reaching(Reader& r, Scenario& sc) {
   ReachingSpec spec;
-  spec.s0 = r.number("s0", std::nullopt, Domain::kFinite);
+  spec.s0 = r.number("s0", std::nullopt, Domain::kZeroOrNormal);
   spec.duration = r.number("duration", std::nullopt, Domain::kPositive);
   spec.sample_time = r.number("sample_time", 1e-3, Domain::kPositive);
   if (const double samples = spec.duration / spec.sample_time; samples > kMaxReachingSamples)

@@ -26,4 +26,5 @@ gtest_discover_tests(loop_alloc_test DISCOVERY_TIMEOUT 30)
 
 add_executable(edge_cases_test edge_cases_test.cpp)
 target_link_libraries(edge_cases_test PRIVATE adrcsm::adrcsm adrcsm_test_cli GTest::gtest_main)
-gtest_discover_tests(edge_cases_test DISCOVERY_TIMEOUT 30)
+# TIMEOUT: the reaching-time tests once hung (a loop that never ended near the subnormals).
+gtest_discover_tests(edge_cases_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "adrcsm/reaching_laws.hpp"
 #include "support/cli.hpp"
@@ -18,7 +19,26 @@ using adrcsm_test::CliResult;
 using adrcsm_test::kNominalBrl;
 using adrcsm_test::read_file;
 using adrcsm_test::run_cli;
+using adrcsm_test::run_command;
 using adrcsm_test::TempDir;
+
+// `adrcsm ARGS...` killed after 20 s (exit 124): a hang fails the test instead of stalling
+// it; ctest's TIMEOUT on this executable (tests/app/CMakeLists.txt) is the second guard.
+CliResult run_cli_bounded(const std::vector<std::string>& args) {
+  std::vector<std::string> words{"timeout", "20", ADRCSM_CLI};
+  words.insert(words.end(), args.begin(), args.end());
+  return run_command(words);
+}
+
+// The number after "KEY": in a one-line JSON object.
+double json_number(const std::string& out, const std::string& key) {
+  const auto pos = out.find("\"" + key + "\":");
+  EXPECT_NE(pos, std::string::npos) << out;
+  return pos == std::string::npos ? NAN : std::strtod(out.c_str() + pos + key.size() + 3, nullptr);
+}
+
+const std::string kS0Range =
+    "0 or a finite normal number, |x| >= 2.2250738585072014e-308 (subnormals are rejected)";
 
 class Edge : public ::testing::Test {
  protected:
@@ -74,6 +94,82 @@ TEST_F(Edge, NumericReachingTimeIsRelativeForTinyS0AndNullOnOverflow) {
   const CliResult big =
       run_cli({"reaching-time", "--law", "dhrl", "--k1", "1e15", "--s0", "6", "--json"});
   EXPECT_NE(big.out.find("\"numeric\":null"), std::string::npos) << big.out;
+}
+
+TEST_F(Edge, ReachingTimeNearTheSmallestNormalNumbersEnds) {
+  // These once never ended: CRL's crossing time 1e-309 is subnormal and the bisection's
+  // stop hi - lo <= 1e-15 hi was never met; PRL and BRL took steps that did not move s
+  // (the absolute tolerance 1e-300 was as large as s0).
+  struct Case {
+    std::vector<std::string> law;
+    double analytic;
+  };
+  const double s0 = 1e-299;
+  const std::vector<Case> cases{
+      {{"--law", "crl", "--epsilon", "1e10"},
+       adrcsm::Crl<double>({.epsilon = 1e10}).reaching_time(s0).seconds},
+      {{"--law", "prl", "--epsilon", "5", "--alpha", "0.5"},
+       adrcsm::Prl<double>({.epsilon = 5.0, .alpha = 0.5}).reaching_time(s0).seconds},
+      {{"--law", "brl", "--epsilon", "5", "--a", "0.5"},
+       adrcsm::Brl<double>({.epsilon = 5.0, .a = 0.5}).reaching_time(s0).seconds}};
+  for (const Case& c : cases) {
+    for (const char* s0_text : {"1e-299", "-1e-299"}) {
+      std::vector<std::string> args{"reaching-time", "--s0", s0_text, "--json"};
+      args.insert(args.end(), c.law.begin(), c.law.end());
+      const CliResult r = run_cli_bounded(args);
+      ASSERT_EQ(r.code, 0) << c.law[1] << " s0 = " << s0_text << ": " << r.err;
+      EXPECT_NEAR(json_number(r.out, "numeric"), c.analytic, 1e-9 * c.analytic)
+          << c.law[1] << " s0 = " << s0_text << ": " << r.out;
+    }
+    // The smallest s0 accepted: s passes through the subnormals on its way to 0, where no
+    // relative accuracy is left; the integration must end, reached or not.
+    std::vector<std::string> args{"reaching-time", "--s0", "2.2250738585072014e-308", "--json"};
+    args.insert(args.end(), c.law.begin(), c.law.end());
+    const CliResult r = run_cli_bounded(args);
+    EXPECT_EQ(r.code, 0) << c.law[1] << ": " << r.err;
+  }
+  // A [reaching] scenario integrates the same way, then samples s(t).
+  const std::string f = write("r.toml", R"(name = "r"
+[reaching]
+s0 = 1e-299
+duration = 0.5
+laws = [{ name = "PRL", type = "prl", epsilon = 5.0, alpha = 0.5 },
+        { name = "BRL", type = "brl", epsilon = 5.0, a = 0.5 }]
+)");
+  const CliResult run = run_cli_bounded({"run", f, "-q", "--no-figures", "-o", path("out")});
+  EXPECT_EQ(run.code, 0) << run.err;
+}
+
+TEST_F(Edge, ReachingTimeRejectsANonFiniteOrSubnormalS0) {
+  // nan and inf once printed "numeric": null and exited 0; 1e-320 never ended.
+  for (const char* s0 : {"nan", "inf", "-inf", "1e-320", "-5e-324"}) {
+    const CliResult r = run_cli_bounded({"reaching-time", "--law", "crl", "--s0", s0, "--json"});
+    EXPECT_EQ(r.code, 2) << s0;
+    EXPECT_EQ(r.out, "") << s0;
+    EXPECT_EQ(r.err, std::string("reaching-time: --s0 = ") + s0 + " is outside the allowed range " +
+                         kS0Range + "\n");
+  }
+  // 0 is allowed: reached at once.
+  const CliResult zero = run_cli_bounded({"reaching-time", "--law", "crl", "--s0", "0", "--json"});
+  EXPECT_EQ(zero.code, 0) << zero.err;
+  EXPECT_EQ(json_number(zero.out, "numeric"), 0.0) << zero.out;
+}
+
+TEST_F(Edge, ReachingScenarioRejectsANonFiniteOrSubnormalS0) {
+  for (const char* s0 : {"nan", "inf", "-inf", "1e-320"}) {
+    const std::string f = write("r.toml", std::string("name = \"r\"\n[reaching]\ns0 = ") + s0 +
+                                              "\nduration = 0.5\nlaws = [{ name = \"PRL\", "
+                                              "type = \"prl\", epsilon = 5.0, alpha = 0.5 }]\n");
+    const std::string expected =
+        f + ":3: reaching.s0: " + s0 + " is outside the allowed range " + kS0Range + "\n";
+    const CliResult check = run_cli_bounded({"check", f});
+    EXPECT_EQ(check.code, 2) << s0;
+    EXPECT_EQ(check.err, expected);
+    // run once never ended for 1e-320.
+    const CliResult run = run_cli_bounded({"run", f, "-q", "--no-figures", "-o", path("out")});
+    EXPECT_EQ(run.code, 2) << s0;
+    EXPECT_EQ(run.err, expected);
+  }
 }
 
 TEST_F(Edge, GridEndPointIsExactlyTheGivenStop) {
