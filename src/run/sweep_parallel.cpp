@@ -1,8 +1,11 @@
 #include "sweep_parallel.hpp"
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <mutex>
 #include <thread>
 
 #ifdef ADRCSM_WITH_MPI
@@ -12,18 +15,44 @@
 namespace adrcsm::run {
 namespace {
 
-// Calls fn(i) for the given indices on `jobs` threads; results by position.
+// What went wrong in a run, as one line.
+std::string failure_text(long index, const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return "run " + std::to_string(index) + " failed: " + x.what();
+  } catch (...) {
+    return "run " + std::to_string(index) + " failed: an exception of unknown type";
+  }
+}
+
+// Calls fn(i) for the given indices on `jobs` threads; results by position. The first run
+// that throws stops every thread from starting another, and its error is thrown as
+// RunFailure once the running ones are done.
 std::vector<RunResults> run_threads(const std::vector<long>& indices, int jobs,
                                     const std::function<RunResults(long)>& fn) {
   std::vector<RunResults> out(indices.size());
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex first_mutex;
+  std::string first;
   auto worker = [&] {
-    for (std::size_t k; (k = next++) < indices.size();) out[k] = fn(indices[k]);
+    for (std::size_t k; !failed && (k = next++) < indices.size();) {
+      try {
+        out[k] = fn(indices[k]);
+      } catch (...) {
+        const std::lock_guard lock(first_mutex);
+        if (!failed.exchange(true)) first = failure_text(indices[k], std::current_exception());
+      }
+    }
   };
   const int n = std::max(1, std::min<int>(jobs, static_cast<int>(indices.size())));
-  std::vector<std::jthread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+    worker();
+  }
+  if (failed) throw RunFailure(first);
   return out;
 }
 
@@ -144,8 +173,20 @@ std::vector<RunResults> run_all(long total, int jobs, const std::function<RunRes
 #endif
   std::vector<long> mine;
   for (long i = rank; i < total; i += size) mine.push_back(i);
-  std::vector<RunResults> local = run_threads(mine, jobs, fn);
-  if (size == 1) return local;
+  if (size == 1) return run_threads(mine, jobs, fn);
+  std::vector<RunResults> local;
+  try {
+    local = run_threads(mine, jobs, fn);
+  } catch (const std::exception& e) {
+    // The other ranks would wait in the gather for ever: end them all now. Nothing has
+    // been written (rank 0 writes after the gather).
+    std::fprintf(stderr, "adrcsm sweep: rank %d: %s; stopping every rank\n", rank, e.what());
+    std::fflush(stderr);
+#ifdef ADRCSM_WITH_MPI
+    MPI_Abort(MPI_COMM_WORLD, 1);
+#endif
+    throw;
+  }
 #ifdef ADRCSM_WITH_MPI
   std::string bytes;
   for (const auto& r : local) encode(bytes, r);

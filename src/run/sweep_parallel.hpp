@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "report/writers.hpp"
@@ -10,9 +11,17 @@ namespace adrcsm::run {
 
 using RunResults = std::vector<report::ControllerResult>;
 
+/// A run of run_all() threw: "run I failed: WHAT".
+struct RunFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Calls fn(i) for i in [0, total) on `jobs` threads (per MPI rank; rank r takes the runs
 /// with i % size == r) and returns every result in index order on rank 0. Other ranks
 /// return an empty vector. Results do not depend on jobs or on the number of ranks.
+/// When fn throws, no thread starts another run and RunFailure is thrown when the running
+/// ones end; across MPI ranks the failing rank prints the error and ends every rank with
+/// MPI_Abort (exit status 1), so no rank waits for a result that never comes.
 std::vector<RunResults> run_all(long total, int jobs, const std::function<RunResults(long)>& fn);
 
 /// This process's MPI rank (0 without MPI) and whether it should print.
