@@ -1,7 +1,7 @@
 // adrcsm: simulate ADRC-SM controllers on scenario files and reproduce the paper.
 //
-//   adrcsm run SCENARIO [-o DIR] [--set key=value ...] [--no-figures] [--decimate N]
-//   adrcsm check SCENARIO [--set key=value ...]
+//   adrcsm run SCENARIO [-o DIR] [--set key=value ...] [--no-figures] [--decimate N] [--strict]
+//   adrcsm check SCENARIO [--set key=value ...] [--strict]
 //   adrcsm reaching-time --law brl --epsilon 5 --a 0.5 --s0 6 [--json]
 //   adrcsm reproduce [-o DIR] [--scenarios DIR]
 //   adrcsm sweep SCENARIO --grid KEY=START:STOP:COUNT ... [--samples N --vary KEY=uniform(A,B)
@@ -19,6 +19,7 @@
 #include "run/run.hpp"
 #include "run/sweep_parallel.hpp"
 #include "scenario/reader.hpp"
+#include "scenario/sanity.hpp"
 #include "scenario/schema_docs.hpp"
 
 #ifndef ADRCSM_SCENARIO_DIR
@@ -116,6 +117,15 @@ int keys_command(const std::string* section) {
 
 }  // namespace
 
+// Prints the scenario's sampling warnings (errors under --strict); false when strict and any.
+bool sampling_ok(const std::string& file, const scenario::Scenario& sc, bool strict) {
+  const auto warnings = scenario::sampling_warnings(sc);
+  for (const auto& w : warnings)
+    std::fprintf(stderr, "%s: %s: %s: %s\n", file.c_str(), strict ? "error" : "warning",
+                 w.key.c_str(), w.text.c_str());
+  return !(strict && !warnings.empty());
+}
+
 int main(int argc, char** argv) {
   run::MpiSession mpi(&argc, &argv);
   CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
@@ -128,18 +138,22 @@ int main(int argc, char** argv) {
   std::string out_dir;
   std::vector<std::string> sets;
   bool no_figures = false;
+  bool strict = false;
+  const char* strict_help = "sampling warnings are errors (exit status 2)";
   long decimate = 1;
   auto* run = app.add_subcommand("run", "simulate a scenario and write its outputs");
   run->add_option("scenario", scenario_file, "scenario file (TOML)")->required();
   run->add_option("-o,--output", out_dir, "output directory (default out/<scenario name>)");
   run->add_option("--set", sets, "override a scenario key: key=value")->take_all();
   run->add_flag("--no-figures", no_figures, "skip the gnuplot figures");
+  run->add_flag("--strict", strict, strict_help);
   run->add_option("--decimate", decimate, "keep every N-th trace row")
       ->check(CLI::Range(1L, 1000000000L));
 
   auto* check = app.add_subcommand("check", "validate a scenario file");
   check->add_option("scenario", scenario_file, "scenario file (TOML)")->required();
   check->add_option("--set", sets, "override a scenario key: key=value")->take_all();
+  check->add_flag("--strict", strict, strict_help);
 
   LawFlags lf;
   double s0 = 6.0;
@@ -201,6 +215,7 @@ int main(int argc, char** argv) {
       return run::sweep(sw);
     }
     const scenario::Scenario sc = scenario::load(scenario_file, sets);
+    if (!sampling_ok(scenario_file, sc, strict)) return 2;
     if (*check) {
       const std::size_t n = sc.reaching ? sc.reaching->laws.size() : sc.controllers.size();
       std::printf("%s: ok (%zu %s%s)\n", scenario_file.c_str(), n,

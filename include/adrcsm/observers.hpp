@@ -19,6 +19,12 @@
 // (kStates entries, state() / set_state()) and its continuous dynamics rates(sig, u);
 // forward-Euler advance() is state += dt * rates.
 //
+// max_stable_step() is the largest sample period dt for which advance() is stable (its
+// error dynamics decay): +inf for the exact zero-order-hold steps and for the stateless
+// observers; for forward Euler, whose step multiplies the error by 1 - dt * pole,
+// 2 / omega0 for RESO and LESO (every pole at -omega0) and 2 k for USDE (pole -1/k).
+// The simulator warns when a scenario's sample time reaches it (docs/simulation.md).
+//
 // A state that stays sane: advance() returns false when the step left a non-finite state
 // (a finite but extreme sample, e.g. xd'' = 1.7e308 into RESO or y = DBL_MAX into LESO,
 // overflows). The observer has then reset itself to its unstarted state, as reset() does,
@@ -113,6 +119,7 @@ class NoObserver {
   T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
   void start(const ObserverSignals<T>&) noexcept {}
   bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
+  T max_stable_step() const noexcept { return std::numeric_limits<T>::infinity(); }
   void reset() noexcept {}
   State state() const noexcept { return {}; }
   void set_state(const State&) noexcept {}
@@ -134,6 +141,7 @@ class ModelObserver {
   T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
   void start(const ObserverSignals<T>&) noexcept {}
   bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
+  T max_stable_step() const noexcept { return std::numeric_limits<T>::infinity(); }
   void reset() noexcept {}
   State state() const noexcept { return {}; }
   void set_state(const State&) noexcept {}
@@ -203,6 +211,10 @@ class Reso {
     if (std::isfinite(z_)) return true;
     reset();
     return false;
+  }
+  T max_stable_step() const noexcept {
+    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity()
+                                                       : T(2) / p_.omega0;
   }
   void reset() noexcept {
     z_ = T(0);
@@ -285,6 +297,10 @@ class Usde {
     if (detail::all_finite(state())) return true;
     reset();
     return false;
+  }
+  T max_stable_step() const noexcept {
+    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity()
+                                                       : T(2) * p_.k;
   }
   void reset() noexcept { e2_f_ = xdd_f_ = u_f_ = T(0); }
   State state() const noexcept { return {e2_f_, xdd_f_, u_f_}; }
@@ -405,6 +421,10 @@ class Leso {
     return {z_[1] + T(3) * w * innovation, z_[2] + sig.b0 * u + T(3) * w * w * innovation,
             w * w * w * innovation};
   }
+  T max_stable_step() const noexcept {
+    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity()
+                                                       : T(2) / p_.omega0;
+  }
   void reset() noexcept {
     z_[0] = z_[1] = z_[2] = T(0);
     started_ = false;
@@ -461,6 +481,7 @@ concept Observer = std::floating_point<typename O::Scalar> &&
   { std::as_const(obs).estimate(sig) } -> std::same_as<typename O::Scalar>;
   obs.start(sig);
   { obs.advance(sig, v, v) } -> std::same_as<bool>;  // false: state non-finite, restarted
+  { std::as_const(obs).max_stable_step() } -> std::same_as<typename O::Scalar>;
   obs.reset();
   { O::kName } -> std::convertible_to<const char*>;
   { O::kEstimatesRate } -> std::convertible_to<bool>;
@@ -476,12 +497,18 @@ template <std::floating_point T>
 using AllObservers = TypeList<NoObserver<T>, ModelObserver<T>, Reso<T>, Usde<T>, Leso<T>>;
 
 namespace detail {
+// Constrained on the concept, so that a type that does not satisfy it is named in the
+// compiler's message with the requirement it misses.
+template <Observer O>
+constexpr bool valid_observer() noexcept {
+  return true;
+}
 template <class... O>
 constexpr bool valid_observers(TypeList<O...>) noexcept {
-  return (Observer<O> && ...) && keys_unique<typename O::Params...>();
+  return (valid_observer<O>() && ...) && keys_unique<typename O::Params...>();
 }
 static_assert(valid_observers(AllObservers<double>{}) && valid_observers(AllObservers<float>{}),
-              "every observer satisfies Observer, has a descriptor and a key of its own");
+              "two observers in AllObservers share a key (Describe<Params>::kKey)");
 }  // namespace detail
 
 }  // namespace adrcsm

@@ -90,6 +90,11 @@ std::function<double(double)> law_function(const LawConfig& law) {
       law);
 }
 
+double observer_max_stable_step(const ObserverConfig& observer) {
+  return std::visit([](const auto& p) { return ObserverFor<decltype(p)>(p).max_stable_step(); },
+                    observer);
+}
+
 ReachingTime<double> reaching_time(const LawConfig& law, double s0) {
   return std::visit([s0](const auto& p) { return LawFor<decltype(p)>(p).reaching_time(s0); }, law);
 }

@@ -36,6 +36,10 @@ const char* config_key(const std::variant<Ps...>& config) {
                     config);
 }
 
+/// The observer's max_stable_step(): the largest sample period its step is stable at
+/// (+inf for the exact ZOH steps and stateless observers).
+double observer_max_stable_step(const ObserverConfig& observer);
+
 /// s' = law(s) of a configured law.
 std::function<double(double)> law_function(const LawConfig& law);
 /// The law's closed-form reaching time from s0.

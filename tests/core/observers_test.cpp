@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
+
+#include "support/type_lists.hpp"
 
 namespace adrcsm {
 namespace {
@@ -450,6 +453,56 @@ TEST(Leso, ZeroOrderHoldMatricesAgreeWithAHighPrecisionReference) {
   }
   RecordProperty("worst_relative_error", std::to_string(worst));
   std::printf("worst relative error of Phi and Gamma: %.3g\n", worst);
+}
+
+// --- max_stable_step(): the bound the simulator warns with, against the observer itself ----
+
+// An observer of type O with forward Euler (Euler = true) or the exact ZOH step; every
+// observer of AllObservers needs an entry (std::get does not compile otherwise).
+template <class O>
+O stability_observer(bool euler) {
+  const auto m = euler ? Discretization::kForwardEuler : Discretization::kZeroOrderHold;
+  const std::tuple observers{
+      NoObserver<double>{}, ModelObserver<double>{}, Reso<double>({.omega0 = 50.0, .method = m}),
+      Usde<double>({.k = 0.02, .method = m}), Leso<double>({.omega0 = 50.0, .method = m})};
+  return std::get<O>(observers);
+}
+
+// The largest |state| after `steps` steps of dt from state (1, 1, ...) with every input 0,
+// relative to the start: the observer's error dynamics alone.
+template <class O>
+double growth(O obs, double dt, int steps) {
+  typename O::State x{};
+  for (auto& v : x) v = 1.0;
+  obs.set_state(x);
+  const ObserverSignals<double> zero{
+      .y = 0.0, .e2 = 0.0, .xd_ddot = 0.0, .b0 = 1.0, .e3_model = 0.0};
+  for (int k = 0; k < steps; ++k) obs.advance(zero, 0.0, dt);
+  double most = 0.0;
+  for (const double v : obs.state()) most = std::max(most, std::abs(v));
+  return most;
+}
+
+template <class O>
+class EveryObserverStability : public ::testing::Test {};
+TYPED_TEST_SUITE(EveryObserverStability, adrcsm_test::TypesOf<AllObservers<double>>);
+
+TYPED_TEST(EveryObserverStability, EulerDecaysBelowTheLimitAndGrowsAboveItZohNever) {
+  using O = TypeParam;
+  const O euler = stability_observer<O>(true);
+  const double limit = euler.max_stable_step();
+  if constexpr (O::kStates == 0) {
+    EXPECT_EQ(limit, std::numeric_limits<double>::infinity());
+  } else {
+    ASSERT_TRUE(std::isfinite(limit));
+    // 500 steps: (1 - 0.9 * 2)^500 decays past the k^2 growth of LESO's triple pole;
+    // (1 - 1.1 * 2)^500 = 1.2^500 grows without overflowing.
+    EXPECT_LT(growth(euler, 0.9 * limit, 500), 1e-6) << "below the limit";
+    EXPECT_GT(growth(euler, 1.1 * limit, 500), 1e6) << "above the limit";
+    const O zoh = stability_observer<O>(false);
+    EXPECT_EQ(zoh.max_stable_step(), std::numeric_limits<double>::infinity());
+    EXPECT_LT(growth(zoh, 100.0 * limit, 500), 1e-6) << "ZOH at 100 times Euler's limit";
+  }
 }
 
 }  // namespace

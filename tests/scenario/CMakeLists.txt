@@ -4,3 +4,6 @@ adrcsm_src_test(scenario_test adrcsm_scenario)
 # The key tables of docs/scenarios.md are the generated ones.
 adrcsm_src_test(schema_docs_test adrcsm_scenario)
 target_compile_definitions(schema_docs_test PRIVATE ADRCSM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+
+# Sampling sanity warnings.
+adrcsm_src_test(sanity_test adrcsm_scenario adrcsm_test_cli)

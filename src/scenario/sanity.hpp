@@ -1,0 +1,27 @@
+// adrcsm scenario files: sampling sanity. A scenario can be valid key by key and still be
+// sampled too coarsely for its own gains; these are the checks `check` and `run` print as
+// warnings (errors under --strict). docs/simulation.md states each criterion.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scenario.hpp"
+
+namespace adrcsm::scenario {
+
+/// One finding: the key it is about (as --set writes it) and what is wrong, with the numbers.
+struct SamplingWarning {
+  std::string key;
+  std::string text;
+};
+
+/// For mode = "sampled" (the criteria are about the discrete-time loop):
+/// - simulation.sample_time >= simulation.duration (the run is one sample or none);
+/// - each controller's observer at or past its max_stable_step() (forward Euler: RESO and
+///   LESO need omega0 T < 2, USDE T / k < 2);
+/// - c1 T >= 1 (the surface's time constant 1 / c1 no longer spans a sample).
+/// None for a [reaching] scenario.
+std::vector<SamplingWarning> sampling_warnings(const Scenario& sc);
+
+}  // namespace adrcsm::scenario
