@@ -105,18 +105,39 @@ struct Describe<ModelObserverParams> {
   static constexpr std::tuple<> kFields{};
 };
 
-/// No observer: e3_hat = 0 (the paper's plain "BRL" curves of Figs 7-10).
-template <std::floating_point T>
-class NoObserver {
+// ---------------------------------------------------------------------------------------
+namespace detail {
+
+/// What every observer declares: its scalar, its parameters (validated on construction),
+/// its key and its state vector of N entries. Observers derive from it and add estimate(),
+/// start(), advance(), max_stable_step(), reset(), state(), set_state() and rates().
+template <std::floating_point T, class P, int N, bool EstimatesRate = false>
+class ObserverBase {
  public:
   using Scalar = T;
-  using Params = NoObserverParams;
-  static constexpr const char* kName = Describe<Params>::kKey;
-  explicit NoObserver(const Params& = {}) noexcept {}
-  static constexpr bool kEstimatesRate = false;
-  static constexpr int kStates = 0;
-  using State = std::array<T, kStates>;
-  T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
+  using Params = P;
+  static constexpr const char* kName = Describe<P>::kKey;
+  static constexpr bool kEstimatesRate = EstimatesRate;
+  static constexpr int kStates = N;
+  using State = std::array<T, N>;
+
+  explicit ObserverBase(const P& p = {}) : p_(p) { enforce(p_.validate()); }
+  const P& params() const noexcept { return p_; }
+
+ protected:
+  /// The forward-Euler step's stability limit, or +inf for the exact zero-order hold.
+  T euler_limit(T limit) const noexcept {
+    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity() : limit;
+  }
+  P p_;
+};
+
+/// An observer without state: every step is trivially stable and changes nothing.
+template <std::floating_point T, class P>
+class StatelessObserver : public ObserverBase<T, P, 0> {
+ public:
+  using ObserverBase<T, P, 0>::ObserverBase;
+  using State = std::array<T, 0>;
   void start(const ObserverSignals<T>&) noexcept {}
   bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
   T max_stable_step() const noexcept { return std::numeric_limits<T>::infinity(); }
@@ -126,26 +147,23 @@ class NoObserver {
   State rates(const ObserverSignals<T>&, T) const noexcept { return {}; }
 };
 
+}  // namespace detail
+
+/// No observer: e3_hat = 0 (the paper's plain "BRL" curves of Figs 7-10).
+template <std::floating_point T>
+class NoObserver : public detail::StatelessObserver<T, NoObserverParams> {
+ public:
+  using detail::StatelessObserver<T, NoObserverParams>::StatelessObserver;
+  T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
+};
+
 /// Model-supplied disturbance: e3_hat = sig.e3_model, the -(g' + h) that the caller
 /// computes from a known plant. Used to compare reaching laws with the observer removed.
 template <std::floating_point T>
-class ModelObserver {
+class ModelObserver : public detail::StatelessObserver<T, ModelObserverParams> {
  public:
-  using Scalar = T;
-  using Params = ModelObserverParams;
-  static constexpr const char* kName = Describe<Params>::kKey;
-  explicit ModelObserver(const Params& = {}) noexcept {}
-  static constexpr bool kEstimatesRate = false;
-  static constexpr int kStates = 0;
-  using State = std::array<T, kStates>;
+  using detail::StatelessObserver<T, ModelObserverParams>::StatelessObserver;
   T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
-  void start(const ObserverSignals<T>&) noexcept {}
-  bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
-  T max_stable_step() const noexcept { return std::numeric_limits<T>::infinity(); }
-  void reset() noexcept {}
-  State state() const noexcept { return {}; }
-  void set_state(const State&) noexcept {}
-  State rates(const ObserverSignals<T>&, T) const noexcept { return {}; }
 };
 
 // ---------------------------------------------------------------------------------------
@@ -178,17 +196,13 @@ struct Describe<ResoParams<T>> {
 /// Ideal form e3_hat' = w0 (e3 - e3_hat): the error e_d = e3 - e3_hat obeys
 /// e_d' = e3' - w0 e_d, so |e_d(t)| <= |e_d(0)| exp(-w0 t) + sup|e3'| / w0.
 template <std::floating_point T>
-class Reso {
- public:
-  using Scalar = T;
-  using Params = ResoParams<T>;
-  static constexpr const char* kName = Describe<Params>::kKey;
-  static constexpr bool kEstimatesRate = false;
-  static constexpr int kStates = 1;
-  using State = std::array<T, kStates>;
+class Reso : public detail::ObserverBase<T, ResoParams<T>, 1> {
+  using Base = detail::ObserverBase<T, ResoParams<T>, 1>;
+  using Base::p_;
 
-  explicit Reso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
-  const Params& params() const noexcept { return p_; }
+ public:
+  using Base::Base;
+  using typename Base::State;
 
   T estimate(const ObserverSignals<T>& sig) const noexcept {
     return started_ ? z_ + p_.omega0 * sig.e2 : p_.e3_hat0;
@@ -212,10 +226,7 @@ class Reso {
     reset();
     return false;
   }
-  T max_stable_step() const noexcept {
-    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity()
-                                                       : T(2) / p_.omega0;
-  }
+  T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
   void reset() noexcept {
     z_ = T(0);
     started_ = false;
@@ -236,7 +247,6 @@ class Reso {
     return -w * w * sig.e2 + w * (sig.b0 * u - sig.xd_ddot);
   }
 
-  Params p_;
   T z_{};
   bool started_ = false;
 };
@@ -270,17 +280,13 @@ struct Describe<UsdeParams<T>> {
 /// the filtered e3 (e2' = xd'' + e3 - b0 u through 1/(k s + 1)); its error obeys
 /// k err' + err = k e3'.
 template <std::floating_point T>
-class Usde {
- public:
-  using Scalar = T;
-  using Params = UsdeParams<T>;
-  static constexpr const char* kName = Describe<Params>::kKey;
-  static constexpr bool kEstimatesRate = false;
-  static constexpr int kStates = 3;  // e2_f, xd''_f, u_f
-  using State = std::array<T, kStates>;
+class Usde : public detail::ObserverBase<T, UsdeParams<T>, 3> {
+  using Base = detail::ObserverBase<T, UsdeParams<T>, 3>;
+  using Base::p_;
 
-  explicit Usde(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
-  const Params& params() const noexcept { return p_; }
+ public:  // state: e2_f, xd''_f, u_f
+  using Base::Base;
+  using typename Base::State;
 
   T estimate(const ObserverSignals<T>& sig) const noexcept {
     return (sig.e2 - e2_f_) / p_.k - xdd_f_ + sig.b0 * u_f_;
@@ -298,10 +304,7 @@ class Usde {
     reset();
     return false;
   }
-  T max_stable_step() const noexcept {
-    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity()
-                                                       : T(2) * p_.k;
-  }
+  T max_stable_step() const noexcept { return this->euler_limit(T(2) * p_.k); }
   void reset() noexcept { e2_f_ = xdd_f_ = u_f_ = T(0); }
   State state() const noexcept { return {e2_f_, xdd_f_, u_f_}; }
   void set_state(const State& x) noexcept {
@@ -318,7 +321,6 @@ class Usde {
   T u_filtered() const noexcept { return u_f_; }
 
  private:
-  Params p_;
   T e2_f_{}, xdd_f_{}, u_f_{};
 };
 
@@ -371,17 +373,13 @@ struct Describe<LesoParams<T>> {
 /// and returns e3_hat = -z3 and rate_estimate() = z2. Starts at z = (y(0), 0, 0).
 /// For a slowly varying f the errors settle near x1' - z2 = 3 f'/w0^2, f - z3 = 3 f'/w0.
 template <std::floating_point T>
-class Leso {
- public:
-  using Scalar = T;
-  using Params = LesoParams<T>;
-  static constexpr const char* kName = Describe<Params>::kKey;
-  static constexpr bool kEstimatesRate = true;
-  static constexpr int kStates = 3;  // z1 ~ x1, z2 ~ x1', z3 ~ f
-  using State = std::array<T, kStates>;
+class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
+  using Base = detail::ObserverBase<T, LesoParams<T>, 3, true>;
+  using Base::p_;
 
-  explicit Leso(const Params& p = {}) : p_(p) { enforce(p_.validate()); }
-  const Params& params() const noexcept { return p_; }
+ public:  // state: z1 ~ x1, z2 ~ x1', z3 ~ f
+  using Base::Base;
+  using typename Base::State;
 
   /// x1' estimate at the current sample; the controller forms e2 from it.
   T rate_estimate() const noexcept { return z_[1]; }
@@ -421,10 +419,7 @@ class Leso {
     return {z_[1] + T(3) * w * innovation, z_[2] + sig.b0 * u + T(3) * w * w * innovation,
             w * w * w * innovation};
   }
-  T max_stable_step() const noexcept {
-    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity()
-                                                       : T(2) / p_.omega0;
-  }
+  T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
   void reset() noexcept {
     z_[0] = z_[1] = z_[2] = T(0);
     started_ = false;
@@ -464,7 +459,6 @@ class Leso {
     zoh_b0_ = b0;
   }
 
-  Params p_;
   T z_[3] = {};
   bool started_ = false;
   T phi_[3][3] = {};

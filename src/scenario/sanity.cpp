@@ -1,19 +1,8 @@
 #include "sanity.hpp"
 
-#include <cmath>
-#include <sstream>
+#include "../sim/text.hpp"
 
 namespace adrcsm::scenario {
-namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
   std::vector<SamplingWarning> out;
@@ -23,7 +12,8 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
   if (T >= duration) {
     const long n = sim::sample_count(sc.simulation);
     out.push_back({"simulation.sample_time",
-                   num(T) + " s is not below simulation.duration = " + num(duration) +
+                   sim::six_digits(T) +
+                       " s is not below simulation.duration = " + sim::six_digits(duration) +
                        " s: the run has " + std::to_string(n) + " sample" + (n == 1 ? "" : "s")});
   }
   for (const auto& c : sc.controllers) {
@@ -32,15 +22,17 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
     if (T >= limit) {
       const std::string type = sim::config_key(c.observer);
       out.push_back({key + ".observer",
-                     "forward Euler " + type + " is unstable at simulation.sample_time = " +
-                         num(T) + " s: its step is stable below " + num(limit) +
+                     "forward Euler " + type +
+                         " is unstable at simulation.sample_time = " + sim::six_digits(T) +
+                         " s: its step is stable below " + sim::six_digits(limit) +
                          " s (docs/simulation.md); use method = \"zoh\" or a shorter sample time"});
     }
     const double c1T = c.params.c1 * T;
     if (c1T >= 1.0)
-      out.push_back({key + ".c1", "c1 * sample_time = " + num(c1T) +
+      out.push_back({key + ".c1", "c1 * sample_time = " + sim::six_digits(c1T) +
                                       " is not below 1: the surface's time constant 1 / c1 = " +
-                                      num(1.0 / c.params.c1) + " s is shorter than a sample"});
+                                      sim::six_digits(1.0 / c.params.c1) +
+                                      " s is shorter than a sample"});
   }
   return out;
 }

@@ -6,6 +6,7 @@
 
 #include "loop.hpp"
 #include "rk4.hpp"
+#include "text.hpp"
 
 namespace adrcsm::sim {
 namespace detail {
@@ -23,19 +24,10 @@ std::string fault_text(unsigned f) {
   return out;
 }
 
-namespace {
-std::string time_text(double t) {
-  std::ostringstream os;
-  os.precision(6);
-  os << t;
-  return os.str();
-}
-}  // namespace
-
 SimStatus RunEnd::stop(double t, StopReason reason, const std::string& why) {
   status_.reason = reason;
   status_.fault_time = t;
-  status_.message = "stopped at t = " + time_text(t) + " s: " + why;
+  status_.message = "stopped at t = " + six_digits(t) + " s: " + why;
   return status_;
 }
 

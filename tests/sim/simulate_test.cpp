@@ -616,7 +616,7 @@ TEST(SimulateContinuous, AFaultAtAnRk4StageStopsTheRun) {
 // --- Several channels ----------------------------------------------------------------------
 
 // Two independent double integrators x1' = x2, x2' = u_c that record the u_prev every
-// sample receives.
+// sample receives; channel b's measured y is NaN from t = nan_b_from on.
 class TwoIntegrators final : public Plant {
  public:
   int channels() const override { return 2; }
@@ -639,8 +639,10 @@ class TwoIntegrators final : public Plant {
     s.y = s.x1 = x[i];
     s.y_dot = s.x1_dot = s.x2 = x[i + 1];
     s.e3 = 0.0;
+    if (c == 1 && t >= nan_b_from) s.y = NAN;
     return s;
   }
+  double nan_b_from = INFINITY;
   struct Seen {
     int channel;
     double t, u0, u1;
@@ -675,30 +677,8 @@ TEST(SimulateChannels, EveryChannelIsSampledWithTheCommandsOfThePreviousPeriod) 
 
 TEST(SimulateChannels, AFaultNamesTheChannelWhoseControllerFaulted) {
   // Channel b's measurement turns NaN at t = 0.05 s: its controller holds and faults.
-  class NanOnB final : public Plant {
-   public:
-    int channels() const override { return 2; }
-    std::string channel_name(int c) const override { return c == 0 ? "a" : "b"; }
-    std::size_t state_size() const override { return 4; }
-    std::vector<double> initial_state() const override { return {0.0, 0.0, 0.0, 0.0}; }
-    double nominal_b(int) const override { return 1.0; }
-    void derivative(double, std::span<const double> x, std::span<const double> u,
-                    std::span<double> dx) const override {
-      dx[0] = x[1];
-      dx[1] = u[0];
-      dx[2] = x[3];
-      dx[3] = u[1];
-    }
-    ChannelSample sample(int c, double t, std::span<const double> x,
-                         std::span<const double>) override {
-      ChannelSample s;
-      const auto i = static_cast<std::size_t>(2 * c);
-      s.y = s.x1 = x[i];
-      s.y_dot = s.x1_dot = s.x2 = x[i + 1];
-      if (c == 1 && t >= 0.05) s.y = NAN;
-      return s;
-    }
-  } plant;
+  TwoIntegrators plant;
+  plant.nan_b_from = 0.05;
   StepReference ref(1.0, 0.0);
   auto c0 = make_controller({.c1 = 5}, BrlParams<double>{.epsilon = 5}, NoObserverParams{});
   auto c1 = make_controller({.c1 = 5}, BrlParams<double>{.epsilon = 5}, NoObserverParams{});
