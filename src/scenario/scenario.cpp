@@ -58,11 +58,10 @@ void read_expression_plant(Reader& r, sim::ExpressionPlantParams& p) {
     Reader pr(*params, r.full("parameters"), r.file());
     for (auto&& [k, v] : *params) {
       const std::string name(k.str());
-      static const std::set<std::string> reserved{"x1", "x2", "u", "t", "_pi", "_e"};
-      if (reserved.count(name) || !std::isalpha(static_cast<unsigned char>(name[0])))
+      if (const std::string problem = sim::parameter_name_problem(name); !problem.empty())
         pr.fail(&v, name,
-                "not a usable parameter name (x1, x2, u and t are taken; names start with a "
-                "letter)");
+                "not a usable parameter name (" + problem +
+                    "); allowed: " + sim::parameter_name_form());
       e.parameters[name] = pr.number(name, std::nullopt, Domain::kFinite);
     }
   }

@@ -160,6 +160,17 @@ struct ExpressionPlantParams {
   std::array<double, 2> x0{0.0, 0.0};
 };
 
+/// The longest [plant.parameters] name muParser takes (its MaxLenIdentifier).
+inline constexpr std::size_t kMaxParameterName = 100;
+
+/// What is wrong with `name` as a [plant.parameters] name, or "" when it is usable: muParser
+/// takes a letter or '_', then letters, digits or '_', at most kMaxParameterName characters,
+/// and the name must not be x1, x2, u, t or one of muParser's functions or constants.
+std::string parameter_name_problem(const std::string& name);
+
+/// The allowed form of a [plant.parameters] name, as error messages state it.
+std::string parameter_name_form();
+
 /// A user expression that did not parse: which one, where, and why.
 struct ExpressionError : std::runtime_error {
   ExpressionError(std::string which_, std::string message)

@@ -376,6 +376,81 @@ TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
   EXPECT_DOUBLE_EQ(two.h(0.3, 0.0, 0.0), 2.0 * std::sin(0.3));
 }
 
+// The allowed form of a parameter name, as every rejection states it: muParser 2.3's
+// identifiers ([A-Za-z_][A-Za-z0-9_]*, at most MaxLenIdentifier = 100 characters) minus the
+// names the expressions already use.
+const std::string kParameterForm =
+    "allowed: a letter or '_', then letters, digits or '_', at most 100 characters; not x1, x2, "
+    "u, t or a muParser function or constant (";
+
+struct BadParameterName {
+  std::string test, name, problem;
+};
+
+TEST(ScenarioExpressionPlant, ParameterNamesMuParserRejectsAreErrorsAtTheirLine) {
+  const std::vector<BadParameterName> cases{
+      {"space", "a b", "a name with a character other than letters, digits, '_'"},
+      {"dot", "a.b", "a name with a character other than letters, digits, '_'"},
+      {"dash", "a-b", "a name with a character other than letters, digits, '_'"},
+      {"non-ascii", "a\xc3\xa9", "a name with a character other than letters, digits, '_'"},
+      {"dollar", "a$", "a name with a character other than letters, digits, '_'"},
+      {"digit first", "1a", "a name that does not start with a letter or '_'"},
+      {"too long", std::string(5000, 'a'), "a name of 5000 characters, longer than 100"},
+      {"state", "x1", "a variable of the expressions"},
+      {"time", "t", "a variable of the expressions"},
+      {"function", "sin", "a muParser function or constant"},
+      {"constant", "_pi", "a muParser function or constant"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.test);
+    const std::string text =
+        expression_plant("h = \"sin(x1)\"\n[plant.parameters]\n\"" + c.name + "\" = 1.0");
+    const std::string msg = message_at(text, "\" = 1.0", "plant.parameters." + c.name);
+    EXPECT_EQ(msg.rfind("not a usable parameter name (" + c.problem + "); " + kParameterForm, 0),
+              0u)
+        << msg;
+    EXPECT_NE(msg.find(", sin, "), std::string::npos) << msg;
+  }
+  // 100 characters is the longest muParser takes, and a leading '_' is allowed.
+  TempDir dir;
+  const std::string longest(100, 'k');
+  const Outcome ok = load_error(
+      dir, expression_plant("h = \"" + longest + " * _k * sin(x1)\"\n[plant.parameters]\n" +
+                            longest + " = 2.0\n_k = 0.5"));
+  EXPECT_FALSE(ok.error) << *ok.error;
+}
+
+TEST(ScenarioExpressionPlant, BadParameterNameThroughSetIsReportedAtTheArgument) {
+  TempDir dir;
+  const std::string text = expression_plant("h = \"k*sin(x1)\"\nparameters = { k = 2.0 }");
+  for (const std::string name : {"a b", "a-b", "a$"}) {
+    const Outcome o = load_error(dir, text, {"plant.parameters." + name + "=1"});
+    ASSERT_TRUE(o.error) << name;
+    const std::string prefix = "--set plant.parameters." + name + "=1: plant.parameters." + name +
+                               ": not a usable parameter name (a name with a character other "
+                               "than letters, digits, '_'); " +
+                               kParameterForm;
+    EXPECT_EQ(o.error->rfind(prefix, 0), 0u) << *o.error;
+  }
+}
+
+TEST(ScenarioExpressionPlant, PlantConstructorReportsABadParameterNameAsAnExpressionError) {
+  // Past the reader (a program building the plant itself), muParser's own error must not
+  // escape as mu::ParserError, which is no std::exception and would end the program.
+  sim::ExpressionPlantConfig config;
+  config.h = "sin(x1)";
+  config.parameters["a b"] = 1.0;
+  try {
+    sim::ExpressionPlant plant(config, 1.0, {0.0, 0.0});
+    FAIL() << "constructed a plant with the parameter \"a b\"";
+  } catch (const sim::ExpressionError& e) {
+    EXPECT_EQ(e.which, "parameters");
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("parameter name \"a b\": ", 0), 0u) << msg;
+    EXPECT_NE(msg.find(kParameterForm), std::string::npos) << msg;
+  }
+}
+
 TEST(ScenarioExpressionPlant, ModelObserverNeedsGDotWhenGIsNotZero) {
   TempDir dir;
   const std::string plant = "g = \"0.1*sin(x1)\"\nh = \"x1\"";
