@@ -31,7 +31,7 @@ using namespace adrcsm;
 // --law KEY and one --NAME flag per field name of any law (run/law_options.hpp).
 struct LawFlags {
   std::string law = Describe<BrlParams<double>>::kKey;  ///< the default law
-  std::map<std::string, std::string> values;  ///< every flag, given or not
+  std::map<std::string, std::string> values;            ///< every flag, given or not
   CLI::App* command = nullptr;
 
   void add_to(CLI::App* cmd) {
@@ -150,13 +150,20 @@ int main(int argc, char** argv) {
   rep->add_option("--scenarios", scenario_dir, "directory of scenario files");
 
   run::SweepOptions sw;
-  auto* swp = app.add_subcommand("sweep", "run a scenario over a grid and/or Monte Carlo draws");
+  auto* swp = app.add_subcommand(
+      "sweep", "run a scenario over a grid and/or Monte Carlo draws, at most " +
+                   std::to_string(run::kMaxSweepRuns) +
+                   " runs in all (the product of the --grid COUNTs and --samples)");
   swp->add_option("scenario", sw.scenario, "scenario file (TOML)")->required();
-  swp->add_option("--grid", sw.grids, "KEY=START:STOP:COUNT (inclusive); several make the product")
+  swp->add_option(
+         "--grid", sw.grids,
+         "KEY=START:STOP:COUNT (inclusive, COUNT in [1, 1000000]); several make the product")
       ->take_all();
   swp->add_option("--vary", sw.varies, "KEY=uniform(A,B) or KEY=normal(MEAN,SD)")->take_all();
-  swp->add_option("--samples", sw.samples, "Monte Carlo draws per grid point")
-      ->check(CLI::Range(1L, 10000000L));
+  swp->add_option("--samples", sw.samples,
+                  "Monte Carlo draws per grid point; grid points x samples at most " +
+                      std::to_string(run::kMaxSweepRuns))
+      ->check(CLI::Range(1L, run::kMaxSweepRuns));
   swp->add_option("--seed", sw.seed, "seed of the Monte Carlo streams");
   swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, 1024));
   swp->add_option("--set", sw.sets, "override a scenario key in every run")->take_all();

@@ -51,6 +51,9 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& options)
 /// stepper with dense output and bisection on the crossing step; none before t_max.
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max);
 
+/// The most runs one sweep may have: the product of the --grid COUNTs and --samples.
+inline constexpr long kMaxSweepRuns = 10000000;
+
 struct SweepOptions {
   std::filesystem::path scenario;
   std::vector<std::string> sets;    ///< --set, applied to every run

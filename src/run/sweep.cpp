@@ -144,14 +144,30 @@ int sweep(const SweepOptions& opt) {
     return 2;
   }
 
-  // The runs: every grid point (first axis slowest) times the Monte Carlo draws.
-  long grid_points = 1;
-  for (const auto& a : axes) grid_points *= static_cast<long>(a.values.size());
+  // The runs: every grid point (first axis slowest) times the Monte Carlo draws, counted
+  // so that no product can overflow: each factor is at most kMaxSweepRuns and the running
+  // total stays at most kMaxSweepRuns.
   const long draws = std::max(1L, opt.samples);
-  const long total = grid_points * draws;
-  if (total > 10000000) {
-    std::fprintf(stderr, "sweep: %ld runs exceed the limit of 10000000\n", total);
-    return 2;
+  std::vector<long> factors;
+  for (const auto& a : axes) factors.push_back(static_cast<long>(a.values.size()));
+  if (opt.samples > 0) factors.push_back(draws);
+  long total = 1;
+  for (const long n : factors) {
+    if (n > kMaxSweepRuns / total) {
+      std::string product;
+      for (std::size_t f = 0; f < factors.size(); ++f) {
+        if (f == 8 && factors.size() > 9) {
+          product += " x ... (" + std::to_string(factors.size()) + " factors)";
+          break;
+        }
+        product += (f ? " x " : "") + std::to_string(factors[f]);
+      }
+      std::fprintf(stderr,
+                   "sweep: more than %ld runs (%s: the --grid COUNTs%s), the limit of one sweep\n",
+                   kMaxSweepRuns, product.c_str(), opt.samples > 0 ? " and --samples" : "");
+      return 2;
+    }
+    total *= n;
   }
   if (opt.trace_run >= total) {
     std::fprintf(stderr, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt.trace_run,

@@ -138,6 +138,51 @@ TEST_F(Sweep, BadSpecsGetOneClearErrorLine) {
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "sweep.csv"));
 }
 
+// The run count is the product of the --grid COUNTs and --samples, and one sweep may have at
+// most 10^7 runs: a product past that (also one past 2^63, which wrapped to 0 runs and a crash,
+// or to a negative count) is one error line before anything runs.
+TEST_F(Sweep, RunCountsAboveTheLimitAreRejectedWithoutOverflow) {
+  struct Case {
+    std::string name;
+    Args args;
+    std::string expected;
+  };
+  Args many_axes;  // 64 axes of 2 points: 2^64 runs, 0 in a 64-bit product
+  for (int i = 0; i < 64; ++i)
+    many_axes.insert(many_axes.end(), {"--grid", "controller.BRL.c1=1:2:2"});
+  const std::string million = "controller.BRL.c1=1:2:1000000";
+  const std::vector<Case> cases = {
+      {"64 axes of 2", many_axes,
+       "sweep: more than 10000000 runs (2 x 2 x 2 x 2 x 2 x 2 x 2 x 2 x ... (64 factors): the "
+       "--grid COUNTs), the limit of one sweep\n"},
+      {"10^19 runs",
+       {"--grid", million, "--grid", million, "--grid", million, "--grid",
+        "controller.BRL.c1=1:2:10"},
+       "sweep: more than 10000000 runs (1000000 x 1000000 x 1000000 x 10: the --grid COUNTs), the "
+       "limit of one sweep\n"},
+      {"just over the limit",
+       {"--grid", "controller.BRL.c1=1:2:1000001"},
+       "sweep: --grid controller.BRL.c1=1:2:1000001: COUNT = 1000001 must be an integer in [1, "
+       "1000000]\n"},
+      {"grid times samples",
+       {"--grid", "controller.BRL.c1=1:2:1000", "--samples", "10001", "--vary",
+        "plant.b=uniform(0.8,1.2)"},
+       "sweep: more than 10000000 runs (1000 x 10001: the --grid COUNTs and --samples), the limit "
+       "of one sweep\n"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = sweep(c.args, {"-q", "-o", path("big")});
+    EXPECT_EQ(r.code, 2) << c.name;
+    EXPECT_EQ(r.err, c.expected) << c.name;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "big"));
+  // --samples alone is bounded by the same limit.
+  const CliResult r = sweep({"--samples", "10000001", "--vary", "plant.b=uniform(0.8,1.2)", "-q"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--samples: Value 10000001 not in range 1 to 10000000"), std::string::npos)
+      << r.err;
+}
+
 TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
 #ifndef ADRCSM_MPIRUN
   GTEST_SKIP() << "adrcsm was built without MPI (configure with -DADRCSM_WITH_MPI=ON and "
