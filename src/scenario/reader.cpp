@@ -32,6 +32,16 @@ std::string join(const std::vector<std::string>& items, const char* sep) {
   return out;
 }
 
+void Diagnostics::raise(const std::string& file) const {
+  if (lines_.empty()) return;
+  std::string text;
+  const std::size_t shown = std::min(lines_.size(), kMaxShown);
+  for (std::size_t i = 0; i < shown; ++i) text += (i ? "\n" : "") + lines_[i];
+  if (lines_.size() > shown)
+    text += "\n" + file + ": " + std::to_string(lines_.size() - shown) + " more errors not shown";
+  throw ScenarioError(text);
+}
+
 std::string where(const toml::source_region& src, const std::string& file) {
   const std::string path = src.path ? *src.path : file;
   if (path.rfind("--set", 0) == 0) return path;

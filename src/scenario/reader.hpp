@@ -1,15 +1,18 @@
 // adrcsm scenario files: a reader of one TOML table that knows where each value came from.
 //
 // Every error it raises is one line, FILE:LINE: KEY: what is wrong; allowed: ..., and a
-// key nobody read is rejected with the nearest valid name suggested. read_fields() reads
-// a parameter struct through its descriptor (adrcsm/describe.hpp), read_one_of() a
-// { type = KEY, ... } table of any type of a TypeList.
+// key nobody read is rejected with the nearest valid name suggested. With a Diagnostics, a
+// reader records its errors there and reading goes on (Reader::attempt), so that one
+// ScenarioError lists every error of a file, one a line. read_fields() reads a parameter
+// struct through its descriptor (adrcsm/describe.hpp), read_one_of() a { type = KEY, ... }
+// table of any type of a TypeList.
 #pragma once
 
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -28,11 +31,66 @@ std::string join(const std::vector<std::string>& items, const char* sep = ", ");
 /// Where a node came from: "FILE:LINE", or the --set argument that made it.
 std::string where(const toml::source_region& src, const std::string& file);
 
+/// The errors of one file, one line each, in the order they were found (but see
+/// Reader::done()). raise() throws them as one ScenarioError, the first kMaxShown of them.
+class Diagnostics {
+ public:
+  static constexpr std::size_t kMaxShown = 20;
+  std::size_t size() const { return lines_.size(); }
+  void add(std::string line) { lines_.push_back(std::move(line)); }
+  void insert(std::size_t at, std::string line) {
+    lines_.insert(lines_.begin() + static_cast<std::ptrdiff_t>(std::min(at, lines_.size())),
+                  std::move(line));
+  }
+  /// Throws a ScenarioError of every error, one a line, if there is any; past kMaxShown, a
+  /// last line "FILE: N more errors not shown".
+  void raise(const std::string& file) const;
+
+ private:
+  std::vector<std::string> lines_;
+};
+
+/// Thrown by a Reader that has recorded an error in its Diagnostics, so that the caller gives
+/// up on the value being read; Reader::attempt() catches it.
+struct Recorded {};
+
 // Reads one table, remembering which keys were used, so that done() can reject the rest.
 class Reader {
  public:
-  Reader(const toml::table& table, std::string prefix, const std::string& file)
-      : t_(table), prefix_(std::move(prefix)), file_(file) {}
+  /// Without `diag`, the first error throws a ScenarioError; with it, errors are recorded
+  /// there by attempt() and done().
+  Reader(const toml::table& table, std::string prefix, const std::string& file,
+         Diagnostics* diag = nullptr)
+      : t_(table), prefix_(std::move(prefix)), file_(file), diag_(diag) {}
+
+  /// A reader of the table `table` at `key` of this one, recording into the same place.
+  Reader sub(const toml::table& table, const std::string& key) const {
+    return Reader(table, full(key), file_, diag_);
+  }
+
+  /// Calls fn(); a ScenarioError it throws is recorded and reading goes on (when there is no
+  /// Diagnostics, it propagates). Returns whether fn() finished without an error.
+  template <class F>
+  bool attempt(F&& fn) {
+    if (!diag_) {
+      fn();
+      return true;
+    }
+    try {
+      fn();
+      return true;
+    } catch (const ScenarioError& e) {
+      diag_->add(e.what());
+    } catch (const Recorded&) {
+    }
+    return false;
+  }
+  /// How many errors have been recorded so far (0 without a Diagnostics).
+  std::size_t errors() const { return diag_ ? diag_->size() : 0; }
+  /// Throws Recorded if errors were recorded since errors() was `before`.
+  void give_up_if_failed(std::size_t before) const {
+    if (errors() != before) throw Recorded{};
+  }
 
   [[noreturn]] void fail(const toml::node* node, const std::string& key,
                          const std::string& message) const {
@@ -41,6 +99,13 @@ class Reader {
   }
   std::string full(const std::string& key) const {
     return prefix_.empty() ? key : prefix_ + "." + key;
+  }
+  /// The required `key` is absent: an error at the table's line.
+  [[noreturn]] void missing(const std::string& key, const std::string& allowed) {
+    if (!diag_) fail(nullptr, key, "missing; required, " + allowed);
+    missing_at_[key] = diag_->size();
+    diag_->add(where(t_.source(), file_) + ": " + full(key) + ": missing; required, " + allowed);
+    throw Recorded{};
   }
   const toml::node* find(const std::string& key) {
     used_.insert(key);
@@ -53,7 +118,7 @@ class Reader {
     const toml::node* n = find(key);
     if (!n) {
       if (def) return *def;
-      fail(nullptr, key, "missing; required, a number in " + std::string(domain_text(d)));
+      missing(key, "a number in " + std::string(domain_text(d)));
     }
     const auto v = n->value<double>();
     if (!n->is_number() || !v)
@@ -81,7 +146,7 @@ class Reader {
         allowed.empty() ? "a string" : "one of \"" + join(allowed, "\", \"") + "\"";
     if (!n) {
       if (def) return *def;
-      fail(nullptr, key, "missing; required, " + allowed_text);
+      missing(key, allowed_text);
     }
     const auto v = n->value_exact<std::string>();
     if (!v) fail(n, key, "expected " + allowed_text + ", got " + type_name(*n));
@@ -111,26 +176,39 @@ class Reader {
   const toml::table* table(const std::string& key, bool required) {
     const toml::node* n = find(key);
     if (!n) {
-      if (required) fail(nullptr, key, "missing; required, a table");
+      if (required) missing(key, "a table");
       return nullptr;
     }
     if (!n->is_table()) fail(n, key, "expected a table, got " + type_name(*n));
     return n->as_table();
   }
 
-  /// Rejects every key that was not read, suggesting the nearest allowed one.
-  void done(const std::vector<std::string>& also_allowed = {}) const {
+  /// Rejects every key that was not read, suggesting the nearest allowed one. With a
+  /// Diagnostics every such key is recorded, and one whose suggestion is a required key
+  /// reported missing (a typo of it: sampel_time) goes just before that missing error.
+  void done(const std::vector<std::string>& also_allowed = {}) {
     std::vector<std::string> allowed(used_.begin(), used_.end());
     allowed.insert(allowed.end(), also_allowed.begin(), also_allowed.end());
+    std::vector<std::string> sorted = allowed;
+    std::sort(sorted.begin(), sorted.end());
     for (auto&& [k, v] : t_) {
       const std::string key(k.str());
       if (used_.count(key) || std::count(also_allowed.begin(), also_allowed.end(), key)) continue;
       std::string msg = "unknown key";
-      if (const auto s = suggest(key, allowed); !s.empty()) msg += " (did you mean \"" + s + "\"?)";
-      std::vector<std::string> sorted = allowed;
-      std::sort(sorted.begin(), sorted.end());
+      const auto s = suggest(key, allowed);
+      if (!s.empty()) msg += " (did you mean \"" + s + "\"?)";
       msg += "; allowed here: " + join(sorted);
-      throw ScenarioError(where(k.source(), file_) + ": " + full(key) + ": " + msg);
+      const std::string line = where(k.source(), file_) + ": " + full(key) + ": " + msg;
+      if (!diag_) throw ScenarioError(line);
+      const auto m = missing_at_.find(s);
+      if (s.empty() || m == missing_at_.end()) {
+        diag_->add(line);
+        continue;
+      }
+      const std::size_t at = m->second;
+      diag_->insert(at, line);
+      for (auto& [name, index] : missing_at_)
+        if (index >= at) ++index;
     }
   }
 
@@ -169,24 +247,31 @@ class Reader {
   const toml::table& t_;
   std::string prefix_;
   const std::string& file_;
+  Diagnostics* diag_;
   std::set<std::string> used_;
+  std::map<std::string, std::size_t> missing_at_;  ///< missing key -> index of its error
 };
 
+/// Reads one field f of P's descriptor from r into p.
+template <class P, class F>
+void read_field(Reader& r, P& p, const F& f) {
+  if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {
+    const auto def = f.required ? std::nullopt : std::optional<double>(p.*(f.member));
+    p.*(f.member) = static_cast<typename std::decay_t<decltype(f)>::Value>(
+        r.number(f.name, def, f.domain, f.unit));
+  } else {
+    std::vector<std::string> texts;
+    for (const auto& c : f.choices) texts.emplace_back(c.text);
+    p.*(f.member) = f.find(r.string(f.name, std::string(f.text_of(p.*(f.member))), texts))->value;
+  }
+}
+
 /// Reads every field of P's descriptor from r into p; a field that is absent keeps p's
-/// value (its default) unless the descriptor marks it required.
+/// value (its default) unless the descriptor marks it required. Each bad field is an error
+/// of its own (Reader::attempt).
 template <Described P>
 void read_fields(Reader& r, P& p) {
-  for_each_field<P>([&](const auto& f) {
-    if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {
-      const auto def = f.required ? std::nullopt : std::optional<double>(p.*(f.member));
-      p.*(f.member) = static_cast<typename std::decay_t<decltype(f)>::Value>(
-          r.number(f.name, def, f.domain, f.unit));
-    } else {
-      std::vector<std::string> texts;
-      for (const auto& c : f.choices) texts.emplace_back(c.text);
-      p.*(f.member) = f.find(r.string(f.name, std::string(f.text_of(p.*(f.member))), texts))->value;
-    }
-  });
+  for_each_field<P>([&](const auto& f) { r.attempt([&] { read_field(r, p, f); }); });
 }
 
 /// The keys of the Params of every type of a TypeList, in order.
@@ -201,16 +286,18 @@ std::vector<std::string> keys_of(TypeList<Ts...>) {
 template <class Variant, class... Ts, class Extra>
 Variant read_one_of(Reader& r, TypeList<Ts...> list, const char* type_key, Extra&& extra) {
   const std::string type = r.string(type_key, std::nullopt, keys_of(list));
+  const std::size_t before = r.errors();
   std::optional<Variant> out;
   auto try_one = [&]<class P>(std::type_identity<P>) {
     if (out || type != Describe<P>::kKey) return;
     P p{};
     read_fields(r, p);
-    extra(r, p);
+    if (r.errors() == before) r.attempt([&] { extra(r, p); });
     out = std::move(p);
   };
   (try_one(std::type_identity<typename Ts::Params>{}), ...);
   r.done();
+  r.give_up_if_failed(before);
   return std::move(*out);  // r.string() admitted only the keys of the list
 }
 

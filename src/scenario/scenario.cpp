@@ -41,30 +41,40 @@ bool valid_name(const std::string& s, bool allow_dot = true) {
 // b and x0 of a two-state plant.
 template <class P>
 void read_two_state(Reader& r, P& p) {
-  p.b = r.number("b", 1.0, Domain::kNonZero);
-  if (r.has("x0")) {
-    const auto x0 = r.numbers("x0", 2, Domain::kFinite);
-    p.x0 = {x0[0], x0[1]};
-  }
+  r.attempt([&] { p.b = r.number("b", 1.0, Domain::kNonZero); });
+  r.attempt([&] {
+    if (r.has("x0")) {
+      const auto x0 = r.numbers("x0", 2, Domain::kFinite);
+      p.x0 = {x0[0], x0[1]};
+    }
+  });
 }
 
 void read_expression_plant(Reader& r, sim::ExpressionPlantParams& p) {
+  const std::size_t before = r.errors();
   read_two_state(r, p);
   auto& e = p.expression;
-  e.g = r.string("g", "0");
-  e.h = r.string("h", std::nullopt);
-  e.g_dot = r.string("g_dot", "");
-  if (const toml::table* params = r.table("parameters", false)) {
-    Reader pr(*params, r.full("parameters"), r.file());
-    for (auto&& [k, v] : *params) {
-      const std::string name(k.str());
-      if (const std::string problem = sim::parameter_name_problem(name); !problem.empty())
-        pr.fail(&v, name,
-                "not a usable parameter name (" + problem +
-                    "); allowed: " + sim::parameter_name_form());
-      e.parameters[name] = pr.number(name, std::nullopt, Domain::kFinite);
+  r.attempt([&] { e.g = r.string("g", "0"); });
+  r.attempt([&] { e.h = r.string("h", std::nullopt); });
+  r.attempt([&] { e.g_dot = r.string("g_dot", ""); });
+  r.attempt([&] {
+    if (const toml::table* params = r.table("parameters", false)) {
+      Reader pr = r.sub(*params, "parameters");
+      for (auto&& [k, v] : *params) {
+        const std::string name(k.str());
+        const toml::node* node = &v;
+        pr.attempt([&] {
+          if (const std::string problem = sim::parameter_name_problem(name); !problem.empty())
+            pr.fail(node, name,
+                    "not a usable parameter name (" + problem +
+                        "); allowed: " + sim::parameter_name_form());
+          e.parameters[name] = pr.number(name, std::nullopt, Domain::kFinite);
+        });
+      }
     }
-  }
+  });
+  // The expressions are compiled only when what they use was read.
+  r.give_up_if_failed(before);
   try {
     sim::ExpressionPlant check(e, p.b, p.x0);
   } catch (const sim::ExpressionError& err) {
@@ -88,7 +98,9 @@ PlantSpec read_expression(Reader& r) {
 
 PlantSpec read_joint_pair(Reader& r) {
   sim::JointPairParams p;
+  const std::size_t before = r.errors();
   read_fields(r, p);
+  r.give_up_if_failed(before);
   if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
     const toml::node* n = r.raw().get(e.name);
     r.fail(n, e.name, number_text(e.value) + " is outside the allowed range " + e.allowed);
@@ -113,10 +125,12 @@ PlantSpec read_plant(Reader& r) {
   std::vector<std::string> models;
   for (const auto& m : kPlantModels) models.emplace_back(m.key);
   const std::string model = r.string("model", std::nullopt, models);
+  const std::size_t before = r.errors();
   PlantSpec out;
   for (const auto& m : kPlantModels)
-    if (model == m.key) out = m.read(r);
+    if (model == m.key) r.attempt([&] { out = m.read(r); });
   r.done();
+  r.give_up_if_failed(before);
   return out;
 }
 
@@ -136,66 +150,92 @@ ReferenceSpec read_reference(Reader& r) {
       });
 }
 
+// channels: the plant's, or 0 when the plant could not be read (b0 is then not checked
+// against it).
 ControllerSpec read_controller(Reader& r, int channels) {
   ControllerSpec c;
-  c.name = r.string("name", std::nullopt);
-  if (!valid_name(c.name, false))
-    r.fail(r.raw().get("name"), "name",
-           "\"" + c.name +
-               "\" is not allowed; start with a letter or digit, then use letters, "
-               "digits, '_' or '-'");
-  c.params.c1 = r.number("c1", std::nullopt, Domain::kPositive);
-  if (const toml::node* n = r.raw().get("b0"); n && n->is_array()) {
-    if (channels == 1) r.fail(n, "b0", "expected a number (the plant has one channel)");
-    c.b0_per_channel = r.numbers("b0", static_cast<std::size_t>(channels), Domain::kNonZero);
-    c.params.b0 = c.b0_per_channel[0];
-  } else {
-    c.b0_from_plant = channels > 1 && !r.has("b0");
-    c.params.b0 = r.number("b0", 1.0, Domain::kNonZero);
-  }
-  c.params.u_max = r.number("u_max", kInf, Domain::kPositiveOrInf);
-  {
+  const std::size_t before = r.errors();
+  r.attempt([&] {
+    c.name = r.string("name", std::nullopt);
+    if (!valid_name(c.name, false))
+      r.fail(r.raw().get("name"), "name",
+             "\"" + c.name +
+                 "\" is not allowed; start with a letter or digit, then use letters, "
+                 "digits, '_' or '-'");
+  });
+  r.attempt([&] { c.params.c1 = r.number("c1", std::nullopt, Domain::kPositive); });
+  r.attempt([&] {
+    if (const toml::node* n = r.raw().get("b0"); n && n->is_array()) {
+      if (channels == 0) {
+        r.find("b0");
+        return;
+      }
+      if (channels == 1) r.fail(n, "b0", "expected a number (the plant has one channel)");
+      c.b0_per_channel = r.numbers("b0", static_cast<std::size_t>(channels), Domain::kNonZero);
+      c.params.b0 = c.b0_per_channel[0];
+    } else {
+      c.b0_from_plant = channels > 1 && !r.has("b0");
+      c.params.b0 = r.number("b0", 1.0, Domain::kNonZero);
+    }
+  });
+  r.attempt([&] { c.params.u_max = r.number("u_max", kInf, Domain::kPositiveOrInf); });
+  r.attempt([&] {
     const toml::table* law = r.table("law", true);
-    Reader lr(*law, r.full("law"), r.file());
+    Reader lr = r.sub(*law, "law");
     c.law = read_law(lr);
-  }
-  if (const toml::table* obs = r.table("observer", false)) {
-    Reader orr(*obs, r.full("observer"), r.file());
-    c.observer = read_observer(orr);
-  } else {
-    c.observer = NoObserverParams{};
-  }
+  });
+  r.attempt([&] {
+    if (const toml::table* obs = r.table("observer", false)) {
+      Reader orr = r.sub(*obs, "observer");
+      c.observer = read_observer(orr);
+    } else {
+      c.observer = NoObserverParams{};
+    }
+  });
   r.done();
+  r.give_up_if_failed(before);
   return c;
 }
 
 void read_reaching(Reader& r, Scenario& sc) {
   ReachingSpec spec;
-  spec.s0 = r.number("s0", std::nullopt, Domain::kFinite);
-  spec.duration = r.number("duration", std::nullopt, Domain::kPositive);
-  spec.sample_time = r.number("sample_time", 1e-3, Domain::kPositive);
-  if (const double samples = spec.duration / spec.sample_time; samples > kMaxReachingSamples)
-    r.fail(r.raw().get("sample_time"), "sample_time",
-           "duration / sample_time = " + number_text(samples) + " samples exceeds the limit " +
-               number_text(kMaxReachingSamples) + " of a [reaching] scenario");
-  const toml::node* laws = r.find("laws");
-  const toml::array* arr = laws ? laws->as_array() : nullptr;
-  if (!arr || arr->empty())
-    r.fail(laws, "laws", "expected a non-empty array of tables {name = ..., type = ..., ...}");
-  for (std::size_t i = 0; i < arr->size(); ++i) {
-    const toml::table* t = (*arr)[i].as_table();
-    const std::string key = "laws[" + std::to_string(i) + "]";
-    if (!t) r.fail(&(*arr)[i], key, "expected a table {name = ..., type = ..., ...}");
-    Reader lr(*t, r.full(key), r.file());
-    NamedLaw nl;
-    nl.name = lr.string("name", std::nullopt);
-    if (!valid_name(nl.name))
-      lr.fail(t->get("name"), "name",
-              "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
-    // read_law calls done(); "name" is then among the used keys.
-    nl.law = read_law(lr);
-    spec.laws.push_back(std::move(nl));
-  }
+  r.attempt([&] { spec.s0 = r.number("s0", std::nullopt, Domain::kFinite); });
+  const bool duration_read =
+      r.attempt([&] { spec.duration = r.number("duration", std::nullopt, Domain::kPositive); });
+  const bool sample_time_read =
+      r.attempt([&] { spec.sample_time = r.number("sample_time", 1e-3, Domain::kPositive); });
+  const bool times_read = duration_read && sample_time_read;
+  if (times_read)
+    r.attempt([&] {
+      if (const double samples = spec.duration / spec.sample_time; samples > kMaxReachingSamples)
+        r.fail(r.raw().get("sample_time"), "sample_time",
+               "duration / sample_time = " + number_text(samples) + " samples exceeds the limit " +
+                   number_text(kMaxReachingSamples) + " of a [reaching] scenario");
+    });
+  r.attempt([&] {
+    const toml::node* laws = r.find("laws");
+    const toml::array* arr = laws ? laws->as_array() : nullptr;
+    if (!arr || arr->empty())
+      r.fail(laws, "laws", "expected a non-empty array of tables {name = ..., type = ..., ...}");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      r.attempt([&] {
+        const toml::table* t = (*arr)[i].as_table();
+        const std::string key = "laws[" + std::to_string(i) + "]";
+        if (!t) r.fail(&(*arr)[i], key, "expected a table {name = ..., type = ..., ...}");
+        Reader lr = r.sub(*t, key);
+        NamedLaw nl;
+        lr.attempt([&] {
+          nl.name = lr.string("name", std::nullopt);
+          if (!valid_name(nl.name))
+            lr.fail(t->get("name"), "name",
+                    "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
+        });
+        // read_law calls done(); "name" is then among the used keys.
+        nl.law = read_law(lr);
+        spec.laws.push_back(std::move(nl));
+      });
+    }
+  });
   r.done();
   sc.reaching = std::move(spec);
 }
@@ -204,144 +244,197 @@ void read_paper(Reader& r, Scenario& sc) {
   for (auto&& [k, v] : r.raw()) {
     const std::string key(k.str());
     if (key == "source") {
-      sc.paper_source = r.string("source", "");
+      r.attempt([&] { sc.paper_source = r.string("source", ""); });
       continue;
     }
     if (key == "error_unit") {
-      sc.paper_error_unit = r.string("error_unit", "rad", {"rad", "deg"});
+      r.attempt([&] { sc.paper_error_unit = r.string("error_unit", "rad", {"rad", "deg"}); });
       continue;
     }
     r.find(key);
     const toml::table* t = v.as_table();
-    if (!t) r.fail(&v, key, "expected a table of the paper's metric values for controller " + key);
+    if (!t) {
+      r.attempt([&] {
+        r.fail(&v, key, "expected a table of the paper's metric values for controller " + key);
+      });
+      continue;
+    }
     for (auto&& [mk, mv] : *t) {
-      const auto num = mv.value<double>();
-      if (!mv.is_number() || !num)
-        r.fail(&mv, key + "." + std::string(mk.str()), "expected a number");
-      sc.paper_values[key][std::string(mk.str())] = *num;
+      const toml::node* node = &mv;
+      const std::string metric(mk.str());
+      r.attempt([&] {
+        const auto num = node->value<double>();
+        if (!node->is_number() || !num) r.fail(node, key + "." + metric, "expected a number");
+        sc.paper_values[key][metric] = *num;
+      });
     }
   }
 }
 
-// Validates one parsed file with the overrides applied to its (own copy of the) table.
+// Validates one parsed file with the overrides applied to its (own copy of the) table, and
+// throws one ScenarioError of every error found, one a line, in the order of the file's
+// tables. A table or value that has an error is not used further, so that one fault is one
+// error, not a cascade.
 Scenario from_table(toml::table root, const std::filesystem::path& file,
                     const std::vector<std::string>& overrides) {
   const std::string path = file.string();
-  for (const auto& o : overrides) apply_override(root, o);
+  Diagnostics diag;
+  for (const auto& o : overrides) {
+    try {
+      apply_override(root, o);
+    } catch (const ScenarioError& e) {
+      diag.add(e.what());
+    }
+  }
 
   Scenario sc;
   sc.file = file;
-  Reader r(root, "", path);
-  sc.name = r.string("name", std::nullopt);
-  if (!valid_name(sc.name))
-    r.fail(root.get("name"), "name",
-           "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
-  sc.description = r.string("description", "");
-  if (const toml::table* paper = r.table("paper", false)) {
-    Reader pr(*paper, "paper", path);
-    read_paper(pr, sc);
-  }
+  Reader r(root, "", path, &diag);
+  r.attempt([&] {
+    sc.name = r.string("name", std::nullopt);
+    if (!valid_name(sc.name))
+      r.fail(root.get("name"), "name",
+             "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
+  });
+  r.attempt([&] { sc.description = r.string("description", ""); });
+  r.attempt([&] {
+    if (const toml::table* paper = r.table("paper", false)) {
+      Reader pr = r.sub(*paper, "paper");
+      read_paper(pr, sc);
+    }
+  });
 
-  if (const toml::table* reaching = r.table("reaching", false)) {
-    Reader rr(*reaching, "reaching", path);
+  const toml::table* reaching = nullptr;
+  r.attempt([&] { reaching = r.table("reaching", false); });
+  if (reaching) {
+    Reader rr = r.sub(*reaching, "reaching");
     read_reaching(rr, sc);
     r.done();
+    diag.raise(path);
     return sc;
   }
 
-  {
-    Reader sr(*r.table("simulation", true), "simulation", path);
+  bool simulation_read = false;
+  r.attempt([&] {
+    Reader sr = r.sub(*r.table("simulation", true), "simulation");
+    const std::size_t before = diag.size();
     auto& s = sc.simulation;
-    s.duration = sr.number("duration", std::nullopt, Domain::kPositive);
-    s.sample_time = sr.number("sample_time", std::nullopt, Domain::kPositive);
-    s.substeps = sr.integer("substeps", 1, 1, 10000);
-    s.mode = sr.string("mode", "sampled", {"sampled", "continuous"}) == "sampled"
-                 ? sim::Mode::kSampled
-                 : sim::Mode::kContinuous;
-    s.state_bound = sr.number("state_bound", 1e8, Domain::kPositive);
-    const double samples = s.duration / s.sample_time;
-    if (samples > kMaxSamples)
-      sr.fail(sr.raw().get("sample_time"), "sample_time",
-              "duration / sample_time = " + number_text(samples) + " samples exceeds the limit " +
-                  number_text(kMaxSamples));
-    if (std::lround(samples) < 1)
-      sr.fail(sr.raw().get("duration"), "duration", "shorter than one sample_time");
+    const bool duration_read =
+        sr.attempt([&] { s.duration = sr.number("duration", std::nullopt, Domain::kPositive); });
+    const bool sample_time_read = sr.attempt(
+        [&] { s.sample_time = sr.number("sample_time", std::nullopt, Domain::kPositive); });
+    const bool times_read = duration_read && sample_time_read;
+    sr.attempt([&] { s.substeps = sr.integer("substeps", 1, 1, 10000); });
+    sr.attempt([&] {
+      s.mode = sr.string("mode", "sampled", {"sampled", "continuous"}) == "sampled"
+                   ? sim::Mode::kSampled
+                   : sim::Mode::kContinuous;
+    });
+    sr.attempt([&] { s.state_bound = sr.number("state_bound", 1e8, Domain::kPositive); });
+    if (times_read)
+      sr.attempt([&] {
+        const double samples = s.duration / s.sample_time;
+        if (samples > kMaxSamples)
+          sr.fail(sr.raw().get("sample_time"), "sample_time",
+                  "duration / sample_time = " + number_text(samples) +
+                      " samples exceeds the limit " + number_text(kMaxSamples));
+        if (std::lround(samples) < 1)
+          sr.fail(sr.raw().get("duration"), "duration", "shorter than one sample_time");
+      });
     sr.done();
-  }
-  {
-    Reader pr(*r.table("plant", true), "plant", path);
+    simulation_read = diag.size() == before;
+  });
+  std::unique_ptr<sim::Plant> plant;
+  r.attempt([&] {
+    Reader pr = r.sub(*r.table("plant", true), "plant");
     sc.plant = read_plant(pr);
-  }
-  const auto plant = make_plant(sc.plant);
-  const int channels = plant->channels();
+    plant = make_plant(sc.plant);
+  });
   // A stiff plant (the joint pair's smoothed friction) has a largest stable RK4 step.
-  if (const double step = sc.simulation.sample_time / sc.simulation.substeps,
-      limit = plant->max_stable_step();
-      step > limit) {
-    const toml::table& sim_table = *root.get_as<toml::table>("simulation");
-    const toml::node* n = sim_table.get("substeps");
-    Reader(sim_table, "simulation", path)
-        .fail(n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
+  if (plant && simulation_read)
+    r.attempt([&] {
+      const double step = sc.simulation.sample_time / sc.simulation.substeps,
+                   limit = plant->max_stable_step();
+      if (step <= limit) return;
+      const toml::table& sim_table = *root.get_as<toml::table>("simulation");
+      const toml::node* n = sim_table.get("substeps");
+      Reader(sim_table, "simulation", path)
+          .fail(
+              n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
               "the RK4 step sample_time / substeps = " + number_text(step) +
                   " s exceeds the plant's stable step " + number_text(limit) +
                   " s; use substeps >= " +
                   std::to_string(static_cast<long>(std::ceil(sc.simulation.sample_time / limit))));
-  }
-  {
-    Reader rr(*r.table("reference", true), "reference", path);
+    });
+  r.attempt([&] {
+    Reader rr = r.sub(*r.table("reference", true), "reference");
     sc.reference = read_reference(rr);
-  }
-  {
+  });
+  r.attempt([&] {
     const toml::node* n = r.find("controller");
     const toml::array* arr = n ? n->as_array() : nullptr;
     if (!arr || arr->empty()) r.fail(n, "controller", "expected one or more [[controller]] tables");
     std::set<std::string> names;
     for (std::size_t i = 0; i < arr->size(); ++i) {
-      const std::string key = "controller[" + std::to_string(i) + "]";
-      const toml::table* t = (*arr)[i].as_table();
-      if (!t) r.fail(&(*arr)[i], key, "expected a table");
-      Reader cr(*t, key, path);
-      ControllerSpec c = read_controller(cr, channels);
-      if (!names.insert(c.name).second)
-        cr.fail(t->get("name"), "name", "\"" + c.name + "\" is used by another controller");
-      if (std::holds_alternative<ModelObserverParams>(c.observer) && !plant->knows_e3())
-        cr.fail(t->get("observer"), "observer",
-                "\"model\" needs the plant's g' (set plant.g_dot) when g is not constant");
-      sc.controllers.push_back(std::move(c));
+      r.attempt([&] {
+        const std::string key = "controller[" + std::to_string(i) + "]";
+        const toml::table* t = (*arr)[i].as_table();
+        if (!t) r.fail(&(*arr)[i], key, "expected a table");
+        Reader cr(*t, key, path, &diag);
+        ControllerSpec c = read_controller(cr, plant ? plant->channels() : 0);
+        if (!names.insert(c.name).second)
+          cr.fail(t->get("name"), "name", "\"" + c.name + "\" is used by another controller");
+        if (std::holds_alternative<ModelObserverParams>(c.observer) && plant && !plant->knows_e3())
+          cr.fail(t->get("observer"), "observer",
+                  "\"model\" needs the plant's g' (set plant.g_dot) when g is not constant");
+        sc.controllers.push_back(std::move(c));
+      });
     }
-  }
+  });
   // Default steady window: the last 2 s, or the whole run when it is shorter.
   sc.metrics.steady_window = std::min(2.0, sc.simulation.duration);
-  if (const toml::table* m = r.table("metrics", false)) {
-    Reader mr(*m, "metrics", path);
+  r.attempt([&] {
+    const toml::table* m = r.table("metrics", false);
+    if (!m || !simulation_read) return;  // the window is checked against the run
+    Reader mr = r.sub(*m, "metrics");
     auto& mc = sc.metrics;
-    mc.steady_window = mr.number("steady_window", mc.steady_window, Domain::kPositive);
-    mc.reaching_tolerance = mr.number("reaching_tolerance", 1e-2, Domain::kPositive);
-    if (mr.has("window")) {
-      const auto w = mr.numbers("window", 2, Domain::kNonNegative);
-      if (!(w[1] > w[0]))
-        mr.fail(m->get("window"), "window", "expected [start, end] with end > start");
-      mc.window_start = w[0];
-      mc.window_end = w[1];
-      const double last =
-          static_cast<double>(sim::sample_count(sc.simulation) - 1) * sc.simulation.sample_time;
-      if (w[0] > last)
-        mr.fail(m->get("window"), "window",
-                "starts at " + number_text(w[0]) + " s, after the last sample at " +
-                    number_text(last) + " s: no sample would be measured");
-      if (mc.steady_window > std::min(w[1], sc.simulation.duration) - w[0])
-        mr.fail(m->get("steady_window"), "steady_window",
-                number_text(mc.steady_window) + " is longer than the metrics window [" +
-                    number_text(w[0]) + ", " + number_text(std::min(w[1], sc.simulation.duration)) +
-                    "]");
-    }
-    if (mc.steady_window > sc.simulation.duration)
-      mr.fail(m->get("steady_window"), "steady_window",
-              number_text(mc.steady_window) +
-                  " is longer than simulation.duration = " + number_text(sc.simulation.duration));
+    const bool steady_read = mr.attempt([&] {
+      mc.steady_window = mr.number("steady_window", mc.steady_window, Domain::kPositive);
+    });
+    mr.attempt(
+        [&] { mc.reaching_tolerance = mr.number("reaching_tolerance", 1e-2, Domain::kPositive); });
+    bool window_read = true;
+    if (mr.has("window"))
+      window_read = mr.attempt([&] {
+        const auto w = mr.numbers("window", 2, Domain::kNonNegative);
+        if (!(w[1] > w[0]))
+          mr.fail(m->get("window"), "window", "expected [start, end] with end > start");
+        mc.window_start = w[0];
+        mc.window_end = w[1];
+        const double last =
+            static_cast<double>(sim::sample_count(sc.simulation) - 1) * sc.simulation.sample_time;
+        if (w[0] > last)
+          mr.fail(m->get("window"), "window",
+                  "starts at " + number_text(w[0]) + " s, after the last sample at " +
+                      number_text(last) + " s: no sample would be measured");
+      });
+    if (steady_read && window_read)
+      mr.attempt([&] {
+        if (mr.has("window") &&
+            mc.steady_window > std::min(mc.window_end, sc.simulation.duration) - mc.window_start)
+          mr.fail(m->get("steady_window"), "steady_window",
+                  number_text(mc.steady_window) + " is longer than the metrics window [" +
+                      number_text(mc.window_start) + ", " +
+                      number_text(std::min(mc.window_end, sc.simulation.duration)) + "]");
+        if (mc.steady_window > sc.simulation.duration)
+          mr.fail(m->get("steady_window"), "steady_window",
+                  number_text(mc.steady_window) + " is longer than simulation.duration = " +
+                      number_text(sc.simulation.duration));
+      });
     mr.done();
-  }
+  });
   r.done();
+  diag.raise(path);
   return sc;
 }
 

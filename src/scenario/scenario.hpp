@@ -4,7 +4,8 @@
 // (see docs/scenarios.md for every key), or, with a [reaching] table, a comparison of
 // reaching laws on s' = law(s) alone. Every error is one line
 //   FILE:LINE: KEY: what is wrong; allowed: ...
-// and unknown keys get the nearest valid name suggested.
+// and unknown keys get the nearest valid name suggested; a ScenarioError holds every error
+// of the file (at most Diagnostics::kMaxShown), one a line.
 #pragma once
 
 #include <array>

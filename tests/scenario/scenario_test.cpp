@@ -295,6 +295,89 @@ TEST(ScenarioMissing, NoControllerAtAll) {
       << *o.error;
 }
 
+// --- Every error of a file ---------------------------------------------------------------------
+//
+// A file's errors are reported together, one a line, in the order of the file's tables, so
+// that the first line is the error a single-fault file gives.
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(ScenarioErrors, TypoOfARequiredKeyIsReportedAtItsLineBeforeTheMissingKey) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "sample_time", "sampel_time = 1e-3");
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::string f = o.file.string();
+  EXPECT_EQ(lines(*o.error),
+            (std::vector<std::string>{
+                f + ":" + std::to_string(line_of(text, "sampel_time")) +
+                    ": simulation.sampel_time: unknown key (did you mean \"sample_time\"?); "
+                    "allowed here: duration, mode, sample_time, state_bound, substeps",
+                f + ":" + std::to_string(line_of(text, "[simulation]")) +
+                    ": simulation.sample_time: missing; required, a number in (0, inf)"}));
+}
+
+TEST(ScenarioErrors, TypoOfAnObserverKeyIsReportedBeforeTheMissingKey) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "omega0 = 10", "observer = { type = \"reso\", omega = 10 }");
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::string at = o.file.string() + ":" + std::to_string(line_of(text, "omega = 10"));
+  EXPECT_EQ(lines(*o.error),
+            (std::vector<std::string>{
+                at + ": controller[1].observer.omega: unknown key (did you mean \"omega0\"?); "
+                     "allowed here: e3_hat0, method, omega0, type",
+                at + ": controller[1].observer.omega0: missing; required, a number in (0, inf)"}));
+}
+
+TEST(ScenarioErrors, EveryFaultOfAFileIsOneLineInTheOrderOfTheFile) {
+  TempDir dir;
+  std::string text = replace_line(kGood, "duration", "duration = \"10\"");
+  text = replace_line(text, "epsilon = 100", "law = { type = \"brl\", epsilon = -1, a = 0.5 }");
+  text = replace_line(text, "c1 = 10", "c1 = 10\numax = 5");
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::string f = o.file.string() + ":";
+  const std::vector<std::string> got = lines(*o.error);
+  ASSERT_EQ(got.size(), 3u) << *o.error;
+  EXPECT_EQ(got[0], f + std::to_string(line_of(text, "duration")) +
+                        ": simulation.duration: expected a number in (0, inf), got a string");
+  EXPECT_EQ(got[1], f + std::to_string(line_of(text, "epsilon = -1")) +
+                        ": controller[0].law.epsilon: -1 is outside the allowed range (0, inf)");
+  EXPECT_EQ(got[2].rfind(f + std::to_string(line_of(text, "umax")) +
+                             ": controller[1].umax: unknown key (did you mean \"u_max\"?)",
+                         0),
+            0u)
+      << got[2];
+  // The first line is what the first fault alone gives.
+  const Outcome first = load_error(dir, replace_line(kGood, "duration", "duration = \"10\""));
+  EXPECT_EQ(first.error, got[0]);
+}
+
+TEST(ScenarioErrors, AtMostTwentyAreShownAndTheRestCounted) {
+  TempDir dir;
+  std::string text = std::string("name = \"many\"\n") + adrcsm_test::kNominalSineTables;
+  for (int i = 0; i < 25; ++i)
+    text += "\n[[controller]]\nname = \"C" + std::to_string(i) +
+            "\"\nc1 = -1\nlaw = { type = \"crl\", epsilon = 1 }\n";
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::vector<std::string> got = lines(*o.error);
+  ASSERT_EQ(got.size(), 21u) << *o.error;
+  for (int i = 0; i < 20; ++i)
+    EXPECT_NE(got[i].find(": controller[" + std::to_string(i) +
+                          "].c1: -1 is outside the allowed range (0, inf)"),
+              std::string::npos)
+        << got[i];
+  EXPECT_EQ(got[20], o.file.string() + ": 5 more errors not shown");
+}
+
 // --- Sample time and duration -----------------------------------------------------------------
 
 TEST(ScenarioSampleTime, NanZeroAndNegativeAreOutsideTheRange) {
