@@ -1,5 +1,9 @@
 #include "overrides.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -68,18 +72,24 @@ void apply_override(toml::table& root, const std::string& arg) {
   t->insert_or_assign(toml::key(parts.back(), src), std::move(*parsed.get("v")));
 }
 
-toml::table parse(const std::string& path) {
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot read: " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path + ": cannot read: " + std::strerror(errno));
+  return text.str();
+}
+
+toml::table parse_text(const std::string& text, const std::string& path) {
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    // A file that cannot be opened is reported by toml++ as a parse error at line 0.
-    if (e.source().begin.line == 0)
-      throw ScenarioError(path + ": cannot read: " + std::string(e.description()));
     throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ": " +
                         std::string(e.description()));
-  } catch (const std::exception& e) {
-    throw ScenarioError(path + ": cannot read: " + e.what());
   }
 }
+
+toml::table parse(const std::string& path) { return parse_text(read_text(path), path); }
 
 }  // namespace adrcsm::scenario

@@ -9,6 +9,11 @@ namespace adrcsm::scenario {
 
 /// Parses a scenario file; throws ScenarioError "FILE:LINE: what" or "FILE: cannot read".
 toml::table parse(const std::string& path);
+/// The text of a scenario file; throws ScenarioError "FILE: cannot read: why".
+std::string read_text(const std::string& path);
+/// Parses `text` as the file `path` (errors and sources name it); throws ScenarioError
+/// "FILE:LINE: what".
+toml::table parse_text(const std::string& text, const std::string& path);
 
 /// Applies one "KEY=VALUE" override to root (a controller is named by its name:
 /// controller.BRL.law.epsilon=50). Every node it creates carries the argument as its

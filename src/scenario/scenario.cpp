@@ -444,15 +444,24 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
   return from_table(parse(file.string()), file, overrides);
 }
 
+ScenarioFile::ScenarioFile(const std::filesystem::path& file)
+    : file_(file), text_(read_text(file.string())) {
+  parse_text(text_, file_.string());  // a syntax error is the file's, reported once here
+}
+
+Scenario ScenarioFile::load(const std::vector<std::string>& overrides) const {
+  return from_table(parse_text(text_, file_.string()), file_, overrides);
+}
+
 std::vector<Scenario> load_variants(const std::filesystem::path& file,
                                     const std::vector<std::vector<std::string>>& override_sets,
                                     std::size_t* failed) {
-  const toml::table root = parse(file.string());
+  const ScenarioFile parsed(file);
   std::vector<Scenario> out;
   out.reserve(override_sets.size());
   for (const auto& overrides : override_sets) {
     if (failed) *failed = out.size();
-    out.push_back(from_table(root, file, overrides));
+    out.push_back(parsed.load(overrides));
   }
   return out;
 }

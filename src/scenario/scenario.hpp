@@ -81,7 +81,23 @@ struct Scenario {
 /// controller.BRL.law.epsilon=50). Throws ScenarioError.
 Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
-/// load() for many override sets of one file, which is read and parsed once (sweeps). On
+/// A scenario file read once and loaded with different overrides (sweeps). Each load()
+/// parses the kept text afresh: a copied toml table loses its source positions, and errors
+/// must name the same FILE:LINE as `adrcsm check` does.
+class ScenarioFile {
+ public:
+  /// Reads and parses the file; throws ScenarioError "FILE:LINE: what" or "FILE: cannot read".
+  explicit ScenarioFile(const std::filesystem::path& file);
+  /// load(file, overrides) without reading the file again. Throws ScenarioError.
+  Scenario load(const std::vector<std::string>& overrides) const;
+  const std::filesystem::path& path() const { return file_; }
+
+ private:
+  std::filesystem::path file_;
+  std::string text_;
+};
+
+/// load() for many override sets of one file, which is read once (sweeps). On
 /// an error, *failed (if given) is the index of the set that caused it.
 std::vector<Scenario> load_variants(const std::filesystem::path& file,
                                     const std::vector<std::vector<std::string>>& override_sets,

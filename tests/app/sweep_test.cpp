@@ -183,6 +183,18 @@ TEST_F(Sweep, RunCountsAboveTheLimitAreRejectedWithoutOverflow) {
       << r.err;
 }
 
+// An error a swept value causes elsewhere in the file names the file's line, as check does
+// for the same value: kUnmatchedPair's duration (0.5 s, line 3) is shorter than one sample
+// of 2 s, which run 1 of this grid sets.
+TEST_F(Sweep, ErrorsNameTheLineCheckNamesForTheSameValue) {
+  const CliResult check = run_cli({"check", scenario(), "--set", "simulation.sample_time=2"});
+  ASSERT_EQ(check.code, 2);
+  EXPECT_EQ(check.err, scenario() + ":3: simulation.duration: shorter than one sample_time\n");
+  const CliResult r = sweep({"--grid", "simulation.sample_time=1:2:2", "-q", "-o", path("o")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "sweep: run 1 (simulation.sample_time = 2): " + check.err);
+}
+
 TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
 #ifndef ADRCSM_MPIRUN
   GTEST_SKIP() << "adrcsm was built without MPI (configure with -DADRCSM_WITH_MPI=ON and "
