@@ -12,16 +12,21 @@
 #include <cstdio>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <regex>
 #include <thread>
 
 #include "report/figures.hpp"
 #include "run.hpp"
+#include "scenario/reader.hpp"
 #include "sim/random.hpp"
 #include "sweep_parallel.hpp"
 
 namespace adrcsm::run {
 namespace {
+
+// The reason of a run whose --vary draw is outside its key's allowed range.
+constexpr const char* kInvalidDraw = "invalid-draw";
 
 struct BadSpec : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -169,6 +174,73 @@ int sweep(const SweepOptions& opt) {
     }
     total *= n;
   }
+  // The file, read once, with the --set overrides alone: its errors are no run's.
+  std::optional<scenario::ScenarioFile> file;
+  scenario::Scenario nominal;
+  try {
+    file.emplace(opt.scenario);
+    nominal = file->load(opt.sets);
+  } catch (const scenario::ScenarioError& e) {
+    std::fprintf(stderr, "sweep: %s\n", e.what());
+    return 2;
+  }
+  if (nominal.reaching) {
+    std::fprintf(stderr, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
+                 opt.scenario.c_str());
+    return 2;
+  }
+  // Every swept key must be one a run reads, or every run is the nominal one.
+  {
+    struct Swept {
+      std::string key, spec;
+      double probe;  // a value to load it with
+    };
+    std::vector<Swept> swept;
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      swept.push_back({axes[a].key, "--grid " + opt.grids[a], axes[a].values.front()});
+    for (std::size_t v = 0; v < varies.size(); ++v)
+      swept.push_back({varies[v].key, "--vary " + opt.varies[v],
+                       varies[v].normal ? varies[v].a : 0.5 * (varies[v].a + varies[v].b)});
+    for (std::size_t k = 0; k < swept.size(); ++k) {
+      const Swept& w = swept[k];
+      std::string problem;
+      for (std::size_t j = 0; j < k && problem.empty(); ++j)
+        if (swept[j].key == w.key) problem = w.key + " is swept already by " + swept[j].spec;
+      if (problem.empty() && w.key.rfind("paper.", 0) == 0)
+        problem =
+            w.key + ": the [paper] values are the paper's, shown beside ours; no run reads them";
+      constexpr std::string_view kParameters = "plant.parameters.";
+      const auto* expr = std::get_if<sim::ExpressionPlantParams>(&nominal.plant);
+      if (problem.empty() && expr && w.key.rfind(kParameters, 0) == 0) {
+        // [plant.parameters] takes any name, so a misspelt one would be a new parameter no
+        // expression uses.
+        const std::string name = w.key.substr(kParameters.size());
+        std::vector<std::string> names;
+        for (const auto& [n, value] : expr->expression.parameters) names.push_back(n);
+        if (!expr->expression.parameters.count(name)) {
+          problem = w.key + ": the scenario has no parameter \"" + name + "\"";
+          if (const auto s = scenario::Reader::suggest(name, names); !s.empty())
+            problem += " (did you mean \"" + s + "\"?)";
+          problem += "; its [plant.parameters]: " +
+                     (names.empty() ? std::string("none") : scenario::join(names));
+        }
+      }
+      if (problem.empty()) {
+        // A key the schema does not know is refused whatever its value.
+        std::vector<std::string> probe = opt.sets;
+        probe.push_back(w.key + "=" + value_text(w.probe));
+        try {
+          file->load(probe);
+        } catch (const scenario::ScenarioError& e) {
+          if (!e.unknown_keys.empty()) problem = e.what();
+        }
+      }
+      if (!problem.empty()) {
+        std::fprintf(stderr, "sweep: %s: %s\n", w.spec.c_str(), problem.c_str());
+        return 2;
+      }
+    }
+  }
   if (opt.trace_run >= total) {
     std::fprintf(stderr, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt.trace_run,
                  total - 1);
@@ -195,29 +267,60 @@ int sweep(const SweepOptions& opt) {
       override_sets[i].push_back(columns[c] + "=" + value_text(row[c]));
     values[i] = std::move(row);
   }
-  // The file is read once; each run validates its own copy with its overrides.
-  std::vector<scenario::Scenario> scenarios;
-  std::size_t failed = 0;
-  try {
-    scenarios = scenario::load_variants(opt.scenario, override_sets, &failed);
-  } catch (const scenario::ScenarioError& e) {
-    std::string which;
-    for (std::size_t c = 0; c < columns.size(); ++c)
-      which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(values[failed][c]);
-    std::fprintf(stderr, "sweep: run %zu (%s): %s\n", failed, which.c_str(), e.what());
-    return 2;
+  // Each run validates its own parse of the file with its overrides. A grid value or a
+  // --set is chosen: one outside its key's range refuses the sweep before anything runs. A
+  // random draw outside it fails that run alone (completed = false, reason = invalid-draw).
+  std::vector<std::optional<scenario::Scenario>> scenarios(total);
+  std::vector<std::string> invalid(total);
+  long invalid_count = 0, first_invalid = -1;
+  for (long i = 0; i < total; ++i) {
+    try {
+      scenarios[i] = file->load(override_sets[i]);
+    } catch (const scenario::ScenarioError& e) {
+      bool draw = false;
+      if (!varies.empty()) {
+        const std::vector<std::string> chosen(override_sets[i].begin(),
+                                              override_sets[i].end() - varies.size());
+        try {
+          file->load(chosen);
+          draw = true;
+        } catch (const scenario::ScenarioError&) {
+        }
+      }
+      if (!draw) {
+        std::string which;
+        for (std::size_t c = 0; c < columns.size(); ++c)
+          which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(values[i][c]);
+        std::fprintf(stderr, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
+        return 2;
+      }
+      const std::string text = e.what();
+      invalid[i] = text.substr(0, text.find('\n'));
+      if (invalid_count++ == 0) first_invalid = i;
+    }
   }
-  if (scenarios.front().reaching) {
-    std::fprintf(stderr, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
-                 opt.scenario.c_str());
-    return 2;
+  // The rows of a run whose draw was invalid: every controller and channel, no metrics.
+  std::vector<report::ControllerResult> invalid_rows;
+  {
+    const auto plant = scenario::make_plant(nominal.plant);
+    for (const auto& c : nominal.controllers) {
+      report::ControllerResult r;
+      r.name = c.name;
+      for (int ch = 0; ch < plant->channels(); ++ch)
+        r.channels.push_back({plant->channel_name(ch), {}});
+      invalid_rows.push_back(std::move(r));
+    }
   }
 
   std::filesystem::create_directories(opt.out_dir);
   SweepProgress progress(total, opt.quiet);
   std::vector<std::vector<report::ControllerResult>> results =
       run_all(total, opt.jobs, [&](long i) {
-        auto r = simulate_scenario(scenarios[i], nullptr, 1, true);
+        if (!scenarios[i]) {
+          progress.done_one();
+          return invalid_rows;
+        }
+        auto r = simulate_scenario(*scenarios[i], nullptr, 1, true);
         progress.done_one();
         return r;
       });
@@ -235,6 +338,11 @@ int sweep(const SweepOptions& opt) {
   auto row_text = [&](long i, const report::ControllerResult& r, const report::ChannelMetrics& ch) {
     std::string line = std::to_string(i);
     for (double v : values[i]) line += "," + value_text(v);
+    if (!scenarios[i]) {
+      line += "," + r.name + "," + ch.channel + ",false," + kInvalidDraw;
+      for (std::size_t m = 0; m < metric_list.size(); ++m) line += ",nan";
+      return line;
+    }
     line += "," + r.name + "," + ch.channel + "," + (r.status.ok() ? "true" : "false") + "," +
             sim::reason_key(r.status.reason);
     for (const auto& m : metric_list) line += "," + value_text(report::metric_value(ch.metrics, m));
@@ -245,7 +353,7 @@ int sweep(const SweepOptions& opt) {
     csv.stream() << header() << '\n';
     for (long i = 0; i < total; ++i)
       for (const auto& r : results[i]) {
-        ok = ok && r.status.ok();
+        ok = ok && r.status.ok() && scenarios[i].has_value();
         for (const auto& ch : r.channels) csv.stream() << row_text(i, r, ch) << '\n';
       }
     csv.commit();
@@ -253,7 +361,13 @@ int sweep(const SweepOptions& opt) {
 
   if (opt.trace_run >= 0) {
     const auto dir = opt.out_dir / ("run-" + std::to_string(opt.trace_run));
-    ok = run_scenario(scenarios[opt.trace_run], {dir, opt.figures, opt.quiet, 1}).ok && ok;
+    if (!scenarios[opt.trace_run]) {
+      std::fprintf(stderr, "sweep: --trace-run %ld: the run's draw is invalid: %s\n", opt.trace_run,
+                   invalid[opt.trace_run].c_str());
+      ok = false;
+    } else {
+      ok = run_scenario(*scenarios[opt.trace_run], {dir, opt.figures, opt.quiet, 1}).ok && ok;
+    }
   }
 
   if (opt.figures && !columns.empty() && columns.size() <= 2 && opt.samples == 0) {
@@ -275,7 +389,7 @@ int sweep(const SweepOptions& opt) {
       }
       report::LinePlot plot;
       plot.name = "sweep-" + ctl + "-" + opt.metric;
-      plot.title = fmt::format("{}: {} of {}", scenarios[0].name, opt.metric, ctl);
+      plot.title = fmt::format("{}: {} of {}", nominal.name, opt.metric, ctl);
       plot.x_label = columns[0];
       plot.y_label = columns.size() == 1 ? opt.metric : columns[1];
       plot.series.push_back({ctl, file, "x", columns.size() == 1 ? opt.metric : "y",
@@ -287,6 +401,11 @@ int sweep(const SweepOptions& opt) {
       }
     }
   }
+  if (invalid_count > 0)
+    std::fprintf(stderr,
+                 "sweep: %ld of %ld runs drew a value outside its key's allowed range "
+                 "(completed = false, reason = %s in sweep.csv); the first, run %ld: %s\n",
+                 invalid_count, total, kInvalidDraw, first_invalid, invalid[first_invalid].c_str());
   if (!opt.quiet)
     std::fprintf(stderr, "sweep: %ld runs, results in %s\n", total,
                  (opt.out_dir / "sweep.csv").c_str());

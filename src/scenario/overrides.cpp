@@ -46,7 +46,8 @@ void apply_override(toml::table& root, const std::string& arg) {
       }
       if (!found)
         throw ScenarioError("--set " + arg + ": no controller named \"" + parts[i + 1] +
-                            "\"; the scenario has: " + join(names));
+                                "\"; the scenario has: " + join(names),
+                            {key});
       t = found;
       ++i;
       continue;
@@ -57,7 +58,8 @@ void apply_override(toml::table& root, const std::string& arg) {
       t->insert(toml::key(parts[i], src), std::move(*created.get("v")));
       n = t->get(parts[i]);
     }
-    if (!n->is_table()) throw ScenarioError("--set " + arg + ": " + parts[i] + " is not a table");
+    if (!n->is_table())
+      throw ScenarioError("--set " + arg + ": " + parts[i] + " is not a table", {key});
     t = n->as_table();
   }
   // The value as TOML (numbers, inf, arrays, quoted strings), else as a bare string.

@@ -39,7 +39,7 @@ void Diagnostics::raise(const std::string& file) const {
   for (std::size_t i = 0; i < shown; ++i) text += (i ? "\n" : "") + lines_[i];
   if (lines_.size() > shown)
     text += "\n" + file + ": " + std::to_string(lines_.size() - shown) + " more errors not shown";
-  throw ScenarioError(text);
+  throw ScenarioError(text, unknown_);
 }
 
 std::string where(const toml::source_region& src, const std::string& file) {

@@ -38,6 +38,12 @@ class Diagnostics {
   static constexpr std::size_t kMaxShown = 20;
   std::size_t size() const { return lines_.size(); }
   void add(std::string line) { lines_.push_back(std::move(line)); }
+  /// Records e's lines and its unknown keys.
+  void add(const ScenarioError& e) {
+    add(e.what());
+    unknown_.insert(unknown_.end(), e.unknown_keys.begin(), e.unknown_keys.end());
+  }
+  void add_unknown(const std::string& key) { unknown_.push_back(key); }
   void insert(std::size_t at, std::string line) {
     lines_.insert(lines_.begin() + static_cast<std::ptrdiff_t>(std::min(at, lines_.size())),
                   std::move(line));
@@ -48,6 +54,7 @@ class Diagnostics {
 
  private:
   std::vector<std::string> lines_;
+  std::vector<std::string> unknown_;
 };
 
 /// Thrown by a Reader that has recorded an error in its Diagnostics, so that the caller gives
@@ -80,7 +87,7 @@ class Reader {
       fn();
       return true;
     } catch (const ScenarioError& e) {
-      diag_->add(e.what());
+      diag_->add(e);
     } catch (const Recorded&) {
     }
     return false;
@@ -199,7 +206,8 @@ class Reader {
       if (!s.empty()) msg += " (did you mean \"" + s + "\"?)";
       msg += "; allowed here: " + join(sorted);
       const std::string line = where(k.source(), file_) + ": " + full(key) + ": " + msg;
-      if (!diag_) throw ScenarioError(line);
+      if (!diag_) throw ScenarioError(line, {full(key)});
+      diag_->add_unknown(full(key));
       const auto m = missing_at_.find(s);
       if (s.empty() || m == missing_at_.end()) {
         diag_->add(line);

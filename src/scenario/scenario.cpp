@@ -283,7 +283,7 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     try {
       apply_override(root, o);
     } catch (const ScenarioError& e) {
-      diag.add(e.what());
+      diag.add(e);
     }
   }
 

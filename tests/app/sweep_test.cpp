@@ -195,6 +195,89 @@ TEST_F(Sweep, ErrorsNameTheLineCheckNamesForTheSameValue) {
   EXPECT_EQ(r.err, "sweep: run 1 (simulation.sample_time = 2): " + check.err);
 }
 
+// A swept key no run reads would make every run the nominal one and look perfectly robust:
+// each is refused, with a suggestion, before anything runs.
+TEST_F(Sweep, KeysNoRunReadsAreRefusedBeforeAnyRun) {
+  // kUnmatchedPair on an expression plant with the parameter TL.
+  std::string text = adrcsm_test::kUnmatchedPair;
+  text.replace(text.find("model = \"paper-unmatched\""), 25,
+               "model = \"expression\"\nh = \"TL*sin(x1)\"\nparameters = { TL = 2.0 }");
+  const std::string file = dir_.write("p.toml", text).string();
+  struct Case {
+    Args args;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {{"--grid", "plant.parameters.TLL=1:2:2"},
+       "sweep: --grid plant.parameters.TLL=1:2:2: plant.parameters.TLL: the scenario has no "
+       "parameter \"TLL\" (did you mean \"TL\"?); its [plant.parameters]: TL\n"},
+      {{"--samples", "2", "--vary", "plant.parameters.T=uniform(1,2)"},
+       "sweep: --vary plant.parameters.T=uniform(1,2): plant.parameters.T: the scenario has no "
+       "parameter \"T\" (did you mean \"TL\"?); its [plant.parameters]: TL\n"},
+      {{"--samples", "2", "--vary", "controller.BRL.law.epsilno=normal(-1,2)"},
+       "sweep: --vary controller.BRL.law.epsilno=normal(-1,2): --set "
+       "controller.BRL.law.epsilno=-1: controller[0].law.epsilno: unknown key (did you mean "
+       "\"epsilon\"?); allowed here: a, epsilon, type\n"},
+      {{"--grid", "controller.BRL.c1=1:2:2", "--samples", "2", "--vary",
+        "controller.BRL.c1=uniform(1,2)"},
+       "sweep: --vary controller.BRL.c1=uniform(1,2): controller.BRL.c1 is swept already by --grid "
+       "controller.BRL.c1=1:2:2\n"},
+      {{"--grid", "paper.BRL.iae=1:2:2"},
+       "sweep: --grid paper.BRL.iae=1:2:2: paper.BRL.iae: the [paper] values are the paper's, "
+       "shown beside ours; no run reads them\n"},
+  };
+  for (const auto& c : cases) {
+    Args words{"sweep", file, "-q", "-o", path("keys")};
+    words.insert(words.end(), c.args.begin(), c.args.end());
+    const CliResult r = run_cli(words);
+    EXPECT_EQ(r.code, 2) << command_line(c.args);
+    EXPECT_EQ(r.err, c.expected) << command_line(c.args);
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "keys"));
+  // The parameter that exists is swept.
+  ASSERT_EQ(run_cli({"sweep", file, "-q", "--no-figures", "-o", path("tl"), "--grid",
+                     "plant.parameters.TL=1:3:3"})
+                .code,
+            0);
+  const auto rows = read_csv(dir_ / "tl" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 1u + 3u * 2u);
+  EXPECT_EQ(rows[0][1], "plant.parameters.TL");
+  // Different plants give different steady errors: the key reached the runs.
+  EXPECT_NE(rows[1][6], rows[5][6]);
+}
+
+// A --vary draw outside its key's range (c1 must be > 0; normal(1, 5) draws c1 <= 0 about
+// 42% of the time) fails that run alone: its rows say completed = false, reason =
+// invalid-draw, no metrics; every other run runs. A grid value outside the range is the
+// user's choice and refuses the sweep (BadSpecsGetOneClearErrorLine).
+TEST_F(Sweep, DrawOutsideTheKeysRangeFailsThatRunOnly) {
+  const CliResult r = sweep({"--samples", "20", "--vary", "controller.BRL.c1=normal(1,5)", "--seed",
+                             "1", "-q", "--no-figures", "-o", path("d")});
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto rows = read_csv(dir_ / "d" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 1u + 20u * 2u);
+  ASSERT_EQ(rows[0][4], "completed");
+  ASSERT_EQ(rows[0][5], "reason");
+  long invalid = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double c1 = std::stod(rows[i][1]);
+    const bool bad = rows[i][5] == "invalid-draw";
+    EXPECT_EQ(bad, c1 <= 0) << "row " << i << ": c1 = " << c1;
+    if (bad) {
+      EXPECT_EQ(rows[i][4], "false");
+      EXPECT_EQ(rows[i][6], "nan");
+      if (rows[i][2] == "BRL") ++invalid;
+    }
+  }
+  EXPECT_GT(invalid, 0);
+  EXPECT_LT(invalid, 20);
+  EXPECT_NE(r.err.find("sweep: " + std::to_string(invalid) +
+                       " of 20 runs drew a value outside its key's allowed range (completed = "
+                       "false, reason = invalid-draw in sweep.csv); the first, run "),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
 #ifndef ADRCSM_MPIRUN
   GTEST_SKIP() << "adrcsm was built without MPI (configure with -DADRCSM_WITH_MPI=ON and "
