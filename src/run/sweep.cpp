@@ -59,7 +59,7 @@ double parse_number(const std::string& text, const std::string& what, const std:
 // KEY=START:STOP:COUNT, inclusive like linspace; COUNT an integer in [1, 1000000].
 Axis parse_grid(const std::string& spec) {
   const std::string where = "--grid " + spec;
-  static const std::regex form(R"(^([A-Za-z0-9_.\-]+)=([^:]+):([^:]+):([^:]+)$)");
+  static const std::regex form(R"(^([A-Za-z0-9_.\-\[\]]+)=([^:]+):([^:]+):([^:]+)$)");
   std::smatch m;
   if (!std::regex_match(spec, m, form))
     throw BadSpec(where +
@@ -83,7 +83,8 @@ Axis parse_grid(const std::string& spec) {
 // KEY=uniform(A,B) with A < B, or KEY=normal(MEAN,SD) with SD > 0.
 Vary parse_vary(const std::string& spec) {
   const std::string where = "--vary " + spec;
-  static const std::regex form(R"(^([A-Za-z0-9_.\-]+)=(uniform|normal)\(([^,()]+),([^,()]+)\)$)");
+  static const std::regex form(
+      R"(^([A-Za-z0-9_.\-\[\]]+)=(uniform|normal)\(([^,()]+),([^,()]+)\)$)");
   std::smatch m;
   if (!std::regex_match(spec, m, form))
     throw BadSpec(where + ": expected KEY=uniform(A,B) or KEY=normal(MEAN,SD)");

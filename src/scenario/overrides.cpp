@@ -1,6 +1,7 @@
 #include "overrides.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -31,6 +32,31 @@ void apply_override(toml::table& root, const std::string& arg) {
   const toml::source_region src = source_holder.get("v")->source();
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    // NAME[N]: the table N of the array NAME, as errors name it (controller[0].c1).
+    if (const auto open = parts[i].find('['); open != std::string::npos && open > 0 &&
+                                              parts[i].back() == ']' &&
+                                              open + 2 < parts[i].size()) {
+      const std::string name = parts[i].substr(0, open),
+                        digits = parts[i].substr(open + 1, parts[i].size() - open - 2);
+      std::size_t index = 0;
+      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+      if (ec != std::errc() || end != digits.data() + digits.size())
+        throw ScenarioError(
+            "--set " + arg + ": " + parts[i] + ": expected NAME[N] with N a non-negative integer",
+            {key});
+      toml::array* arr = t->get_as<toml::array>(name);
+      if (!arr || arr->empty())
+        throw ScenarioError(
+            "--set " + arg + ": " + parts[i] + ": " + name + " is not an array of tables here",
+            {key});
+      toml::table* element = index < arr->size() ? (*arr)[index].as_table() : nullptr;
+      if (!element)
+        throw ScenarioError("--set " + arg + ": " + parts[i] + ": there are " + name + "[0] to " +
+                                name + "[" + std::to_string(arr->size() - 1) + "]",
+                            {key});
+      t = element;
+      continue;
+    }
     if (parts[i] == "controller") {
       toml::array* arr = t->get_as<toml::array>("controller");
       if (!arr || i + 2 >= parts.size())

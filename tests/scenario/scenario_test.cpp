@@ -594,6 +594,23 @@ TEST(ScenarioOverride, ValidOverrideChangesTheValue) {
   EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[1], -1.0);
 }
 
+TEST(ScenarioOverride, ArrayTablesAreNamedByIndexAsErrorsNameThem) {
+  TempDir dir;
+  const fs::path file = dir.write("g.toml", kGood);
+  const Scenario sc = load(file, {"controller[1].law.epsilon=50", "controller[0].c1=5"});
+  EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[1].law).epsilon, 50.0);
+  EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[0].law).epsilon, 100.0);
+  EXPECT_EQ(sc.controllers[0].params.c1, 5.0);
+  EXPECT_EQ(sc.controllers[1].params.c1, 10.0);
+  // The key an error names is one --set takes.
+  const Outcome bad = load_error(dir, kGood, {"controller[1].law.epsilon=-5"});
+  EXPECT_EQ(bad.error,
+            "--set controller[1].law.epsilon=-5: controller[1].law.epsilon: -5 is "
+            "outside the allowed range (0, inf)");
+  const Scenario r = load(dir.write("r.toml", kReachingPair), {"reaching.laws[1].alpha=0.5"});
+  EXPECT_EQ(std::get<PrlParams<double>>(r.reaching->laws[1].law).alpha, 0.5);
+}
+
 TEST(ScenarioOverride, BareStringValueIsAccepted) {
   TempDir dir;
   const Outcome o = load_error(dir, kGood);
@@ -641,6 +658,12 @@ std::vector<BadOverride> bad_overrides() {
        true},
       {"NewTableIsReportedAtTheSetArgument", "simulaton.duration=2",
        "--set simulaton.duration=2: simulaton: unknown key (did you mean \"simulation\"?)", true},
+      {"IndexPastTheLastControllerNamesTheRange", "controller[2].c1=5",
+       "--set controller[2].c1=5: controller[2]: there are controller[0] to controller[1]"},
+      {"IndexThatIsNotANumberShowsTheForm", "controller[x].c1=5",
+       "--set controller[x].c1=5: controller[x]: expected NAME[N] with N a non-negative integer"},
+      {"IndexIntoATableIsRejected", "plant[0].b=2",
+       "--set plant[0].b=2: plant[0]: plant is not an array of tables here"},
       {"WithoutEqualsSignShowsTheForm", "simulation.duration",
        "--set simulation.duration: expected KEY=VALUE, e.g. simulation.duration=5"},
   };
