@@ -3,7 +3,9 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -93,7 +95,13 @@ void apply_override(toml::table& root, const std::string& arg) {
   try {
     parsed = toml::parse("v = " + value, source);
   } catch (const toml::parse_error&) {
-    // Any text is a bare string, quotes and backslashes included.
+    // A number TOML cannot hold (1e400, an integer past 64 bits) is not a string.
+    static const std::regex number(R"(^[+-]?[0-9][0-9_]*(\.[0-9_]+)?([eE][+-]?[0-9_]+)?$)");
+    if (std::regex_match(value, number))
+      throw ScenarioError("--set " + arg + ": " + key + ": " + value +
+                          " is out of range; allowed: a number of magnitude at most "
+                          "1.7976931348623157e+308 (an integer: within +-9223372036854775807)");
+    // Any other text is a bare string, quotes and backslashes included.
     parsed = toml::parse("v = \"\"", source);
     parsed.get_as<std::string>("v")->get() = value;
   }
@@ -101,11 +109,16 @@ void apply_override(toml::table& root, const std::string& arg) {
 }
 
 std::string read_text(const std::string& path) {
+  // A directory, a device (/dev/zero never ends) or a pipe is no scenario file.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ScenarioError(one_line(path + ": cannot read: not a regular file"));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot read: " + std::strerror(errno));
+  if (!in) throw ScenarioError(one_line(path + ": cannot read: " + std::strerror(errno)));
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path + ": cannot read: " + std::strerror(errno));
+  if (in.bad()) throw ScenarioError(one_line(path + ": cannot read: " + std::strerror(errno)));
   return text.str();
 }
 
@@ -113,8 +126,8 @@ toml::table parse_text(const std::string& text, const std::string& path) {
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ": " +
-                        std::string(e.description()));
+    throw ScenarioError(one_line(path + ":" + std::to_string(e.source().begin.line) + ": " +
+                                 std::string(e.description())));
   }
 }
 

@@ -16,8 +16,9 @@ std::string read_text(const std::string& path);
 toml::table parse_text(const std::string& text, const std::string& path);
 
 /// Applies one "KEY=VALUE" override to root (a controller is named by its name,
-/// controller.BRL.law.epsilon=50, or by its index as errors name it, controller[0].c1=5). Every node it creates carries the argument as its
-/// source, so an error in it names the argument. Throws ScenarioError.
+/// controller.BRL.law.epsilon=50, or by its index as errors name it, controller[0].c1=5). Every
+/// node it creates carries the argument as its source, so an error in it names the argument. Throws
+/// ScenarioError.
 void apply_override(toml::table& root, const std::string& arg);
 
 }  // namespace adrcsm::scenario

@@ -37,16 +37,16 @@ class Diagnostics {
  public:
   static constexpr std::size_t kMaxShown = 20;
   std::size_t size() const { return lines_.size(); }
-  void add(std::string line) { lines_.push_back(std::move(line)); }
+  void add(const std::string& line) { lines_.push_back(one_line(line)); }
   /// Records e's lines and its unknown keys.
   void add(const ScenarioError& e) {
     add(e.what());
     unknown_.insert(unknown_.end(), e.unknown_keys.begin(), e.unknown_keys.end());
   }
   void add_unknown(const std::string& key) { unknown_.push_back(key); }
-  void insert(std::size_t at, std::string line) {
+  void insert(std::size_t at, const std::string& line) {
     lines_.insert(lines_.begin() + static_cast<std::ptrdiff_t>(std::min(at, lines_.size())),
-                  std::move(line));
+                  one_line(line));
   }
   /// Throws a ScenarioError of every error, one a line, if there is any; past kMaxShown, a
   /// last line "FILE: N more errors not shown".
@@ -102,7 +102,7 @@ class Reader {
   [[noreturn]] void fail(const toml::node* node, const std::string& key,
                          const std::string& message) const {
     const auto& src = node ? node->source() : t_.source();
-    throw ScenarioError(where(src, file_) + ": " + full(key) + ": " + message);
+    throw ScenarioError(one_line(where(src, file_) + ": " + full(key) + ": " + message));
   }
   std::string full(const std::string& key) const {
     return prefix_.empty() ? key : prefix_ + "." + key;
@@ -206,7 +206,7 @@ class Reader {
       if (!s.empty()) msg += " (did you mean \"" + s + "\"?)";
       msg += "; allowed here: " + join(sorted);
       const std::string line = where(k.source(), file_) + ": " + full(key) + ": " + msg;
-      if (!diag_) throw ScenarioError(line, {full(key)});
+      if (!diag_) throw ScenarioError(one_line(line), {full(key)});
       diag_->add_unknown(full(key));
       const auto m = missing_at_.find(s);
       if (s.empty() || m == missing_at_.end()) {

@@ -712,6 +712,45 @@ TEST(ScenarioFile, MissingFileIsReportedAsUnreadable) {
   }
 }
 
+TEST(ScenarioFile, DirectoryOrDeviceIsNotARegularFile) {
+  TempDir dir;
+  for (const fs::path& path : {dir.path(), fs::path("/dev/zero")}) {
+    try {
+      load(path);
+      FAIL() << "loaded " << path;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()), path.string() + ": cannot read: not a regular file");
+    }
+  }
+}
+
+// --- Echoed text ------------------------------------------------------------------------------
+
+TEST(ScenarioEcho, ControlCharactersInAnEchoedStringAreEscapedToKeepOneLine) {
+  TempDir dir;
+  // TOML's escapes put a newline and a U+0001 into the value; the error shows them escaped.
+  const std::string text =
+      replace_line(kGood, "model = \"paper-nominal\"", "model = \"paper\\nnominal\\u0001\"");
+  const std::string msg = message_at(text, "model = ", "plant.model");
+  EXPECT_EQ(msg.rfind("\"paper\\nnominal\\x01\" is not one of \"paper-nominal\"", 0), 0u) << msg;
+  // Through --set too, in the argument and the value.
+  const Outcome o = load_error(dir, kGood, {"plant.model=a\nb"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(o.error->rfind("--set plant.model=a\\nb: plant.model: \"a\\nb\" is not one of", 0), 0u)
+      << *o.error;
+  EXPECT_EQ(o.error->find('\n'), std::string::npos) << *o.error;
+}
+
+TEST(ScenarioOverride, NumberPastTheRangeOfADoubleIsOutOfRangeNotAString) {
+  TempDir dir;
+  for (const std::string v : {"1e400", "-1e400", "99999999999999999999"}) {
+    const Outcome o = load_error(dir, kGood, {"simulation.duration=" + v});
+    EXPECT_EQ(o.error, "--set simulation.duration=" + v + ": simulation.duration: " + v +
+                           " is out of range; allowed: a number of magnitude at most "
+                           "1.7976931348623157e+308 (an integer: within +-9223372036854775807)");
+  }
+}
+
 // --- Valid files ------------------------------------------------------------------------------
 
 TEST(ScenarioValid, DefaultsAreApplied) {
