@@ -10,7 +10,9 @@
 //                the scenario key tables of docs/scenarios.md, from the descriptors
 // Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -164,7 +166,10 @@ int main(int argc, char** argv) {
                   "Monte Carlo draws per grid point; grid points x samples at most " +
                       std::to_string(run::kMaxSweepRuns))
       ->check(CLI::Range(1L, run::kMaxSweepRuns));
-  swp->add_option("--seed", sw.seed, "seed of the Monte Carlo streams");
+  std::string seed_text;
+  swp->add_option("--seed", seed_text,
+                  "seed of the Monte Carlo streams, an integer in [0, 18446744073709551615] "
+                  "(default 1)");
   swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, 1024));
   swp->add_option("--set", sw.sets, "override a scenario key in every run")->take_all();
   std::string sweep_out;
@@ -192,6 +197,21 @@ int main(int argc, char** argv) {
     if (*rt) return reaching_time_command(lf, s0, json);
     if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
     if (*swp) {
+      if (swp->count("--seed") > 0) {
+        // CLI11 would wrap -1 and saturate 2^64 into a uint64_t without a word.
+        std::uint64_t seed = 0;
+        const char* begin = seed_text.data();
+        const char* end = begin + seed_text.size();
+        const auto [ptr, ec] = std::from_chars(begin, end, seed);
+        if (seed_text.empty() || seed_text[0] == '-' || seed_text[0] == '+' || ec != std::errc() ||
+            ptr != end) {
+          std::fprintf(stderr,
+                       "sweep: --seed %s: expected an integer in [0, 18446744073709551615]\n",
+                       scenario::one_line(seed_text).c_str());
+          return 2;
+        }
+        sw.seed = seed;
+      }
       sw.figures = !no_figures;
       sw.quiet = quiet || run::mpi_rank() != 0;
       if (sweep_out.empty())

@@ -134,7 +134,7 @@ int sweep(const SweepOptions& opt) {
     for (const auto& g : opt.grids) axes.push_back(parse_grid(g));
     for (const auto& v : opt.varies) varies.push_back(parse_vary(v));
   } catch (const BadSpec& e) {
-    std::fprintf(stderr, "sweep: %s\n", e.what());
+    std::fprintf(stderr, "sweep: %s\n", scenario::one_line(e.what()).c_str());
     return 2;
   }
   if (axes.empty() && varies.empty()) {
@@ -237,7 +237,8 @@ int sweep(const SweepOptions& opt) {
         }
       }
       if (!problem.empty()) {
-        std::fprintf(stderr, "sweep: %s: %s\n", w.spec.c_str(), problem.c_str());
+        std::fprintf(stderr, "sweep: %s: %s\n", scenario::one_line(w.spec).c_str(),
+                     problem.c_str());
         return 2;
       }
     }

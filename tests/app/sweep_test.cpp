@@ -278,6 +278,23 @@ TEST_F(Sweep, DrawOutsideTheKeysRangeFailsThatRunOnly) {
       << r.err;
 }
 
+// --seed is a 64-bit unsigned integer: a negative one or one past 2^64 - 1 is an error, not
+// a wrapped or saturated seed.
+TEST_F(Sweep, SeedOutsideTheUnsigned64BitRangeIsRejected) {
+  const Args mc = {"--samples", "1", "--vary", "plant.b=uniform(0.8,1.2)", "-q", "--no-figures"};
+  for (const std::string seed : {"-1", "18446744073709551616", "1e3"}) {
+    const CliResult r = sweep(mc, {"--seed", seed, "-o", path("seed")});
+    EXPECT_EQ(r.code, 2) << seed;
+    EXPECT_EQ(r.err,
+              "sweep: --seed " + seed + ": expected an integer in [0, 18446744073709551615]\n");
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "seed"));
+  // The largest is a seed like any other: it draws what seed 2^64 - 1 draws, not seed 0's.
+  ASSERT_EQ(sweep(mc, {"--seed", "18446744073709551615", "-o", path("max")}).code, 0);
+  ASSERT_EQ(sweep(mc, {"--seed", "0", "-o", path("zero")}).code, 0);
+  EXPECT_NE(read_file(dir_ / "max" / "sweep.csv"), read_file(dir_ / "zero" / "sweep.csv"));
+}
+
 TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
 #ifndef ADRCSM_MPIRUN
   GTEST_SKIP() << "adrcsm was built without MPI (configure with -DADRCSM_WITH_MPI=ON and "
