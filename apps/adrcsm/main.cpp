@@ -10,7 +10,9 @@
 //                the scenario key tables of docs/scenarios.md, from the descriptors
 // Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -171,14 +173,24 @@ int main(int argc, char** argv) {
   rep->add_option("--scenarios", scenario_dir, "directory of scenario files");
 
   run::SweepOptions sw;
-  auto* swp = app.add_subcommand("sweep", "run a scenario over a grid and/or Monte Carlo draws");
+  auto* swp = app.add_subcommand(
+      "sweep", "run a scenario over a grid and/or Monte Carlo draws, at most " +
+                   std::to_string(run::kMaxSweepRuns) +
+                   " runs in all (the product of the --grid COUNTs and --samples)");
   swp->add_option("scenario", sw.scenario, "scenario file (TOML)")->required();
-  swp->add_option("--grid", sw.grids, "KEY=START:STOP:COUNT (inclusive); several make the product")
+  swp->add_option(
+         "--grid", sw.grids,
+         "KEY=START:STOP:COUNT (inclusive, COUNT in [1, 1000000]); several make the product")
       ->take_all();
   swp->add_option("--vary", sw.varies, "KEY=uniform(A,B) or KEY=normal(MEAN,SD)")->take_all();
-  swp->add_option("--samples", sw.samples, "Monte Carlo draws per grid point")
-      ->check(CLI::Range(1L, 10000000L));
-  swp->add_option("--seed", sw.seed, "seed of the Monte Carlo streams");
+  swp->add_option("--samples", sw.samples,
+                  "Monte Carlo draws per grid point; grid points x samples at most " +
+                      std::to_string(run::kMaxSweepRuns))
+      ->check(CLI::Range(1L, run::kMaxSweepRuns));
+  std::string seed_text;
+  swp->add_option("--seed", seed_text,
+                  "seed of the Monte Carlo streams, an integer in [0, 18446744073709551615] "
+                  "(default 1)");
   swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, 1024));
   swp->add_option("--set", sw.sets, "override a scenario key in every run")->take_all();
   std::string sweep_out;
@@ -206,6 +218,21 @@ int main(int argc, char** argv) {
     if (*rt) return reaching_time_command(lf, s0, json);
     if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
     if (*swp) {
+      if (swp->count("--seed") > 0) {
+        // CLI11 would wrap -1 and saturate 2^64 into a uint64_t without a word.
+        std::uint64_t seed = 0;
+        const char* begin = seed_text.data();
+        const char* end = begin + seed_text.size();
+        const auto [ptr, ec] = std::from_chars(begin, end, seed);
+        if (seed_text.empty() || seed_text[0] == '-' || seed_text[0] == '+' || ec != std::errc() ||
+            ptr != end) {
+          std::fprintf(stderr,
+                       "sweep: --seed %s: expected an integer in [0, 18446744073709551615]\n",
+                       scenario::one_line(seed_text).c_str());
+          return 2;
+        }
+        sw.seed = seed;
+      }
       sw.figures = !no_figures;
       sw.quiet = quiet || run::mpi_rank() != 0;
       if (sweep_out.empty())

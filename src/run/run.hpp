@@ -52,6 +52,9 @@ RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& options)
 /// non-finite s0, or when it gives up after 1e6 steps (s running into the subnormals).
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max);
 
+/// The most runs one sweep may have: the product of the --grid COUNTs and --samples.
+inline constexpr long kMaxSweepRuns = 10000000;
+
 struct SweepOptions {
   std::filesystem::path scenario;
   std::vector<std::string> sets;    ///< --set, applied to every run

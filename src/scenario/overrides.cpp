@@ -1,5 +1,12 @@
 #include "overrides.hpp"
 
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +34,31 @@ void apply_override(toml::table& root, const std::string& arg) {
   const toml::source_region src = source_holder.get("v")->source();
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    // NAME[N]: the table N of the array NAME, as errors name it (controller[0].c1).
+    if (const auto open = parts[i].find('['); open != std::string::npos && open > 0 &&
+                                              parts[i].back() == ']' &&
+                                              open + 2 < parts[i].size()) {
+      const std::string name = parts[i].substr(0, open),
+                        digits = parts[i].substr(open + 1, parts[i].size() - open - 2);
+      std::size_t index = 0;
+      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+      if (ec != std::errc() || end != digits.data() + digits.size())
+        throw ScenarioError(
+            "--set " + arg + ": " + parts[i] + ": expected NAME[N] with N a non-negative integer",
+            {key});
+      toml::array* arr = t->get_as<toml::array>(name);
+      if (!arr || arr->empty())
+        throw ScenarioError(
+            "--set " + arg + ": " + parts[i] + ": " + name + " is not an array of tables here",
+            {key});
+      toml::table* element = index < arr->size() ? (*arr)[index].as_table() : nullptr;
+      if (!element)
+        throw ScenarioError("--set " + arg + ": " + parts[i] + ": there are " + name + "[0] to " +
+                                name + "[" + std::to_string(arr->size() - 1) + "]",
+                            {key});
+      t = element;
+      continue;
+    }
     if (parts[i] == "controller") {
       toml::array* arr = t->get_as<toml::array>("controller");
       if (!arr || i + 2 >= parts.size())
@@ -42,7 +74,8 @@ void apply_override(toml::table& root, const std::string& arg) {
       }
       if (!found)
         throw ScenarioError("--set " + arg + ": no controller named \"" + parts[i + 1] +
-                            "\"; the scenario has: " + join(names));
+                                "\"; the scenario has: " + join(names),
+                            {key});
       t = found;
       ++i;
       continue;
@@ -53,7 +86,8 @@ void apply_override(toml::table& root, const std::string& arg) {
       t->insert(toml::key(parts[i], src), std::move(*created.get("v")));
       n = t->get(parts[i]);
     }
-    if (!n->is_table()) throw ScenarioError("--set " + arg + ": " + parts[i] + " is not a table");
+    if (!n->is_table())
+      throw ScenarioError("--set " + arg + ": " + parts[i] + " is not a table", {key});
     t = n->as_table();
   }
   // The value as TOML (numbers, inf, arrays, quoted strings), else as a bare string.
@@ -61,25 +95,42 @@ void apply_override(toml::table& root, const std::string& arg) {
   try {
     parsed = toml::parse("v = " + value, source);
   } catch (const toml::parse_error&) {
-    // Any text is a bare string, quotes and backslashes included.
+    // A number TOML cannot hold (1e400, an integer past 64 bits) is not a string.
+    static const std::regex number(R"(^[+-]?[0-9][0-9_]*(\.[0-9_]+)?([eE][+-]?[0-9_]+)?$)");
+    if (std::regex_match(value, number))
+      throw ScenarioError("--set " + arg + ": " + key + ": " + value +
+                          " is out of range; allowed: a number of magnitude at most "
+                          "1.7976931348623157e+308 (an integer: within +-9223372036854775807)");
+    // Any other text is a bare string, quotes and backslashes included.
     parsed = toml::parse("v = \"\"", source);
     parsed.get_as<std::string>("v")->get() = value;
   }
   t->insert_or_assign(toml::key(parts.back(), src), std::move(*parsed.get("v")));
 }
 
-toml::table parse(const std::string& path) {
+std::string read_text(const std::string& path) {
+  // A directory, a device (/dev/zero never ends) or a pipe is no scenario file.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ScenarioError(one_line(path + ": cannot read: not a regular file"));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(one_line(path + ": cannot read: " + std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(one_line(path + ": cannot read: " + std::strerror(errno)));
+  return text.str();
+}
+
+toml::table parse_text(const std::string& text, const std::string& path) {
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    // A file that cannot be opened is reported by toml++ as a parse error at line 0.
-    if (e.source().begin.line == 0)
-      throw ScenarioError(path + ": cannot read: " + std::string(e.description()));
-    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ": " +
-                        std::string(e.description()));
-  } catch (const std::exception& e) {
-    throw ScenarioError(path + ": cannot read: " + e.what());
+    throw ScenarioError(one_line(path + ":" + std::to_string(e.source().begin.line) + ": " +
+                                 std::string(e.description())));
   }
 }
+
+toml::table parse(const std::string& path) { return parse_text(read_text(path), path); }
 
 }  // namespace adrcsm::scenario

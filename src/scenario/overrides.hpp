@@ -9,10 +9,16 @@ namespace adrcsm::scenario {
 
 /// Parses a scenario file; throws ScenarioError "FILE:LINE: what" or "FILE: cannot read".
 toml::table parse(const std::string& path);
+/// The text of a scenario file; throws ScenarioError "FILE: cannot read: why".
+std::string read_text(const std::string& path);
+/// Parses `text` as the file `path` (errors and sources name it); throws ScenarioError
+/// "FILE:LINE: what".
+toml::table parse_text(const std::string& text, const std::string& path);
 
-/// Applies one "KEY=VALUE" override to root (a controller is named by its name:
-/// controller.BRL.law.epsilon=50). Every node it creates carries the argument as its
-/// source, so an error in it names the argument. Throws ScenarioError.
+/// Applies one "KEY=VALUE" override to root (a controller is named by its name,
+/// controller.BRL.law.epsilon=50, or by its index as errors name it, controller[0].c1=5). Every
+/// node it creates carries the argument as its source, so an error in it names the argument. Throws
+/// ScenarioError.
 void apply_override(toml::table& root, const std::string& arg);
 
 }  // namespace adrcsm::scenario

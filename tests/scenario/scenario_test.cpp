@@ -295,6 +295,89 @@ TEST(ScenarioMissing, NoControllerAtAll) {
       << *o.error;
 }
 
+// --- Every error of a file ---------------------------------------------------------------------
+//
+// A file's errors are reported together, one a line, in the order of the file's tables, so
+// that the first line is the error a single-fault file gives.
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(ScenarioErrors, TypoOfARequiredKeyIsReportedAtItsLineBeforeTheMissingKey) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "sample_time", "sampel_time = 1e-3");
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::string f = o.file.string();
+  EXPECT_EQ(lines(*o.error),
+            (std::vector<std::string>{
+                f + ":" + std::to_string(line_of(text, "sampel_time")) +
+                    ": simulation.sampel_time: unknown key (did you mean \"sample_time\"?); "
+                    "allowed here: duration, mode, sample_time, state_bound, substeps",
+                f + ":" + std::to_string(line_of(text, "[simulation]")) +
+                    ": simulation.sample_time: missing; required, a number in (0, inf)"}));
+}
+
+TEST(ScenarioErrors, TypoOfAnObserverKeyIsReportedBeforeTheMissingKey) {
+  TempDir dir;
+  const std::string text =
+      replace_line(kGood, "omega0 = 10", "observer = { type = \"reso\", omega = 10 }");
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::string at = o.file.string() + ":" + std::to_string(line_of(text, "omega = 10"));
+  EXPECT_EQ(lines(*o.error),
+            (std::vector<std::string>{
+                at + ": controller[1].observer.omega: unknown key (did you mean \"omega0\"?); "
+                     "allowed here: e3_hat0, method, omega0, type",
+                at + ": controller[1].observer.omega0: missing; required, a number in (0, inf)"}));
+}
+
+TEST(ScenarioErrors, EveryFaultOfAFileIsOneLineInTheOrderOfTheFile) {
+  TempDir dir;
+  std::string text = replace_line(kGood, "duration", "duration = \"10\"");
+  text = replace_line(text, "epsilon = 100", "law = { type = \"brl\", epsilon = -1, a = 0.5 }");
+  text = replace_line(text, "c1 = 10", "c1 = 10\numax = 5");
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::string f = o.file.string() + ":";
+  const std::vector<std::string> got = lines(*o.error);
+  ASSERT_EQ(got.size(), 3u) << *o.error;
+  EXPECT_EQ(got[0], f + std::to_string(line_of(text, "duration")) +
+                        ": simulation.duration: expected a number in (0, inf), got a string");
+  EXPECT_EQ(got[1], f + std::to_string(line_of(text, "epsilon = -1")) +
+                        ": controller[0].law.epsilon: -1 is outside the allowed range (0, inf)");
+  EXPECT_EQ(got[2].rfind(f + std::to_string(line_of(text, "umax")) +
+                             ": controller[1].umax: unknown key (did you mean \"u_max\"?)",
+                         0),
+            0u)
+      << got[2];
+  // The first line is what the first fault alone gives.
+  const Outcome first = load_error(dir, replace_line(kGood, "duration", "duration = \"10\""));
+  EXPECT_EQ(first.error, got[0]);
+}
+
+TEST(ScenarioErrors, AtMostTwentyAreShownAndTheRestCounted) {
+  TempDir dir;
+  std::string text = std::string("name = \"many\"\n") + adrcsm_test::kNominalSineTables;
+  for (int i = 0; i < 25; ++i)
+    text += "\n[[controller]]\nname = \"C" + std::to_string(i) +
+            "\"\nc1 = -1\nlaw = { type = \"crl\", epsilon = 1 }\n";
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  const std::vector<std::string> got = lines(*o.error);
+  ASSERT_EQ(got.size(), 21u) << *o.error;
+  for (int i = 0; i < 20; ++i)
+    EXPECT_NE(got[i].find(": controller[" + std::to_string(i) +
+                          "].c1: -1 is outside the allowed range (0, inf)"),
+              std::string::npos)
+        << got[i];
+  EXPECT_EQ(got[20], o.file.string() + ": 5 more errors not shown");
+}
+
 // --- Sample time and duration -----------------------------------------------------------------
 
 TEST(ScenarioSampleTime, NanZeroAndNegativeAreOutsideTheRange) {
@@ -376,6 +459,81 @@ TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
   EXPECT_DOUBLE_EQ(two.h(0.3, 0.0, 0.0), 2.0 * std::sin(0.3));
 }
 
+// The allowed form of a parameter name, as every rejection states it: muParser 2.3's
+// identifiers ([A-Za-z_][A-Za-z0-9_]*, at most MaxLenIdentifier = 100 characters) minus the
+// names the expressions already use.
+const std::string kParameterForm =
+    "allowed: a letter or '_', then letters, digits or '_', at most 100 characters; not x1, x2, "
+    "u, t or a muParser function or constant (";
+
+struct BadParameterName {
+  std::string test, name, problem;
+};
+
+TEST(ScenarioExpressionPlant, ParameterNamesMuParserRejectsAreErrorsAtTheirLine) {
+  const std::vector<BadParameterName> cases{
+      {"space", "a b", "a name with a character other than letters, digits, '_'"},
+      {"dot", "a.b", "a name with a character other than letters, digits, '_'"},
+      {"dash", "a-b", "a name with a character other than letters, digits, '_'"},
+      {"non-ascii", "a\xc3\xa9", "a name with a character other than letters, digits, '_'"},
+      {"dollar", "a$", "a name with a character other than letters, digits, '_'"},
+      {"digit first", "1a", "a name that does not start with a letter or '_'"},
+      {"too long", std::string(5000, 'a'), "a name of 5000 characters, longer than 100"},
+      {"state", "x1", "a variable of the expressions"},
+      {"time", "t", "a variable of the expressions"},
+      {"function", "sin", "a muParser function or constant"},
+      {"constant", "_pi", "a muParser function or constant"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.test);
+    const std::string text =
+        expression_plant("h = \"sin(x1)\"\n[plant.parameters]\n\"" + c.name + "\" = 1.0");
+    const std::string msg = message_at(text, "\" = 1.0", "plant.parameters." + c.name);
+    EXPECT_EQ(msg.rfind("not a usable parameter name (" + c.problem + "); " + kParameterForm, 0),
+              0u)
+        << msg;
+    EXPECT_NE(msg.find(", sin, "), std::string::npos) << msg;
+  }
+  // 100 characters is the longest muParser takes, and a leading '_' is allowed.
+  TempDir dir;
+  const std::string longest(100, 'k');
+  const Outcome ok = load_error(
+      dir, expression_plant("h = \"" + longest + " * _k * sin(x1)\"\n[plant.parameters]\n" +
+                            longest + " = 2.0\n_k = 0.5"));
+  EXPECT_FALSE(ok.error) << *ok.error;
+}
+
+TEST(ScenarioExpressionPlant, BadParameterNameThroughSetIsReportedAtTheArgument) {
+  TempDir dir;
+  const std::string text = expression_plant("h = \"k*sin(x1)\"\nparameters = { k = 2.0 }");
+  for (const std::string name : {"a b", "a-b", "a$"}) {
+    const Outcome o = load_error(dir, text, {"plant.parameters." + name + "=1"});
+    ASSERT_TRUE(o.error) << name;
+    const std::string prefix = "--set plant.parameters." + name + "=1: plant.parameters." + name +
+                               ": not a usable parameter name (a name with a character other "
+                               "than letters, digits, '_'); " +
+                               kParameterForm;
+    EXPECT_EQ(o.error->rfind(prefix, 0), 0u) << *o.error;
+  }
+}
+
+TEST(ScenarioExpressionPlant, PlantConstructorReportsABadParameterNameAsAnExpressionError) {
+  // Past the reader (a program building the plant itself), muParser's own error must not
+  // escape as mu::ParserError, which is no std::exception and would end the program.
+  sim::ExpressionPlantConfig config;
+  config.h = "sin(x1)";
+  config.parameters["a b"] = 1.0;
+  try {
+    sim::ExpressionPlant plant(config, 1.0, {0.0, 0.0});
+    FAIL() << "constructed a plant with the parameter \"a b\"";
+  } catch (const sim::ExpressionError& e) {
+    EXPECT_EQ(e.which, "parameters");
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("parameter name \"a b\": ", 0), 0u) << msg;
+    EXPECT_NE(msg.find(kParameterForm), std::string::npos) << msg;
+  }
+}
+
 TEST(ScenarioExpressionPlant, ModelObserverNeedsGDotWhenGIsNotZero) {
   TempDir dir;
   const std::string plant = "g = \"0.1*sin(x1)\"\nh = \"x1\"";
@@ -436,6 +594,23 @@ TEST(ScenarioOverride, ValidOverrideChangesTheValue) {
   EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[1], -1.0);
 }
 
+TEST(ScenarioOverride, ArrayTablesAreNamedByIndexAsErrorsNameThem) {
+  TempDir dir;
+  const fs::path file = dir.write("g.toml", kGood);
+  const Scenario sc = load(file, {"controller[1].law.epsilon=50", "controller[0].c1=5"});
+  EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[1].law).epsilon, 50.0);
+  EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[0].law).epsilon, 100.0);
+  EXPECT_EQ(sc.controllers[0].params.c1, 5.0);
+  EXPECT_EQ(sc.controllers[1].params.c1, 10.0);
+  // The key an error names is one --set takes.
+  const Outcome bad = load_error(dir, kGood, {"controller[1].law.epsilon=-5"});
+  EXPECT_EQ(bad.error,
+            "--set controller[1].law.epsilon=-5: controller[1].law.epsilon: -5 is "
+            "outside the allowed range (0, inf)");
+  const Scenario r = load(dir.write("r.toml", kReachingPair), {"reaching.laws[1].alpha=0.5"});
+  EXPECT_EQ(std::get<PrlParams<double>>(r.reaching->laws[1].law).alpha, 0.5);
+}
+
 TEST(ScenarioOverride, BareStringValueIsAccepted) {
   TempDir dir;
   const Outcome o = load_error(dir, kGood);
@@ -483,6 +658,12 @@ std::vector<BadOverride> bad_overrides() {
        true},
       {"NewTableIsReportedAtTheSetArgument", "simulaton.duration=2",
        "--set simulaton.duration=2: simulaton: unknown key (did you mean \"simulation\"?)", true},
+      {"IndexPastTheLastControllerNamesTheRange", "controller[2].c1=5",
+       "--set controller[2].c1=5: controller[2]: there are controller[0] to controller[1]"},
+      {"IndexThatIsNotANumberShowsTheForm", "controller[x].c1=5",
+       "--set controller[x].c1=5: controller[x]: expected NAME[N] with N a non-negative integer"},
+      {"IndexIntoATableIsRejected", "plant[0].b=2",
+       "--set plant[0].b=2: plant[0]: plant is not an array of tables here"},
       {"WithoutEqualsSignShowsTheForm", "simulation.duration",
        "--set simulation.duration: expected KEY=VALUE, e.g. simulation.duration=5"},
   };
@@ -528,6 +709,45 @@ TEST(ScenarioFile, MissingFileIsReportedAsUnreadable) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind(missing.string() + ": cannot read", 0), 0u) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
+TEST(ScenarioFile, DirectoryOrDeviceIsNotARegularFile) {
+  TempDir dir;
+  for (const fs::path& path : {dir.path(), fs::path("/dev/zero")}) {
+    try {
+      load(path);
+      FAIL() << "loaded " << path;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()), path.string() + ": cannot read: not a regular file");
+    }
+  }
+}
+
+// --- Echoed text ------------------------------------------------------------------------------
+
+TEST(ScenarioEcho, ControlCharactersInAnEchoedStringAreEscapedToKeepOneLine) {
+  TempDir dir;
+  // TOML's escapes put a newline and a U+0001 into the value; the error shows them escaped.
+  const std::string text =
+      replace_line(kGood, "model = \"paper-nominal\"", "model = \"paper\\nnominal\\u0001\"");
+  const std::string msg = message_at(text, "model = ", "plant.model");
+  EXPECT_EQ(msg.rfind("\"paper\\nnominal\\x01\" is not one of \"paper-nominal\"", 0), 0u) << msg;
+  // Through --set too, in the argument and the value.
+  const Outcome o = load_error(dir, kGood, {"plant.model=a\nb"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(o.error->rfind("--set plant.model=a\\nb: plant.model: \"a\\nb\" is not one of", 0), 0u)
+      << *o.error;
+  EXPECT_EQ(o.error->find('\n'), std::string::npos) << *o.error;
+}
+
+TEST(ScenarioOverride, NumberPastTheRangeOfADoubleIsOutOfRangeNotAString) {
+  TempDir dir;
+  for (const std::string v : {"1e400", "-1e400", "99999999999999999999"}) {
+    const Outcome o = load_error(dir, kGood, {"simulation.duration=" + v});
+    EXPECT_EQ(o.error, "--set simulation.duration=" + v + ": simulation.duration: " + v +
+                           " is out of range; allowed: a number of magnitude at most "
+                           "1.7976931348623157e+308 (an integer: within +-9223372036854775807)");
   }
 }
 
