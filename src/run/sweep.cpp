@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -26,7 +27,6 @@ namespace adrcsm::run {
 namespace {
 
 // The reason of a run whose --vary draw is outside its key's allowed range.
-constexpr const char* kInvalidDraw = "invalid-draw";
 
 struct BadSpec : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -251,9 +251,9 @@ int sweep(const SweepOptions& opt) {
   std::vector<std::string> columns;
   for (const auto& a : axes) columns.push_back(a.key);
   for (const auto& v : varies) columns.push_back(v.key);
-  std::vector<std::vector<double>> values(total);
-  std::vector<std::vector<std::string>> override_sets(total);
-  for (long i = 0; i < total; ++i) {
+  // Run i's values (grid axes, then the draws) and its overrides, computed when needed: a
+  // sweep keeps no per-run scenario, so its memory before the runs does not grow with them.
+  auto run_values = [&](long i) {
     long rest = i / draws;
     std::vector<double> row(axes.size());
     for (std::size_t a = axes.size(); a-- > 0;) {
@@ -264,72 +264,63 @@ int sweep(const SweepOptions& opt) {
     sim::SplitMix64 s = sim::stream_for(opt.seed, static_cast<std::uint64_t>(i));
     for (const auto& v : varies)
       row.push_back(v.normal ? v.a + v.b * s.normal() : v.a + (v.b - v.a) * s.uniform());
-    override_sets[i] = opt.sets;
-    for (std::size_t c = 0; c < columns.size(); ++c)
-      override_sets[i].push_back(columns[c] + "=" + value_text(row[c]));
-    values[i] = std::move(row);
-  }
-  // Each run validates its own parse of the file with its overrides. A grid value or a
-  // --set is chosen: one outside its key's range refuses the sweep before anything runs. A
-  // random draw outside it fails that run alone (completed = false, reason = invalid-draw).
-  std::vector<std::optional<scenario::Scenario>> scenarios(total);
-  std::vector<std::string> invalid(total);
-  long invalid_count = 0, first_invalid = -1;
-  for (long i = 0; i < total; ++i) {
+    return row;
+  };
+  auto run_overrides = [&](long i, std::size_t keep) {
+    const std::vector<double> row = run_values(i);
+    std::vector<std::string> sets = opt.sets;
+    for (std::size_t c = 0; c < keep; ++c) sets.push_back(columns[c] + "=" + value_text(row[c]));
+    return sets;
+  };
+  // A grid value or a --set is chosen: one outside its key's range refuses the sweep before
+  // anything runs (each grid point is loaded once here, then dropped). A random draw outside
+  // it fails that run alone (completed = false, reason = invalid-draw).
+  for (long i = 0; i < total; i += draws) {
     try {
-      scenarios[i] = file->load(override_sets[i]);
+      file->load(run_overrides(i, axes.size()));
     } catch (const scenario::ScenarioError& e) {
-      bool draw = false;
-      if (!varies.empty()) {
-        const std::vector<std::string> chosen(override_sets[i].begin(),
-                                              override_sets[i].end() - varies.size());
-        try {
-          file->load(chosen);
-          draw = true;
-        } catch (const scenario::ScenarioError&) {
-        }
-      }
-      if (!draw) {
-        std::string which;
-        for (std::size_t c = 0; c < columns.size(); ++c)
-          which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(values[i][c]);
-        std::fprintf(stderr, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
-        return 2;
-      }
-      const std::string text = e.what();
-      invalid[i] = text.substr(0, text.find('\n'));
-      if (invalid_count++ == 0) first_invalid = i;
+      const std::vector<double> row = run_values(i);
+      std::string which;
+      for (std::size_t c = 0; c < axes.size(); ++c)
+        which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(row[c]);
+      std::fprintf(stderr, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
+      return 2;
     }
   }
-  // The rows of a run whose draw was invalid: every controller and channel, no metrics.
-  std::vector<report::ControllerResult> invalid_rows;
-  {
+  // The result of a run whose draw was invalid: every controller and channel, no metrics.
+  auto invalid_result = [&](const std::string& why) {
+    std::vector<report::ControllerResult> rows;
     const auto plant = scenario::make_plant(nominal.plant);
     for (const auto& c : nominal.controllers) {
       report::ControllerResult r;
       r.name = c.name;
+      r.status.reason = sim::StopReason::kInvalidDraw;
+      r.status.message = why;
       for (int ch = 0; ch < plant->channels(); ++ch)
         r.channels.push_back({plant->channel_name(ch), {}});
-      invalid_rows.push_back(std::move(r));
+      rows.push_back(std::move(r));
     }
-  }
+    return rows;
+  };
+  // Run i's scenario, or the first line of why its draw is invalid.
+  auto load_run = [&](long i, std::string& why) -> std::optional<scenario::Scenario> {
+    try {
+      return file->load(run_overrides(i, columns.size()));
+    } catch (const scenario::ScenarioError& e) {
+      const std::string text = e.what();
+      why = text.substr(0, text.find('\n'));
+      return std::nullopt;
+    }
+  };
 
-  SweepProgress progress(total, opt.quiet);
-  std::vector<std::vector<report::ControllerResult>> results =
-      run_all(total, opt.jobs, [&](long i) {
-        if (!scenarios[i]) {
-          progress.done_one();
-          return invalid_rows;
-        }
-        auto r = simulate_scenario(*scenarios[i], nullptr, 1, true);
-        progress.done_one();
-        return r;
-      });
-  if (results.empty()) return 0;  // a worker rank: rank 0 writes
-  report::OutputDir dir(opt.out_dir);
-  const std::filesystem::path& out_dir = dir.path();
+  // Rank 0 writes; rows go out block by block as run_each() delivers them in index order,
+  // so the sweep's memory does not grow with its runs.
+  const bool writer = mpi_rank() == 0;
+  std::optional<report::OutputDir> dir;
+  if (writer) dir.emplace(opt.out_dir);
+  const std::filesystem::path out_dir = writer ? dir->path() : std::filesystem::path();
+  const bool figure = opt.figures && !columns.empty() && columns.size() <= 2 && opt.samples == 0;
 
-  bool ok = true;
   const auto& metric_list = report::metric_names();
   auto header = [&] {
     std::string h = "run";
@@ -338,64 +329,90 @@ int sweep(const SweepOptions& opt) {
     for (const auto& m : metric_list) h += "," + m;
     return h;
   };
-  auto row_text = [&](long i, const report::ControllerResult& r, const report::ChannelMetrics& ch) {
+  auto row_text = [&](long i, const std::vector<double>& values, const report::ControllerResult& r,
+                      const report::ChannelMetrics& ch) {
     std::string line = std::to_string(i);
-    for (double v : values[i]) line += "," + value_text(v);
-    if (!scenarios[i]) {
-      line += "," + r.name + "," + ch.channel + ",false," + kInvalidDraw;
+    for (double v : values) line += "," + value_text(v);
+    line += "," + r.name + "," + ch.channel + "," + (r.status.ok() ? "true" : "false") + "," +
+            sim::reason_key(r.status.reason);
+    if (r.status.reason == sim::StopReason::kInvalidDraw) {
       for (std::size_t m = 0; m < metric_list.size(); ++m) line += ",nan";
       return line;
     }
-    line += "," + r.name + "," + ch.channel + "," + (r.status.ok() ? "true" : "false") + "," +
-            sim::reason_key(r.status.reason);
     for (const auto& m : metric_list) line += "," + value_text(report::metric_value(ch.metrics, m));
     return line;
   };
-  {
-    report::OutputFile csv(out_dir / "sweep.csv");
-    csv.stream() << header() << '\n';
-    for (long i = 0; i < total; ++i)
-      for (const auto& r : results[i]) {
-        ok = ok && r.status.ok() && scenarios[i].has_value();
-        for (const auto& ch : r.channels) csv.stream() << row_text(i, r, ch) << '\n';
+  std::optional<report::OutputFile> csv;
+  // The figure's data: one CSV per controller (first channel), the swept values and the metric.
+  std::vector<std::unique_ptr<report::OutputFile>> figure_csv;
+  if (writer) {
+    csv.emplace(out_dir / "sweep.csv");
+    csv->stream() << header() << '\n';
+    if (figure)
+      for (const auto& c : nominal.controllers) {
+        figure_csv.push_back(
+            std::make_unique<report::OutputFile>(out_dir / ("sweep-" + c.name + ".csv")));
+        figure_csv.back()->stream() << (columns.size() == 1 ? "x," : "x,y,") << opt.metric << '\n';
       }
-    csv.commit();
   }
+
+  bool ok = true;
+  long invalid_count = 0, first_invalid = -1;
+  std::string first_invalid_why;
+  SweepProgress progress(total, opt.quiet);
+  const bool wrote = run_each(
+      total, opt.jobs,
+      [&](long i) {
+        std::string why;
+        const auto sc = load_run(i, why);
+        auto r = sc ? simulate_scenario(*sc, nullptr, 1, true) : invalid_result(why);
+        progress.done_one();
+        return r;
+      },
+      [&](long i, RunResults& results) {
+        const std::vector<double> values = run_values(i);
+        for (const auto& r : results) {
+          ok = ok && r.status.ok();
+          for (const auto& ch : r.channels) csv->stream() << row_text(i, values, r, ch) << '\n';
+        }
+        if (!results.empty() && results.front().status.reason == sim::StopReason::kInvalidDraw &&
+            invalid_count++ == 0) {
+          first_invalid = i;
+          first_invalid_why = results.front().status.message;
+        }
+        for (std::size_t c = 0; c < figure_csv.size() && c < results.size(); ++c) {
+          for (double v : values) figure_csv[c]->stream() << value_text(v) << ',';
+          figure_csv[c]->stream() << value_text(report::metric_value(
+                                         results[c].channels.at(0).metrics, opt.metric))
+                                  << '\n';
+        }
+      });
+  if (!wrote) return 0;  // a worker rank: rank 0 writes
+  csv->commit();
+  for (auto& f : figure_csv) f->commit();
 
   if (opt.trace_run >= 0) {
     const auto run_dir = out_dir / ("run-" + std::to_string(opt.trace_run));
-    if (!scenarios[opt.trace_run]) {
-      std::fprintf(stderr, "sweep: --trace-run %ld: the run's draw is invalid: %s\n", opt.trace_run,
-                   invalid[opt.trace_run].c_str());
-      ok = false;
+    std::string why;
+    if (const auto sc = load_run(opt.trace_run, why)) {
+      ok = run_scenario(*sc, {run_dir, opt.figures, opt.quiet, 1}).ok && ok;
     } else {
-      ok = run_scenario(*scenarios[opt.trace_run], {run_dir, opt.figures, opt.quiet, 1}).ok && ok;
+      std::fprintf(stderr, "sweep: --trace-run %ld: the run's draw is invalid: %s\n", opt.trace_run,
+                   why.c_str());
+      ok = false;
     }
   }
 
-  if (opt.figures && !columns.empty() && columns.size() <= 2 && opt.samples == 0) {
-    // One CSV per controller (first channel) for gnuplot: the swept values and the metric.
-    const auto& names = results.front();
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      const std::string& ctl = names[c].name;
-      const auto file = out_dir / ("sweep-" + ctl + ".csv");
-      {
-        report::OutputFile f(file);
-        f.stream() << (columns.size() == 1 ? "x," : "x,y,") << opt.metric << '\n';
-        for (long i = 0; i < total; ++i) {
-          for (double v : values[i]) f.stream() << value_text(v) << ',';
-          f.stream() << value_text(
-                            report::metric_value(results[i][c].channels[0].metrics, opt.metric))
-                     << '\n';
-        }
-        f.commit();
-      }
+  if (figure) {
+    for (const auto& c : nominal.controllers) {
+      const std::string& ctl = c.name;
       report::LinePlot plot;
       plot.name = "sweep-" + ctl + "-" + opt.metric;
       plot.title = fmt::format("{}: {} of {}", nominal.name, opt.metric, ctl);
       plot.x_label = columns[0];
       plot.y_label = columns.size() == 1 ? opt.metric : columns[1];
-      plot.series.push_back({ctl, file, "x", columns.size() == 1 ? opt.metric : "y",
+      plot.series.push_back({ctl, out_dir / ("sweep-" + ctl + ".csv"), "x",
+                             columns.size() == 1 ? opt.metric : "y",
                              columns.size() == 1 ? "" : opt.metric});
       const auto fig = report::draw(out_dir, plot);
       if (!fig.ok) {
@@ -404,12 +421,13 @@ int sweep(const SweepOptions& opt) {
       }
     }
   }
-  dir.publish();
+  dir->publish();
   if (invalid_count > 0)
     std::fprintf(stderr,
                  "sweep: %ld of %ld runs drew a value outside its key's allowed range "
                  "(completed = false, reason = %s in sweep.csv); the first, run %ld: %s\n",
-                 invalid_count, total, kInvalidDraw, first_invalid, invalid[first_invalid].c_str());
+                 invalid_count, total, sim::reason_key(sim::StopReason::kInvalidDraw),
+                 first_invalid, first_invalid_why.c_str());
   if (!opt.quiet)
     std::fprintf(stderr, "sweep: %ld runs, results in %s\n", total,
                  (opt.out_dir / "sweep.csv").c_str());

@@ -161,7 +161,12 @@ MpiSession::~MpiSession() {
 #endif
 }
 
-std::vector<RunResults> run_all(long total, int jobs, const std::function<RunResults(long)>& fn) {
+namespace {
+
+// Runs [start, end) (rank r takes the i with i % size == r) and returns the block's results
+// in index order on rank 0, nothing on the other ranks.
+std::vector<RunResults> run_block(long start, long end, int jobs,
+                                  const std::function<RunResults(long)>& fn) {
   int rank = 0, size = 1;
 #ifdef ADRCSM_WITH_MPI
   int initialized = 0;
@@ -172,14 +177,15 @@ std::vector<RunResults> run_all(long total, int jobs, const std::function<RunRes
   }
 #endif
   std::vector<long> mine;
-  for (long i = rank; i < total; i += size) mine.push_back(i);
+  for (long i = start; i < end; ++i)
+    if (i % size == rank) mine.push_back(i);
   if (size == 1) return run_threads(mine, jobs, fn);
   std::vector<RunResults> local;
   try {
     local = run_threads(mine, jobs, fn);
   } catch (const std::exception& e) {
     // The other ranks would wait in the gather for ever: end them all now. Nothing has
-    // been written (rank 0 writes after the gather).
+    // been published (rank 0 publishes after the last block).
     std::fprintf(stderr, "adrcsm sweep: rank %d: %s; stopping every rank\n", rank, e.what());
     std::fflush(stderr);
 #ifdef ADRCSM_WITH_MPI
@@ -202,15 +208,38 @@ std::vector<RunResults> run_all(long total, int jobs, const std::function<RunRes
   MPI_Gatherv(bytes.data(), count, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0,
               MPI_COMM_WORLD);
   if (rank != 0) return {};
-  std::vector<RunResults> out(total);
+  std::vector<RunResults> out(end - start);
   for (int r = 0; r < size; ++r) {
     const char* p = all.data() + offsets[r];
-    for (long i = r; i < total; i += size) out[i] = decode(p);
+    for (long i = start; i < end; ++i)
+      if (i % size == r) out[i - start] = decode(p);
   }
   return out;
 #else
   return local;
 #endif
+}
+
+}  // namespace
+
+bool run_each(long total, int jobs, const std::function<RunResults(long)>& fn,
+              const std::function<void(long, RunResults&)>& emit, long block) {
+  bool emitter = false;
+  for (long start = 0; start < total; start += block) {
+    const long end = std::min(total, start + block);
+    std::vector<RunResults> results = run_block(start, end, jobs, fn);
+    if (results.empty()) continue;  // a worker rank
+    emitter = true;
+    for (long i = start; i < end; ++i) emit(i, results[i - start]);
+  }
+  return emitter || (total == 0 && mpi_rank() == 0);
+}
+
+std::vector<RunResults> run_all(long total, int jobs, const std::function<RunResults(long)>& fn) {
+  std::vector<RunResults> out;
+  run_each(
+      total, jobs, fn, [&](long, RunResults& r) { out.push_back(std::move(r)); }, total + 1);
+  return out;
 }
 
 }  // namespace adrcsm::run

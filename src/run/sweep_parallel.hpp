@@ -24,6 +24,12 @@ struct RunFailure : std::runtime_error {
 /// MPI_Abort (exit status 1), so no rank waits for a result that never comes.
 std::vector<RunResults> run_all(long total, int jobs, const std::function<RunResults(long)>& fn);
 
+/// run_all() in blocks of `block` runs: after each block, rank 0 calls emit(i, results of
+/// run i) for the block's runs in index order, so that memory holds one block, not every
+/// run. Returns whether this process emitted (rank 0), false on the other ranks.
+bool run_each(long total, int jobs, const std::function<RunResults(long)>& fn,
+              const std::function<void(long, RunResults&)>& emit, long block = 4096);
+
 /// This process's MPI rank (0 without MPI) and whether it should print.
 int mpi_rank();
 

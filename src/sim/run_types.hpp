@@ -48,10 +48,11 @@ enum class StopReason {
   kStateNotFinite,   ///< a plant or observer state became NaN or infinite
   kStateBound,       ///< a state left |x_i| <= state_bound
   kControllerFault,  ///< a controller reported a fault (see faults)
+  kInvalidDraw,      ///< not run: a sweep's random draw left its key's range (message says)
 };
 
 /// The reason's key as sweep.csv writes it: "completed", "state-not-finite",
-/// "state-bound", "controller-fault".
+/// "state-bound", "controller-fault", "invalid-draw".
 const char* reason_key(StopReason reason);
 
 struct SimStatus {

@@ -160,6 +160,8 @@ const char* reason_key(StopReason reason) {
       return "state-bound";
     case StopReason::kControllerFault:
       return "controller-fault";
+    case StopReason::kInvalidDraw:
+      return "invalid-draw";
   }
   return "";
 }

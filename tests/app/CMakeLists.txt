@@ -32,3 +32,7 @@ gtest_discover_tests(edge_cases_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 add_executable(output_folder_test output_folder_test.cpp)
 target_link_libraries(output_folder_test PRIVATE adrcsm_test_cli GTest::gtest_main)
 gtest_discover_tests(output_folder_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+add_executable(memory_test memory_test.cpp)
+target_link_libraries(memory_test PRIVATE adrcsm_test_cli GTest::gtest_main)
+gtest_discover_tests(memory_test DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,81 @@
+// Peak memory of the command does not grow with the work: a run's with its duration (traces
+// streamed, --decimate), a sweep's with its number of runs (rows streamed block by block).
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <string>
+#include <vector>
+
+#include "support/cli.hpp"
+#include "support/temp_dir.hpp"
+
+namespace {
+
+using adrcsm_test::TempDir;
+
+// Runs `adrcsm ARGS` in `dir` and returns its peak resident memory [KiB] (wait4's
+// ru_maxrss of that child alone), or -1 if it did not exit with 0.
+long peak_kib(const TempDir& dir, const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir.path().c_str()) != 0) ::_exit(127);
+    std::vector<char*> argv{const_cast<char*>(ADRCSM_CLI)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(ADRCSM_CLI, argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  if (::wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return -1;
+  return usage.ru_maxrss;
+}
+
+const char* kTiny = R"(name = "mem"
+[simulation]
+duration = 0.01
+sample_time = 1e-3
+[plant]
+model = "paper-nominal"
+[reference]
+signal = "sine"
+[[controller]]
+name = "BRL"
+c1 = 10
+law = { type = "brl", epsilon = 30, a = 0.5 }
+observer = { type = "reso", omega0 = 10 }
+)";
+
+TEST(Memory, ASweepsPeakDoesNotGrowWithItsRuns) {
+  TempDir dir;
+  dir.write("m.toml", kTiny);
+  auto sweep = [&](const std::string& runs) {
+    return peak_kib(dir, {"-q", "sweep", "m.toml", "--samples", runs, "--vary",
+                          "plant.b=uniform(0.9,1.1)", "--no-figures", "-o", "out-" + runs});
+  };
+  const long small = sweep("4000"), large = sweep("40000");
+  ASSERT_GT(small, 0);
+  ASSERT_GT(large, 0);
+  // Holding every run's scenario (about 1.4 KiB each) or result (0.35 KiB) would add 12 to
+  // 50 MiB for the 36000 more runs.
+  EXPECT_LT(large - small, 4096) << small << " KiB for 4000 runs, " << large << " KiB for 40000";
+}
+
+TEST(Memory, ARunsPeakDoesNotGrowWithItsDuration) {
+  TempDir dir;
+  dir.write("m.toml", kTiny);
+  auto run = [&](const std::string& duration) {
+    return peak_kib(dir, {"-q", "run", "m.toml", "--no-figures", "--decimate", "1000", "--set",
+                          "simulation.duration=" + duration, "-o", "out-" + duration});
+  };
+  const long small = run("10"), large = run("200");
+  ASSERT_GT(small, 0);
+  ASSERT_GT(large, 0);
+  EXPECT_LT(large - small, 2048) << small << " KiB for 1e4 samples, " << large
+                                 << " KiB for 2e5 samples";
+}
+
+}  // namespace
