@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -34,27 +35,16 @@ long peak_kib(const TempDir& dir, const std::vector<std::string>& args) {
   return usage.ru_maxrss;
 }
 
-const char* kTiny = R"(name = "mem"
-[simulation]
-duration = 0.01
-sample_time = 1e-3
-[plant]
-model = "paper-nominal"
-[reference]
-signal = "sine"
-[[controller]]
-name = "BRL"
-c1 = 10
-law = { type = "brl", epsilon = 30, a = 0.5 }
-observer = { type = "reso", omega0 = 10 }
-)";
+// One controller on the nominal plant, 0.01 s per sweep run (10 samples).
+const std::string& kTiny = adrcsm_test::kNominalBrl;
 
 TEST(Memory, ASweepsPeakDoesNotGrowWithItsRuns) {
   TempDir dir;
   dir.write("m.toml", kTiny);
   auto sweep = [&](const std::string& runs) {
-    return peak_kib(dir, {"-q", "sweep", "m.toml", "--samples", runs, "--vary",
-                          "plant.b=uniform(0.9,1.1)", "--no-figures", "-o", "out-" + runs});
+    return peak_kib(
+        dir, {"-q", "sweep", "m.toml", "--samples", runs, "--vary", "plant.b=uniform(0.9,1.1)",
+              "--set", "simulation.duration=0.01", "--no-figures", "-o", "out-" + runs});
   };
   const long small = sweep("4000"), large = sweep("40000");
   ASSERT_GT(small, 0);
