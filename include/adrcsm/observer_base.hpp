@@ -1,0 +1,94 @@
+// adrcsm: what every observer is made of: the signals of a sample, the discretisation
+// choice, and the base that holds an observer's parameters (observers.hpp has the observers).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <limits>
+
+#include "describe.hpp"
+#include "params.hpp"
+
+namespace adrcsm {
+
+namespace detail {
+/// Whether every entry of x is finite (false for inf and NaN).
+template <std::floating_point T, std::size_t N>
+constexpr bool all_finite(const std::array<T, N>& x) noexcept {
+  for (const T v : x)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+}  // namespace detail
+
+/// The signals of one sample that an observer may read.
+template <std::floating_point T>
+struct ObserverSignals {
+  T y{};        ///< measured output x1
+  T e2{};       ///< xd' - x1' (x1' measured, or estimated by a rate-estimating observer)
+  T xd_ddot{};  ///< reference acceleration xd''
+  T b0{T(1)};   ///< the controller's nominal input gain
+  T e3_model{std::numeric_limits<T>::quiet_NaN()};  ///< e3 from a known model, if any
+};
+
+/// How an observer's continuous dynamics are stepped over one sample period.
+enum class Discretization {
+  kForwardEuler,   ///< x += dt * f(x, inputs at k)
+  kZeroOrderHold,  ///< exact solution with inputs held over the period (linear observers)
+};
+
+/// The method field every stepped observer has.
+template <class P>
+constexpr auto method_field(Discretization P::*member) noexcept {
+  return choice_field(
+      "method", member,
+      {{"euler", Discretization::kForwardEuler}, {"zoh", Discretization::kZeroOrderHold}},
+      "discretisation over a sample: forward Euler, or exact zero-order hold");
+}
+
+// ---------------------------------------------------------------------------------------
+namespace detail {
+
+/// What every observer declares: its scalar, its parameters (validated on construction),
+/// its key and its state vector of N entries. Observers derive from it and add estimate(),
+/// start(), advance(), max_stable_step(), reset(), state(), set_state() and rates().
+template <std::floating_point T, class P, int N, bool EstimatesRate = false>
+class ObserverBase {
+ public:
+  using Scalar = T;
+  using Params = P;
+  static constexpr const char* kName = Describe<P>::kKey;
+  static constexpr bool kEstimatesRate = EstimatesRate;
+  static constexpr int kStates = N;
+  using State = std::array<T, N>;
+
+  explicit ObserverBase(const P& p = {}) : p_(p) { enforce(p_.validate()); }
+  const P& params() const noexcept { return p_; }
+
+ protected:
+  /// The forward-Euler step's stability limit, or +inf for the exact zero-order hold.
+  T euler_limit(T limit) const noexcept {
+    return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity() : limit;
+  }
+  P p_;
+};
+
+/// An observer without state: every step is trivially stable and changes nothing.
+template <std::floating_point T, class P>
+class StatelessObserver : public ObserverBase<T, P, 0> {
+ public:
+  using ObserverBase<T, P, 0>::ObserverBase;
+  using State = std::array<T, 0>;
+  void start(const ObserverSignals<T>&) noexcept {}
+  bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
+  T max_stable_step() const noexcept { return std::numeric_limits<T>::infinity(); }
+  void reset() noexcept {}
+  State state() const noexcept { return {}; }
+  void set_state(const State&) noexcept {}
+  State rates(const ObserverSignals<T>&, T) const noexcept { return {}; }
+};
+
+}  // namespace detail
+
+}  // namespace adrcsm
