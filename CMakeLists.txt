@@ -11,6 +11,27 @@ if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYP
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Sanitizer and fuzzing builds (scripts/sanitize.sh, scripts/fuzz.sh; docs/testing.md).
+# ADRCSM_SANITIZE instruments every target built here; any report stops the program
+# (-fno-sanitize-recover=all), so a test or fuzz run with one fails.
+set(ADRCSM_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+option(ADRCSM_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; address,undefined)" OFF)
+if(ADRCSM_FUZZ AND NOT ADRCSM_SANITIZE)
+  set(ADRCSM_SANITIZE address,undefined)
+endif()
+if(ADRCSM_SANITIZE)
+  add_compile_options(-fsanitize=${ADRCSM_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ADRCSM_SANITIZE})
+endif()
+if(ADRCSM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ADRCSM_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage feedback from every library the harnesses call; libFuzzer's main only in fuzz/.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -39,6 +60,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/adrcsmConfig.cmake
 add_library(adrcsm_warnings INTERFACE)
 target_compile_options(adrcsm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
+option(ADRCSM_WERROR "Treat the project's warnings as errors" OFF)
+if(ADRCSM_WERROR)
+  target_compile_options(adrcsm_warnings INTERFACE -Werror)
+endif()
 
 if(ADRCSM_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -60,4 +85,10 @@ endif()
 if(ADRCSM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ADRCSM_FUZZ)
+  if(NOT ADRCSM_BUILD_TOOLS)
+    message(FATAL_ERROR "ADRCSM_FUZZ needs ADRCSM_BUILD_TOOLS (the harnesses call src/)")
+  endif()
+  add_subdirectory(fuzz)
 endif()
