@@ -9,6 +9,7 @@ ADRCSM_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libmuparser-dev libboost-dev
   gnuplot-nox libopenmpi-dev openmpi-bin
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 # apt-get install only the packages that are not installed yet; nothing when all are.
@@ -31,4 +32,17 @@ adrcsm_install_missing() {
 adrcsm_build() {
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DADRCSM_WITH_MPI=ON >/dev/null
   cmake --build "$BUILD" -j "$(nproc)"
+}
+
+# The sanitizer and fuzzing build (scripts/sanitize.sh, scripts/fuzz.sh; docs/testing.md):
+# clang, -O1 with line tables, AddressSanitizer + UndefinedBehaviorSanitizer (every report
+# fatal), warnings as errors, the libFuzzer harnesses of fuzz/.
+SANITIZE_BUILD=${ADRCSM_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}
+export ASAN_SYMBOLIZER_PATH=${ASAN_SYMBOLIZER_PATH:-/usr/lib/llvm-14/bin/llvm-symbolizer}
+
+adrcsm_sanitize_configure() {
+  CXX=clang++-14 cmake -S "$ROOT" -B "$SANITIZE_BUILD" -DCMAKE_BUILD_TYPE=Sanitize \
+    -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -gline-tables-only" -DADRCSM_SANITIZE=address,undefined \
+    -DADRCSM_WERROR=ON -DADRCSM_FUZZ=ON -DADRCSM_WITH_MPI=ON -DADRCSM_BUILD_BENCH=OFF \
+    -DADRCSM_BUILD_EXAMPLES=OFF -DMPIEXEC_EXECUTABLE="$ROOT/scripts/mpiexec-sanitize.sh" >/dev/null
 }
