@@ -72,6 +72,14 @@ if(ADRCSM_BUILD_TOOLS)
   # The simulator and the command use Debian's packages of these libraries.
   find_package(muparser REQUIRED CONFIG)
   find_package(tomlplusplus REQUIRED CONFIG)
+  if(ADRCSM_SANITIZE)
+    # Debian's toml++ is a compiled library, out of sight of the sanitizers and of
+    # libFuzzer's coverage: sanitizer builds compile its parser into our targets instead,
+    # with its internal asserts off as in Debian's release build of it (one of them fails
+    # on input that the parser then rejects cleanly; fuzz/findings/README.md).
+    set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS
+                 -DTOML_HEADER_ONLY=1 "-DTOML_ASSERT(expr)=static_cast<void>(0)")
+  endif()
   find_package(fmt REQUIRED CONFIG)
   find_package(nlohmann_json REQUIRED CONFIG)
   find_package(CLI11 REQUIRED CONFIG)
