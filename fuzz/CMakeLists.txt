@@ -1,0 +1,19 @@
+# libFuzzer harnesses (configure with CXX=clang++ -DADRCSM_FUZZ=ON; scripts/fuzz.sh builds
+# and runs them; docs/testing.md). Every library they call is built with address,undefined
+# and coverage instrumentation by the top-level CMakeLists.txt; these add libFuzzer's main.
+function(adrcsm_fuzzer name)
+  add_executable(${name} ${name}.cpp fuzz_support.hpp)
+  # muparser: the harnesses name the known finding of fuzz_support.hpp by its exception.
+  target_link_libraries(${name} PRIVATE adrcsm_warnings muparser::muparser ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+# A scenario file's text -> scenario::load.
+adrcsm_fuzzer(fuzz_scenario adrcsm_scenario)
+# g, h, g_dot and parameters -> sim::ExpressionPlant, constructed and evaluated.
+adrcsm_fuzzer(fuzz_expression adrcsm_sim)
+# --set, --grid and --vary arguments -> scenario::apply_override, scenario::load, run::sweep.
+adrcsm_fuzzer(fuzz_overrides adrcsm_run tomlplusplus::tomlplusplus)
+
+add_custom_target(adrcsm_fuzzers DEPENDS fuzz_scenario fuzz_expression fuzz_overrides)
