@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds everything and runs every test.
+# Installs what is missing, builds everything and runs every test; then the same tests
+# under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh) and each fuzz
+# target for ADRCSM_FUZZ_SECONDS (default 20) seconds (scripts/fuzz.sh). docs/testing.md.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 adrcsm_install_missing
 adrcsm_build
 ctest --test-dir "$BUILD" -j "$(nproc)" --output-on-failure "$@"
+"$ROOT/scripts/sanitize.sh"
+"$ROOT/scripts/fuzz.sh" all "${ADRCSM_FUZZ_SECONDS:-20}"

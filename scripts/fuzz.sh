@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of fuzz/ (in the sanitizer build, build-sanitize/) and runs
+# each for a bounded time:
+#   scripts/fuzz.sh [TARGET|all] [SECONDS] [LIBFUZZER_FLAGS...]
+# TARGET is scenario, expression or overrides (or fuzz_scenario, ...); all (the default)
+# runs the three in turn, SECONDS (default 60) each. Exits 1 when a target finds a crash,
+# a leak, a timeout or a sanitizer report; the input is saved under
+# build-sanitize/fuzz/artifacts/TARGET/ and replayed once with its full report.
+# New corpus entries go to build-sanitize/fuzz/corpus/TARGET/ (fuzz/corpus/ is read only).
+#   scripts/fuzz.sh findings
+# replays the saved findings of fuzz/findings/TARGET/ with the harnesses' guards off and
+# says which still reproduce (exit 1 if any does); fuzz/findings/README.md lists them.
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+ALL_TARGETS=(scenario expression overrides)
+target=${1:-all}
+seconds=${2:-60}
+shift $(($# > 2 ? 2 : $#))
+if [ "$target" = all ] || [ "$target" = findings ]; then
+  targets=("${ALL_TARGETS[@]}")
+else
+  targets=("${target#fuzz_}")
+  [[ " ${ALL_TARGETS[*]} " == *" ${targets[0]} "* ]] ||
+    { echo "fuzz.sh: unknown target $target; known: ${ALL_TARGETS[*]} all" >&2; exit 2; }
+fi
+
+adrcsm_install_missing
+adrcsm_sanitize_configure
+cmake --build "$SANITIZE_BUILD" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+status=0
+if [ "$target" = findings ]; then
+  for t in "${targets[@]}"; do
+    for f in "$ROOT"/fuzz/findings/"$t"/*; do
+      [ -f "$f" ] || continue
+      if ADRCSM_FUZZ_NO_GUARDS=1 "$SANITIZE_BUILD/fuzz/fuzz_$t" "$f" >"$SANITIZE_BUILD/fuzz/replay.log" 2>&1; then
+        echo "fuzz.sh: fixed:      $t ${f#"$ROOT"/}"
+      else
+        status=1
+        echo "fuzz.sh: reproduces: $t ${f#"$ROOT"/}: $(grep -m1 -E 'ERROR|terminate|runtime error' "$SANITIZE_BUILD/fuzz/replay.log")"
+      fi
+    done
+  done
+  exit $status
+fi
+for t in "${targets[@]}"; do
+  bin=$SANITIZE_BUILD/fuzz/fuzz_$t
+  work=$SANITIZE_BUILD/fuzz/corpus/$t
+  artifacts=$SANITIZE_BUILD/fuzz/artifacts/$t
+  mkdir -p "$work" "$artifacts"
+  dict=()
+  [ -f "$ROOT/fuzz/$t.dict" ] && dict=(-dict="$ROOT/fuzz/$t.dict")
+  echo "fuzz.sh: $t for ${seconds} s" >&2
+  # -close_fd_mask=2: the code's own stderr (sweep's messages) is dropped; libFuzzer and the
+  # sanitizers keep reporting. A finding is replayed below with everything shown.
+  if ! "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+      -print_final_stats=1 -close_fd_mask=2 -artifact_prefix="$artifacts/" "${dict[@]}" "$@" \
+      "$work" "$ROOT/fuzz/corpus/$t"; then
+    status=1
+    newest=$(ls -t "$artifacts"/* 2>/dev/null | head -n 1 || true)
+    echo "fuzz.sh: $t: FINDING; input saved as $newest" >&2
+    [ -n "$newest" ] && "$bin" "$newest" || true
+  fi
+done
+exit $status
