@@ -3,8 +3,8 @@
 # each for a bounded time:
 #   scripts/fuzz.sh [TARGET|all] [SECONDS] [LIBFUZZER_FLAGS...]
 # TARGET is scenario, expression or overrides (or fuzz_scenario, ...); all (the default)
-# runs the three in turn, SECONDS (default 60) each. Exits 1 when a target finds a crash,
-# a leak, a timeout or a sanitizer report; the input is saved under
+# runs the three, as many at a time as there are cores, SECONDS (default 60) each. Exits 1
+# when a target finds a crash, a leak, a timeout or a sanitizer report; the input is saved under
 # build-sanitize/fuzz/artifacts/TARGET/ and replayed once with its full report.
 # New corpus entries go to build-sanitize/fuzz/corpus/TARGET/ (fuzz/corpus/ is read only).
 #   scripts/fuzz.sh findings
@@ -44,23 +44,58 @@ if [ "$target" = findings ]; then
   done
   exit $status
 fi
-for t in "${targets[@]}"; do
-  bin=$SANITIZE_BUILD/fuzz/fuzz_$t
-  work=$SANITIZE_BUILD/fuzz/corpus/$t
-  artifacts=$SANITIZE_BUILD/fuzz/artifacts/$t
+# One target: fuzz, and on a finding replay its input with everything shown.
+fuzz_one() {
+  local t=$1 bin=$SANITIZE_BUILD/fuzz/fuzz_$1 work=$SANITIZE_BUILD/fuzz/corpus/$1
+  local artifacts=$SANITIZE_BUILD/fuzz/artifacts/$1 dict=()
   mkdir -p "$work" "$artifacts"
-  dict=()
   [ -f "$ROOT/fuzz/$t.dict" ] && dict=(-dict="$ROOT/fuzz/$t.dict")
-  echo "fuzz.sh: $t for ${seconds} s" >&2
   # -close_fd_mask=2: the code's own stderr (sweep's messages) is dropped; libFuzzer and the
-  # sanitizers keep reporting. A finding is replayed below with everything shown.
+  # sanitizers keep reporting.
   if ! "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
-      -print_final_stats=1 -close_fd_mask=2 -artifact_prefix="$artifacts/" "${dict[@]}" "$@" \
-      "$work" "$ROOT/fuzz/corpus/$t"; then
-    status=1
+      -print_final_stats=1 -close_fd_mask=2 -artifact_prefix="$artifacts/" "${dict[@]}" \
+      "${flags[@]}" "$work" "$ROOT/fuzz/corpus/$t"; then
+    local newest
     newest=$(ls -t "$artifacts"/* 2>/dev/null | head -n 1 || true)
-    echo "fuzz.sh: $t: FINDING; input saved as $newest" >&2
+    echo "fuzz.sh: $t: FINDING; input saved as $newest"
     [ -n "$newest" ] && "$bin" "$newest" || true
+    return 1
   fi
+}
+
+# The targets run at the same time, up to one a core; each one's output goes to
+# build-sanitize/fuzz/TARGET.log and is shown (its final lines, or all after a finding)
+# when it ends.
+flags=("$@")
+jobs=$(nproc)
+logs=$SANITIZE_BUILD/fuzz
+pending=("${targets[@]}")
+running=()
+declare -A pid_of
+show() {
+  local t=$1 rc=$2
+  if [ "$rc" -eq 0 ]; then
+    echo "fuzz.sh: $t: ${seconds} s, no finding"
+    grep -E '^#[0-9]+[[:space:]]+DONE|^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' \
+      "$logs/$t.log" || true
+  else
+    status=1
+    cat "$logs/$t.log"
+  fi
+}
+while [ ${#pending[@]} -gt 0 ] || [ ${#running[@]} -gt 0 ]; do
+  while [ ${#pending[@]} -gt 0 ] && [ ${#running[@]} -lt "$jobs" ]; do
+    t=${pending[0]}
+    pending=("${pending[@]:1}")
+    echo "fuzz.sh: $t for ${seconds} s" >&2
+    fuzz_one "$t" >"$logs/$t.log" 2>&1 &
+    pid_of[$t]=$!
+    running+=("$t")
+  done
+  t=${running[0]}
+  running=("${running[@]:1}")
+  rc=0
+  wait "${pid_of[$t]}" || rc=$?
+  show "$t" "$rc"
 done
 exit $status
