@@ -79,10 +79,11 @@ inline bool guards_on() {
 /// (which it tests first, so a BOM itself passes; a mutated BOM EF BB xx mostly does not).
 /// The parser asks wherever whitespace may come, e.g. `name = "x" ¡`. Debian's release
 /// build of toml++ happens to reject such text cleanly; under -fsanitize=undefined it is a
-/// report. This is the upstream report marzer/tomlplusplus#295 as far as we can tell (a BOM
-/// inside a key). The harnesses skip texts holding a UTF-8 encoded code point for which the
-/// function reaches the point (the same test as its code) so that the fuzzer looks for
-/// other findings: true when the guard takes text.
+/// report. The known upstream report for this point is marzer/tomlplusplus#295 (a byte
+/// order mark inside a key; not checked here against the upstream thread). The harnesses
+/// skip texts holding a UTF-8 encoded code point for which the function reaches the point
+/// (the same test as its code) so that the fuzzer looks for other findings: true when the
+/// guard takes text.
 inline bool has_toml_whitespace_gap(std::string_view text) {
   if (!guards_on()) return false;
   auto unreachable = [](char32_t c) {
