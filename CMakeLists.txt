@@ -11,6 +11,27 @@ if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYP
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Sanitizer and fuzzing builds (scripts/sanitize.sh, scripts/fuzz.sh; docs/testing.md).
+# ADRCSM_SANITIZE instruments every target built here; any report stops the program
+# (-fno-sanitize-recover=all), so a test or fuzz run with one fails.
+set(ADRCSM_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+option(ADRCSM_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; address,undefined)" OFF)
+if(ADRCSM_FUZZ AND NOT ADRCSM_SANITIZE)
+  set(ADRCSM_SANITIZE address,undefined)
+endif()
+if(ADRCSM_SANITIZE)
+  add_compile_options(-fsanitize=${ADRCSM_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ADRCSM_SANITIZE})
+endif()
+if(ADRCSM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ADRCSM_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage feedback from every library the harnesses call; libFuzzer's main only in fuzz/.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -39,6 +60,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/adrcsmConfig.cmake
 add_library(adrcsm_warnings INTERFACE)
 target_compile_options(adrcsm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
+option(ADRCSM_WERROR "Treat the project's warnings as errors" OFF)
+if(ADRCSM_WERROR)
+  target_compile_options(adrcsm_warnings INTERFACE -Werror)
+endif()
 
 if(ADRCSM_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -47,6 +72,14 @@ if(ADRCSM_BUILD_TOOLS)
   # The simulator and the command use Debian's packages of these libraries.
   find_package(muparser REQUIRED CONFIG)
   find_package(tomlplusplus REQUIRED CONFIG)
+  if(ADRCSM_SANITIZE)
+    # Debian's toml++ is a compiled library, out of sight of the sanitizers and of
+    # libFuzzer's coverage: sanitizer builds compile its parser into our targets instead,
+    # with its internal asserts off as in Debian's release build of it (one of them fails
+    # on input that the parser then rejects cleanly; fuzz/findings/README.md).
+    set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS
+                 -DTOML_HEADER_ONLY=1 "-DTOML_ASSERT(expr)=static_cast<void>(0)")
+  endif()
   find_package(fmt REQUIRED CONFIG)
   find_package(nlohmann_json REQUIRED CONFIG)
   find_package(CLI11 REQUIRED CONFIG)
@@ -60,4 +93,21 @@ endif()
 if(ADRCSM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# clang warns where gcc does not. Two such warnings in the existing code stay warnings, not
+# errors, in clang builds until they are fixed (docs/testing.md, "Known clang warnings").
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # tests/sim/simulate_test.cpp: an unused constant (clang's -Wunused-const-variable).
+  target_compile_options(adrcsm_warnings INTERFACE -Wno-error=unused-const-variable)
+  if(TARGET embedded_check)
+    # include/adrcsm/observers.hpp (Leso::advance): clang's -Wconversion includes
+    # -Wsign-conversion, gcc's does not; embedded_check has its own -Werror.
+    target_compile_options(embedded_check PRIVATE -Wno-error=sign-conversion)
+  endif()
+endif()
+if(ADRCSM_FUZZ)
+  if(NOT ADRCSM_BUILD_TOOLS)
+    message(FATAL_ERROR "ADRCSM_FUZZ needs ADRCSM_BUILD_TOOLS (the harnesses call src/)")
+  endif()
+  add_subdirectory(fuzz)
 endif()
