@@ -94,17 +94,6 @@ if(ADRCSM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-# clang warns where gcc does not. Two such warnings in the existing code stay warnings, not
-# errors, in clang builds until they are fixed (docs/testing.md, "Known clang warnings").
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  # tests/sim/simulate_test.cpp: an unused constant (clang's -Wunused-const-variable).
-  target_compile_options(adrcsm_warnings INTERFACE -Wno-error=unused-const-variable)
-  if(TARGET embedded_check)
-    # include/adrcsm/observers.hpp (Leso::advance): clang's -Wconversion includes
-    # -Wsign-conversion, gcc's does not; embedded_check has its own -Werror.
-    target_compile_options(embedded_check PRIVATE -Wno-error=sign-conversion)
-  endif()
-endif()
 if(ADRCSM_FUZZ)
   if(NOT ADRCSM_BUILD_TOOLS)
     message(FATAL_ERROR "ADRCSM_FUZZ needs ADRCSM_BUILD_TOOLS (the harnesses call src/)")

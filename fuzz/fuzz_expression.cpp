@@ -58,9 +58,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     plant.emplace(config, b, x0);
   } catch (const adrcsm::sim::ExpressionError&) {
     return 0;
-  } catch (const mu::ParserError& e) {
-    if (!adrcsm_fuzz::known_invalid_name(e)) throw;
-    return -1;  // known finding 1, see fuzz_support.hpp
   }
   // Evaluation documents no exception at all.
   constexpr double kInf = std::numeric_limits<double>::infinity();

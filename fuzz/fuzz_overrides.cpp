@@ -127,19 +127,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     (void)adrcsm::scenario::load(closed_loop, opt.sets);
   } catch (const adrcsm::scenario::ScenarioError&) {
-  } catch (const mu::ParserError& e) {
-    if (!adrcsm_fuzz::known_invalid_name(e)) throw;
-    return -1;  // known finding 1, see fuzz_support.hpp
   }
   if ((!opt.grids.empty() || !opt.varies.empty()) &&
       grid_runs(opt.grids) * static_cast<double>(std::max(1L, opt.samples)) <= kMaxRuns) {
-    try {
-      const int code = adrcsm::run::sweep(opt);
-      if (code != 2) std::abort();  // a [reaching] scenario: sweep must refuse before any run
-    } catch (const mu::ParserError& e) {
-      if (!adrcsm_fuzz::known_invalid_name(e)) throw;
-      return -1;  // known finding 1, see fuzz_support.hpp
-    }
+    const int code = adrcsm::run::sweep(opt);
+    if (code != 2) std::abort();  // a [reaching] scenario: sweep must refuse before any run
   }
   return 0;
 }

@@ -18,9 +18,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const adrcsm::scenario::Scenario sc = adrcsm::scenario::load(file);
     (void)sc;
   } catch (const adrcsm::scenario::ScenarioError&) {
-  } catch (const mu::ParserError& e) {
-    if (!adrcsm_fuzz::known_invalid_name(e)) throw;
-    return -1;  // known finding 1, see fuzz_support.hpp
   }
   return 0;
 }

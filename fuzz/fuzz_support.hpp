@@ -107,16 +107,4 @@ inline bool has_toml_whitespace_gap(std::string_view text) {
   return false;
 }
 
-/// Known finding 1 (fuzz/findings/README.md): a parameter name that mu::Parser::DefineVar
-/// refuses (not [A-Za-z_][A-Za-z0-9_]*, longer than muParser's limit, or the name of one of
-/// its constants) makes it throw mu::ParserError outside the try of ExpressionPlant's
-/// constructor (src/sim/paper_plants.cpp), and the scenario reader lets such names through:
-/// the exception escapes as neither ExpressionError nor ScenarioError. True when the guard
-/// takes e, which the harness then swallows; any other mu::ParserError is a finding.
-inline bool known_invalid_name(const mu::ParserError& e) {
-  const auto code = e.GetCode();
-  return guards_on() && (code == mu::ecINVALID_NAME || code == mu::ecIDENTIFIER_TOO_LONG ||
-                         code == mu::ecNAME_CONFLICT);
-}
-
 }  // namespace adrcsm_fuzz

@@ -324,7 +324,7 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
       for (int i = 0; i < 3; ++i) z_[i] = next[i];
     } else {
       const State d = rates(sig, u);
-      for (int i = 0; i < 3; ++i) z_[i] += dt * d[i];
+      for (std::size_t i = 0; i < 3; ++i) z_[i] += dt * d[i];
     }
     if (detail::all_finite(state())) return true;
     reset();
@@ -332,7 +332,7 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
   }
   State state() const noexcept { return {z_[0], z_[1], z_[2]}; }
   void set_state(const State& x) noexcept {
-    for (int i = 0; i < 3; ++i) z_[i] = x[i];
+    for (std::size_t i = 0; i < 3; ++i) z_[i] = x[i];
     started_ = true;
   }
   State rates(const ObserverSignals<T>& sig, T u) const noexcept {

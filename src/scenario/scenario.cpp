@@ -240,6 +240,16 @@ void read_reaching(Reader& r, Scenario& sc) {
   sc.reaching = std::move(spec);
 }
 
+// What makes the RK4 step of sample_time T stable on a plant whose stable step is `limit`:
+// enough substeps, or, when even kMaxSubsteps is not, a shorter sample time.
+std::string substeps_advice(double T, double limit) {
+  const double needed = std::ceil(T / limit);
+  if (needed <= static_cast<double>(kMaxSubsteps))
+    return "use substeps >= " + std::to_string(static_cast<long>(needed));
+  return "no substeps up to " + std::to_string(kMaxSubsteps) +
+         " is enough: use sample_time <= " + number_text(limit * kMaxSubsteps) + " s";
+}
+
 void read_paper(Reader& r, Scenario& sc) {
   for (auto&& [k, v] : r.raw()) {
     const std::string key(k.str());
@@ -252,19 +262,20 @@ void read_paper(Reader& r, Scenario& sc) {
       continue;
     }
     r.find(key);
-    const toml::table* t = v.as_table();
+    const toml::node* node = &v;  // clang 14 cannot capture a structured binding
+    const toml::table* t = node->as_table();
     if (!t) {
       r.attempt([&] {
-        r.fail(&v, key, "expected a table of the paper's metric values for controller " + key);
+        r.fail(node, key, "expected a table of the paper's metric values for controller " + key);
       });
       continue;
     }
     for (auto&& [mk, mv] : *t) {
-      const toml::node* node = &mv;
+      const toml::node* value = &mv;
       const std::string metric(mk.str());
       r.attempt([&] {
-        const auto num = node->value<double>();
-        if (!node->is_number() || !num) r.fail(node, key + "." + metric, "expected a number");
+        const auto num = value->value<double>();
+        if (!value->is_number() || !num) r.fail(value, key + "." + metric, "expected a number");
         sc.paper_values[key][metric] = *num;
       });
     }
@@ -324,7 +335,7 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     const bool sample_time_read = sr.attempt(
         [&] { s.sample_time = sr.number("sample_time", std::nullopt, Domain::kPositive); });
     const bool times_read = duration_read && sample_time_read;
-    sr.attempt([&] { s.substeps = sr.integer("substeps", 1, 1, 10000); });
+    sr.attempt([&] { s.substeps = sr.integer("substeps", 1, 1, kMaxSubsteps); });
     sr.attempt([&] {
       s.mode = sr.string("mode", "sampled", {"sampled", "continuous"}) == "sampled"
                    ? sim::Mode::kSampled
@@ -362,9 +373,8 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
           .fail(
               n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
               "the RK4 step sample_time / substeps = " + number_text(step) +
-                  " s exceeds the plant's stable step " + number_text(limit) +
-                  " s; use substeps >= " +
-                  std::to_string(static_cast<long>(std::ceil(sc.simulation.sample_time / limit))));
+                  " s exceeds the plant's stable step " + number_text(limit) + " s; " +
+                  substeps_advice(sc.simulation.sample_time, limit));
     });
   r.attempt([&] {
     Reader rr = r.sub(*r.table("reference", true), "reference");

@@ -25,6 +25,8 @@
 
 namespace adrcsm::scenario {
 
+/// Largest simulation.substeps.
+inline constexpr int kMaxSubsteps = 10000;
 /// Largest number of samples one run may have (duration / sample_time).
 inline constexpr double kMaxSamples = 1e9;
 /// Largest number of written samples of a [reaching] scenario (they are held in memory).

@@ -234,6 +234,23 @@ law = { type = "brl", epsilon = 30.0, a = 0.5 }
   const long n = std::strtol(err.c_str() + pos + 16, nullptr, 10);
   EXPECT_EQ(run_cli({"check", f, "--set", "simulation.substeps=" + std::to_string(n)}).code, 0);
   EXPECT_EQ(run_cli({"check", f, "--set", "simulation.substeps=" + std::to_string(n - 1)}).code, 2);
+  // A plant so stiff that no allowed substeps is enough: the advice is a shorter sample
+  // time, and that sample time is accepted with the largest substeps.
+  const std::string stiff = "plant.friction_smoothing_4=1e-12";
+  const CliResult r2 = run_cli({"check", f, "--set", stiff});
+  EXPECT_EQ(r2.code, 2);
+  const std::string e2 = r2.err;
+  const std::string advice = "no substeps up to 10000 is enough: use sample_time <= ";
+  const auto at = e2.find(advice);
+  ASSERT_NE(at, std::string::npos) << e2;
+  EXPECT_EQ(e2.find("use substeps >="), std::string::npos) << e2;
+  const auto from = at + advice.size();
+  const std::string T = e2.substr(from, e2.find(" s", from) - from);
+  EXPECT_EQ(run_cli({"check", f, "--set", stiff, "--set", "simulation.sample_time=" + T, "--set",
+                     "simulation.substeps=10000", "--set", "simulation.duration=1"})
+                .code,
+            0)
+      << T;
 }
 
 }  // namespace

@@ -24,7 +24,6 @@ namespace adrcsm::sim {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // --- The paper's unmatched plant (eq. 59), written here again -------------------------------
 //   x1' = x2 + sin(x1),  x2' = 10 sin(0.5 x1) + cos(x2) + b u,
