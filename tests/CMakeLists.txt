@@ -41,12 +41,12 @@ add_test(NAME core_lists_name_a_bad_law
   COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include
     ${CMAKE_CURRENT_SOURCE_DIR}/core/lists_compile_fail.cpp)
 set_tests_properties(core_lists_name_a_bad_law PROPERTIES
-  PASS_REGULAR_EXPRESSION "valid_law<NotALaw>")
+  PASS_REGULAR_EXPRESSION "with L = NotALaw")
 add_test(NAME core_lists_name_a_bad_observer
   COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -DADRCSM_BAD_OBSERVER
     -I${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/core/lists_compile_fail.cpp)
 set_tests_properties(core_lists_name_a_bad_observer PROPERTIES
-  PASS_REGULAR_EXPRESSION "valid_observer<NotAnObserver>")
+  PASS_REGULAR_EXPRESSION "with O = NotAnObserver")
 
 # Another project finds the installed core with find_package(adrcsm).
 add_test(NAME find_package_consumer

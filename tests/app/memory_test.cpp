@@ -38,7 +38,22 @@ long peak_kib(const TempDir& dir, const std::vector<std::string>& args) {
 // One controller on the nominal plant, 0.01 s per sweep run (10 samples).
 const std::string& kTiny = adrcsm_test::kNominalBrl;
 
+// Under AddressSanitizer (scripts/sanitize.sh) the allocator's quarantine keeps freed memory
+// on purpose, and the peak says nothing about the program.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 TEST(Memory, ASweepsPeakDoesNotGrowWithItsRuns) {
+  if (kSanitized) GTEST_SKIP() << "peak memory under AddressSanitizer measures its quarantine";
   TempDir dir;
   dir.write("m.toml", kTiny);
   auto sweep = [&](const std::string& runs) {
@@ -55,6 +70,7 @@ TEST(Memory, ASweepsPeakDoesNotGrowWithItsRuns) {
 }
 
 TEST(Memory, ARunsPeakDoesNotGrowWithItsDuration) {
+  if (kSanitized) GTEST_SKIP() << "peak memory under AddressSanitizer measures its quarantine";
   TempDir dir;
   dir.write("m.toml", kTiny);
   auto run = [&](const std::string& duration) {
