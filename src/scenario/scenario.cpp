@@ -463,17 +463,4 @@ Scenario ScenarioFile::load(const std::vector<std::string>& overrides) const {
   return from_table(parse_text(text_, file_.string()), file_, overrides);
 }
 
-std::vector<Scenario> load_variants(const std::filesystem::path& file,
-                                    const std::vector<std::vector<std::string>>& override_sets,
-                                    std::size_t* failed) {
-  const ScenarioFile parsed(file);
-  std::vector<Scenario> out;
-  out.reserve(override_sets.size());
-  for (const auto& overrides : override_sets) {
-    if (failed) *failed = out.size();
-    out.push_back(parsed.load(overrides));
-  }
-  return out;
-}
-
 }  // namespace adrcsm::scenario

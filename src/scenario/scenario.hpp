@@ -99,10 +99,4 @@ class ScenarioFile {
   std::string text_;
 };
 
-/// load() for many override sets of one file, which is read once (sweeps). On
-/// an error, *failed (if given) is the index of the set that caused it.
-std::vector<Scenario> load_variants(const std::filesystem::path& file,
-                                    const std::vector<std::vector<std::string>>& override_sets,
-                                    std::size_t* failed = nullptr);
-
 }  // namespace adrcsm::scenario
