@@ -370,11 +370,10 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       const toml::table& sim_table = *root.get_as<toml::table>("simulation");
       const toml::node* n = sim_table.get("substeps");
       Reader(sim_table, "simulation", path)
-          .fail(
-              n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
-              "the RK4 step sample_time / substeps = " + number_text(step) +
-                  " s exceeds the plant's stable step " + number_text(limit) + " s; " +
-                  substeps_advice(sc.simulation.sample_time, limit));
+          .fail(n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
+                "the RK4 step sample_time / substeps = " + number_text(step) +
+                    " s exceeds the plant's stable step " + number_text(limit) + " s; " +
+                    substeps_advice(sc.simulation.sample_time, limit));
     });
   r.attempt([&] {
     Reader rr = r.sub(*r.table("reference", true), "reference");
