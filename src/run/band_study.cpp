@@ -117,10 +117,16 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
       ++colour;
       const auto csv = out_dir / "band-vs-T.csv";
       if (!safe)
-        plot.series.push_back({spec.name + " computed", csv, "sample_time", spec.name + "-computed",
-                               "", fmt::format("lines lw 1.5 lc {}", colour)});
-      plot.series.push_back({spec.name + " simulated", csv, "sample_time", spec.name + "-simulated",
-                             "", fmt::format("points pt 7 ps 0.8 lc {}", colour)});
+        plot.series.push_back({.label = spec.name + " computed",
+                               .csv = csv,
+                               .x_column = "sample_time",
+                               .y_column = spec.name + "-computed",
+                               .style = fmt::format("lines lw 1.5 lc {}", colour)});
+      plot.series.push_back({.label = spec.name + " simulated",
+                             .csv = csv,
+                             .x_column = "sample_time",
+                             .y_column = spec.name + "-simulated",
+                             .style = fmt::format("points pt 7 ps 0.8 lc {}", colour)});
     }
     if (plot.series.empty()) continue;
     const auto fig = report::draw(out_dir, plot);

@@ -15,3 +15,4 @@ if(ADRCSM_WITH_MPI)
     PASS_REGULAR_EXPRESSION
       "rank 1: run 1 failed: std::bad_alloc; stopping every rank.*exit status [1-9]")
 endif()
+adrcsm_src_test(band_study_test adrcsm_run)
