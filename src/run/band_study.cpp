@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -108,6 +109,9 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
     const auto [lo, hi] = std::minmax_element(sc.band_study.begin(), sc.band_study.end());
     plot.settings = {"set logscale xy", "set format y '%.0e'", "set key below maxrows 4",
                      fmt::format("set xrange [{:g}:{:g}]", *lo / 1.5, *hi * 1.5)};
+    // A filled circle, then open shapes: laws whose simulated bands coincide (the
+    // sampled-safe laws that settle on the same deadbeat orbit) stay visible.
+    static constexpr std::array<int, 6> kPointTypes{7, 6, 4, 8, 10, 12};
     int colour = 0;
     for (std::size_t i = 0; i < sc.controllers.size(); ++i) {
       const auto& spec = sc.controllers[i];
@@ -122,11 +126,13 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
                                .x_column = "sample_time",
                                .y_column = spec.name + "-computed",
                                .style = fmt::format("lines lw 1.5 lc {}", colour)});
-      plot.series.push_back({.label = spec.name + " simulated",
-                             .csv = csv,
-                             .x_column = "sample_time",
-                             .y_column = spec.name + "-simulated",
-                             .style = fmt::format("points pt 7 ps 0.8 lc {}", colour)});
+      plot.series.push_back(
+          {.label = spec.name + " simulated",
+           .csv = csv,
+           .x_column = "sample_time",
+           .y_column = spec.name + "-simulated",
+           .style = fmt::format("points pt {} ps 0.8 lc {}",
+                                kPointTypes[(colour - 1) % kPointTypes.size()], colour)});
     }
     if (plot.series.empty()) continue;
     const auto fig = report::draw(out_dir, plot);
