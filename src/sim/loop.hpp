@@ -91,7 +91,7 @@ bool wants_e3(const Ctls& controllers, const SimConfig& config) {
 /// The sampled-data loop (simulate.hpp, mode kSampled) for plant type P, reference type R
 /// and a controller range Ctls (controllers[c] points to channel c's controller).
 template <class P, class R, class Ctls>
-SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
+[[gnu::flatten]] SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
                        const SimConfig& config, const TraceSink& sink, const Progress& progress) {
   const int nc = plant.channels();
   const long n = sample_count(config);
