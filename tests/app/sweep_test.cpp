@@ -69,6 +69,19 @@ class Sweep : public ::testing::Test {
   CliResult sweep(const Args& args, const Args& more = {}) const {
     return run_cli(sweep_args(args, more));
   }
+  // Runs the sweep `args` once per --jobs count of `jobs`, each into its own folder
+  // `tag`JOBS, and expects every file of `files` non-empty and the same bytes in all.
+  void expect_same_for_any_jobs(const Args& args, const std::string& tag,
+                                const std::vector<std::string>& jobs,
+                                const std::vector<std::string>& files) const {
+    for (const auto& j : jobs)
+      ASSERT_EQ(sweep(args, {"-o", path(tag + j), "--jobs", j}).code, 0) << "--jobs " << j;
+    for (const auto& f : files) {
+      const std::string first = read_file(dir_ / (tag + jobs.front()) / f);
+      EXPECT_FALSE(first.empty()) << f;
+      for (const auto& j : jobs) EXPECT_EQ(first, read_file(dir_ / (tag + j) / f)) << f << " " << j;
+    }
+  }
   TempDir dir_;
 };
 
@@ -79,12 +92,7 @@ TEST_F(Sweep, RowsAreByteIdenticalForAnyNumberOfJobs) {
                      "--vary",    "plant.b=uniform(0.8,1.2)",
                      "--seed",    "11",
                      "-q",        "--no-figures"};
-  ASSERT_EQ(sweep(grid, {"-o", path("j1"), "--jobs", "1"}).code, 0);
-  ASSERT_EQ(sweep(grid, {"-o", path("j2"), "--jobs", "2"}).code, 0);
-  ASSERT_EQ(sweep(grid, {"-o", path("j5"), "--jobs", "5"}).code, 0);
-  const std::string one = read_file(dir_ / "j1" / "sweep.csv");
-  EXPECT_EQ(one, read_file(dir_ / "j2" / "sweep.csv"));
-  EXPECT_EQ(one, read_file(dir_ / "j5" / "sweep.csv"));
+  expect_same_for_any_jobs(grid, "j", {"1", "2", "5"}, {"sweep.csv"});
   // 4 x 4 grid points, 2 draws each, 2 controllers: 64 rows plus the header.
   EXPECT_EQ(read_csv(dir_ / "j1" / "sweep.csv").size(), 65u);
 }
@@ -615,22 +623,12 @@ TEST_F(Sweep, StatisticsAreByteIdenticalForAnyNumberOfJobs) {
                      "--seed",    "9",
                      "--metric",  "all",
                      "-q",        "--no-figures"};
-  ASSERT_EQ(sweep(grid, {"-o", path("j1"), "--jobs", "1"}).code, 0);
-  ASSERT_EQ(sweep(grid, {"-o", path("j2"), "--jobs", "2"}).code, 0);
-  for (const char* f : {"stats.json", "summary.md", "stats-BRL.csv", "stats-CRL.csv"}) {
-    const std::string one = read_file(dir_ / "j1" / f);
-    EXPECT_FALSE(one.empty()) << f;
-    EXPECT_EQ(one, read_file(dir_ / "j2" / f)) << f;
-  }
+  expect_same_for_any_jobs(grid, "j", {"1", "2"},
+                           {"stats.json", "summary.md", "stats-BRL.csv", "stats-CRL.csv"});
   // Draws alone: the CDF data too.
   const Args mc = {"--samples", "30", "--vary", "plant.b=uniform(0.8,1.2)", "-q", "--no-figures"};
-  ASSERT_EQ(sweep(mc, {"-o", path("m1"), "--jobs", "1"}).code, 0);
-  ASSERT_EQ(sweep(mc, {"-o", path("m2"), "--jobs", "2"}).code, 0);
-  for (const char* f : {"stats.json", "summary.md", "cdf-BRL.csv", "cdf-CRL.csv"}) {
-    const std::string one = read_file(dir_ / "m1" / f);
-    EXPECT_FALSE(one.empty()) << f;
-    EXPECT_EQ(one, read_file(dir_ / "m2" / f)) << f;
-  }
+  expect_same_for_any_jobs(mc, "m", {"1", "2"},
+                           {"stats.json", "summary.md", "cdf-BRL.csv", "cdf-CRL.csv"});
 }
 
 // What gnuplot draws for each kind of sweep, read from the scripts: CDF steps for draws
