@@ -115,14 +115,16 @@ std::vector<std::string> linear_axis(const std::string& axis, double lo, double 
 std::vector<std::string> log_axis(const std::string& axis);
 
 /// One simulated run: a CSV with the header t,x1,x2,xd,e1,e2,s,u,e3_hat,e3, the sliding
-/// line slope c1 of its controller, its observer's key ("none", "model", "reso", ...) and
-/// b0 - b, the gap between the controller's nominal input gain and the plant's (NaN where
-/// the plant's b is not a constant).
+/// line slope c1 of its controller, what its e3_hat is (sim::estimate_words: the words of
+/// the e3 figure's key, and whether it estimates e3 + (b0 - b) u) and b0 - b, the gap
+/// between the controller's nominal input gain and the plant's (NaN where the plant's b is
+/// not a constant).
 struct TraceSeries {
   std::string label;
   std::filesystem::path csv;
   double c1;
-  std::string observer{};
+  std::string estimate = "e3_hat";
+  bool estimates_with_gain_gap = false;
   double b0_minus_b = 0.0;
 };
 

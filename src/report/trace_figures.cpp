@@ -13,22 +13,7 @@ namespace adrcsm::report {
 namespace fs = std::filesystem;
 using namespace detail;
 
-namespace {
-
-// How an observer's estimate reads in a figure, and whether it estimates e3 + (b0 - b) u.
-struct ObserverWords {
-  std::string estimate;
-  bool estimates_with_gain_gap;
-};
-ObserverWords observer_words(const std::string& key) {
-  if (key == "none") return {"e3_hat = 0 (no observer)", false};
-  if (key == "model") return {"e3_hat, the model's e3", false};
-  std::string name = key;
-  for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return {"e3_hat, " + (key.empty() ? std::string("the observer") : name) + "'s estimate", true};
-}
-
-}  // namespace
+namespace {}  // namespace
 
 FigureResult draw_trace_figures(const fs::path& out_dir, const std::string& stem,
                                 const std::vector<TraceSeries>& traces,
@@ -122,13 +107,12 @@ FigureResult draw_trace_figures(const fs::path& out_dir, const std::string& stem
                        fmt::format("e3 [{} / {}^2]", out, tu), {});
   for (std::size_t i = 0; i < traces.size(); ++i) {
     const TraceSeries& t = traces[i];
-    const ObserverWords words = observer_words(t.observer);
-    e3.series.push_back({.label = t.label + ": " + words.estimate,
+    e3.series.push_back({.label = t.label + ": " + t.estimate,
                          .csv = t.csv,
                          .x_column = "t",
                          .y_column = "e3_hat",
                          .style = colour(i)});
-    const bool gap = words.estimates_with_gain_gap && t.b0_minus_b != 0.0;
+    const bool gap = t.estimates_with_gain_gap && t.b0_minus_b != 0.0;
     if (gap && std::isfinite(t.b0_minus_b)) {
       e3.series.push_back(
           {.label = fmt::format("{}: e3 + (b0 - b) u, b0 - b = {:g}: what it estimates", t.label,
@@ -139,7 +123,7 @@ FigureResult draw_trace_figures(const fs::path& out_dir, const std::string& stem
            .style = fmt::format("lines lt {} dt 2 lw 1.5", i + 1),
            .plus = {{"u", t.b0_minus_b}}});
     }
-    e3.series.push_back({.label = t.label + (words.estimates_with_gain_gap && !gap
+    e3.series.push_back({.label = t.label + (t.estimates_with_gain_gap && !gap
                                                  ? ": true e3 (what it estimates: b0 = b)"
                                                  : ": true e3"),
                          .csv = t.csv,

@@ -181,8 +181,9 @@ RunOutcome run_closed_loop(const scenario::Scenario& sc, const RunOptions& opt) 
         double b0 = spec.b0_per_channel.empty() ? spec.params.b0
                                                 : spec.b0_per_channel[static_cast<std::size_t>(c)];
         if (spec.b0_from_plant) b0 = plant->nominal_b(c);
+        const sim::EstimateWords words = sim::estimate_words(spec.observer);
         series.push_back({spec.name, opt.out_dir / trace_name(spec.name, plant->channel_name(c)),
-                          spec.params.c1, sim::config_key(spec.observer),
+                          spec.params.c1, words.text, words.with_gain_gap,
                           b0 - plant->nominal_b(c)});
       }
       const std::string channel = plant->channel_name(c);

@@ -91,6 +91,22 @@ std::function<double(double)> law_function(const LawConfig& law) {
       law);
 }
 
+EstimateWords estimate_words(const ObserverConfig& observer) {
+  return std::visit(
+      [](const auto& p) -> EstimateWords {
+        using Obs = ObserverFor<decltype(p)>;
+        if constexpr (std::is_same_v<Obs, NoObserver<double>>)
+          return {"e3_hat = 0 (no observer)", false};
+        else if constexpr (std::is_same_v<Obs, ModelObserver<double>>)
+          return {"e3_hat, the model's e3", false};
+        else
+          return {
+              std::string("e3_hat, ") + Describe<std::decay_t<decltype(p)>>::kOwner + "'s estimate",
+              true};
+      },
+      observer);
+}
+
 double observer_max_stable_step(const ObserverConfig& observer) {
   return std::visit([](const auto& p) { return ObserverFor<decltype(p)>(p).max_stable_step(); },
                     observer);

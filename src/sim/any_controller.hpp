@@ -36,6 +36,15 @@ const char* config_key(const std::variant<Ps...>& config) {
                     config);
 }
 
+/// What an observer's e3_hat is, as figures name it: "e3_hat = 0 (no observer)", "e3_hat, the
+/// model's e3" or "e3_hat, RESO's estimate"; with_gain_gap: it estimates e3 + (b0 - b) u (an
+/// observer of the measurements) rather than reading the model's e3 or giving 0.
+struct EstimateWords {
+  std::string text;
+  bool with_gain_gap;
+};
+EstimateWords estimate_words(const ObserverConfig& observer);
+
 /// The observer's max_stable_step(): the largest sample period its step is stable at
 /// (+inf for the exact ZOH steps and stateless observers).
 double observer_max_stable_step(const ObserverConfig& observer);

@@ -385,14 +385,18 @@ TEST_F(FiguresTest, LogErrorFigureDrawsAbsoluteValuesAboveZeroWithTheBand) {
 
 TEST_F(FiguresTest, EstimateFigureShowsWhatTheObserverEstimatesWithAGainGap) {
   write_trace(in_ / "a.csv", 500, 10.0, true);
-  const auto result = draw_trace_figures(
-      out_, "gap",
-      {{.label = "RESO", .csv = in_ / "a.csv", .c1 = 10.0, .observer = "reso", .b0_minus_b = 0.25},
-       {.label = "MODEL",
-        .csv = in_ / "a.csv",
-        .c1 = 10.0,
-        .observer = "model",
-        .b0_minus_b = 0.25}});
+  const auto result = draw_trace_figures(out_, "gap",
+                                         {{.label = "RESO",
+                                           .csv = in_ / "a.csv",
+                                           .c1 = 10.0,
+                                           .estimate = "e3_hat, RESO's estimate",
+                                           .estimates_with_gain_gap = true,
+                                           .b0_minus_b = 0.25},
+                                          {.label = "MODEL",
+                                           .csv = in_ / "a.csv",
+                                           .c1 = 10.0,
+                                           .estimate = "e3_hat, the model's e3",
+                                           .b0_minus_b = 0.25}});
   ASSERT_TRUE(result.ok) << result.message;
   const std::string svg = read_file(out_ / "gap-e3.svg");
   EXPECT_NE(svg.find("RESO: e3_hat, RESO's estimate"), std::string::npos);

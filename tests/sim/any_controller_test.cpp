@@ -1,0 +1,30 @@
+// The type-erased controller's helpers over every observer of AllObservers.
+#include "sim/any_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "support/type_lists.hpp"
+
+namespace {
+
+template <class Obs>
+class EveryObserver : public ::testing::Test {};
+using Observers = adrcsm_test::TypesOf<adrcsm::AllObservers<double>>;
+TYPED_TEST_SUITE(EveryObserver, Observers);
+
+// An observer with a state estimates e3 + (b0 - b) u from the measurements and figures name
+// it by its owner ("RESO's estimate"); the stateless ones give 0 or read the model's e3.
+TYPED_TEST(EveryObserver, EstimateWordsSayWhatItsEstimateIs) {
+  using Params = typename TypeParam::Params;
+  const auto words = adrcsm::sim::estimate_words(Params{});
+  EXPECT_EQ(words.with_gain_gap, TypeParam::kStates > 0);
+  EXPECT_EQ(words.text.rfind("e3_hat", 0), 0u) << words.text;
+  if (TypeParam::kStates > 0) {
+    EXPECT_EQ(words.text,
+              std::string("e3_hat, ") + adrcsm::Describe<Params>::kOwner + "'s estimate");
+  }
+}
+
+}  // namespace
