@@ -88,11 +88,21 @@ bool wants_e3(const Ctls& controllers, const SimConfig& config) {
   return want;
 }
 
+// In an optimised build every call the loop makes that is known at compile time (the
+// plant's sample and step, the controller, its law and observer) is inlined into it
+// (docs/performance.md); an unoptimised (debug, sanitizer) build keeps the calls.
+#if defined(__OPTIMIZE__)
+#define ADRCSM_FLATTEN [[gnu::flatten]]
+#else
+#define ADRCSM_FLATTEN
+#endif
+
 /// The sampled-data loop (simulate.hpp, mode kSampled) for plant type P, reference type R
 /// and a controller range Ctls (controllers[c] points to channel c's controller).
 template <class P, class R, class Ctls>
-[[gnu::flatten]] SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
-                       const SimConfig& config, const TraceSink& sink, const Progress& progress) {
+ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
+                                      const SimConfig& config, const TraceSink& sink,
+                                      const Progress& progress) {
   const int nc = plant.channels();
   const long n = sample_count(config);
   const double T = config.sample_time;
