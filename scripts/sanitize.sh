@@ -3,6 +3,8 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer into build-sanitize/ (or
 # $ADRCSM_SANITIZE_BUILD_DIR) and runs the tests there. Any sanitizer report fails its test.
 # Extra arguments go to ctest (e.g. -R scenario). docs/testing.md says what runs and why.
+# Left out: the find_package consumer (it builds a project of its own) and the main job
+# (label main-job, the whole paper reproduction: the other tests cover its code here).
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 adrcsm_install_missing
 adrcsm_sanitize_configure
@@ -17,4 +19,4 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 # find_package_consumer builds and runs an uninstrumented consumer of the installed
 # headers with the default compiler: nothing of it runs under the sanitizers.
 ctest --test-dir "$SANITIZE_BUILD" -j "$(nproc)" --output-on-failure \
-  -E '^find_package_consumer$' "$@"
+  -E '^find_package_consumer$' -LE '^main-job$' "$@"

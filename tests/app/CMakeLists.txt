@@ -43,3 +43,13 @@ add_executable(memory_test memory_test.cpp)
 adrcsm_test_options(memory_test)
 target_link_libraries(memory_test PRIVATE adrcsm_test_cli GTest::gtest_main)
 gtest_discover_tests(memory_test DISCOVERY_TIMEOUT 30)
+
+# The main job of the Quick start: every paper scenario runs and writes its figures, and the
+# report states no missed target, no figure problem and no run that stopped early.
+# Not under the sanitizers (scripts/sanitize.sh leaves out the label main-job): the other
+# tests run the same code paths there in a fraction of the time.
+add_test(NAME reproduce_main_job
+  COMMAND sh -c "rm -rf \"$1\" && \"$0\" -q reproduce --scenarios \"$2\" -o \"$1\" && test -s \"$1/report.md\" && ! grep -nE '[*][*]no[*][*]|[*][*]not computed[*][*]|^Figures: |stopped early' \"$1/report.md\""
+    $<TARGET_FILE:adrcsm_cli> ${CMAKE_CURRENT_BINARY_DIR}/reproduce-out
+    ${PROJECT_SOURCE_DIR}/scenarios/paper)
+set_tests_properties(reproduce_main_job PROPERTIES LABELS main-job TIMEOUT 300)
