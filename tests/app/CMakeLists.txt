@@ -52,4 +52,5 @@ add_test(NAME reproduce_main_job
   COMMAND sh -c "rm -rf \"$1\" && \"$0\" -q reproduce --scenarios \"$2\" -o \"$1\" && test -s \"$1/report.md\" && ! grep -nE '[*][*]no[*][*]|[*][*]not computed[*][*]|^Figures: |stopped early' \"$1/report.md\""
     $<TARGET_FILE:adrcsm_cli> ${CMAKE_CURRENT_BINARY_DIR}/reproduce-out
     ${PROJECT_SOURCE_DIR}/scenarios/paper)
-set_tests_properties(reproduce_main_job PROPERTIES LABELS main-job TIMEOUT 300)
+# COST: the longest test starts first, beside the others, not alone at the end.
+set_tests_properties(reproduce_main_job PROPERTIES LABELS main-job TIMEOUT 300 COST 1000)
