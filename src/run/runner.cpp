@@ -232,9 +232,10 @@ constexpr long kMaxTraceSteps = 10000000;
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
   // Dormand-Prince with relative error control only: near a finite-time law's zero the
   // steps shrink with the remaining time instead of stepping over it. s has reached 0 when
-  // it changes sign (bisected on the dense output) or when the time left at the current
-  // rate, |s| / |s'|, drops below 1e-13 s; an asymptotic law (|s'| / |s| bounded near 0)
-  // never meets that and runs to t_max. The absolute tolerance scales with |s0| below 1:
+  // it changes sign or is 0 (bisected on the dense output) from a normal rate, or when the
+  // time left at the current rate, |s| / |s'|, drops below 1e-13 s; an asymptotic law
+  // (|s'| / |s| bounded near 0) never meets that and runs to t_max, or until its s underflows
+  // (none). The absolute tolerance scales with |s0| below 1:
   // a fixed 1e-300 was as large as s0 = 1e-299 and the steps stalled. None after
   // kMaxReachingSteps steps (or for a non-finite s0).
   namespace odeint = boost::numeric::odeint;
@@ -252,11 +253,17 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
   auto crossed = [&](double v) { return v == 0.0 || (v > 0) != positive; };
   const double first_time_left = std::abs(s0) / std::abs(f(s0));
   if (!std::isfinite(first_time_left)) return std::nullopt;  // s' overflows at s0
+  double rate_before = std::abs(f(s0));                      // |s'| at the start of the step
   for (long step = 0; step < kMaxReachingSteps && stepper.current_time() < t_max; ++step) {
     const auto [t0, t1] = stepper.do_step(system);
     const double s = stepper.current_state()[0];
     if (!std::isfinite(s)) return std::nullopt;
     if (crossed(s)) {
+      // A crossing from a rate that is itself subnormal (or 0) is rounding, not the law: a
+      // law linear near 0 (SPRL, DHRL: |s'| = k |s|) never reaches 0, but its s runs into
+      // the subnormals, where the steps round it to 0 or past it. A finite-time law's rate
+      // stays normal there (CRL eps, PRL eps |s|^alpha).
+      if (!(rate_before >= std::numeric_limits<double>::min())) return std::nullopt;
       // Down to 1e-15 relative, or to adjacent doubles where that is finer than their
       // spacing (a subnormal crossing time).
       double lo = t0, hi = t1;
@@ -271,8 +278,18 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
     }
     // Finite-time laws: |s| / |s'| -> 0 as s -> 0. Asymptotic ones keep it near 1/slope,
     // so it must also have shrunk far below its value at s0.
-    const double time_left = std::abs(s) / std::abs(f(s));
-    if (time_left < 1e-12 * t1 && time_left < 1e-6 * first_time_left) return t1 + time_left;
+    rate_before = std::abs(f(s));
+    const double time_left = std::abs(s) / rate_before;
+    const bool far_below_start = time_left < 1e-6 * first_time_left;
+    if (time_left < 1e-12 * t1 && far_below_start) return t1 + time_left;
+    // A subnormal s at a normal rate that one step would have carried past 0, still on its
+    // side: the steps can no longer move s (no relative precision is left; BRL from s0 =
+    // 1e-300 stalled 3 subnormals above 0 at t = 2e-151 s, 4e-163 s short). What is left of
+    // the time is |s| / |s'| < DBL_MIN / |s'|.
+    if (std::abs(s) < std::numeric_limits<double>::min() &&
+        rate_before >= std::numeric_limits<double>::min() &&
+        rate_before * (t1 - t0) >= std::abs(s) && far_below_start)
+      return t1 + time_left;
   }
   return std::nullopt;
 }
