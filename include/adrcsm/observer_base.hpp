@@ -60,6 +60,9 @@ class ObserverBase {
   using Params = P;
   static constexpr const char* kName = Describe<P>::kKey;
   static constexpr bool kEstimatesRate = EstimatesRate;
+  /// Whether estimate() reads ObserverSignals::e3_model, the plant model's e3 (then the
+  /// plant must know it: the simulator computes it for such an observer only).
+  static constexpr bool kReadsModelE3 = false;
   static constexpr int kStates = N;
   using State = std::array<T, N>;
 

@@ -85,6 +85,7 @@ template <std::floating_point T>
 class ModelObserver : public detail::StatelessObserver<T, ModelObserverParams> {
  public:
   using detail::StatelessObserver<T, ModelObserverParams>::StatelessObserver;
+  static constexpr bool kReadsModelE3 = true;
   T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
 };
 
@@ -401,6 +402,7 @@ concept Observer = std::floating_point<typename O::Scalar> &&
   obs.reset();
   { O::kName } -> std::convertible_to<const char*>;
   { O::kEstimatesRate } -> std::convertible_to<bool>;
+  { O::kReadsModelE3 } -> std::convertible_to<bool>;
   { O::kStates } -> std::convertible_to<int>;
   { obs.state() } -> std::same_as<typename O::State>;
   obs.set_state(obs.state());

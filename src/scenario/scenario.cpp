@@ -387,9 +387,10 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
         ControllerSpec c = read_controller(cr, plant ? plant->channels() : 0);
         if (!names.insert(c.name).second)
           cr.fail(t->get("name"), "name", "\"" + c.name + "\" is used by another controller");
-        if (std::holds_alternative<ModelObserverParams>(c.observer) && plant && !plant->knows_e3())
+        if (sim::observer_reads_model_e3(c.observer) && plant && !plant->knows_e3())
           cr.fail(t->get("observer"), "observer",
-                  "\"model\" needs the plant's g' (set plant.g_dot) when g is not constant");
+                  std::string("\"") + sim::config_key(c.observer) +
+                      "\" needs the plant's g' (set plant.g_dot) when g is not constant");
         sc.controllers.push_back(std::move(c));
       });
     }

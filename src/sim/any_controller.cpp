@@ -25,7 +25,7 @@ class Model final : public AnyController {
   void reset() override { ctl_.reset(); }
   double law(double s) const override { return ctl_.law()(s); }
   bool needs_rate() const override { return !Obs::kEstimatesRate; }
-  bool reads_model_e3() const override { return std::is_same_v<Obs, ModelObserver<double>>; }
+  bool reads_model_e3() const override { return Obs::kReadsModelE3; }
 
   std::size_t observer_states() const override { return Obs::kStates; }
   void get_observer_state(std::span<double> out) const override {
@@ -97,14 +97,23 @@ EstimateWords estimate_words(const ObserverConfig& observer) {
         using Obs = ObserverFor<decltype(p)>;
         if constexpr (std::is_same_v<Obs, NoObserver<double>>)
           return {"e3_hat = 0 (no observer)", false};
-        else if constexpr (std::is_same_v<Obs, ModelObserver<double>>)
+        else if constexpr (Obs::kReadsModelE3 && Obs::kStates == 0)
           return {"e3_hat, the model's e3", false};
+        else if constexpr (Obs::kReadsModelE3)
+          return {std::string("e3_hat, ") + Describe<std::decay_t<decltype(p)>>::kOwner +
+                      "'s estimate from the model's e3",
+                  false};
         else
           return {
               std::string("e3_hat, ") + Describe<std::decay_t<decltype(p)>>::kOwner + "'s estimate",
               true};
       },
       observer);
+}
+
+bool observer_reads_model_e3(const ObserverConfig& observer) {
+  return std::visit([](const auto& p) { return ObserverFor<decltype(p)>::kReadsModelE3; },
+                    observer);
 }
 
 double observer_max_stable_step(const ObserverConfig& observer) {

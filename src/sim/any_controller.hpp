@@ -45,6 +45,10 @@ struct EstimateWords {
 };
 EstimateWords estimate_words(const ObserverConfig& observer);
 
+/// Whether the observer reads the plant model's e3 (kReadsModelE3: "model"), so that the
+/// plant must know it (Plant::knows_e3()).
+bool observer_reads_model_e3(const ObserverConfig& observer);
+
 /// The observer's max_stable_step(): the largest sample period its step is stable at
 /// (+inf for the exact ZOH steps and stateless observers).
 double observer_max_stable_step(const ObserverConfig& observer);

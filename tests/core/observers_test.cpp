@@ -505,5 +505,21 @@ TYPED_TEST(EveryObserverStability, EulerDecaysBelowTheLimitAndGrowsAboveItZohNev
   }
 }
 
+// kReadsModelE3 says whether the estimate reads the model's e3 (the simulator computes e3
+// only for such an observer): the same observer fed the same signals with two different
+// e3_model values estimates differently within a few samples exactly when it says so.
+TYPED_TEST(EveryObserverStability, ReadsModelE3ExactlyWhenItsEstimateDependsOnIt) {
+  using O = TypeParam;
+  auto estimate_after = [](double e3_model) {
+    O obs = stability_observer<O>(true);
+    const ObserverSignals<double> sig{
+        .y = 0.3, .e2 = -0.2, .xd_ddot = 0.1, .b0 = 1.0, .e3_model = e3_model};
+    obs.start(sig);
+    for (int k = 0; k < 5; ++k) obs.advance(sig, 0.5, 1e-3);
+    return obs.estimate(sig);
+  };
+  EXPECT_EQ(estimate_after(1.0) != estimate_after(-2.0), O::kReadsModelE3);
+}
+
 }  // namespace
 }  // namespace adrcsm

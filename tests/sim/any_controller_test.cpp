@@ -14,14 +14,17 @@ class EveryObserver : public ::testing::Test {};
 using Observers = adrcsm_test::TypesOf<adrcsm::AllObservers<double>>;
 TYPED_TEST_SUITE(EveryObserver, Observers);
 
-// An observer with a state estimates e3 + (b0 - b) u from the measurements and figures name
-// it by its owner ("RESO's estimate"); the stateless ones give 0 or read the model's e3.
+// An observer with a state that does not read the model's e3 estimates e3 + (b0 - b) u from
+// the measurements, and figures name it by its owner ("RESO's estimate"); the others give 0
+// or read the model's e3.
 TYPED_TEST(EveryObserver, EstimateWordsSayWhatItsEstimateIs) {
   using Params = typename TypeParam::Params;
   const auto words = adrcsm::sim::estimate_words(Params{});
-  EXPECT_EQ(words.with_gain_gap, TypeParam::kStates > 0);
+  const bool from_measurements = TypeParam::kStates > 0 && !TypeParam::kReadsModelE3;
+  EXPECT_EQ(words.with_gain_gap, from_measurements);
+  EXPECT_EQ(adrcsm::sim::observer_reads_model_e3(Params{}), TypeParam::kReadsModelE3);
   EXPECT_EQ(words.text.rfind("e3_hat", 0), 0u) << words.text;
-  if (TypeParam::kStates > 0) {
+  if (from_measurements) {
     EXPECT_EQ(words.text,
               std::string("e3_hat, ") + adrcsm::Describe<Params>::kOwner + "'s estimate");
   }
