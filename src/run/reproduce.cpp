@@ -112,7 +112,7 @@ void write_reaching(std::ostream& o, const RunOutcome& run) {
        "|---|---|---|---|\n";
   for (const auto& r : run.reaching) {
     const std::string a = closed_form_text(r);
-    const std::string n = r.numeric ? fmt::format("{:.9f}", *r.numeric) : "not reached";
+    const std::string n = numeric_text(r);
     const std::string d = r.kind == ReachKind::kFinite && r.numeric
                               ? fmt::format("{:.2e}", *r.numeric - r.analytic)
                               : "-";

@@ -25,7 +25,20 @@ struct ReachingRow {
   ReachKind kind;
   double analytic;                ///< NaN where there is no closed form
   std::optional<double> numeric;  ///< none: not reached within the horizon
+  /// An asymptotic law whose integration crossed 0 anyway (s rounded to 0 or past it in the
+  /// subnormals, or a slope too steep for the time-left test): that time, and numeric none.
+  std::optional<double> rounded_to_zero{};
 };
+
+/// A law's reaching time from s0 by its closed form and by numeric_reaching_time (up to
+/// 10 x the closed form + 1 s for a finite-time law, t_max otherwise). The closed form's
+/// kind is a theorem: a numeric crossing of an asymptotic law is kept as rounded_to_zero.
+ReachingRow reaching_row(const std::string& name, const sim::LawConfig& law, double s0,
+                         double t_max);
+
+/// The numeric column: seconds to 9 decimals, "not reached", or "not reached (s rounded to
+/// 0 at T s; the law is asymptotic)".
+std::string numeric_text(const ReachingRow& row);
 
 /// The closed-form column of a reaching-time table: seconds to 9 decimals, "asymptotic"
 /// or "no closed form".

@@ -232,11 +232,13 @@ constexpr long kMaxTraceSteps = 10000000;
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
   // Dormand-Prince with relative error control only: near a finite-time law's zero the
   // steps shrink with the remaining time instead of stepping over it. s has reached 0 when
-  // it changes sign or is 0 (bisected on the dense output) from a normal rate, or when the
-  // time left at the current rate, |s| / |s'|, drops below 1e-13 s; an asymptotic law
-  // (|s'| / |s| bounded near 0) never meets that and runs to t_max, or until its s underflows
-  // (none). The absolute tolerance scales with |s0| below 1:
-  // a fixed 1e-300 was as large as s0 = 1e-299 and the steps stalled. None after
+  // it changes sign or is 0 (bisected on the dense output), or when the time left at the
+  // current rate, |s| / |s'|, drops below 1e-13 s; an asymptotic law (|s'| / |s| bounded near
+  // 0) never meets that and runs to t_max. Two limits of double precision: a law linear near
+  // 0 runs s into the subnormals, where the steps round it to 0 or past it (SPRL from
+  // s0 = 1e-300 "reaches" 0 at 7.75 s), and a steep enough slope passes the time-left test;
+  // reaching_row() takes the closed form's word over such a crossing. The absolute tolerance scales
+  // with |s0| below 1: a fixed 1e-300 was as large as s0 = 1e-299 and the steps stalled. None after
   // kMaxReachingSteps steps (or for a non-finite s0).
   namespace odeint = boost::numeric::odeint;
   using State = std::array<double, 1>;
@@ -253,17 +255,11 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
   auto crossed = [&](double v) { return v == 0.0 || (v > 0) != positive; };
   const double first_time_left = std::abs(s0) / std::abs(f(s0));
   if (!std::isfinite(first_time_left)) return std::nullopt;  // s' overflows at s0
-  double rate_before = std::abs(f(s0));                      // |s'| at the start of the step
   for (long step = 0; step < kMaxReachingSteps && stepper.current_time() < t_max; ++step) {
     const auto [t0, t1] = stepper.do_step(system);
     const double s = stepper.current_state()[0];
     if (!std::isfinite(s)) return std::nullopt;
     if (crossed(s)) {
-      // A crossing from a rate that is itself subnormal (or 0) is rounding, not the law: a
-      // law linear near 0 (SPRL, DHRL: |s'| = k |s|) never reaches 0, but its s runs into
-      // the subnormals, where the steps round it to 0 or past it. A finite-time law's rate
-      // stays normal there (CRL eps, PRL eps |s|^alpha).
-      if (!(rate_before >= std::numeric_limits<double>::min())) return std::nullopt;
       // Down to 1e-15 relative, or to adjacent doubles where that is finer than their
       // spacing (a subnormal crossing time).
       double lo = t0, hi = t1;
@@ -278,8 +274,8 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
     }
     // Finite-time laws: |s| / |s'| -> 0 as s -> 0. Asymptotic ones keep it near 1/slope,
     // so it must also have shrunk far below its value at s0.
-    rate_before = std::abs(f(s));
-    const double time_left = std::abs(s) / rate_before;
+    const double rate = std::abs(f(s));
+    const double time_left = std::abs(s) / rate;
     const bool far_below_start = time_left < 1e-6 * first_time_left;
     if (time_left < 1e-12 * t1 && far_below_start) return t1 + time_left;
     // A subnormal s at a normal rate that one step would have carried past 0, still on its
@@ -287,11 +283,32 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
     // 1e-300 stalled 3 subnormals above 0 at t = 2e-151 s, 4e-163 s short). What is left of
     // the time is |s| / |s'| < DBL_MIN / |s'|.
     if (std::abs(s) < std::numeric_limits<double>::min() &&
-        rate_before >= std::numeric_limits<double>::min() &&
-        rate_before * (t1 - t0) >= std::abs(s) && far_below_start)
+        rate >= std::numeric_limits<double>::min() && rate * (t1 - t0) >= std::abs(s) &&
+        far_below_start)
       return t1 + time_left;
   }
   return std::nullopt;
+}
+
+ReachingRow reaching_row(const std::string& name, const sim::LawConfig& law, double s0,
+                         double t_max) {
+  const auto analytic = sim::reaching_time(law, s0);
+  ReachingRow row{name, sim::config_key(law), analytic.kind, analytic.seconds, std::nullopt};
+  row.numeric = numeric_reaching_time(
+      law, s0, analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : t_max);
+  if (analytic.kind == ReachKind::kAsymptotic && row.numeric && s0 != 0.0) {
+    row.rounded_to_zero = row.numeric;
+    row.numeric.reset();
+  }
+  return row;
+}
+
+std::string numeric_text(const ReachingRow& row) {
+  if (row.numeric) return fmt::format("{:.9f}", *row.numeric);
+  if (row.rounded_to_zero)
+    return fmt::format("not reached (s rounded to 0 at {:.9g} s; the law is asymptotic)",
+                       *row.rounded_to_zero);
+  return "not reached";
 }
 
 namespace {
@@ -305,12 +322,8 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
   const long n = std::lround(spec.duration / spec.sample_time) + 1;
   std::vector<std::vector<double>> columns;
   for (const auto& nl : spec.laws) {
-    const auto analytic = sim::reaching_time(nl.law, spec.s0);
-    const auto numeric = numeric_reaching_time(
-        nl.law, spec.s0,
-        analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : spec.duration);
-    out.reaching.push_back(
-        {nl.name, sim::config_key(nl.law), analytic.kind, analytic.seconds, numeric});
+    out.reaching.push_back(reaching_row(nl.name, nl.law, spec.s0, spec.duration));
+    const auto& numeric = out.reaching.back().numeric;
     const auto f = sim::law_function(nl.law);
     auto system = [&](const State& x, State& dx, double) { dx[0] = f(x[0]); };
     auto stepper = odeint::make_dense_output(1e-10, 1e-10, odeint::runge_kutta_dopri5<State>());
@@ -364,6 +377,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
       j["analytic"] = r.kind == ReachKind::kFinite ? nlohmann::json(r.analytic) : nullptr;
       j["asymptotic"] = r.kind == ReachKind::kAsymptotic;
       j["numeric"] = r.numeric ? nlohmann::json(*r.numeric) : nullptr;
+      if (r.rounded_to_zero) j["numeric_rounded_to_zero"] = *r.rounded_to_zero;
       root["laws"].push_back(j);
     }
     report::OutputFile f(opt.out_dir / "metrics.json");
@@ -378,8 +392,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     o << "| law | type | closed form [s] | numeric (Odeint dopri5) [s] |\n|---|---|---|---|\n";
     for (const auto& r : out.reaching) {
       const std::string a = closed_form_text(r);
-      const std::string nu = r.numeric ? fmt::format("{:.9f}", *r.numeric) : "not reached";
-      o << "| " << r.name << " | " << r.type << " | " << a << " | " << nu << " |\n";
+      o << "| " << r.name << " | " << r.type << " | " << a << " | " << numeric_text(r) << " |\n";
     }
     o << fmt::format("\nTheorem 1 constant C = {:.10f}\n", brl_constant());
     f.commit();
