@@ -95,7 +95,7 @@ EstimateWords estimate_words(const ObserverConfig& observer) {
   return std::visit(
       [](const auto& p) -> EstimateWords {
         using Obs = ObserverFor<decltype(p)>;
-        if constexpr (std::is_same_v<Obs, NoObserver<double>>)
+        if constexpr (Obs::kStates == 0 && !Obs::kReadsModelE3)
           return {"e3_hat = 0 (no observer)", false};
         else if constexpr (Obs::kReadsModelE3 && Obs::kStates == 0)
           return {"e3_hat, the model's e3", false};

@@ -88,9 +88,10 @@ bool wants_e3(const Ctls& controllers, const SimConfig& config) {
   return want;
 }
 
-// In an optimised build every call the loop makes that is known at compile time (the
-// plant's sample and step, the controller, its law and observer) is inlined into it
-// (docs/performance.md); an unoptimised (debug, sanitizer) build keeps the calls.
+// In an optimised build (-O1 and up, -Og, -Os: __OPTIMIZE__) every call the loop makes that
+// is known at compile time (the plant's sample and step, the controller, its law and
+// observer) is inlined into it (docs/performance.md); an -O0 build (CMake's Debug, the
+// sanitizer stage of scripts/test.sh) keeps the calls and compiles faster.
 #if defined(__OPTIMIZE__)
 #define ADRCSM_FLATTEN [[gnu::flatten]]
 #else

@@ -3,7 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "run/run.hpp"
 #include "scenario/scenario.hpp"
@@ -14,7 +20,7 @@ namespace {
 
 using adrcsm_test::TempDir;
 
-// CRL as published and sampled-safe on the nominal plant, two sample times.
+// CRL and PRL as published and sampled-safe on the nominal plant, two sample times.
 constexpr const char* kBandStudy = R"(name = "bs"
 [simulation]
 duration = 0.5
@@ -34,11 +40,55 @@ c1 = 10.0
 law = { type = "crl", epsilon = 30.0 }
 observer = { type = "model" }
 [[controller]]
+name = "PRL"
+c1 = 10.0
+law = { type = "prl", epsilon = 30.0, alpha = 0.5 }
+observer = { type = "model" }
+[[controller]]
 name = "CRL-safe"
 c1 = 10.0
 law = { type = "crl", epsilon = 30.0, sampled_safe = true }
 observer = { type = "model" }
+[[controller]]
+name = "PRL-safe"
+c1 = 10.0
+law = { type = "prl", epsilon = 30.0, alpha = 0.5, sampled_safe = true }
+observer = { type = "model" }
 )";
+
+// The points of each curve of a figure's .data.csv, by the label of its block ("# LABEL,
+// panel 1").
+std::map<std::string, std::vector<std::pair<double, double>>> curves(const std::string& text) {
+  std::map<std::string, std::vector<std::pair<double, double>>> out;
+  std::string label;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      label = line.substr(2, line.rfind(", panel") - 2);
+      continue;
+    }
+    const auto comma = line.find(',');
+    out[label].emplace_back(std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1)));
+  }
+  return out;
+}
+
+// The finite (sample_time, value) rows of `column` of band-vs-T.csv.
+std::vector<std::pair<double, double>> column(const std::filesystem::path& csv,
+                                              const std::string& name) {
+  const auto rows = adrcsm_test::read_csv(csv);
+  const auto& header = rows.at(0);
+  const auto at =
+      static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  EXPECT_LT(at, header.size()) << name;
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t r = 1; r < rows.size() && at < header.size(); ++r) {
+    const double v = std::stod(rows[r][at]);
+    if (std::isfinite(v)) out.emplace_back(std::stod(rows[r][0]), v);
+  }
+  return out;
+}
 
 TEST(BandStudy, DrawsBothFiguresWithEverySeriesInTheirStyle) {
   const TempDir dir;
@@ -53,14 +103,29 @@ TEST(BandStudy, DrawsBothFiguresWithEverySeriesInTheirStyle) {
     EXPECT_NE(std::find(outcome.figures.begin(), outcome.figures.end(), stem + ".png"),
               outcome.figures.end())
         << stem;
-  // The laws as published: a computed line and simulated points per controller, each curve
-  // from its own column and in its own style; the sampled-safe figure: simulated points.
-  const std::string gp = adrcsm_test::read_file(dir / "out" / "bs-band.gp");
-  EXPECT_NE(gp.find("lines lw 1.5 lc 1"), std::string::npos) << gp;
-  EXPECT_NE(gp.find("points pt 7 ps 0.8 lc 1"), std::string::npos) << gp;
-  const std::string safe = adrcsm_test::read_file(dir / "out" / "bs-band-safe.gp");
+  // The laws as published: a computed line and simulated points per controller, the
+  // sampled-safe ones simulated points; each curve drawn from its own column of
+  // band-vs-T.csv, in its own style: a colour per law, and a point shape per law (a filled
+  // circle, then an open one) so that coinciding bands stay visible.
+  const auto out = dir / "out";
+  const std::string gp = adrcsm_test::read_file(out / "bs-band.gp");
+  const std::string safe = adrcsm_test::read_file(out / "bs-band-safe.gp");
+  for (const std::string& style : {"lines lw 1.5 lc 1", "points pt 7 ps 0.8 lc 1",
+                                   "lines lw 1.5 lc 2", "points pt 6 ps 0.8 lc 2"})
+    EXPECT_NE(gp.find(style), std::string::npos) << style << "\n" << gp;
   EXPECT_NE(safe.find("points pt 7 ps 0.8 lc 1"), std::string::npos) << safe;
+  EXPECT_NE(safe.find("points pt 6 ps 0.8 lc 2"), std::string::npos) << safe;
   EXPECT_EQ(safe.find("lines lw 1.5"), std::string::npos) << safe;
+  const auto drawn = curves(adrcsm_test::read_file(out / "bs-band.data.csv"));
+  const auto drawn_safe = curves(adrcsm_test::read_file(out / "bs-band-safe.data.csv"));
+  const auto csv = out / "band-vs-T.csv";
+  for (const std::string law : {"CRL", "PRL"}) {
+    EXPECT_EQ(drawn.at(law + " computed"), column(csv, law + "-computed")) << law;
+    EXPECT_EQ(drawn.at(law + " simulated"), column(csv, law + "-simulated")) << law;
+    EXPECT_EQ(drawn_safe.at(law + "-safe simulated"), column(csv, law + "-safe-simulated")) << law;
+  }
+  // The computed and simulated bands differ, so a curve read from the other column shows.
+  EXPECT_NE(column(csv, "CRL-computed"), column(csv, "CRL-simulated"));
 }
 
 }  // namespace

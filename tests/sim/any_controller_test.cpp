@@ -28,6 +28,13 @@ TYPED_TEST(EveryObserver, EstimateWordsSayWhatItsEstimateIs) {
     EXPECT_EQ(words.text,
               std::string("e3_hat, ") + adrcsm::Describe<Params>::kOwner + "'s estimate");
   }
+  // "e3_hat = 0" is said of a stateless observer that does not read the model's e3: its
+  // estimate must then be 0 whatever the signals.
+  if (words.text == "e3_hat = 0 (no observer)") {
+    const TypeParam obs{Params{}};
+    EXPECT_EQ(obs.estimate({.y = 1.5, .e2 = -2.0, .xd_ddot = 3.0, .b0 = 2.0, .e3_model = 4.0}),
+              0.0);
+  }
 }
 
 }  // namespace
