@@ -14,7 +14,6 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
-#include <regex>
 #include <thread>
 
 #include "report/figures.hpp"
@@ -23,79 +22,11 @@
 #include "sim/random.hpp"
 #include "sweep_parallel.hpp"
 #include "sweep_report.hpp"
+#include "sweep_spec.hpp"
 #include "sweep_stats.hpp"
 
 namespace adrcsm::run {
 namespace {
-
-// The reason of a run whose --vary draw is outside its key's allowed range.
-
-struct BadSpec : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-struct Axis {
-  std::string key;
-  std::vector<double> values;
-};
-
-struct Vary {
-  std::string key;
-  bool normal = false;
-  double a = 0, b = 0;
-};
-
-double parse_number(const std::string& text, const std::string& what, const std::string& spec) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw BadSpec(spec + ": " + what + " \"" + text + "\" is not a finite number");
-  return v;
-}
-
-// KEY=START:STOP:COUNT, inclusive like linspace; COUNT an integer in [1, 1000000].
-Axis parse_grid(const std::string& spec) {
-  const std::string where = "--grid " + spec;
-  static const std::regex form(R"(^([A-Za-z0-9_.\-\[\]]+)=([^:]+):([^:]+):([^:]+)$)");
-  std::smatch m;
-  if (!std::regex_match(spec, m, form))
-    throw BadSpec(where +
-                  ": expected KEY=START:STOP:COUNT, e.g. controller.BRL.law.epsilon=10:100:10");
-  Axis axis{m[1], {}};
-  const double start = parse_number(m[2], "START", where);
-  const double stop = parse_number(m[3], "STOP", where);
-  const double count = parse_number(m[4], "COUNT", where);
-  if (count < 1 || count > 1e6 || count != std::floor(count))
-    throw BadSpec(where + ": COUNT = " + std::string(m[4]) + " must be an integer in [1, 1000000]");
-  const long n = static_cast<long>(count);
-  if (n == 1 && start != stop) throw BadSpec(where + ": COUNT = 1 needs START = STOP");
-  for (long i = 0; i < n; ++i)
-    axis.values.push_back(n == 1 ? start
-                                 : start + (stop - start) * static_cast<double>(i) /
-                                               static_cast<double>(n - 1));
-  axis.values.back() = stop;  // exactly the given end point, whatever the rounding
-  return axis;
-}
-
-// KEY=uniform(A,B) with A < B, or KEY=normal(MEAN,SD) with SD > 0.
-Vary parse_vary(const std::string& spec) {
-  const std::string where = "--vary " + spec;
-  static const std::regex form(
-      R"(^([A-Za-z0-9_.\-\[\]]+)=(uniform|normal)\(([^,()]+),([^,()]+)\)$)");
-  std::smatch m;
-  if (!std::regex_match(spec, m, form))
-    throw BadSpec(where + ": expected KEY=uniform(A,B) or KEY=normal(MEAN,SD)");
-  Vary v{m[1], m[2] == "normal", parse_number(m[3], "first argument", where),
-         parse_number(m[4], "second argument", where)};
-  if (!v.normal && !(v.a < v.b)) throw BadSpec(where + ": uniform(A,B) needs A < B");
-  if (v.normal && !(v.b > 0)) throw BadSpec(where + ": normal(MEAN,SD) needs SD > 0");
-  return v;
-}
 
 std::string value_text(double v) { return fmt::format("{}", v); }
 
@@ -193,30 +124,16 @@ int sweep(const SweepOptions& opt) {
     return 2;
   }
 
-  // The runs: every grid point (first axis slowest) times the Monte Carlo draws, counted
-  // so that no product can overflow: each factor is at most kMaxSweepRuns and the running
-  // total stays at most kMaxSweepRuns.
+  // The runs: every grid point (first axis slowest) times the Monte Carlo draws.
   const long draws = std::max(1L, opt.samples);
-  std::vector<long> factors;
-  for (const auto& a : axes) factors.push_back(static_cast<long>(a.values.size()));
-  if (opt.samples > 0) factors.push_back(draws);
-  long total = 1;
-  for (const long n : factors) {
-    if (n > kMaxSweepRuns / total) {
-      std::string product;
-      for (std::size_t f = 0; f < factors.size(); ++f) {
-        if (f == 8 && factors.size() > 9) {
-          product += " x ... (" + std::to_string(factors.size()) + " factors)";
-          break;
-        }
-        product += (f ? " x " : "") + std::to_string(factors[f]);
-      }
-      std::fprintf(stderr,
-                   "sweep: more than %ld runs (%s: the --grid COUNTs%s), the limit of one sweep\n",
-                   kMaxSweepRuns, product.c_str(), opt.samples > 0 ? " and --samples" : "");
-      return 2;
-    }
-    total *= n;
+  long total = 0;
+  try {
+    std::vector<long> counts;
+    for (const auto& a : axes) counts.push_back(static_cast<long>(a.values.size()));
+    total = count_runs(counts, opt.samples);
+  } catch (const BadSpec& e) {
+    std::fprintf(stderr, "sweep: %s\n", e.what());
+    return 2;
   }
   // The file, read once, with the --set overrides alone: its errors are no run's.
   std::optional<scenario::ScenarioFile> file;
