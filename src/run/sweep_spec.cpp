@@ -39,10 +39,22 @@ Axis parse_grid(const std::string& spec) {
     throw BadSpec(where + ": COUNT = " + std::string(m[4]) + " must be an integer in [1, 1000000]");
   const long n = static_cast<long>(count);
   if (n == 1 && start != stop) throw BadSpec(where + ": COUNT = 1 needs START = STOP");
-  for (long i = 0; i < n; ++i)
+  // The linspace START + (STOP - START) i / (COUNT - 1), unless that overflows on the way:
+  // STOP - START for ends of opposite signs near the largest double (-1e308 to 1e308 gave
+  // inf and nan), (STOP - START) i for a large span and COUNT (0 to -1.7e308 in 1000 gave
+  // -inf from the third value on). There: START + (STOP - START) (i / (COUNT - 1)), or the
+  // weighted sum, whose terms cannot overflow.
+  const double span = stop - start;
+  const bool plain = std::isfinite(span * static_cast<double>(n - 1));
+  axis.values.reserve(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) {
+    const double f = n == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(n - 1);
     axis.values.push_back(n == 1 ? start
-                                 : start + (stop - start) * static_cast<double>(i) /
-                                               static_cast<double>(n - 1));
+                          : plain
+                              ? start + span * static_cast<double>(i) / static_cast<double>(n - 1)
+                          : std::isfinite(span) ? start + span * f
+                                                : start * (1.0 - f) + stop * f);
+  }
   axis.values.back() = stop;  // exactly the given end point, whatever the rounding
   return axis;
 }
