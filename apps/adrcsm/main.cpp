@@ -38,6 +38,16 @@ namespace {
 
 using namespace adrcsm;
 
+// The numeric flags (--s0, --sample-time, --disturbance): CLI11 reads a long double and
+// narrows it, so 1e-400 became 0 without a word. A number out of the range of doubles is
+// refused (scenario::range_problem), as in a scenario file.
+const CLI::Validator kDoubleRange(
+    [](std::string& text) {
+      const std::string range = scenario::range_problem(text);
+      return range.empty() ? range : text + range;
+    },
+    "", "DOUBLE_RANGE");
+
 // --law KEY and one --NAME flag per field name of any law (run/law_options.hpp).
 struct LawFlags {
   std::string law = Describe<BrlParams<double>>::kKey;  ///< the default law
@@ -67,7 +77,7 @@ struct SampledFlags {
   CLI::App* command = nullptr;
   void add_to(CLI::App* cmd, const char* time_help) {
     command = cmd;
-    cmd->add_option("--sample-time", sample_time, time_help);
+    cmd->add_option("--sample-time", sample_time, time_help)->check(kDoubleRange);
     cmd->add_flag("--sampled-safe", safe,
                   "cap the law so that one sample cannot carry s across the surface");
   }
@@ -244,7 +254,8 @@ int main(int argc, char** argv) {
   auto* rt = app.add_subcommand("reaching-time", "closed-form and numerical reaching time");
   lf.add_to(rt);
   rt->add_option("--s0", s0,
-                 std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal));
+                 std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal))
+      ->check(kDoubleRange);
   rt->add_flag("--json", json, "print one JSON object");
   SampledFlags rt_sampled;
   rt_sampled.add_to(rt, "also analyse the map sampled every T seconds, (0, inf)");
@@ -258,9 +269,11 @@ int main(int argc, char** argv) {
   band_law.add_to(band);
   band_sampled.add_to(band, "sample time T [s], (0, inf) (default 0.001)");
   band->add_option("--disturbance", disturbance,
-                   "constant matched disturbance d added to s', finite (default 0)");
+                   "constant matched disturbance d added to s', finite (default 0)")
+      ->check(kDoubleRange);
   band->add_option("--s0", band_s0,
-                   std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal));
+                   std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal))
+      ->check(kDoubleRange);
   long band_budget = BandOptions{}.max_samples;
   band->add_option("--max-samples", band_budget,
                    "budget of map evaluations for each pass of the iteration (default 1e7)")

@@ -31,7 +31,10 @@ std::variant<sim::LawConfig, std::string> build(const std::map<std::string, std:
     used.insert(f.name);
     if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {
       const auto v = parse_double(it->second);
-      if (!v)
+      // 1e400, and 1e-400 (which would read as 0), are numbers out of range.
+      if (const std::string range = scenario::range_problem(it->second); !v && !range.empty())
+        error = "--" + it->first + " = " + it->second + range;
+      else if (!v)
         error = "--" + it->first + " = " + it->second + " is not a number";
       else
         p.*(f.member) = *v;

@@ -1,6 +1,8 @@
 #include "sweep_spec.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <regex>
 
 #include "run.hpp"
@@ -8,15 +10,19 @@
 namespace adrcsm::run {
 namespace {
 
+// The whole text as a finite double; a number out of the range of doubles (1e400, or 1e-400
+// and 1e-310 that would read as 0 or as a subnormal) is refused as such.
 double parse_number(const std::string& text, const std::string& what, const std::string& spec) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  const bool whole = end != begin && end == begin + text.size();
+  if (whole && errno == ERANGE)
+    throw BadSpec(spec + ": " + what + " \"" + text +
+                  "\" is out of range; allowed: 0 or a number of magnitude from "
+                  "2.2250738585072014e-308 to 1.7976931348623157e+308 (subnormals are rejected)");
+  if (!whole || !std::isfinite(v))
     throw BadSpec(spec + ": " + what + " \"" + text + "\" is not a finite number");
   return v;
 }

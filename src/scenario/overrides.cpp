@@ -2,17 +2,75 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "reader.hpp"
 
 namespace adrcsm::scenario {
+namespace {
+
+// The characters of the number that starts at pos (line and column from 1, columns in code
+// points, as toml++ counts them), "" when pos is not in text.
+std::string number_at(std::string_view text, const toml::source_position& pos) {
+  std::size_t i = 0;
+  for (toml::source_index line = 1; line < pos.line; ++line) {
+    i = text.find('\n', i);
+    if (i == std::string_view::npos) return "";
+    ++i;
+  }
+  // A byte order mark at the start is no column.
+  if (pos.line == 1 && text.starts_with("\xEF\xBB\xBF")) i = 3;
+  for (toml::source_index col = 1; col < pos.column && i < text.size(); ++col) {
+    ++i;
+    while (i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) ++i;
+  }
+  std::size_t end = i;
+  while (end < text.size() &&
+         std::string_view("0123456789+-._eE").find(text[end]) != std::string_view::npos)
+    ++end;
+  return std::string(text.substr(i, end - i));
+}
+
+// A decimal that is not 0 but reads as 0: toml++ takes 1e-400 as 0 without a word. The first
+// float under node (tables in key order) that did, by its own text (found by its source
+// position in `text`): its key path (prefix, then .KEY and [N]), its text and position;
+// false when there is none.
+bool find_underflow(const toml::node& node, std::string_view text, const std::string& path,
+                    std::string& key, std::string& number, toml::source_position& at) {
+  if (const auto* f = node.as_floating_point()) {
+    if (f->get() != 0.0) return false;
+    const std::string n = number_at(text, node.source().begin);
+    if (range_problem(n).empty()) return false;
+    key = path;
+    number = n;
+    at = node.source().begin;
+    return true;
+  }
+  if (const auto* a = node.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i)
+      if (find_underflow((*a)[i], text, path + "[" + std::to_string(i) + "]", key, number, at))
+        return true;
+    return false;
+  }
+  if (const auto* t = node.as_table()) {
+    for (const auto& [k, v] : *t)
+      if (find_underflow(v, text,
+                         path.empty() ? std::string(k.str()) : path + "." + std::string(k.str()),
+                         key, number, at))
+        return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 void apply_override(toml::table& root, const std::string& arg) {
   const auto eq = arg.find('=');
@@ -105,6 +163,10 @@ void apply_override(toml::table& root, const std::string& arg) {
     parsed = toml::parse("v = \"\"", source);
     parsed.get_as<std::string>("v")->get() = value;
   }
+  std::string where, number;
+  toml::source_position at;
+  if (find_underflow(*parsed.get("v"), "v = " + value, key, where, number, at))
+    throw ScenarioError("--set " + arg + ": " + where + ": " + number + range_problem(number));
   t->insert_or_assign(toml::key(parts.back(), src), std::move(*parsed.get("v")));
 }
 
@@ -123,12 +185,19 @@ std::string read_text(const std::string& path) {
 }
 
 toml::table parse_text(const std::string& text, const std::string& path) {
+  toml::table root;
   try {
-    return toml::parse(text, path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw ScenarioError(one_line(path + ":" + std::to_string(e.source().begin.line) + ": " +
                                  std::string(e.description())));
   }
+  std::string key, number;
+  toml::source_position at;
+  if (find_underflow(root, text, "", key, number, at))
+    throw ScenarioError(one_line(path + ":" + std::to_string(at.line) + ": " + key + ": " + number +
+                                 range_problem(number)));
+  return root;
 }
 
 toml::table parse(const std::string& path) { return parse_text(read_text(path), path); }

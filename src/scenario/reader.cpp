@@ -1,7 +1,10 @@
 #include "reader.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
 
 namespace adrcsm::scenario {
 
@@ -9,6 +12,22 @@ std::string number_text(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+std::string range_problem(const std::string& text) {
+  std::string digits;
+  for (const char c : text)
+    if (c != '_') digits += c;
+  const char* begin = digits.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  if (end == begin || end != begin + digits.size() || errno != ERANGE) return "";
+  if (std::isinf(v))
+    return " is out of range; allowed: a number of magnitude at most 1.7976931348623157e+308";
+  if (v != 0.0) return "";  // a subnormal
+  return " is out of range; allowed: 0 or a number of magnitude at least 4.9406564584124654e-324 "
+         "(it would read as 0)";
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {

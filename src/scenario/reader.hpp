@@ -28,6 +28,11 @@ namespace adrcsm::scenario {
 std::string number_text(double v);
 std::size_t edit_distance(const std::string& a, const std::string& b);
 std::string join(const std::vector<std::string>& items, const char* sep = ", ");
+/// Why the decimal `text` (as strtod reads it, '_' removed) is out of the range of doubles:
+/// " is out of range; allowed: ..." when it overflows (1e400) or underflows to 0 (1e-400,
+/// which strtod and toml++ read as 0 without a word), "" otherwise: a subnormal is left to
+/// the value's domain, and text that is no number too.
+std::string range_problem(const std::string& text);
 /// Where a node came from: "FILE:LINE", or the --set argument that made it.
 std::string where(const toml::source_region& src, const std::string& file);
 

@@ -155,6 +155,43 @@ TEST_F(Edge, ReachingTimeRejectsANonFiniteOrSubnormalS0) {
   EXPECT_EQ(json_number(zero.out, "numeric"), 0.0) << zero.out;
 }
 
+// A decimal too small for a double read as 0 without a word: --s0 1e-400 gave "0 s".
+TEST_F(Edge, NumericFlagsRejectADecimalThatUnderflowsToZero) {
+  const std::string allowed =
+      " is out of range; allowed: 0 or a number of magnitude at least 4.9406564584124654e-324 "
+      "(it would read as 0)";
+  struct Case {
+    std::vector<std::string> args;
+    std::string flag, value;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"reaching-time", "--law", "crl", "--s0", "1e-400"}, "--s0", "1e-400"},
+           {{"reaching-time", "--law", "crl", "--s0", "-3e-330", "--json"}, "--s0", "-3e-330"},
+           {{"band", "--law", "crl", "--disturbance", "1e-400"}, "--disturbance", "1e-400"},
+           {{"band", "--law", "crl", "--s0", "2e-999"}, "--s0", "2e-999"},
+           {{"band", "--law", "crl", "--sample-time", "1e-400"}, "--sample-time", "1e-400"},
+       }) {
+    const CliResult r = run_cli_bounded(c.args);
+    EXPECT_EQ(r.code, 2) << c.value;
+    EXPECT_EQ(r.out, "") << c.value;
+    EXPECT_NE(r.err.find(c.flag + ": " + c.value + allowed), std::string::npos) << r.err;
+  }
+  // A law's flag: the same range, in the command's own error line.
+  const CliResult eps = run_cli_bounded({"reaching-time", "--law", "crl", "--epsilon", "1e-400"});
+  EXPECT_EQ(eps.code, 2);
+  EXPECT_EQ(eps.err, "reaching-time: --epsilon = 1e-400" + allowed + "\n");
+  const CliResult big = run_cli_bounded({"band", "--law", "crl", "--epsilon", "1e400"});
+  EXPECT_EQ(big.code, 2);
+  EXPECT_EQ(big.err,
+            "band: --epsilon = 1e400 is out of range; allowed: a number of magnitude at most "
+            "1.7976931348623157e+308\n");
+  // 0 written as 0 stays 0: reached at once.
+  const CliResult zero =
+      run_cli_bounded({"reaching-time", "--law", "crl", "--s0", "0e-400", "--json"});
+  EXPECT_EQ(zero.code, 0) << zero.err;
+  EXPECT_EQ(json_number(zero.out, "numeric"), 0.0) << zero.out;
+}
+
 TEST_F(Edge, ReachingScenarioRejectsANonFiniteOrSubnormalS0) {
   for (const char* s0 : {"nan", "inf", "-inf", "1e-320"}) {
     const std::string f = write("r.toml", std::string("name = \"r\"\n[reaching]\ns0 = ") + s0 +

@@ -155,6 +155,13 @@ TEST_F(Sweep, BadSpecsGetOneClearErrorLine) {
        "sweep: --vary plant.b=normal(1,0): normal(MEAN,SD) needs SD > 0"},
       {{"--samples", "3", "--vary", "plant.b=gauss(1,0.1)"},
        "sweep: --vary plant.b=gauss(1,0.1): expected KEY=uniform(A,B) or KEY=normal(MEAN,SD)"},
+      // 1e-400 and 1e400 said "is not a finite number".
+      {{"--grid", "controller.BRL.law.epsilon=1e-400:100:3"},
+       "sweep: --grid controller.BRL.law.epsilon=1e-400:100:3: START \"1e-400\" is out of "
+       "range; allowed: 0 or a number of magnitude from 2.2250738585072014e-308 to "
+       "1.7976931348623157e+308 (subnormals are rejected)"},
+      {{"--samples", "3", "--vary", "plant.b=uniform(0.8,1e400)"},
+       "sweep: --vary plant.b=uniform(0.8,1e400): second argument \"1e400\" is out of range"},
       {{"--vary", "plant.b=uniform(0.8,1.2)"}, "sweep: --vary needs --samples N with N >= 1"},
       {{}, "sweep: nothing to sweep"},
   };

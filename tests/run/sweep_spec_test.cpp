@@ -72,6 +72,26 @@ TEST(SweepSpec, OrdinaryGridIsTheLinspace) {
   EXPECT_EQ(axis.values[6], 0.7);
 }
 
+// A number that no normal double holds is out of range, not "not a finite number"; the
+// grid and vary parsers refuse subnormals as well.
+TEST(SweepSpec, NumbersOutOfTheRangeOfDoublesAreOutOfRange) {
+  const std::string range =
+      "is out of range; allowed: 0 or a number of magnitude from 2.2250738585072014e-308 to "
+      "1.7976931348623157e+308 (subnormals are rejected)";
+  EXPECT_EQ(bad_spec([] { parse_grid("k=1e-400:1:3"); }),
+            "--grid k=1e-400:1:3: START \"1e-400\" " + range);
+  EXPECT_EQ(bad_spec([] { parse_grid("k=0:1e400:3"); }),
+            "--grid k=0:1e400:3: STOP \"1e400\" " + range);
+  EXPECT_EQ(bad_spec([] { parse_grid("k=0:1e-310:3"); }),
+            "--grid k=0:1e-310:3: STOP \"1e-310\" " + range);
+  EXPECT_EQ(bad_spec([] { adrcsm::run::parse_vary("k=normal(1,-5e-324)"); }),
+            "--vary k=normal(1,-5e-324): second argument \"-5e-324\" " + range);
+  EXPECT_EQ(bad_spec([] { adrcsm::run::parse_vary("k=uniform(1e-400x,1)"); }),
+            "--vary k=uniform(1e-400x,1): first argument \"1e-400x\" is not a finite number");
+  // The smallest normal and 0 are fine.
+  EXPECT_EQ(bad_spec([] { parse_grid("k=0:2.2250738585072014e-308:2"); }), "");
+}
+
 TEST(SweepSpec, RunCountIsTheProductUpToTheLimit) {
   using adrcsm::run::count_runs;
   using adrcsm::run::kMaxSweepRuns;

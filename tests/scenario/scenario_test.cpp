@@ -792,6 +792,45 @@ TEST(ScenarioOverride, NumberPastTheRangeOfADoubleIsOutOfRangeNotAString) {
   }
 }
 
+// A decimal too small for a double: toml++ reads 1e-400 as 0, and took it without a word.
+TEST(ScenarioOverride, DecimalThatUnderflowsToZeroIsOutOfRange) {
+  TempDir dir;
+  const std::string allowed =
+      " is out of range; allowed: 0 or a number of magnitude at least 4.9406564584124654e-324 "
+      "(it would read as 0)";
+  for (const std::string v : {"1e-400", "-2.5e-330", "1_0e-4_00"}) {
+    const Outcome o = load_error(dir, kGood, {"simulation.duration=" + v});
+    EXPECT_EQ(o.error, "--set simulation.duration=" + v + ": simulation.duration: " + v + allowed);
+  }
+  // Inside an array or an inline table the error names the element.
+  const Outcome arr = load_error(dir, kGood, {"plant.x0=[0.1, 1e-999]"});
+  EXPECT_EQ(arr.error, "--set plant.x0=[0.1, 1e-999]: plant.x0[1]: 1e-999" + allowed);
+  const Outcome table =
+      load_error(dir, kGood, {"controller.BRL.law={type = \"brl\", epsilon = 3e-500}"});
+  EXPECT_EQ(table.error,
+            "--set controller.BRL.law={type = \"brl\", epsilon = 3e-500}: "
+            "controller.BRL.law.epsilon: 3e-500" +
+                allowed);
+  // 0 in any spelling, and the smallest subnormal (left to the key's domain), are no
+  // underflow: they load or fail on their domain.
+  for (const std::string v : {"0.0", "-0.0", "0e-999", "0.000e+5"}) {
+    const Outcome o = load_error(dir, kGood, {"plant.x0=[" + v + ", 0]"});
+    EXPECT_FALSE(o.error) << v << ": " << *o.error;
+  }
+  const Outcome sub = load_error(dir, kGood, {"plant.x0=[5e-324, 0]"});
+  EXPECT_FALSE(sub.error) << *sub.error;
+}
+
+// The same in the file: FILE:LINE of the number, its key.
+TEST(ScenarioNumber, DecimalThatUnderflowsToZeroIsOutOfRangeAtItsLine) {
+  TempDir dir;
+  const std::string text = replace_line(kGood, "duration = ", "duration = 1e-400");
+  const Outcome o = load_error(dir, text);
+  EXPECT_EQ(o.error, o.file.string() + ":" + std::to_string(line_of(text, "duration = ")) +
+                         ": simulation.duration: 1e-400 is out of range; allowed: 0 or a number "
+                         "of magnitude at least 4.9406564584124654e-324 (it would read as 0)");
+}
+
 // --- Valid files ------------------------------------------------------------------------------
 
 TEST(ScenarioValid, DefaultsAreApplied) {
