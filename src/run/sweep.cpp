@@ -18,6 +18,7 @@
 
 #include "report/figures.hpp"
 #include "run.hpp"
+#include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"
 #include "sweep_parallel.hpp"
@@ -193,7 +194,10 @@ int sweep(const SweepOptions& opt) {
         try {
           file->load(probe);
         } catch (const scenario::ScenarioError& e) {
-          if (!e.unknown_keys.empty()) problem = e.what();
+          if (!e.unknown_keys.empty())
+            problem = e.what();
+          else if (std::string(e.what()).find(scenario::kSetAlready) != std::string::npos)
+            problem = w.key + " is given by --set as well; a swept key takes the sweep's values";
         }
       }
       if (!problem.empty()) {

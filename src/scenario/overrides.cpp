@@ -72,7 +72,7 @@ bool find_underflow(const toml::node& node, std::string_view text, const std::st
 
 }  // namespace
 
-void apply_override(toml::table& root, const std::string& arg) {
+std::string apply_override(toml::table& root, const std::string& arg) {
   const auto eq = arg.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ScenarioError("--set " + arg + ": expected KEY=VALUE, e.g. simulation.duration=5");
@@ -91,6 +91,8 @@ void apply_override(toml::table& root, const std::string& arg) {
   const toml::table source_holder = toml::parse("v = {}", source);
   const toml::source_region src = source_holder.get("v")->source();
   toml::table* t = &root;
+  std::string target;  // the key, controllers named by index
+  auto extend = [&](const std::string& part) { target += (target.empty() ? "" : ".") + part; };
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     // NAME[N]: the table N of the array NAME, as errors name it (controller[0].c1).
     if (const auto open = parts[i].find('['); open != std::string::npos && open > 0 &&
@@ -115,6 +117,7 @@ void apply_override(toml::table& root, const std::string& arg) {
                                 name + "[" + std::to_string(arr->size() - 1) + "]",
                             {key});
       t = element;
+      extend(name + "[" + std::to_string(index) + "]");
       continue;
     }
     if (parts[i] == "controller") {
@@ -122,19 +125,24 @@ void apply_override(toml::table& root, const std::string& arg) {
       if (!arr || i + 2 >= parts.size())
         throw ScenarioError("--set " + arg + ": expected controller.NAME.KEY=VALUE");
       toml::table* found = nullptr;
+      std::size_t found_index = 0;
       std::vector<std::string> names;
-      for (auto& e : *arr) {
-        toml::table* ct = e.as_table();
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        toml::table* ct = (*arr)[k].as_table();
         if (!ct) continue;
         const auto n = ct->get_as<std::string>("name");
         if (n) names.push_back(n->get());
-        if (n && n->get() == parts[i + 1]) found = ct;
+        if (n && n->get() == parts[i + 1]) {
+          found = ct;
+          found_index = k;
+        }
       }
       if (!found)
         throw ScenarioError("--set " + arg + ": no controller named \"" + parts[i + 1] +
                                 "\"; the scenario has: " + join(names),
                             {key});
       t = found;
+      extend("controller[" + std::to_string(found_index) + "]");
       ++i;
       continue;
     }
@@ -147,7 +155,9 @@ void apply_override(toml::table& root, const std::string& arg) {
     if (!n->is_table())
       throw ScenarioError("--set " + arg + ": " + parts[i] + " is not a table", {key});
     t = n->as_table();
+    extend(parts[i]);
   }
+  extend(parts.back());
   // The value as TOML (numbers, inf, arrays, quoted strings), else as a bare string.
   toml::table parsed;
   try {
@@ -168,6 +178,7 @@ void apply_override(toml::table& root, const std::string& arg) {
   if (find_underflow(*parsed.get("v"), "v = " + value, key, where, number, at))
     throw ScenarioError("--set " + arg + ": " + where + ": " + number + range_problem(number));
   t->insert_or_assign(toml::key(parts.back(), src), std::move(*parsed.get("v")));
+  return target;
 }
 
 std::string read_text(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -266,9 +267,14 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
                     const std::vector<std::string>& overrides) {
   const std::string path = file.string();
   Diagnostics diag;
+  // One key set twice, in any spelling (controller.BRL.c1 and controller[0].c1), is an
+  // error naming both: which of the two was meant is not ours to guess.
+  std::map<std::string, std::string> set_by;
   for (const auto& o : overrides) {
     try {
-      apply_override(root, o);
+      const std::string target = apply_override(root, o);
+      if (const auto [it, fresh] = set_by.emplace(target, o); !fresh)
+        diag.add("--set " + o + ": " + target + kSetAlready + it->second);
     } catch (const ScenarioError& e) {
       diag.add(e);
     }

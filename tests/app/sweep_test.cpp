@@ -162,6 +162,10 @@ TEST_F(Sweep, BadSpecsGetOneClearErrorLine) {
        "1.7976931348623157e+308 (subnormals are rejected)"},
       {{"--samples", "3", "--vary", "plant.b=uniform(0.8,1e400)"},
        "sweep: --vary plant.b=uniform(0.8,1e400): second argument \"1e400\" is out of range"},
+      // A key both swept and --set: the --set was silently overridden by every run.
+      {{"--set", "controller.BRL.law.epsilon=50", "--grid", "controller[0].law.epsilon=10:100:3"},
+       "sweep: --grid controller[0].law.epsilon=10:100:3: controller[0].law.epsilon is given by "
+       "--set as well; a swept key takes the sweep's values"},
       {{"--vary", "plant.b=uniform(0.8,1.2)"}, "sweep: --vary needs --samples N with N >= 1"},
       {{}, "sweep: nothing to sweep"},
   };

@@ -831,6 +831,33 @@ TEST(ScenarioNumber, DecimalThatUnderflowsToZeroIsOutOfRangeAtItsLine) {
                          "of magnitude at least 4.9406564584124654e-324 (it would read as 0)");
 }
 
+// One key given twice is an error naming both arguments, in whichever spelling: by the
+// controller's name or by its index.
+TEST(ScenarioOverride, OneKeySetTwiceIsAnErrorNamingBoth) {
+  TempDir dir;
+  struct Case {
+    std::string first, second;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"controller[0].c1=5", "controller.BRL.c1=6"},
+           {"controller.BRL.c1=5", "controller[0].c1=6"},
+           {"controller.BRL.c1=5", "controller.BRL.c1=6"},
+           {"simulation.duration=2", "simulation.duration=3"},
+           {"controller.RESO.law.epsilon=2", "controller[1].law.epsilon=3"},
+       }) {
+    const Outcome o = load_error(dir, kGood, {c.first, c.second});
+    const std::string key = c.second.substr(0, c.second.find('='));
+    const std::string target =
+        key.starts_with("controller.BRL.")    ? "controller[0]." + key.substr(15)
+        : key.starts_with("controller.RESO.") ? "controller[1]." + key.substr(16)
+                                              : key;
+    EXPECT_EQ(o.error, "--set " + c.second + ": " + target + " is set already by --set " + c.first);
+  }
+  // Two controllers' keys, or two keys of one, are different keys.
+  EXPECT_FALSE(load_error(dir, kGood, {"controller.BRL.c1=5", "controller[1].c1=6"}).error);
+  EXPECT_FALSE(load_error(dir, kGood, {"controller[0].c1=5", "controller[0].b0=2"}).error);
+}
+
 // --- Valid files ------------------------------------------------------------------------------
 
 TEST(ScenarioValid, DefaultsAreApplied) {
