@@ -3,12 +3,12 @@
 // The input is lines "--set KEY=VALUE", "--grid SPEC", "--vary SPEC", "--samples N",
 // "--seed N" and "--trace-run N"; other lines are ignored. Then
 //  1. every --set goes through scenario::apply_override (src/scenario/overrides.hpp) on a
-//     parsed closed-loop scenario, and through scenario::load of that scenario's file with
-//     the --set list, which validates the result;
+//     parsed closed-loop scenario, and through scenario::ScenarioFile::load of that
+//     scenario's file (read once) with the --set list, which validates the result;
 //  2. when there is a --grid or --vary: run::sweep (src/run/run.hpp) with the lot on a
-//     [reaching] scenario. The grid and vary parsers are internal to src/run/sweep.cpp; the
-//     public sweep reaches them, builds its run list and loads every variant, then stops
-//     (sweep runs closed loops only) before any simulation or output: zero runs.
+//     [reaching] scenario. sweep parses them, counts the runs and loads the scenario, then
+//     stops (sweep runs closed loops only) before any simulation or output: zero runs.
+//     fuzz_sweep_spec fuzzes the grid and vary parsers alone, faster.
 // sweep's run list can have 10 million runs by design; to keep one input fast the harness
 // calls it only when the COUNTs of the --grid arguments (read back with strtod) multiply to
 // at most kMaxRuns. apply_override and load document ScenarioError; sweep returns an exit
@@ -97,6 +97,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const auto closed_loop = adrcsm_fuzz::write_scratch("closed-loop.toml", kClosedLoop);
   static const auto reaching = adrcsm_fuzz::write_scratch("reaching.toml", kReaching);
   static const toml::table closed_loop_table = toml::parse(kClosedLoop);
+  static const adrcsm::scenario::ScenarioFile closed_loop_file(closed_loop);
 
   adrcsm::run::SweepOptions opt;
   opt.scenario = reaching;
@@ -125,7 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const adrcsm::scenario::ScenarioError&) {
   }
   try {
-    (void)adrcsm::scenario::load(closed_loop, opt.sets);
+    (void)closed_loop_file.load(opt.sets);
   } catch (const adrcsm::scenario::ScenarioError&) {
   }
   if ((!opt.grids.empty() || !opt.varies.empty()) &&

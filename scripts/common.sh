@@ -36,15 +36,16 @@ adrcsm_build() {
 
 # The sanitizer and fuzzing build (scripts/sanitize.sh, scripts/fuzz.sh; docs/testing.md):
 # clang, ADRCSM_SANITIZE_OPT (default -O1; scripts/test.sh uses -O0) with line tables,
-# AddressSanitizer + UndefinedBehaviorSanitizer (every report fatal), warnings as errors,
-# the libFuzzer harnesses of fuzz/.
+# ADRCSM_SANITIZERS (default address,undefined: AddressSanitizer + UndefinedBehaviorSanitizer,
+# every report fatal; fuzz.sh's fast mode uses undefined alone), warnings as errors, the
+# libFuzzer harnesses of fuzz/.
 SANITIZE_BUILD=${ADRCSM_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}
 export ASAN_SYMBOLIZER_PATH=${ASAN_SYMBOLIZER_PATH:-/usr/lib/llvm-14/bin/llvm-symbolizer}
 
 adrcsm_sanitize_configure() {
   CXX=clang++-14 cmake -S "$ROOT" -B "$SANITIZE_BUILD" -DCMAKE_BUILD_TYPE=Sanitize \
     -DCMAKE_CXX_FLAGS_SANITIZE="${ADRCSM_SANITIZE_OPT:--O1} -gline-tables-only" \
-    -DADRCSM_SANITIZE=address,undefined \
+    -DADRCSM_SANITIZE="${ADRCSM_SANITIZERS:-address,undefined}" \
     -DADRCSM_WERROR=ON -DADRCSM_FUZZ=ON -DADRCSM_WITH_MPI=ON -DADRCSM_BUILD_BENCH=OFF \
     -DADRCSM_BUILD_EXAMPLES=OFF -DMPIEXEC_EXECUTABLE="$ROOT/scripts/mpiexec-sanitize.sh" >/dev/null
 }

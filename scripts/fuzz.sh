@@ -11,7 +11,16 @@
 #   scripts/fuzz.sh findings
 # replays the saved findings of fuzz/findings/TARGET/ with the harnesses' guards off and
 # says which still reproduce (exit 1 if any does); fuzz/findings/README.md lists them.
+#   ADRCSM_FUZZ_FAST=1 scripts/fuzz.sh TARGET SECONDS [-runs=10000000]
+# the fast mode, for long runs: the same harnesses built at -O2 with UndefinedBehaviorSanitizer
+# and libFuzzer but without AddressSanitizer (several times faster; no ASan reports, no leak
+# checks), in build-fuzz-fast/ (ADRCSM_FUZZ_FAST_BUILD_DIR) in place of build-sanitize/.
+# CI and scripts/test.sh use the default (ASan + UBSan) build.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+if [ "${ADRCSM_FUZZ_FAST:-0}" = 1 ]; then
+  SANITIZE_BUILD=${ADRCSM_FUZZ_FAST_BUILD_DIR:-$ROOT/build-fuzz-fast}
+  export ADRCSM_SANITIZE_OPT=-O2 ADRCSM_SANITIZERS=undefined
+fi
 ALL_TARGETS=(scenario expression overrides band sweep_spec)
 target=${1:-all}
 seconds=${2:-60}

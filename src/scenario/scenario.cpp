@@ -467,13 +467,18 @@ Scenario load(const std::filesystem::path& file, const std::vector<std::string>&
   return from_table(parse(file.string()), file, overrides);
 }
 
+Scenario load_text(const std::string& text, const std::filesystem::path& file,
+                   const std::vector<std::string>& overrides) {
+  return from_table(parse_text(text, file.string()), file, overrides);
+}
+
 ScenarioFile::ScenarioFile(const std::filesystem::path& file)
     : file_(file), text_(read_text(file.string())) {
   parse_text(text_, file_.string());  // a syntax error is the file's, reported once here
 }
 
 Scenario ScenarioFile::load(const std::vector<std::string>& overrides) const {
-  return from_table(parse_text(text_, file_.string()), file_, overrides);
+  return load_text(text_, file_, overrides);
 }
 
 }  // namespace adrcsm::scenario

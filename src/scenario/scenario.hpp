@@ -103,6 +103,10 @@ struct Scenario {
 /// controller.BRL.law.epsilon=50). Throws ScenarioError.
 Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
+/// load() of a file's text already read: errors name `file` and their lines in `text`.
+Scenario load_text(const std::string& text, const std::filesystem::path& file,
+                   const std::vector<std::string>& overrides = {});
+
 /// A scenario file read once and loaded with different overrides (sweeps). Each load()
 /// parses the kept text afresh: a copied toml table loses its source positions, and errors
 /// must name the same FILE:LINE as `adrcsm check` does.
