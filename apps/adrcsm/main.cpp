@@ -155,12 +155,22 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
   const auto analytic = sim::reaching_time(law, s0);
   const double horizon =
       analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : 100.0;
-  const auto numeric = run::numeric_reaching_time(law, s0, horizon);
+  auto numeric = run::numeric_reaching_time(law, s0, horizon);
+  // The closed form proves that an asymptotic law's s never reaches 0, so a numeric
+  // "crossing" of one is s underflowing (SPRL or DHRL from s0 = 1e-300 gave 7.75 s and
+  // 9.98 s): not reached. (numeric_reaching_time itself cannot tell it from CRL's s, which
+  // passes through the subnormals just before its crossing.)
+  std::optional<double> underflow;
+  if (analytic.kind == ReachKind::kAsymptotic && numeric && s0 != 0.0) {
+    underflow = numeric;
+    numeric.reset();
+  }
   if (json) {
     nlohmann::json j{{"law", flags.law}, {"s0", s0}, {"brl_constant", brl_constant()}};
     j["analytic"] =
         analytic.kind == ReachKind::kFinite ? nlohmann::json(analytic.seconds) : nullptr;
     j["numeric"] = numeric ? nlohmann::json(*numeric) : nullptr;
+    if (underflow) j["numeric_underflow"] = *underflow;
     j["kind"] = reach_kind_key(analytic.kind);
     if (sampled) j["sampled"] = run::band_json(band_request, *sampled);
     std::cout << j.dump() << '\n';
@@ -180,6 +190,11 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
   }
   if (numeric)
     std::printf("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n", *numeric);
+  else if (underflow)
+    std::printf(
+        "numeric:      s = 0 not reached: s underflowed to 0 at %.12g s, a law that "
+        "reaches 0 only asymptotically\n",
+        *underflow);
   else
     std::printf("numeric:      s = 0 not reached within %g s\n", horizon);
   std::printf("Theorem 1 C = %.12f\n", brl_constant());

@@ -192,6 +192,23 @@ TEST_F(Edge, NumericFlagsRejectADecimalThatUnderflowsToZero) {
   EXPECT_EQ(json_number(zero.out, "numeric"), 0.0) << zero.out;
 }
 
+// SPRL and DHRL are linear near 0 (s decays like exp(-k t)): s never reaches 0, from any s0.
+// From a tiny s0 the integration ran s through the subnormals to 0 and reported a finite
+// "numeric" time (SPRL from 1e-300: 7.75 s).
+TEST_F(Edge, AsymptoticLawsFromATinyS0HaveNoNumericReachingTime) {
+  for (const char* law : {"sprl", "dhrl"})
+    for (const char* s0 : {"1e-300", "-1e-300", "2.3e-308"}) {
+      const CliResult j = run_cli_bounded({"reaching-time", "--law", law, "--s0", s0, "--json"});
+      EXPECT_EQ(j.code, 0) << j.err;
+      EXPECT_NE(j.out.find("\"numeric\":null"), std::string::npos)
+          << law << " " << s0 << ": " << j.out;
+      EXPECT_NE(j.out.find("\"kind\":\"asymptotic\""), std::string::npos) << j.out;
+      const CliResult t = run_cli_bounded({"reaching-time", "--law", law, "--s0", s0});
+      EXPECT_EQ(t.code, 0) << t.err;
+      EXPECT_NE(t.out.find("numeric:      s = 0 not reached"), std::string::npos) << t.out;
+    }
+}
+
 TEST_F(Edge, ReachingScenarioRejectsANonFiniteOrSubnormalS0) {
   for (const char* s0 : {"nan", "inf", "-inf", "1e-320"}) {
     const std::string f = write("r.toml", std::string("name = \"r\"\n[reaching]\ns0 = ") + s0 +

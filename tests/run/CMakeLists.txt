@@ -2,6 +2,7 @@
 adrcsm_src_test(sweep_parallel_test adrcsm_run)
 adrcsm_src_test(sweep_stats_test adrcsm_run)
 adrcsm_src_test(sweep_spec_test adrcsm_run)
+adrcsm_src_test(runner_test adrcsm_run)
 
 if(ADRCSM_WITH_MPI)
   add_executable(mpi_failure_driver mpi_failure_driver.cpp)
