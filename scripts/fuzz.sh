@@ -2,16 +2,26 @@
 # Builds the libFuzzer harnesses of fuzz/ (in the sanitizer build, build-sanitize/) and runs
 # each for a bounded time:
 #   scripts/fuzz.sh [TARGET|all] [SECONDS] [LIBFUZZER_FLAGS...]
-# TARGET is scenario, expression, overrides or band (or fuzz_scenario, ...); all (the
-# default) runs the four, as many at a time as there are cores, SECONDS (default 60) each. Exits 1
+# TARGET is scenario, expression, overrides, band or sweep_spec (or fuzz_scenario, ...); all
+# (the default) runs the five, as many at a time as there are cores, SECONDS (default 60) each.
+# Exits 1
 # when a target finds a crash, a leak, a timeout or a sanitizer report; the input is saved under
 # build-sanitize/fuzz/artifacts/TARGET/ and replayed once with its full report.
 # New corpus entries go to build-sanitize/fuzz/corpus/TARGET/ (fuzz/corpus/ is read only).
 #   scripts/fuzz.sh findings
 # replays the saved findings of fuzz/findings/TARGET/ with the harnesses' guards off and
 # says which still reproduce (exit 1 if any does); fuzz/findings/README.md lists them.
+#   ADRCSM_FUZZ_FAST=1 scripts/fuzz.sh TARGET SECONDS [-runs=10000000]
+# the fast mode, for long runs: the same harnesses built at -O2 with UndefinedBehaviorSanitizer
+# and libFuzzer but without AddressSanitizer (several times faster; no ASan reports, no leak
+# checks), in build-fuzz-fast/ (ADRCSM_FUZZ_FAST_BUILD_DIR) in place of build-sanitize/.
+# CI and scripts/test.sh use the default (ASan + UBSan) build.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
-ALL_TARGETS=(scenario expression overrides band)
+if [ "${ADRCSM_FUZZ_FAST:-0}" = 1 ]; then
+  SANITIZE_BUILD=${ADRCSM_FUZZ_FAST_BUILD_DIR:-$ROOT/build-fuzz-fast}
+  export ADRCSM_SANITIZE_OPT=-O2 ADRCSM_SANITIZERS=undefined
+fi
+ALL_TARGETS=(scenario expression overrides band sweep_spec)
 target=${1:-all}
 seconds=${2:-60}
 shift $(($# > 2 ? 2 : $#))

@@ -38,6 +38,16 @@ namespace {
 
 using namespace adrcsm;
 
+// The numeric flags (--s0, --sample-time, --disturbance): CLI11 reads a long double and
+// narrows it, so 1e-400 became 0 without a word. A number out of the range of doubles is
+// refused (scenario::range_problem), as in a scenario file.
+const CLI::Validator kDoubleRange(
+    [](std::string& text) {
+      const std::string range = scenario::range_problem(text);
+      return range.empty() ? range : text + range;
+    },
+    "", "DOUBLE_RANGE");
+
 // --law KEY and one --NAME flag per field name of any law (run/law_options.hpp).
 struct LawFlags {
   std::string law = Describe<BrlParams<double>>::kKey;  ///< the default law
@@ -67,7 +77,7 @@ struct SampledFlags {
   CLI::App* command = nullptr;
   void add_to(CLI::App* cmd, const char* time_help) {
     command = cmd;
-    cmd->add_option("--sample-time", sample_time, time_help);
+    cmd->add_option("--sample-time", sample_time, time_help)->check(kDoubleRange);
     cmd->add_flag("--sampled-safe", safe,
                   "cap the law so that one sample cannot carry s across the surface");
   }
@@ -142,24 +152,23 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
     }
     sampled = std::get<SampledBand<double>>(result);
   }
-  const auto analytic = sim::reaching_time(law, s0);
-  const double horizon =
-      analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : 100.0;
-  const auto numeric = run::numeric_reaching_time(law, s0, horizon);
+  // The closed form and the integration; a rounded crossing of an asymptotic law is not a
+  // reaching time (run::reaching_row).
+  const run::ReachingRow row = run::reaching_row(flags.law, law, s0, 100.0);
   if (json) {
     nlohmann::json j{{"law", flags.law}, {"s0", s0}, {"brl_constant", brl_constant()}};
-    j["analytic"] =
-        analytic.kind == ReachKind::kFinite ? nlohmann::json(analytic.seconds) : nullptr;
-    j["numeric"] = numeric ? nlohmann::json(*numeric) : nullptr;
-    j["kind"] = reach_kind_key(analytic.kind);
+    j["analytic"] = row.kind == ReachKind::kFinite ? nlohmann::json(row.analytic) : nullptr;
+    j["numeric"] = row.numeric ? nlohmann::json(*row.numeric) : nullptr;
+    if (row.rounded_to_zero) j["numeric_rounded_to_zero"] = *row.rounded_to_zero;
+    j["kind"] = reach_kind_key(row.kind);
     if (sampled) j["sampled"] = run::band_json(band_request, *sampled);
     std::cout << j.dump() << '\n';
     return 0;
   }
   std::printf("law %s from s0 = %g\n", flags.law.c_str(), s0);
-  switch (analytic.kind) {
+  switch (row.kind) {
     case ReachKind::kFinite:
-      std::printf("closed form:  %.12g s\n", analytic.seconds);
+      std::printf("closed form:  %.12g s\n", row.analytic);
       break;
     case ReachKind::kAsymptotic:
       std::printf("closed form:  asymptotic, no finite reaching time\n");
@@ -168,10 +177,16 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
       std::printf("closed form:  none for these parameters\n");
       break;
   }
-  if (numeric)
-    std::printf("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n", *numeric);
+  if (row.numeric)
+    std::printf("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n",
+                *row.numeric);
+  else if (row.rounded_to_zero)
+    std::printf(
+        "numeric:      s = 0 not reached (s rounded to 0 at %.12g s; the law is "
+        "asymptotic)\n",
+        *row.rounded_to_zero);
   else
-    std::printf("numeric:      s = 0 not reached within %g s\n", horizon);
+    std::printf("numeric:      s = 0 not reached within %g s\n", row.horizon);
   std::printf("Theorem 1 C = %.12f\n", brl_constant());
   if (sampled) {
     std::printf("sampled every %g s%s:\n", sf.sample_time, sf.safe ? ", sampled-safe" : "");
@@ -244,7 +259,8 @@ int main(int argc, char** argv) {
   auto* rt = app.add_subcommand("reaching-time", "closed-form and numerical reaching time");
   lf.add_to(rt);
   rt->add_option("--s0", s0,
-                 std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal));
+                 std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal))
+      ->check(kDoubleRange);
   rt->add_flag("--json", json, "print one JSON object");
   SampledFlags rt_sampled;
   rt_sampled.add_to(rt, "also analyse the map sampled every T seconds, (0, inf)");
@@ -258,9 +274,11 @@ int main(int argc, char** argv) {
   band_law.add_to(band);
   band_sampled.add_to(band, "sample time T [s], (0, inf) (default 0.001)");
   band->add_option("--disturbance", disturbance,
-                   "constant matched disturbance d added to s', finite (default 0)");
+                   "constant matched disturbance d added to s', finite (default 0)")
+      ->check(kDoubleRange);
   band->add_option("--s0", band_s0,
-                   std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal));
+                   std::string("initial sliding variable, ") + domain_text(Domain::kZeroOrNormal))
+      ->check(kDoubleRange);
   long band_budget = BandOptions{}.max_samples;
   band->add_option("--max-samples", band_budget,
                    "budget of map evaluations for each pass of the iteration (default 1e7)")

@@ -28,6 +28,7 @@ struct ReachingRow {
   /// An asymptotic law whose integration crossed 0 anyway (s rounded to 0 or past it in the
   /// subnormals, or a slope too steep for the time-left test): that time, and numeric none.
   std::optional<double> rounded_to_zero{};
+  double horizon = 0.0;  ///< how long the integration ran at most [s]
 };
 
 /// A law's reaching time from s0 by its closed form and by numeric_reaching_time (up to

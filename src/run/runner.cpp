@@ -294,8 +294,8 @@ ReachingRow reaching_row(const std::string& name, const sim::LawConfig& law, dou
                          double t_max) {
   const auto analytic = sim::reaching_time(law, s0);
   ReachingRow row{name, sim::config_key(law), analytic.kind, analytic.seconds, std::nullopt};
-  row.numeric = numeric_reaching_time(
-      law, s0, analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : t_max);
+  row.horizon = analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : t_max;
+  row.numeric = numeric_reaching_time(law, s0, row.horizon);
   if (analytic.kind == ReachKind::kAsymptotic && row.numeric && s0 != 0.0) {
     row.rounded_to_zero = row.numeric;
     row.numeric.reset();
