@@ -17,7 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kReasons = 5;
 static_assert(static_cast<int>(sim::StopReason::kInvalidDraw) + 1 == kReasons,
               "every reason is counted (GroupCounts::reasons)");
