@@ -3,7 +3,8 @@ adrcsm_src_test(scenario_test adrcsm_scenario)
 
 # The key tables of docs/scenarios.md are the generated ones.
 adrcsm_src_test(schema_docs_test adrcsm_scenario)
-target_compile_definitions(schema_docs_test PRIVATE ADRCSM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+target_compile_definitions(schema_docs_test PRIVATE ADRCSM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs"
+                           ADRCSM_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
 
 # Sampling sanity warnings.
 adrcsm_src_test(sanity_test adrcsm_scenario adrcsm_test_cli)

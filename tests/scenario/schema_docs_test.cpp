@@ -125,6 +125,26 @@ TEST(SchemaDocs, CellsShowDefaultsChoicesAndEscapedPipes) {
   EXPECT_NE(laws.find("\\|s\\|^alpha"), std::string::npos) << laws;
 }
 
+// fuzz/scenario.dict gives the scenario fuzzer every key it would not guess: each law's,
+// observer's and reference signal's type (quoted, as a value) and each of their fields.
+TEST(SchemaDocs, FuzzDictionaryHasEveryDescribedKeyAndField) {
+  const std::string dict =
+      "\n" + adrcsm_test::read_file(std::string(ADRCSM_FUZZ_DIR) + "/scenario.dict");
+  ASSERT_GT(dict.size(), 1u) << "cannot read " << ADRCSM_FUZZ_DIR << "/scenario.dict";
+  auto check = [&](const std::vector<std::vector<std::string>>& lists) {
+    for (const auto& names : lists) {
+      EXPECT_NE(dict.find("\n\"\\\"" + names[0] + "\\\"\"\n"), std::string::npos)
+          << "fuzz/scenario.dict has no line \"\\\"" << names[0] << "\\\"\"";
+      for (std::size_t i = 1; i < names.size(); ++i)
+        EXPECT_NE(dict.find("\n\"" + names[i] + "\"\n"), std::string::npos)
+            << "fuzz/scenario.dict has no line \"" << names[i] << "\" (" << names[0] << ")";
+    }
+  };
+  check(names_of(adrcsm::AllLaws<double>{}));
+  check(names_of(adrcsm::AllObservers<double>{}));
+  check(names_of(adrcsm::sim::AllReferences{}));
+}
+
 TEST(SchemaDocs, UnknownSectionThrowsNamingTheAllowedOnes) {
   try {
     (void)schema_markdown("law");
