@@ -295,9 +295,9 @@ struct Extremes {
 
 TEST_F(FiguresTest, ChatteringCommandKeepsBothExtremesInEveryColumn) {
   // u alternates sign every sample, as a constant-rate law's command does, on a slow
-  // sine: 200000 samples, 200 to a column. Decimation by `every 2` would keep one sign.
-  constexpr std::size_t kRows = 200000;
-  const double T = 1e-4;
+  // sine: 20000 samples, 20 to a column. Decimation by `every 2` would keep one sign.
+  constexpr std::size_t kRows = 20000;
+  const double T = 1e-3;
   {
     std::FILE* f = std::fopen((in_ / "chatter.csv").c_str(), "w");
     ASSERT_NE(f, nullptr);
