@@ -276,7 +276,8 @@ class Reader {
 template <class P, class F>
 void read_field(Reader& r, P& p, const F& f) {
   if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {
-    const auto def = f.required ? std::nullopt : std::optional<double>(p.*(f.member));
+    std::optional<double> def;
+    if (!f.required) def = static_cast<double>(p.*(f.member));
     p.*(f.member) = static_cast<typename std::decay_t<decltype(f)>::Value>(
         r.number(f.name, def, f.domain, f.unit));
   } else {

@@ -7,9 +7,13 @@
 // same arithmetic in the same order, so their traces are identical bit for bit.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "plant.hpp"
@@ -98,21 +102,53 @@ bool wants_e3(const Ctls& controllers, const SimConfig& config) {
 #define ADRCSM_FLATTEN
 #endif
 
+/// Whether plant type P states its channel count and state size at compile time (the
+/// two-state plants): the loop then keeps its state in std::array, where the compiler can
+/// hold it in registers, instead of std::vector.
+template <class P>
+concept FixedSizePlant = requires {
+  typename std::integral_constant<int, P::kChannels>;
+  typename std::integral_constant<std::size_t, P::kStateSize>;
+};
+
+/// n values of E, in a std::array of N when N > 0, else in a std::vector.
+template <class E, std::size_t N>
+auto loop_storage(std::size_t n) {
+  if constexpr (N > 0) {
+    return std::array<E, N>{};
+  } else {
+    return std::vector<E>(n);
+  }
+}
+
 /// The sampled-data loop (simulate.hpp, mode kSampled) for plant type P, reference type R
 /// and a controller range Ctls (controllers[c] points to channel c's controller).
 template <class P, class R, class Ctls>
 ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
                                       const SimConfig& config, const TraceSink& sink,
                                       const Progress& progress) {
-  const int nc = plant.channels();
+  constexpr std::size_t kN = [] {
+    if constexpr (FixedSizePlant<P>) return static_cast<std::size_t>(P::kChannels);
+    return std::size_t{0};
+  }();
+  constexpr std::size_t kX = [] {
+    if constexpr (FixedSizePlant<P>) return P::kStateSize;
+    return std::size_t{0};
+  }();
+  const int nc = kN > 0 ? static_cast<int>(kN) : plant.channels();
   const long n = sample_count(config);
   const double T = config.sample_time;
   const double h = T / config.substeps;
 
-  std::vector<double> y = plant.initial_state();
-  std::vector<double> u(nc, 0.0), c1(nc), e3_hat(nc);
-  std::vector<ChannelSample> samples(nc);
-  std::vector<char> needs_rate(nc);
+  const std::vector<double> x0 = plant.initial_state();
+  auto y = loop_storage<double, kX>(x0.size());
+  if (x0.size() != y.size()) throw std::logic_error("plant state size differs from kStateSize");
+  std::copy(x0.begin(), x0.end(), y.begin());
+  auto u = loop_storage<double, kN>(nc), c1 = loop_storage<double, kN>(nc),
+       e3_hat = loop_storage<double, kN>(nc);
+  auto samples = loop_storage<ChannelSample, kN>(nc);
+  auto needs_rate = loop_storage<char, kN>(nc);
+  const int substeps = config.substeps;
   // Per-channel constants, read once.
   for (int c = 0; c < nc; ++c) {
     c1[c] = controllers[c]->params().c1;
@@ -137,7 +173,7 @@ ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& 
       e3_hat[c] = up.e3_hat;
     }
     for (int c = 0; c < nc; ++c) sink(c, make_row(t, r, samples[c], c1[c], u[c], e3_hat[c]));
-    for (int s = 0; s < config.substeps; ++s) plant.step(t + s * h, h, y, u);
+    for (int s = 0; s < substeps; ++s) plant.step(t + s * h, h, y, u);
     end.delivered(step, t);
     if (!RunEnd::state_ok(y, config.state_bound))
       return end.bad_state(y, t + T, config.state_bound);

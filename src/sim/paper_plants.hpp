@@ -17,6 +17,8 @@ namespace adrcsm::sim {
 /// g, its total derivative g' (which may depend on u through x2') and h.
 class TwoStatePlant : public Plant {
  public:
+  static constexpr int kChannels = 1;
+  static constexpr std::size_t kStateSize = 2;
   TwoStatePlant(double b, std::array<double, 2> x0) : b_(b), x0_(x0) {}
   int channels() const override { return 1; }
   std::string channel_name(int) const override { return ""; }

@@ -10,10 +10,13 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "adrcsm/adrcsm.hpp"
@@ -184,6 +187,79 @@ TEST(SimulateSampled, ModelObserverMatchesTheDocumentedLoop) {
   const PrlParams<double> lp{.epsilon = 30, .alpha = 0.5};
   compare_with_hand_loop(p, LawConfig(lp), ObserverConfig(ModelObserverParams{}), Prl<double>(lp),
                          ModelObserver<double>{}, 1.0, {0.0, 0.5}, 1);
+}
+
+// A plant that forwards to a PaperPlant through the Plant interface only: ref() is Plant's,
+// so the simulator runs its generic loop (run-time sizes, std::vector state, virtual calls)
+// where the PaperPlant itself gets the loop compiled for it (std::array state, inlined).
+class Forwarding final : public Plant {
+ public:
+  explicit Forwarding(PaperPlant& p) : p_(p) {}
+  int channels() const override { return p_.channels(); }
+  std::string channel_name(int c) const override { return p_.channel_name(c); }
+  std::size_t state_size() const override { return p_.state_size(); }
+  std::vector<double> initial_state() const override { return p_.initial_state(); }
+  void derivative(double t, std::span<const double> x, std::span<const double> u,
+                  std::span<double> dx) const override {
+    p_.derivative(t, x, u, dx);
+  }
+  ChannelSample sample(int c, double t, std::span<const double> x,
+                       std::span<const double> u_prev) override {
+    p_.want_disturbance(disturbance_wanted());
+    return p_.sample(c, t, x, u_prev);
+  }
+  double nominal_b(int c) const override { return p_.nominal_b(c); }
+  void step(double t, double h, std::span<double> x, std::span<const double> u) const override {
+    p_.step(t, h, x, u);
+  }
+
+ private:
+  PaperPlant& p_;
+};
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(SimulateSampled, TheLoopCompiledForThePlantAndTheGenericLoopAgreeBitForBit) {
+  struct Case {
+    LawConfig law;
+    ObserverConfig observer;
+    int substeps;
+    bool record_e3;
+  };
+  const std::vector<Case> cases{
+      {BrlParams<double>{.epsilon = 30, .a = 0.5}, ResoParams<double>{.omega0 = 10}, 1, false},
+      {SprlParams<double>{.epsilon = 30, .alpha = 0.5, .delta = 0.5},
+       LesoParams<double>{.omega0 = 40}, 3, true},
+      {CrlParams<double>{.epsilon = 20}, UsdeParams<double>{.k = 0.1}, 2, true},
+      {PrlParams<double>{.epsilon = 30, .alpha = 0.5}, ModelObserverParams{}, 1, true}};
+  for (const Case& c : cases) {
+    SimConfig cfg = run_config(1.5, 1e-3);
+    cfg.substeps = c.substeps;
+    cfg.record_e3 = c.record_e3;
+    PaperPlant direct(PaperPlantKind::kUnmatched, 1.2, {0.2, -0.1});
+    PaperPlant inner(PaperPlantKind::kUnmatched, 1.2, {0.2, -0.1});
+    Forwarding generic(inner);
+    ASSERT_TRUE(std::holds_alternative<PaperPlant*>(direct.ref()));
+    ASSERT_TRUE(std::holds_alternative<Plant*>(generic.ref()));
+    const SineReference ref(1.0, 1.0, 0.0, 0.0);
+    const ControllerParams<double> p{.c1 = 10, .b0 = 1.0, .u_max = 40.0};
+    auto ctl_a = make_controller(p, c.law, c.observer);
+    auto ctl_b = make_controller(p, c.law, c.observer);
+    SimStatus st_a, st_b;
+    const auto a = collect(direct, ref, *ctl_a, cfg, &st_a);
+    const auto b = collect(generic, ref, *ctl_b, cfg, &st_b);
+    ASSERT_TRUE(st_a.ok()) << st_a.message;
+    ASSERT_TRUE(st_b.ok()) << st_b.message;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const double fa[] = {a[k].t, a[k].x1, a[k].x2, a[k].e1, a[k].u, a[k].e3_hat, a[k].e3};
+      const double fb[] = {b[k].t, b[k].x1, b[k].x2, b[k].e1, b[k].u, b[k].e3_hat, b[k].e3};
+      for (std::size_t i = 0; i < std::size(fa); ++i)
+        ASSERT_TRUE(same_bits(fa[i], fb[i]))
+            << "row " << k << " column " << i << ": " << fa[i] << " vs " << fb[i] << " (substeps "
+            << c.substeps << ")";
+    }
+  }
 }
 
 TEST(SimulateSampled, RowCountIsRoundedDurationOverSampleTime) {
