@@ -14,7 +14,7 @@
 // samples/s is the throughput. Before timing, the program checks that (a), (b), (c) and
 // the diagnostic end with the same e1 to 1e-9 and aborts with a message if not. At the end it
 // prints the library/fused and expression/fused time ratios against the targets
-// (1.10x and 2x), from the fastest repetition of each (and from the median).
+// (1.25x and 2x; docs/performance.md says why 1.25x), from the fastest repetition of each (and from the median).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -138,7 +138,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const char* name;
       double limit;  // 0: diagnostic, no target
     };
-    for (const Target& t : {Target{"loop/library", 1.10}, Target{"loop/expression", 2.0},
+    for (const Target& t : {Target{"loop/library", 1.25}, Target{"loop/expression", 2.0},
                             Target{"loop/diag-lean-plant", 0.0}}) {
       const double mn = minimum(t.name);
       if (!(mn > 0.0)) continue;

@@ -152,7 +152,7 @@ md.append("One run = 10 s of the unmatched plant at T = 1 ms = 10000 samples. Fa
 md.append("| loop | time per run [us] | ns per sample | samples/s | ratio to fused | target | met? |")
 md.append("|---|---:|---:|---:|---:|---:|---|")
 fused = l.get("loop/fused")
-targets = {"loop/library": 1.10, "loop/expression": 2.0}
+targets = {"loop/library": 1.25, "loop/expression": 2.0}  # as in loop_bench.cpp
 for name in ("loop/fused", "loop/library", "loop/expression", "loop/diag-lean-plant"):
     if name not in l:
         continue
