@@ -26,7 +26,7 @@ loop_args="${LOOP_ARGS:---benchmark_min_time=0.05 --benchmark_repetitions=30 $in
 python=/usr/bin/python3
 
 echo "== configure and build (Release) in $build"
-cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DADRCSM_WITH_PYTHON=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
   -DADRCSM_BUILD_BENCH=ON >/dev/null
 cmake --build "$build" -j"${JOBS:-2}" --target adrcsm_core_bench adrcsm_loop_bench
 

@@ -10,6 +10,7 @@ ADRCSM_PACKAGES=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libmuparser-dev libboost-dev
   gnuplot-nox libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev llvm-14
+  python3 python3-dev python3-venv pybind11-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 # apt-get install only the packages that are not installed yet; nothing when all are.
@@ -47,5 +48,5 @@ adrcsm_sanitize_configure() {
     -DCMAKE_CXX_FLAGS_SANITIZE="${ADRCSM_SANITIZE_OPT:--O1} -gline-tables-only" \
     -DADRCSM_SANITIZE="${ADRCSM_SANITIZERS:-address,undefined}" \
     -DADRCSM_WERROR=ON -DADRCSM_FUZZ=ON -DADRCSM_WITH_MPI=ON -DADRCSM_BUILD_BENCH=OFF \
-    -DADRCSM_BUILD_EXAMPLES=OFF -DMPIEXEC_EXECUTABLE="$ROOT/scripts/mpiexec-sanitize.sh" >/dev/null
+    -DADRCSM_BUILD_EXAMPLES=OFF -DADRCSM_WITH_PYTHON=OFF -DMPIEXEC_EXECUTABLE="$ROOT/scripts/mpiexec-sanitize.sh" >/dev/null
 }

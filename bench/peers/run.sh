@@ -54,7 +54,7 @@ fi
 
 # --- adrcsm's side --------------------------------------------------------------------------
 echo "== building adrcsm_loop (Release) in $build"
-cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DADRCSM_BUILD_BENCH=ON >/dev/null
+cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DADRCSM_WITH_PYTHON=OFF -DADRCSM_BUILD_BENCH=ON >/dev/null
 cmake --build "$build" -j"${JOBS:-2}" --target adrcsm_loop
 mkdir -p "$results"
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,11 +55,19 @@ struct RunOutcome {
   std::string figure_message;            ///< why figures are missing, if they are
 };
 
+/// Receives every row of a scenario's runs: the controller's index in sc.controllers, the
+/// channel and the row, in time order for each controller and channel.
+using ScenarioRowSink =
+    std::function<void(std::size_t controller, int channel, const sim::TraceRow& row)>;
+
 /// Simulates every controller of a closed-loop scenario; writes traces to trace_dir when
-/// it is given (metrics only otherwise).
+/// it is given (every decimate-th row) and hands every row to `rows` when it is set (the
+/// Python module's in-memory traces). With neither, metrics only (the true e3 is then
+/// not computed).
 std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario& sc,
                                                         const std::filesystem::path* trace_dir,
-                                                        long decimate, bool quiet);
+                                                        long decimate, bool quiet,
+                                                        const ScenarioRowSink& rows = {});
 
 /// Runs a scenario and writes its outputs to options.out_dir (created).
 RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& options);

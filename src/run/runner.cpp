@@ -58,7 +58,8 @@ void add_figures(const scenario::Scenario& sc, const report::FigureResult& fig, 
 
 std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario& sc,
                                                         const std::filesystem::path* trace_dir,
-                                                        long decimate, bool quiet) {
+                                                        long decimate, bool quiet,
+                                                        const ScenarioRowSink& rows) {
   std::vector<report::ControllerResult> results;
   const auto reference = scenario::make_reference(sc.reference);
   const long n = sim::sample_count(sc.simulation);
@@ -70,7 +71,8 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
           ? sim::metrics_band(sc.metrics, sim::reference_peak_to_peak(sc.reference, *reference, n,
                                                                       sc.simulation.sample_time))
           : sc.metrics.band;
-  for (const auto& spec : sc.controllers) {
+  for (std::size_t index = 0; index < sc.controllers.size(); ++index) {
+    const scenario::ControllerSpec& spec = sc.controllers[index];
     auto plant = scenario::make_plant(sc.plant);
     const int nc = plant->channels();
     const auto owned = scenario::make_controllers(spec, *plant);
@@ -86,11 +88,13 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
     }
     Progress progress(sc.name + " / " + spec.name, quiet);
     sim::SimConfig config = sc.simulation;
-    config.record_e3 = trace_dir != nullptr;  // metrics alone never read the true e3
+    // Metrics alone never read the true e3.
+    config.record_e3 = trace_dir != nullptr || static_cast<bool>(rows);
     const sim::SimStatus status = sim::simulate(
         *plant, *reference, controllers, config,
         [&](int c, const sim::TraceRow& row) {
           if (trace_dir) traces[c]->write(row);
+          if (rows) rows(index, c, row);
           metrics[c].add(row.t, row.e1, row.s, row.u);
         },
         [&](double f) { progress(f); });

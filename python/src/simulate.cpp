@@ -1,0 +1,212 @@
+// adrcsm Python module: scenarios from a path or a dict, simulated in memory.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.hpp"
+#include "report/writers.hpp"
+#include "run/run.hpp"
+#include "scenario/error.hpp"
+#include "scenario/scenario.hpp"
+#include "sim/run_types.hpp"
+
+namespace adrcsm::python {
+namespace py = pybind11;
+namespace {
+
+// --- dict -> TOML ----------------------------------------------------------------------
+
+toml::table to_toml_table(const py::dict& dict, const std::string& where);
+toml::array to_toml_array(const py::handle& list, const std::string& where);
+
+/// Hands the TOML value of the Python value v (at key path `where`, for errors) to add.
+template <class Add>
+void add_value(const py::handle& v, const std::string& where, Add&& add) {
+  if (py::isinstance<py::bool_>(v)) {
+    add(v.cast<bool>());
+  } else if (py::isinstance<py::int_>(v)) {
+    add(v.cast<std::int64_t>());
+  } else if (py::isinstance<py::float_>(v)) {
+    add(v.cast<double>());
+  } else if (py::isinstance<py::str>(v)) {
+    add(v.cast<std::string>());
+  } else if (py::isinstance<py::dict>(v)) {
+    add(to_toml_table(v.cast<py::dict>(), where));
+  } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    add(to_toml_array(v, where));
+  } else if (py::hasattr(v, "__float__") && !py::hasattr(v, "__len__")) {
+    add(v.cast<double>());  // numpy scalars
+  } else {
+    throw py::type_error("scenario dict: " + where + ": a " +
+                         std::string(py::str(v.get_type().attr("__name__"))) +
+                         " is not a TOML value (use bool, int, float, str, list or dict)");
+  }
+}
+
+toml::table to_toml_table(const py::dict& dict, const std::string& where) {
+  toml::table t;
+  for (const auto& item : dict) {
+    if (!py::isinstance<py::str>(item.first))
+      throw py::type_error("scenario dict: " + (where.empty() ? "top level" : where) +
+                           ": keys must be strings");
+    const std::string key = item.first.cast<std::string>();
+    add_value(item.second, where.empty() ? key : where + "." + key,
+              [&](auto&& x) { t.insert_or_assign(key, std::forward<decltype(x)>(x)); });
+  }
+  return t;
+}
+
+toml::array to_toml_array(const py::handle& list, const std::string& where) {
+  toml::array a;
+  std::size_t i = 0;
+  for (const auto& item : list)
+    add_value(item, where + "[" + std::to_string(i++) + "]",
+              [&](auto&& x) { a.push_back(std::forward<decltype(x)>(x)); });
+  return a;
+}
+
+std::string dict_to_toml(const py::dict& d) {
+  std::ostringstream os;
+  os << to_toml_table(d, "") << '\n';
+  return os.str();
+}
+
+/// "key=value" overrides from a list of such strings or a dict {key: value}.
+std::vector<std::string> override_list(const py::object& overrides) {
+  std::vector<std::string> out;
+  if (overrides.is_none()) return out;
+  if (py::isinstance<py::dict>(overrides)) {
+    for (const auto& item : overrides.cast<py::dict>()) {
+      const std::string key = py::str(item.first);
+      const py::handle v = item.second;
+      std::string value;
+      if (py::isinstance<py::bool_>(v))
+        value = v.cast<bool>() ? "true" : "false";
+      else if (py::isinstance<py::int_>(v))
+        value = py::str(v);
+      else if (py::isinstance<py::str>(v))
+        value = v.cast<std::string>();
+      else
+        value = py::repr(py::float_(v.cast<double>()));
+      out.push_back(key + "=" + value);
+    }
+    return out;
+  }
+  if (py::isinstance<py::str>(overrides))
+    throw py::type_error("overrides must be a list of 'key=value' strings or a dict");
+  for (const auto& item : overrides) out.push_back(item.cast<std::string>());
+  return out;
+}
+
+scenario::Scenario load(const py::object& scenario, const std::vector<std::string>& overrides) {
+  try {
+    if (py::isinstance<py::dict>(scenario))
+      return scenario::load_text(dict_to_toml(scenario.cast<py::dict>()), "<dict>", overrides);
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(scenario));
+    return scenario::load(path, overrides);
+  } catch (const scenario::ScenarioError& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+// --- In-memory traces ----------------------------------------------------------------------
+
+/// One controller's channel: a column vector per trace column, every decimate-th row.
+struct Columns {
+  std::vector<double> column[std::size(sim::kTraceColumns)];
+  long count = 0;
+};
+
+py::array_t<double> to_array(std::vector<double>&& v) {
+  auto* owned = new std::vector<double>(std::move(v));
+  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>({static_cast<py::ssize_t>(owned->size())}, {sizeof(double)},
+                             owned->data(), free_it);
+}
+
+py::object metric_or_none(double v) {
+  return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+}
+
+/// metrics.json's metrics object of one channel.
+py::dict metrics_dict(const sim::Metrics& m) {
+  py::dict d;
+  for (const auto& name : report::metric_names())
+    d[name.c_str()] = metric_or_none(report::metric_value(m, name));
+  d["samples"] = m.samples;
+  return d;
+}
+
+py::dict simulate(const py::object& scenario, const py::object& overrides, long decimate) {
+  if (decimate < 1) throw py::value_error("decimate must be >= 1");
+  const scenario::Scenario sc = load(scenario, override_list(overrides));
+  if (sc.reaching)
+    throw py::value_error(sc.file.string() +
+                          ": a [reaching] scenario; simulate() runs closed loops (use the laws' "
+                          "reaching_time() and numeric_reaching_time())");
+  std::vector<std::map<int, Columns>> traces(sc.controllers.size());
+  std::vector<report::ControllerResult> results;
+  {
+    py::gil_scoped_release release;
+    results = run::simulate_scenario(
+        sc, nullptr, 1, true, [&](std::size_t ctl, int channel, const sim::TraceRow& row) {
+          Columns& c = traces[ctl][channel];
+          if (c.count++ % decimate != 0) return;
+          for (std::size_t i = 0; i < std::size(sim::kTraceColumns); ++i)
+            c.column[i].push_back(row.*(sim::kTraceColumns[i].member));
+        });
+  }
+  py::list controllers;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const report::ControllerResult& r = results[i];
+    py::dict ctl;
+    ctl["name"] = r.name;
+    ctl["law"] = r.law;
+    ctl["observer"] = r.observer;
+    ctl["sampled_safe"] = r.sampled_safe;
+    ctl["completed"] = r.status.ok();
+    ctl["stopped"] = r.status.ok() ? py::object(py::none()) : py::object(py::str(r.status.message));
+    ctl["reason"] = sim::reason_key(r.status.reason);
+    py::list channels;
+    for (std::size_t c = 0; c < r.channels.size(); ++c) {
+      py::dict trace;
+      Columns& cols = traces[i][static_cast<int>(c)];
+      for (std::size_t k = 0; k < std::size(sim::kTraceColumns); ++k)
+        trace[sim::kTraceColumns[k].name] = to_array(std::move(cols.column[k]));
+      py::dict ch;
+      ch["name"] = r.channels[c].channel;
+      ch["trace"] = trace;
+      ch["metrics"] = metrics_dict(r.channels[c].metrics);
+      channels.append(ch);
+    }
+    ctl["channels"] = channels;
+    controllers.append(ctl);
+  }
+  py::dict out;
+  out["scenario"] = sc.name;
+  out["band"] = results.empty() ? py::object(py::none()) : metric_or_none(results.front().band);
+  out["controllers"] = controllers;
+  return out;
+}
+
+}  // namespace
+
+void bind_simulator(py::module_& m) {
+  m.def(
+      "to_toml", [](const py::dict& d) { return dict_to_toml(d); }, py::arg("scenario"),
+      "The scenario dict as the TOML text simulate() reads; errors in a dict name lines of it");
+  m.def("_simulate", &simulate, py::arg("scenario"), py::arg("overrides") = py::none(),
+        py::arg("decimate") = 1);
+}
+
+}  // namespace adrcsm::python

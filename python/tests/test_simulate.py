@@ -1,0 +1,153 @@
+"""simulate(): the same traces and metrics as the command's files, to the last bit; a dict
+scenario equal to its file; overrides, decimation, errors and concurrent calls."""
+
+import json
+import threading
+import tomllib
+
+import numpy as np
+import pytest
+
+import adrcsm
+from conftest import SCENARIOS, read_trace_csv, run_cli
+
+COLUMNS = ["t", "x1", "x2", "xd", "e1", "e2", "s", "u", "e3_hat", "e3"]
+
+
+def bits(a):
+    return np.asarray(a, dtype=np.float64).view(np.uint64)
+
+
+def assert_same_run(a, b):
+    """Two ControllerRuns with equal traces (bit for bit) and metrics."""
+    assert a.completed == b.completed and a.channels.keys() == b.channels.keys()
+    for name, ch in a.channels.items():
+        for col in COLUMNS:
+            np.testing.assert_array_equal(bits(ch.trace[col]), bits(b.channels[name].trace[col]))
+        assert ch.metrics == b.channels[name].metrics
+
+
+# 1.5 s of each (the metrics windows shortened with it).
+SHORT = ["simulation.duration=1.5", "metrics.steady_window=0.5"]
+SHORT_JOINTS = ["simulation.duration=1.5", "metrics.steady_window=0.5", "metrics.window=[0.5, 1.5]"]
+QUICK = {"simulation.duration": 1.0, "metrics.steady_window": 0.5}
+
+
+@pytest.mark.parametrize("scenario,overrides", [("table2-sine", SHORT),
+                                                ("fig10-unmatched-sine", SHORT),
+                                                ("table4-joints-crl-brl", SHORT_JOINTS)])
+def test_arrays_and_metrics_equal_the_commands_files(cli, tmp_path, scenario, overrides):
+    path = SCENARIOS / f"{scenario}.toml"
+    run_cli(cli, "run", path, "-o", tmp_path, "--no-figures", "--quiet", *(
+        a for o in overrides for a in ("--set", o)))
+    sim = adrcsm.simulate(path, overrides)
+    files = json.loads((tmp_path / "metrics.json").read_text())
+    assert sim.scenario == files["scenario"] and sim.band == files["band"]
+    assert list(sim.controllers) == [c["name"] for c in files["controllers"]]
+    for c in files["controllers"]:
+        run = sim.controllers[c["name"]]
+        assert (run.law, run.observer, run.completed) == (c["law"], c["observer"], c["completed"])
+        assert run.metrics == c["metrics"]
+        channels = c.get("channels", [{"name": "", "metrics": c["metrics"]}])
+        assert list(run.channels) == [ch["name"] for ch in channels]
+        for ch in channels:
+            stem = c["name"] + (f"-{ch['name']}" if ch["name"] else "")
+            csv = read_trace_csv(tmp_path / f"trace-{stem}.csv")
+            assert list(csv) == COLUMNS
+            trace = run.channels[ch["name"]].trace
+            assert list(trace) == COLUMNS
+            for col in COLUMNS:
+                assert trace[col].dtype == np.float64
+                np.testing.assert_array_equal(bits(trace[col]), bits(csv[col]), err_msg=col)
+            assert run.channels[ch["name"]].metrics == ch["metrics"]
+
+
+def test_a_dict_scenario_runs_as_its_file():
+    path = SCENARIOS / "fig10-unmatched-sine.toml"
+    with open(path, "rb") as f:
+        d = tomllib.load(f)
+    d["simulation"]["duration"] = 1.0
+    d["metrics"]["steady_window"] = 0.5
+    from_dict = adrcsm.simulate(d)
+    from_file = adrcsm.simulate(path, QUICK)
+    assert list(from_dict.controllers) == list(from_file.controllers)
+    for name in from_file.controllers:
+        assert_same_run(from_dict.controllers[name], from_file.controllers[name])
+    # to_toml() is the text simulate() reads: it parses back to the same dict.
+    assert tomllib.loads(adrcsm.to_toml(d)) == d
+
+
+def test_overrides_as_strings_or_a_dict_are_the_same_edit():
+    path = SCENARIOS / "table2-sine.toml"
+    as_list = adrcsm.simulate(path, ["simulation.duration=0.5", "metrics.steady_window=0.5",
+                                     "controller.BRL.law.epsilon=50"])
+    as_dict = adrcsm.simulate(path, {"simulation.duration": 0.5, "metrics.steady_window": 0.5,
+                                     "controller.BRL.law.epsilon": 50})
+    nominal = adrcsm.simulate(path, {"simulation.duration": 0.5, "metrics.steady_window": 0.5})
+    assert_same_run(as_list.controllers["BRL"], as_dict.controllers["BRL"])
+    assert len(as_list.controllers["BRL"].trace["t"]) == 500
+    assert not np.array_equal(as_list.controllers["BRL"].trace["u"],
+                              nominal.controllers["BRL"].trace["u"])
+    assert_same_run(as_list.controllers["CRL"], nominal.controllers["CRL"])
+
+
+def test_decimate_keeps_every_nth_row_and_the_metrics_of_every_sample():
+    path = SCENARIOS / "table2-sine.toml"
+    full = adrcsm.simulate(path, QUICK)
+    every7 = adrcsm.simulate(path, QUICK, decimate=7)
+    for name, run in full.controllers.items():
+        for col in COLUMNS:
+            np.testing.assert_array_equal(every7.controllers[name].trace[col], run.trace[col][::7])
+        assert every7.controllers[name].metrics == run.metrics
+
+
+def test_scenario_errors_raise_the_text_of_adrcsm_check(cli, tmp_path):
+    bad = tmp_path / "bad.toml"
+    text = (SCENARIOS / "table2-sine.toml").read_text().replace("sample_time = 0.001",
+                                                                "sampel_time = 0.001")
+    bad.write_text(text)
+    check = run_cli(cli, "check", bad, check=False)
+    assert check.returncode == 2
+    with pytest.raises(ValueError) as e:
+        adrcsm.simulate(bad)
+    assert str(e.value) == check.stderr.strip()
+    assert "sampel_time" in str(e.value) and str(bad) in str(e.value)
+    with pytest.raises(ValueError) as e:
+        adrcsm.simulate(SCENARIOS / "table2-sine.toml", ["controller.BRL.law.a=-1"])
+    assert "a" in str(e.value) and "(0, inf)" in str(e.value)
+    with pytest.raises(ValueError, match="cannot read"):
+        adrcsm.simulate(tmp_path / "missing.toml")
+    with pytest.raises(TypeError, match="is not a TOML value"):
+        adrcsm.simulate({"name": "x", "plant": {"b": object()}})
+    with pytest.raises(ValueError, match="reaching"):
+        adrcsm.simulate(SCENARIOS / "fig2-reaching-laws.toml")
+
+
+def test_a_run_that_stops_early_keeps_what_it_computed():
+    sim = adrcsm.simulate(SCENARIOS / "table2-sine.toml",
+                          {**QUICK, "controller.BRL.b0": -1.0})
+    brl = sim.controllers["BRL"]
+    assert not brl.completed and not sim.completed
+    assert brl.reason == "state-bound" and "bound" in brl.stopped
+    assert 0 < len(brl.trace["t"]) < 1000
+    assert brl.trace["t"][-1] == pytest.approx((len(brl.trace["t"]) - 1) * 1e-3)
+    assert sim.controllers["CRL"].completed and sim.controllers["CRL"].stopped is None
+
+
+def test_concurrent_calls_give_the_sequential_results():
+    path = SCENARIOS / "fig10-unmatched-sine.toml"
+    cases = [{**QUICK, "controller.BRL-RESO.law.epsilon": 20.0 + k} for k in range(4)]
+    sequential = [adrcsm.simulate(path, c) for c in cases]
+    results = [None] * len(cases)
+
+    def work(k):
+        results[k] = adrcsm.simulate(path, cases[k])
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(len(cases))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for seq, par in zip(sequential, results):
+        for name in seq.controllers:
+            assert_same_run(seq.controllers[name], par.controllers[name])
