@@ -8,7 +8,12 @@ the ``adrcsm`` command. docs/python.md documents them.
 
 from __future__ import annotations
 
+import csv
+import json
+import os
+import tempfile
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Dict, List, Optional
 
 import numpy as np
@@ -24,6 +29,8 @@ __all__ = [c.__name__ for c in LAWS + OBSERVERS] + [
     "brl_constant",
     "numeric_reaching_time",
     "simulate",
+    "sweep",
+    "Sweep",
     "to_toml",
     "Simulation",
     "ControllerRun",
@@ -112,3 +119,93 @@ def simulate(scenario, overrides=None, decimate: int = 1) -> Simulation:
             run.channels[ch["name"]] = ChannelRun(ch["name"], ch["trace"], ch["metrics"])
         controllers[run.name] = run
     return Simulation(raw["scenario"], raw["band"], controllers)
+
+
+@dataclass
+class Sweep:
+    """What sweep() returns.
+
+    ``runs`` holds sweep.csv as {column: numpy array}, one row per run, controller and
+    channel: floats for the swept keys and the metrics (nan where a metric is undefined),
+    ``run`` as integers, ``completed`` as booleans, the rest (controller, channel, reason)
+    as strings. ``stats`` is stats.json as a dict. ``out_dir`` is where the files are, or
+    None when they went to a temporary folder that is gone.
+    """
+
+    runs: Dict[str, np.ndarray]
+    stats: Dict[str, Any]
+    out_dir: Optional[Path]
+
+    @property
+    def completed(self) -> bool:
+        """Whether every run reached the end."""
+        return bool(np.all(self.runs["completed"]))
+
+
+_TEXT_COLUMNS = ("controller", "channel", "reason")
+
+
+def _read_sweep_csv(path: Path) -> Dict[str, np.ndarray]:
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    out: Dict[str, np.ndarray] = {}
+    for i, name in enumerate(header):
+        values = [r[i] for r in body]
+        if name == "run":
+            out[name] = np.array([int(v) for v in values], dtype=np.int64)
+        elif name == "completed":
+            out[name] = np.array([v == "true" for v in values], dtype=bool)
+        elif name in _TEXT_COLUMNS:
+            out[name] = np.array(values, dtype=str)
+        else:
+            out[name] = np.array([float(v) if v else np.nan for v in values], dtype=np.float64)
+    return out
+
+
+def _specs(given, form: str) -> List[str]:
+    """KEY=... strings from a list of them or a dict {key: value}."""
+    if given is None:
+        return []
+    if isinstance(given, str):
+        raise TypeError(f"expected a list of '{form}' strings or a dict, not a string")
+    if isinstance(given, dict):
+        out = []
+        for key, value in given.items():
+            if isinstance(value, bool):
+                value = "true" if value else "false"
+            elif isinstance(value, (tuple, list)):
+                value = ":".join(repr(float(v)) if i < 2 else str(int(v))
+                                 for i, v in enumerate(value))
+            out.append(f"{key}={value}")
+        return out
+    return [str(g) for g in given]
+
+
+def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs: int = 1,
+          sets=None, metrics=None, controllers=None, out_dir=None, figures: bool = False,
+          log: bool = False) -> Sweep:
+    """Runs a scenario over a grid and/or Monte Carlo draws, as ``adrcsm sweep`` does.
+
+    grid: "KEY=START:STOP:COUNT" strings, or {key: (start, stop, count)}; vary:
+    "KEY=uniform(A,B)" / "KEY=normal(MEAN,SD)" strings, or {key: "normal(0,1)"}, with
+    samples draws per grid point; sets: overrides for every run (as simulate()'s); metrics,
+    controllers: names, as --metric and --controllers take them. The runs go on `jobs`
+    threads; the results are the same for any jobs. out_dir keeps the files (sweep.csv,
+    stats.json, summary.md and, with figures=True, the figures); without it they go to a
+    temporary folder. Bad input raises ValueError with the command's message.
+    """
+    with tempfile.TemporaryDirectory(prefix="adrcsm-sweep-") as tmp:
+        if isinstance(scenario, dict):
+            path = Path(tmp) / "scenario.toml"
+            path.write_text(to_toml(scenario))
+        else:
+            path = Path(os.fspath(scenario))
+        target = Path(out_dir) if out_dir is not None else Path(tmp) / "sweep"
+        _core._sweep(str(path), _specs(sets, "key=value"), _specs(grid, "KEY=START:STOP:COUNT"),
+                     _specs(vary, "KEY=DIST"), int(samples), int(seed), int(jobs), str(target),
+                     [] if metrics is None else list(metrics),
+                     [] if controllers is None else list(controllers), bool(figures), bool(log))
+        runs = _read_sweep_csv(target / "sweep.csv")
+        stats = json.loads((target / "stats.json").read_text())
+    return Sweep(runs, stats, Path(out_dir) if out_dir is not None else None)

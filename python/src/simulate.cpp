@@ -199,6 +199,39 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
   return out;
 }
 
+/// run::sweep on a scenario file into out_dir; raises ValueError with the sweep's message on
+/// bad input; returns the exit code (0 done, 1 a run stopped early).
+int sweep(const std::string& scenario_file, const std::vector<std::string>& sets,
+          const std::vector<std::string>& grids, const std::vector<std::string>& varies,
+          long samples, std::uint64_t seed, int jobs, const std::string& out_dir,
+          const std::vector<std::string>& metrics, const std::vector<std::string>& controllers,
+          bool figures, bool log) {
+  if (jobs < 1) throw py::value_error("sweep: jobs must be >= 1");
+  run::SweepOptions opt;
+  opt.scenario = scenario_file;
+  opt.sets = sets;
+  opt.grids = grids;
+  opt.varies = varies;
+  opt.samples = samples;
+  opt.seed = seed;
+  opt.jobs = jobs;
+  opt.out_dir = out_dir;
+  opt.metrics = metrics;
+  opt.controllers = controllers;
+  opt.figures = figures;
+  opt.log = log;
+  opt.quiet = true;
+  std::string error;
+  opt.on_error = [&](const std::string& message) { error = message; };
+  int code = 0;
+  {
+    py::gil_scoped_release release;
+    code = run::sweep(opt);
+  }
+  if (code == 2) throw py::value_error(error);
+  return code;
+}
+
 }  // namespace
 
 void bind_simulator(py::module_& m) {
@@ -207,6 +240,9 @@ void bind_simulator(py::module_& m) {
       "The scenario dict as the TOML text simulate() reads; errors in a dict name lines of it");
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("overrides") = py::none(),
         py::arg("decimate") = 1);
+  m.def("_sweep", &sweep, py::arg("scenario"), py::arg("sets"), py::arg("grids"), py::arg("varies"),
+        py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("out_dir"),
+        py::arg("metrics"), py::arg("controllers"), py::arg("figures"), py::arg("log"));
 }
 
 }  // namespace adrcsm::python

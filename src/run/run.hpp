@@ -99,6 +99,9 @@ struct SweepOptions {
   long trace_run = -1;  ///< write full outputs of this run, -1: none
   bool figures = true;
   bool quiet = false;
+  /// Receives the message of bad input (one "sweep: ..." line, no newline) before sweep()
+  /// returns 2; empty: the message goes to stderr.
+  std::function<void(const std::string&)> on_error;
 };
 
 /// adrcsm sweep: returns the exit code (0 done, 1 a run stopped early, 2 bad input).

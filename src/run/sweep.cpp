@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <memory>
 #include <mutex>
@@ -28,6 +29,28 @@
 
 namespace adrcsm::run {
 namespace {
+
+/// Reports a bad-input message (printf-style, "sweep: ...\n") through opt.on_error, or on
+/// stderr when it is not set; returns the exit code of bad input, 2.
+[[gnu::format(printf, 2, 3)]] int fail(const SweepOptions& opt, const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  va_list again;
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, format, args);
+  va_end(args);
+  std::string text(static_cast<std::size_t>(std::max(n, 0)) + 1, '\0');
+  std::vsnprintf(text.data(), text.size(), format, again);
+  va_end(again);
+  text.resize(static_cast<std::size_t>(std::max(n, 0)));
+  if (opt.on_error) {
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    opt.on_error(text);
+  } else {
+    std::fputs(text.c_str(), stderr);
+  }
+  return 2;
+}
 
 std::string value_text(double v) { return fmt::format("{}", v); }
 
@@ -109,20 +132,16 @@ int sweep(const SweepOptions& opt) {
     for (const auto& v : opt.varies) varies.push_back(parse_vary(v));
     metrics = sweep_metrics(opt.metrics);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "sweep: %s\n", scenario::one_line(e.what()).c_str());
-    return 2;
+    return fail(opt, "sweep: %s\n", scenario::one_line(e.what()).c_str());
   }
   if (axes.empty() && varies.empty()) {
-    std::fprintf(stderr, "sweep: nothing to sweep; give --grid and/or --samples with --vary\n");
-    return 2;
+    return fail(opt, "sweep: nothing to sweep; give --grid and/or --samples with --vary\n");
   }
   if (!varies.empty() && opt.samples < 1) {
-    std::fprintf(stderr, "sweep: --vary needs --samples N with N >= 1\n");
-    return 2;
+    return fail(opt, "sweep: --vary needs --samples N with N >= 1\n");
   }
   if (opt.samples > 0 && varies.empty()) {
-    std::fprintf(stderr, "sweep: --samples needs at least one --vary\n");
-    return 2;
+    return fail(opt, "sweep: --samples needs at least one --vary\n");
   }
 
   // The runs: every grid point (first axis slowest) times the Monte Carlo draws.
@@ -133,8 +152,7 @@ int sweep(const SweepOptions& opt) {
     for (const auto& a : axes) counts.push_back(static_cast<long>(a.values.size()));
     total = count_runs(counts, opt.samples);
   } catch (const BadSpec& e) {
-    std::fprintf(stderr, "sweep: %s\n", e.what());
-    return 2;
+    return fail(opt, "sweep: %s\n", e.what());
   }
   // The file, read once, with the --set overrides alone: its errors are no run's.
   std::optional<scenario::ScenarioFile> file;
@@ -143,13 +161,11 @@ int sweep(const SweepOptions& opt) {
     file.emplace(opt.scenario);
     nominal = file->load(opt.sets);
   } catch (const scenario::ScenarioError& e) {
-    std::fprintf(stderr, "sweep: %s\n", e.what());
-    return 2;
+    return fail(opt, "sweep: %s\n", e.what());
   }
   if (nominal.reaching) {
-    std::fprintf(stderr, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
-                 opt.scenario.c_str());
-    return 2;
+    return fail(opt, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
+                opt.scenario.c_str());
   }
   // Every swept key must be one a run reads, or every run is the nominal one.
   {
@@ -201,9 +217,7 @@ int sweep(const SweepOptions& opt) {
         }
       }
       if (!problem.empty()) {
-        std::fprintf(stderr, "sweep: %s: %s\n", scenario::one_line(w.spec).c_str(),
-                     problem.c_str());
-        return 2;
+        return fail(opt, "sweep: %s: %s\n", scenario::one_line(w.spec).c_str(), problem.c_str());
       }
     }
   }
@@ -226,17 +240,15 @@ int sweep(const SweepOptions& opt) {
       running = split_names(opt.controllers);
       for (const auto& name : running)
         if (std::find(all_names.begin(), all_names.end(), name) == all_names.end()) {
-          std::fprintf(stderr,
-                       "sweep: --controllers: no controller named \"%s\"; the scenario has: %s\n",
-                       name.c_str(), scenario::join(all_names).c_str());
-          return 2;
+          return fail(opt,
+                      "sweep: --controllers: no controller named \"%s\"; the scenario has: %s\n",
+                      name.c_str(), scenario::join(all_names).c_str());
         }
       for (std::size_t k = 0; k < owners.size(); ++k)
         if (!owners[k].empty() &&
             std::find(running.begin(), running.end(), owners[k]) == running.end()) {
-          std::fprintf(stderr, "sweep: %s: sweeps a key of %s, which --controllers leaves out\n",
-                       scenario::one_line(swept_specs[k]).c_str(), owners[k].c_str());
-          return 2;
+          return fail(opt, "sweep: %s: sweeps a key of %s, which --controllers leaves out\n",
+                      scenario::one_line(swept_specs[k]).c_str(), owners[k].c_str());
         }
     } else if (!owners.empty() && !owners[0].empty() &&
                std::all_of(owners.begin(), owners.end(),
@@ -263,9 +275,7 @@ int sweep(const SweepOptions& opt) {
     return sc;
   };
   if (opt.trace_run >= total) {
-    std::fprintf(stderr, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt.trace_run,
-                 total - 1);
-    return 2;
+    return fail(opt, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt.trace_run, total - 1);
   }
   std::vector<std::string> columns;
   for (const auto& a : axes) columns.push_back(a.key);
@@ -302,8 +312,7 @@ int sweep(const SweepOptions& opt) {
       std::string which;
       for (std::size_t c = 0; c < axes.size(); ++c)
         which += (which.empty() ? "" : ", ") + columns[c] + " = " + value_text(row[c]);
-      std::fprintf(stderr, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
-      return 2;
+      return fail(opt, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
     }
   }
   // The result of a run whose draw was invalid: every controller and channel, no metrics.

@@ -1,0 +1,64 @@
+"""sweep(): the command's sweep.csv and stats.json, the same for any number of threads, and
+its errors."""
+
+import json
+
+import numpy as np
+import pytest
+
+import adrcsm
+from conftest import SCENARIOS, run_cli
+
+SETS = ["simulation.duration=1", "metrics.steady_window=0.5"]
+GRID = ["controller.BRL.law.epsilon=50:100:3"]
+VARY = ["plant.b=uniform(0.8,1.2)"]
+
+
+def test_a_sweep_gives_the_commands_files(cli, tmp_path):
+    path = SCENARIOS / "table2-sine.toml"
+    args = ["sweep", path, "-o", tmp_path / "cli", "--no-figures", "--quiet", "--samples", 4,
+            "--seed", 7]
+    for s in SETS:
+        args += ["--set", s]
+    args += ["--grid", GRID[0], "--vary", VARY[0], "--controllers", "BRL,CRL"]
+    run_cli(cli, *args)
+    ours = adrcsm.sweep(path, grid=GRID, vary=VARY, samples=4, seed=7, sets=SETS,
+                        controllers=["BRL,CRL"], out_dir=tmp_path / "py")
+    assert ours.out_dir == tmp_path / "py" and ours.completed
+    assert (tmp_path / "py" / "sweep.csv").read_text() == (tmp_path / "cli" / "sweep.csv").read_text()
+    assert ours.stats == json.loads((tmp_path / "cli" / "stats.json").read_text())
+    runs = ours.runs
+    assert len(runs["run"]) == 3 * 4 * 2  # grid points x draws x controllers
+    assert set(runs["controller"]) == {"BRL", "CRL"}
+    assert runs["run"].dtype == np.int64 and runs["completed"].dtype == bool
+    assert runs["itae"].dtype == np.float64 and np.all(np.isfinite(runs["itae"]))
+    np.testing.assert_array_equal(np.unique(runs["controller.BRL.law.epsilon"]), [50, 75, 100])
+    assert np.all((runs["plant.b"] >= 0.8) & (runs["plant.b"] <= 1.2))
+
+
+def test_the_same_seed_gives_the_same_runs_on_any_number_of_threads():
+    path = SCENARIOS / "table2-sine.toml"
+    one = adrcsm.sweep(path, grid=GRID, vary=VARY, samples=3, sets=SETS, jobs=1)
+    two = adrcsm.sweep(path, grid={"controller.BRL.law.epsilon": (50, 100, 3)}, vary=VARY,
+                       samples=3, sets=SETS, jobs=2)
+    assert one.out_dir is None
+    for col, values in one.runs.items():
+        if values.dtype == np.float64:
+            np.testing.assert_array_equal(values.view(np.uint64), two.runs[col].view(np.uint64))
+        else:
+            np.testing.assert_array_equal(values, two.runs[col])
+
+
+def test_bad_sweeps_raise_the_commands_message(cli, tmp_path):
+    path = SCENARIOS / "table2-sine.toml"
+    bad = "controller.BRL.law.epsilom=50:100:3"
+    p = run_cli(cli, "sweep", path, "--grid", bad, "-o", tmp_path, "--quiet", check=False)
+    assert p.returncode == 2
+    with pytest.raises(ValueError) as e:
+        adrcsm.sweep(path, grid=[bad])
+    assert str(e.value) == p.stderr.strip()
+    assert "epsilom" in str(e.value)
+    with pytest.raises(ValueError, match="nothing to sweep"):
+        adrcsm.sweep(path)
+    with pytest.raises(TypeError, match="not a string"):
+        adrcsm.sweep(path, grid=GRID[0])
