@@ -36,6 +36,6 @@ if(ADRCSM_BUILD_TESTS)
     add_test(NAME python.${test_name}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
     set_tests_properties(python.${test_name} PROPERTIES LABELS python ENVIRONMENT
-      "PYTHONPATH=${ADRCSM_PYTHON_DIR};ADRCSM_CLI=$<TARGET_FILE:adrcsm_cli>;ADRCSM_SOURCE_DIR=${CMAKE_SOURCE_DIR};ADRCSM_BUILD_DIR=${CMAKE_BINARY_DIR};ADRCSM_PYTHON=${Python_EXECUTABLE}")
+      "PYTHONPATH=${ADRCSM_PYTHON_DIR};ADRCSM_CLI=$<TARGET_FILE:adrcsm_cli>;ADRCSM_SOURCE_DIR=${CMAKE_SOURCE_DIR};ADRCSM_BUILD_DIR=${CMAKE_BINARY_DIR};ADRCSM_PYTHON=${Python_EXECUTABLE};ADRCSM_CMAKE=${CMAKE_COMMAND}")
   endforeach()
 endif()
