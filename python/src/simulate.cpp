@@ -155,12 +155,15 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
                           ": a [reaching] scenario; simulate() runs closed loops (use the laws' "
                           "reaching_time() and numeric_reaching_time())");
   std::vector<std::map<int, Columns>> traces(sc.controllers.size());
+  const long rows = (sim::sample_count(sc.simulation) + decimate - 1) / decimate;
   std::vector<report::ControllerResult> results;
   {
     py::gil_scoped_release release;
     results = run::simulate_scenario(
         sc, nullptr, 1, true, [&](std::size_t ctl, int channel, const sim::TraceRow& row) {
           Columns& c = traces[ctl][channel];
+          if (c.count == 0)  // every row of a run that completes, without regrowing
+            for (auto& column : c.column) column.reserve(static_cast<std::size_t>(rows));
           if (c.count++ % decimate != 0) return;
           for (std::size_t i = 0; i < std::size(sim::kTraceColumns); ++i)
             c.column[i].push_back(row.*(sim::kTraceColumns[i].member));
