@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -154,14 +153,17 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
     throw py::value_error(sc.file.string() +
                           ": a [reaching] scenario; simulate() runs closed loops (use the laws' "
                           "reaching_time() and numeric_reaching_time())");
-  std::vector<std::map<int, Columns>> traces(sc.controllers.size());
+  std::vector<std::vector<Columns>> traces(sc.controllers.size());  // [controller][channel]
   const long rows = (sim::sample_count(sc.simulation) + decimate - 1) / decimate;
   std::vector<report::ControllerResult> results;
   {
     py::gil_scoped_release release;
     results = run::simulate_scenario(
         sc, nullptr, 1, true, [&](std::size_t ctl, int channel, const sim::TraceRow& row) {
-          Columns& c = traces[ctl][channel];
+          std::vector<Columns>& channels = traces[ctl];
+          const auto ch = static_cast<std::size_t>(channel);
+          if (ch >= channels.size()) channels.resize(ch + 1);
+          Columns& c = channels[ch];
           if (c.count == 0)  // every row of a run that completes, without regrowing
             for (auto& column : c.column) column.reserve(static_cast<std::size_t>(rows));
           if (c.count++ % decimate != 0) return;
@@ -183,7 +185,8 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
     py::list channels;
     for (std::size_t c = 0; c < r.channels.size(); ++c) {
       py::dict trace;
-      Columns& cols = traces[i][static_cast<int>(c)];
+      if (traces[i].size() <= c) traces[i].resize(c + 1);  // a run stopped before its first row
+      Columns& cols = traces[i][c];
       for (std::size_t k = 0; k < std::size(sim::kTraceColumns); ++k)
         trace[sim::kTraceColumns[k].name] = to_array(std::move(cols.column[k]));
       py::dict ch;
