@@ -210,8 +210,9 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
   // No temporaries left behind: the marker is the one dot file, and no staging folder
   // remains beside the output folder.
   for (const auto& e : fs::directory_iterator(out))
-    if (e.path().filename() != ".adrcsm-output")
+    if (e.path().filename() != ".adrcsm-output") {
       EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+    }
   EXPECT_TRUE(fs::exists(out / ".adrcsm-output"));
   for (const auto& e : fs::directory_iterator(out.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos) << e.path();

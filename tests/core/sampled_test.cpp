@@ -171,7 +171,9 @@ TYPED_TEST(EverySafeLaw, KeepsSWithinTDAgainstAnyDisturbanceOnceInside) {
     for (long k = 0; k < 20000; ++k) {
       s = s + dt * (sampled_safe_rate(law, s, dt) + T(d(static_cast<double>(D))));
       if (inside_from < 0 && std::abs(s) <= dt * D) inside_from = k;
-      if (inside_from >= 0) EXPECT_LE(std::abs(s), dt * D * slack) << "k = " << k;
+      if (inside_from >= 0) {
+        EXPECT_LE(std::abs(s), dt * D * slack) << "k = " << k;
+      }
     }
     EXPECT_GE(inside_from, 0) << "D = " << D;
     // The constant disturbance D attains the bound: the map rests at s = T D.

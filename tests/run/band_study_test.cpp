@@ -110,8 +110,8 @@ TEST(BandStudy, DrawsBothFiguresWithEverySeriesInTheirStyle) {
   const auto out = dir / "out";
   const std::string gp = adrcsm_test::read_file(out / "bs-band.gp");
   const std::string safe = adrcsm_test::read_file(out / "bs-band-safe.gp");
-  for (const std::string& style : {"lines lw 1.5 lc 1", "points pt 7 ps 0.8 lc 1",
-                                   "lines lw 1.5 lc 2", "points pt 6 ps 0.8 lc 2"})
+  for (const char* style : {"lines lw 1.5 lc 1", "points pt 7 ps 0.8 lc 1", "lines lw 1.5 lc 2",
+                            "points pt 6 ps 0.8 lc 2"})
     EXPECT_NE(gp.find(style), std::string::npos) << style << "\n" << gp;
   EXPECT_NE(safe.find("points pt 7 ps 0.8 lc 1"), std::string::npos) << safe;
   EXPECT_NE(safe.find("points pt 6 ps 0.8 lc 2"), std::string::npos) << safe;
