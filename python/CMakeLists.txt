@@ -19,7 +19,7 @@ configure_file(adrcsm/__init__.py ${ADRCSM_PYTHON_DIR}/adrcsm/__init__.py COPYON
 # VENV`: the relative site-packages path of a venv of this Python (lib/pythonX.Y/site-packages).
 execute_process(
   COMMAND ${Python_EXECUTABLE} -c
-          "import sysconfig; print(sysconfig.get_path('platlib', 'venv', {'platbase': '', 'base': ''}).lstrip('/'))"
+          "import sysconfig; scheme = 'venv' if 'venv' in sysconfig.get_scheme_names() else 'posix_prefix'; print(sysconfig.get_path('platlib', scheme, {'platbase': '', 'base': ''}).lstrip('/'))"
   OUTPUT_VARIABLE ADRCSM_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(ADRCSM_PYTHON_INSTALL_DIR ${ADRCSM_PYTHON_SITE} CACHE STRING
     "Where `cmake --install --component python` puts the package, relative to the prefix")

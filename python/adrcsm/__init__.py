@@ -163,8 +163,9 @@ def _read_sweep_csv(path: Path) -> Dict[str, np.ndarray]:
     return out
 
 
-def _specs(given, form: str) -> List[str]:
-    """KEY=... strings from a list of them or a dict {key: value}."""
+def _specs(given, form: str, grid: bool = False) -> List[str]:
+    """KEY=... strings from a list of them or a dict {key: value}; a grid's dict value may
+    be a (start, stop, count) tuple."""
     if given is None:
         return []
     if isinstance(given, str):
@@ -172,13 +173,22 @@ def _specs(given, form: str) -> List[str]:
     if isinstance(given, dict):
         out = []
         for key, value in given.items():
-            if isinstance(value, bool):
-                value = "true" if value else "false"
-            elif isinstance(value, (tuple, list)):
-                value = ":".join(repr(float(v)) if i < 2 else str(int(v))
-                                 for i, v in enumerate(value))
+            if grid and isinstance(value, (tuple, list)):
+                if len(value) != 3 or int(value[2]) != value[2]:
+                    raise ValueError(f"grid {key}: expected (start, stop, count) with an integer "
+                                     f"count, got {value!r}")
+                value = f"{float(value[0])!r}:{float(value[1])!r}:{int(value[2])}"
             out.append(f"{key}={value}")
         return out
+    return [str(g) for g in given]
+
+
+def _names(given) -> List[str]:
+    """A name, a comma-separated list of names or a list of them."""
+    if given is None:
+        return []
+    if isinstance(given, str):
+        return [given]
     return [str(g) for g in given]
 
 
@@ -190,7 +200,9 @@ def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs:
     grid: "KEY=START:STOP:COUNT" strings, or {key: (start, stop, count)}; vary:
     "KEY=uniform(A,B)" / "KEY=normal(MEAN,SD)" strings, or {key: "normal(0,1)"}, with
     samples draws per grid point; sets: overrides for every run (as simulate()'s); metrics,
-    controllers: names, as --metric and --controllers take them. The runs go on `jobs`
+    controllers: a name, a comma-separated list or a list of names, as --metric and
+    --controllers take them. A dict scenario is written to a temporary file first, which its
+    errors name. The runs go on `jobs`
     threads; the results are the same for any jobs. out_dir keeps the files (sweep.csv,
     stats.json, summary.md and, with figures=True, the figures); without it they go to a
     temporary folder. Bad input raises ValueError with the command's message.
@@ -200,12 +212,11 @@ def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs:
             path = Path(tmp) / "scenario.toml"
             path.write_text(to_toml(scenario))
         else:
-            path = Path(os.fspath(scenario))
+            path = Path(os.fsdecode(scenario))
         target = Path(out_dir) if out_dir is not None else Path(tmp) / "sweep"
-        _core._sweep(str(path), _specs(sets, "key=value"), _specs(grid, "KEY=START:STOP:COUNT"),
+        _core._sweep(str(path), sets, _specs(grid, "KEY=START:STOP:COUNT", grid=True),
                      _specs(vary, "KEY=DIST"), int(samples), int(seed), int(jobs), str(target),
-                     [] if metrics is None else list(metrics),
-                     [] if controllers is None else list(controllers), bool(figures), bool(log))
+                     _names(metrics), _names(controllers), bool(figures), bool(log))
         runs = _read_sweep_csv(target / "sweep.csv")
         stats = json.loads((target / "stats.json").read_text())
     return Sweep(runs, stats, Path(out_dir) if out_dir is not None else None)

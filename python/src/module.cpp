@@ -21,24 +21,43 @@ namespace {
 
 // --- Laws ------------------------------------------------------------------------------
 
-/// law(s) on a float (a float back) or on an array-like (an array of the same shape,
-/// computed in C++ without the GIL).
+/// law(s) on a number (a float back) or on an array-like: a numpy array of any shape and
+/// dtype, a list, a tuple, anything numpy turns into an array of numbers (an array of the
+/// same shape back, computed in C++ without the GIL). A 0-d array is a number.
 template <class L>
 py::object call_law(const L& law, const py::object& s) {
-  if (py::isinstance<py::array>(s) || py::isinstance<py::list>(s) || py::isinstance<py::tuple>(s)) {
-    const auto in = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(s);
-    if (!in) throw py::type_error("s must be a number or an array of numbers");
-    py::array_t<double> out(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));
-    const double* x = in.data();
-    double* y = out.mutable_data();
-    const py::ssize_t n = in.size();
-    {
-      py::gil_scoped_release release;
-      for (py::ssize_t i = 0; i < n; ++i) y[i] = law(x[i]);
+  const bool number = (py::isinstance<py::float_>(s) || py::isinstance<py::int_>(s)) &&
+                      !py::isinstance<py::bool_>(s);
+  if (number) {
+    try {
+      return py::float_(law(s.cast<double>()));
+    } catch (const py::cast_error&) {
+      throw py::type_error("s: " + std::string(py::repr(s)) + " does not fit a double");
     }
-    return out;
   }
-  return py::float_(law(s.cast<double>()));
+  if (py::isinstance<py::str>(s) || py::isinstance<py::bytes>(s) || s.is_none() ||
+      py::isinstance<py::bool_>(s))
+    throw py::type_error("s must be a number or an array of numbers, not " +
+                         std::string(py::str(s.get_type().attr("__name__"))));
+  py::array_t<double, py::array::c_style | py::array::forcecast> in;
+  try {
+    in = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(s);
+  } catch (const py::error_already_set&) {
+    in = {};
+  }
+  if (!in || py::array(in).dtype().kind() == 'O')
+    throw py::type_error("s must be a number or an array of numbers, not " +
+                         std::string(py::str(s.get_type().attr("__name__"))));
+  if (in.ndim() == 0) return py::float_(law(*in.data()));
+  py::array_t<double> out(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));
+  const double* x = in.data();
+  double* y = out.mutable_data();
+  const py::ssize_t n = in.size();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) y[i] = law(x[i]);
+  }
+  return out;
 }
 
 template <class L>
@@ -63,7 +82,10 @@ void bind_law(py::module_& m, py::list& all) {
           "law, nan where the law has no closed form for these parameters")
       .def(
           "reaching_kind",
-          [](const L& law, double s0) { return reach_kind_key(law.reaching_time(s0).kind); },
+          [](const L& law, double s0) {
+            if (!std::isfinite(s0)) throw py::value_error("s0 must be finite");
+            return reach_kind_key(law.reaching_time(s0).kind);
+          },
           py::arg("s0"), "'finite', 'asymptotic' or 'no-closed-form'")
       .def_property_readonly("params", [](const L& law) { return params_dict(law.params()); })
       .def("__repr__", [name](const L& law) { return params_repr(name, law.params()); })
@@ -151,9 +173,11 @@ class Controller {
         law = py::reinterpret_borrow<py::object>(item.second);
       else if (key == "observer")
         observer = py::reinterpret_borrow<py::object>(item.second);
-      else if (key == "sampled_safe")
+      else if (key == "sampled_safe") {
+        if (!py::isinstance<py::bool_>(item.second))
+          throw py::type_error("SlidingModeController: sampled_safe must be True or False");
         sampled_safe_ = item.second.cast<bool>();
-      else
+      } else
         rest[item.first] = item.second;
     }
     if (law.is_none())

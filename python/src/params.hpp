@@ -61,12 +61,26 @@ P params_from_kwargs(const py::kwargs& kwargs, const char* what) {
     }
     const py::handle v = kwargs[f.name];
     if constexpr (kIsNumberField<Field>) {
-      const bool number = py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v) ||
-                          py::hasattr(v, "__float__");
-      if (py::isinstance<py::str>(v) || py::isinstance<py::bool_>(v) || !number)
-        throw py::type_error(std::string(what) + ": " + f.name + " must be a number, not " +
-                             std::string(py::str(v.get_type().attr("__name__"))));
-      p.*(f.member) = static_cast<typename Field::Value>(v.cast<double>());
+      // A Python or numpy number: not a bool (numpy's either), not an array.
+      const bool numpy_bool =
+          py::hasattr(v, "dtype") && std::string(py::str(v.attr("dtype").attr("kind"))) == "b";
+      const bool number = (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v) ||
+                           py::hasattr(v, "__float__")) &&
+                          !py::isinstance<py::bool_>(v) && !numpy_bool &&
+                          !(py::hasattr(v, "ndim") && v.attr("ndim").cast<int>() != 0);
+      const auto not_a_number = [&] {
+        return py::type_error(std::string(what) + ": " + f.name + " must be a number, not " +
+                              std::string(py::str(v.get_type().attr("__name__"))));
+      };
+      if (py::isinstance<py::str>(v) || !number) throw not_a_number();
+      double value = 0.0;
+      try {
+        value = v.cast<double>();
+      } catch (const py::cast_error&) {
+        throw py::value_error(std::string(what) + ": " + f.name + " = " + std::string(py::repr(v)) +
+                              " does not fit a double");
+      }
+      p.*(f.member) = static_cast<typename Field::Value>(value);
     } else {
       if (!py::isinstance<py::str>(v))
         throw py::type_error(std::string(what) + ": " + f.name + " must be a string");

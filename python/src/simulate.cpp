@@ -25,59 +25,96 @@ namespace {
 
 // --- dict -> TOML ----------------------------------------------------------------------
 
-toml::table to_toml_table(const py::dict& dict, const std::string& where);
-toml::array to_toml_array(const py::handle& list, const std::string& where);
+/// Deeper than this a dict or list is taken for one that contains itself.
+constexpr int kMaxDepth = 64;
 
-/// Hands the TOML value of the Python value v (at key path `where`, for errors) to add.
+toml::table to_toml_table(const py::dict& dict, const std::string& where, int depth);
+toml::array to_toml_array(const py::handle& list, const std::string& where, int depth);
+
+[[noreturn]] void not_a_value(const py::handle& v, const std::string& where, const char* why) {
+  throw py::type_error("scenario dict: " + (where.empty() ? std::string("top level") : where) +
+                       ": a " + std::string(py::str(v.get_type().attr("__name__"))) + " " + why);
+}
+
+std::int64_t to_int64(const py::handle& v, const std::string& where) {
+  try {
+    return v.cast<std::int64_t>();
+  } catch (const py::cast_error&) {
+    not_a_value(v, where, "does not fit TOML's 64-bit integers");
+  }
+}
+
+/// Hands the TOML value of the Python value v (at key path `where`, for errors) to add:
+/// bool, int, float, str, dict, list or tuple, and numpy's scalars and 0-d arrays by their
+/// dtype (bool, integer or float).
 template <class Add>
-void add_value(const py::handle& v, const std::string& where, Add&& add) {
+void add_value(const py::handle& v, const std::string& where, int depth, Add&& add) {
+  if (depth > kMaxDepth)
+    not_a_value(v, where, "nested deeper than 64 levels (does it contain itself?)");
   if (py::isinstance<py::bool_>(v)) {
     add(v.cast<bool>());
   } else if (py::isinstance<py::int_>(v)) {
-    add(v.cast<std::int64_t>());
+    add(to_int64(v, where));
   } else if (py::isinstance<py::float_>(v)) {
     add(v.cast<double>());
   } else if (py::isinstance<py::str>(v)) {
     add(v.cast<std::string>());
   } else if (py::isinstance<py::dict>(v)) {
-    add(to_toml_table(v.cast<py::dict>(), where));
+    add(to_toml_table(v.cast<py::dict>(), where, depth + 1));
   } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
-    add(to_toml_array(v, where));
-  } else if (py::hasattr(v, "__float__") && !py::hasattr(v, "__len__")) {
-    add(v.cast<double>());  // numpy scalars
+    add(to_toml_array(v, where, depth + 1));
+  } else if (py::hasattr(v, "dtype") && py::hasattr(v, "ndim") && v.attr("ndim").cast<int>() == 0) {
+    const std::string kind = py::str(v.attr("dtype").attr("kind"));
+    const py::object item = v.attr("item")();  // the Python bool, int or float
+    if (kind == "b" || kind == "i" || kind == "u" || kind == "f")
+      add_value(item, where, depth + 1, std::forward<Add>(add));
+    else
+      not_a_value(v, where, "is not a TOML value (use bool, int, float, str, list or dict)");
   } else {
-    throw py::type_error("scenario dict: " + where + ": a " +
-                         std::string(py::str(v.get_type().attr("__name__"))) +
-                         " is not a TOML value (use bool, int, float, str, list or dict)");
+    not_a_value(v, where, "is not a TOML value (use bool, int, float, str, list or dict)");
   }
 }
 
-toml::table to_toml_table(const py::dict& dict, const std::string& where) {
+toml::table to_toml_table(const py::dict& dict, const std::string& where, int depth) {
   toml::table t;
   for (const auto& item : dict) {
     if (!py::isinstance<py::str>(item.first))
       throw py::type_error("scenario dict: " + (where.empty() ? "top level" : where) +
                            ": keys must be strings");
     const std::string key = item.first.cast<std::string>();
-    add_value(item.second, where.empty() ? key : where + "." + key,
+    add_value(item.second, where.empty() ? key : where + "." + key, depth,
               [&](auto&& x) { t.insert_or_assign(key, std::forward<decltype(x)>(x)); });
   }
   return t;
 }
 
-toml::array to_toml_array(const py::handle& list, const std::string& where) {
+toml::array to_toml_array(const py::handle& list, const std::string& where, int depth) {
   toml::array a;
   std::size_t i = 0;
   for (const auto& item : list)
-    add_value(item, where + "[" + std::to_string(i++) + "]",
+    add_value(item, where + "[" + std::to_string(i++) + "]", depth,
               [&](auto&& x) { a.push_back(std::forward<decltype(x)>(x)); });
   return a;
 }
 
 std::string dict_to_toml(const py::dict& d) {
   std::ostringstream os;
-  os << to_toml_table(d, "") << '\n';
+  os << to_toml_table(d, "", 0) << '\n';
   return os.str();
+}
+
+/// A Python value as the text of a TOML value, as `--set key=VALUE` reads it: strings
+/// quoted, lists as arrays; a dict is refused.
+std::string value_text(const py::handle& v, const std::string& key) {
+  if (py::isinstance<py::dict>(v))
+    throw py::type_error("overrides: " + key + ": a dict is not a value; set its keys one by one");
+  if (v.is_none()) throw py::type_error("overrides: " + key + ": None is not a value");
+  toml::table t;
+  add_value(v, key, 0, [&](auto&& x) { t.insert_or_assign("v", std::forward<decltype(x)>(x)); });
+  std::ostringstream os;
+  os << t;
+  const std::string text = os.str();  // "v = VALUE"
+  return text.substr(text.find('=') + 2);
 }
 
 /// "key=value" overrides from a list of such strings or a dict {key: value}.
@@ -86,24 +123,21 @@ std::vector<std::string> override_list(const py::object& overrides) {
   if (overrides.is_none()) return out;
   if (py::isinstance<py::dict>(overrides)) {
     for (const auto& item : overrides.cast<py::dict>()) {
-      const std::string key = py::str(item.first);
-      const py::handle v = item.second;
-      std::string value;
-      if (py::isinstance<py::bool_>(v))
-        value = v.cast<bool>() ? "true" : "false";
-      else if (py::isinstance<py::int_>(v))
-        value = py::str(v);
-      else if (py::isinstance<py::str>(v))
-        value = v.cast<std::string>();
-      else
-        value = py::repr(py::float_(v.cast<double>()));
-      out.push_back(key + "=" + value);
+      if (!py::isinstance<py::str>(item.first))
+        throw py::type_error("overrides: keys must be strings");
+      const std::string key = item.first.cast<std::string>();
+      out.push_back(key + "=" + value_text(item.second, key));
     }
     return out;
   }
-  if (py::isinstance<py::str>(overrides))
+  if (py::isinstance<py::str>(overrides) || !py::hasattr(overrides, "__iter__"))
     throw py::type_error("overrides must be a list of 'key=value' strings or a dict");
-  for (const auto& item : overrides) out.push_back(item.cast<std::string>());
+  for (const auto& item : overrides) {
+    if (!py::isinstance<py::str>(item))
+      throw py::type_error("overrides: a list of 'key=value' strings, not of " +
+                           std::string(py::str(item.get_type().attr("__name__"))));
+    out.push_back(item.cast<std::string>());
+  }
   return out;
 }
 
@@ -111,7 +145,7 @@ scenario::Scenario load(const py::object& scenario, const std::vector<std::strin
   try {
     if (py::isinstance<py::dict>(scenario))
       return scenario::load_text(dict_to_toml(scenario.cast<py::dict>()), "<dict>", overrides);
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(scenario));
+    const std::string path = py::str(py::module_::import("os").attr("fsdecode")(scenario));
     return scenario::load(path, overrides);
   } catch (const scenario::ScenarioError& e) {
     throw py::value_error(e.what());
@@ -154,7 +188,8 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
                           ": a [reaching] scenario; simulate() runs closed loops (use the laws' "
                           "reaching_time() and numeric_reaching_time())");
   std::vector<std::vector<Columns>> traces(sc.controllers.size());  // [controller][channel]
-  const long rows = (sim::sample_count(sc.simulation) + decimate - 1) / decimate;
+  const long n = sim::sample_count(sc.simulation);
+  const long rows = n / decimate + (n % decimate != 0 ? 1 : 0);
   std::vector<report::ControllerResult> results;
   {
     py::gil_scoped_release release;
@@ -207,7 +242,7 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
 
 /// run::sweep on a scenario file into out_dir; raises ValueError with the sweep's message on
 /// bad input; returns the exit code (0 done, 1 a run stopped early).
-int sweep(const std::string& scenario_file, const std::vector<std::string>& sets,
+int sweep(const std::string& scenario_file, const py::object& sets,
           const std::vector<std::string>& grids, const std::vector<std::string>& varies,
           long samples, std::uint64_t seed, int jobs, const std::string& out_dir,
           const std::vector<std::string>& metrics, const std::vector<std::string>& controllers,
@@ -215,7 +250,7 @@ int sweep(const std::string& scenario_file, const std::vector<std::string>& sets
   if (jobs < 1) throw py::value_error("sweep: jobs must be >= 1");
   run::SweepOptions opt;
   opt.scenario = scenario_file;
-  opt.sets = sets;
+  opt.sets = override_list(sets);
   opt.grids = grids;
   opt.varies = varies;
   opt.samples = samples;
@@ -230,9 +265,11 @@ int sweep(const std::string& scenario_file, const std::vector<std::string>& sets
   std::string error;
   opt.on_error = [&](const std::string& message) { error = message; };
   int code = 0;
-  {
+  try {
     py::gil_scoped_release release;
     code = run::sweep(opt);
+  } catch (const std::exception& e) {  // the output folder refused, a write failed
+    throw py::value_error(std::string("sweep: ") + e.what());
   }
   if (code == 2) throw py::value_error(error);
   return code;

@@ -124,3 +124,30 @@ def test_bad_parameters_raise_with_the_cores_message():
     assert str(e.value) == "Brl: a must be a number, not str"
     with pytest.raises(ValueError, match="s0 must be finite"):
         adrcsm.Brl().reaching_time(float("inf"))
+
+
+def test_array_likes_are_arrays_and_everything_else_a_type_error():
+    import array
+
+    law = adrcsm.Brl(epsilon=3.0)
+    expected = law(np.array([0.1, -0.2, 3.0]))
+    np.testing.assert_array_equal(law(array.array("d", [0.1, -0.2, 3.0])), expected)
+    np.testing.assert_array_equal(law(np.array([0.1, -0.2, 3.0])[::1]), expected)
+    np.testing.assert_array_equal(law(np.arange(6).reshape(2, 3)[:, ::2]),
+                                  law(np.array([[0.0, 2.0], [3.0, 5.0]])))
+    zero_d = law(np.array(0.1))
+    assert isinstance(zero_d, float) and zero_d == law(0.1)
+    assert law(np.float64(0.1)) == law(0.1) and law(3) == law(3.0)
+    for bad in ("abc", None, {}, True, b"1", [["a"]]):
+        with pytest.raises(TypeError):
+            law(bad)
+    with pytest.raises(TypeError, match="does not fit a double"):
+        law(10**400)
+    with pytest.raises(ValueError, match="does not fit a double"):
+        adrcsm.Brl(epsilon=10**400)
+    for bad in (np.array([1.0, 2.0]), np.bool_(True), True, "1"):
+        with pytest.raises(TypeError, match="must be a number"):
+            adrcsm.Brl(epsilon=bad)
+    assert adrcsm.Brl(epsilon=np.float32(2.0)).epsilon == 2.0
+    with pytest.raises(ValueError, match="s0 must be finite"):
+        adrcsm.Brl().reaching_kind(float("nan"))

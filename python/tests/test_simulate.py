@@ -91,10 +91,15 @@ def test_overrides_as_strings_or_a_dict_are_the_same_edit():
     assert_same_run(as_list.controllers["CRL"], nominal.controllers["CRL"])
 
 
-def test_decimate_keeps_every_nth_row_and_the_metrics_of_every_sample():
+def test_decimate_keeps_every_nth_row_and_the_metrics_of_every_sample(cli, tmp_path):
     path = SCENARIOS / "table2-sine.toml"
     full = adrcsm.simulate(path, QUICK)
     every7 = adrcsm.simulate(path, QUICK, decimate=7)
+    run_cli(cli, "run", path, "-o", tmp_path, "--no-figures", "--quiet", "--decimate", 7,
+            *(a for k, v in QUICK.items() for a in ("--set", f"{k}={v}")))
+    csv = read_trace_csv(tmp_path / "trace-BRL.csv")
+    for col in COLUMNS:
+        np.testing.assert_array_equal(bits(every7.controllers["BRL"].trace[col]), bits(csv[col]))
     for name, run in full.controllers.items():
         for col in COLUMNS:
             np.testing.assert_array_equal(every7.controllers[name].trace[col], run.trace[col][::7])
@@ -112,14 +117,17 @@ def test_scenario_errors_raise_the_text_of_adrcsm_check(cli, tmp_path):
         adrcsm.simulate(bad)
     assert str(e.value) == check.stderr.strip()
     assert "sampel_time" in str(e.value) and str(bad) in str(e.value)
+    good = SCENARIOS / "table2-sine.toml"
+    check = run_cli(cli, "check", good, "--set", "controller.BRL.law.a=-1", check=False)
+    assert check.returncode == 2
     with pytest.raises(ValueError) as e:
-        adrcsm.simulate(SCENARIOS / "table2-sine.toml", ["controller.BRL.law.a=-1"])
-    assert "a" in str(e.value) and "(0, inf)" in str(e.value)
+        adrcsm.simulate(good, ["controller.BRL.law.a=-1"])
+    assert str(e.value) == check.stderr.strip()
     with pytest.raises(ValueError, match="cannot read"):
         adrcsm.simulate(tmp_path / "missing.toml")
     with pytest.raises(TypeError, match="is not a TOML value"):
         adrcsm.simulate({"name": "x", "plant": {"b": object()}})
-    with pytest.raises(ValueError, match="reaching"):
+    with pytest.raises(ValueError, match=r"a \[reaching\] scenario; simulate\(\) runs closed loops"):
         adrcsm.simulate(SCENARIOS / "fig2-reaching-laws.toml")
 
 
@@ -151,3 +159,39 @@ def test_concurrent_calls_give_the_sequential_results():
     for seq, par in zip(sequential, results):
         for name in seq.controllers:
             assert_same_run(seq.controllers[name], par.controllers[name])
+
+
+def test_dict_values_keep_their_types():
+    path = SCENARIOS / "table2-sine.toml"
+    # Strings stay strings (quoted for --set), lists become arrays, numpy numbers their kind.
+    a = adrcsm.simulate(path, {**QUICK, "name": "2024", "simulation.substeps": np.int64(2),
+                               "metrics.window": [0.0, np.float64(0.5)]})
+    b = adrcsm.simulate(path, [*[f"{k}={v}" for k, v in QUICK.items()], 'name="2024"',
+                               "simulation.substeps=2", "metrics.window=[0.0, 0.5]"])
+    assert a.scenario == b.scenario == "2024"
+    for name in a.controllers:
+        assert_same_run(a.controllers[name], b.controllers[name])
+    assert "substeps = 2\n" in adrcsm.to_toml({"simulation": {"substeps": np.int64(2)}})
+    assert "flag = true\n" in adrcsm.to_toml({"flag": np.bool_(True)})
+
+
+def test_values_that_are_not_toml_raise_type_errors():
+    d = {"name": "x"}
+    d["self"] = d
+    with pytest.raises(TypeError, match="nested deeper than 64 levels"):
+        adrcsm.to_toml(d)
+    loop = []
+    loop.append(loop)
+    with pytest.raises(TypeError, match="nested deeper than 64 levels"):
+        adrcsm.simulate({"name": "x", "plant": {"b": loop}})
+    with pytest.raises(TypeError, match="does not fit TOML's 64-bit integers"):
+        adrcsm.to_toml({"a": 2**70})
+    path = SCENARIOS / "table2-sine.toml"
+    with pytest.raises(TypeError, match="None is not a value"):
+        adrcsm.simulate(path, {"simulation.duration": None})
+    with pytest.raises(TypeError, match="a dict is not a value"):
+        adrcsm.simulate(path, {"simulation": {"duration": 1.0}})
+    with pytest.raises(TypeError, match="'key=value' strings, not of int"):
+        adrcsm.simulate(path, [1, 2])
+    with pytest.raises(TypeError, match="overrides must be"):
+        adrcsm.simulate(path, "simulation.duration=1")

@@ -62,3 +62,18 @@ def test_bad_sweeps_raise_the_commands_message(cli, tmp_path):
         adrcsm.sweep(path)
     with pytest.raises(TypeError, match="not a string"):
         adrcsm.sweep(path, grid=GRID[0])
+
+
+def test_sweep_arguments_in_their_python_forms():
+    path = SCENARIOS / "table2-sine.toml"
+    a = adrcsm.sweep(path, grid=GRID, sets={"simulation.duration": 1.0,
+                                            "metrics.steady_window": 0.5,
+                                            "metrics.window": [0.0, 1.0]},
+                     metrics="itae", controllers="BRL")
+    b = adrcsm.sweep(path, grid=GRID, sets=SETS + ["metrics.window=[0.0, 1.0]"],
+                     metrics=["itae"], controllers=["BRL"])
+    for col, values in a.runs.items():
+        np.testing.assert_array_equal(values, b.runs[col])
+    assert set(a.runs["controller"]) == {"BRL"} and "itae" in a.runs
+    with pytest.raises(ValueError, match="integer count"):
+        adrcsm.sweep(path, grid={"controller.BRL.law.epsilon": (50, 100, 2.7)})
