@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(adrcsm VERSION 0.1.0 LANGUAGES CXX
+project(adrcsm VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Active disturbance rejection with sliding modes and the brachistochrone reaching law")
 
 option(ADRCSM_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
@@ -54,7 +54,28 @@ target_include_directories(adrcsm INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
-install(TARGETS adrcsm EXPORT adrcsmTargets)
+# --- The core from C (include/adrcsm/adrcsm.h; docs/c_api.md): adrcsm::c static (position
+# independent, for shared objects such as MEX files and S-functions too) and
+# adrcsm::c_shared, both from one compilation. Standard library only, no exceptions, no
+# RTTI, no heap.
+add_library(adrcsm_c_objects OBJECT src/c_api/adrcsm_c.cpp)
+target_link_libraries(adrcsm_c_objects PUBLIC adrcsm)
+target_compile_options(adrcsm_c_objects PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra
+                       -Wpedantic -Wconversion -Wno-sign-conversion)
+set_target_properties(adrcsm_c_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(adrcsm_c STATIC $<TARGET_OBJECTS:adrcsm_c_objects>)
+add_library(adrcsm_c_shared SHARED $<TARGET_OBJECTS:adrcsm_c_objects>)
+foreach(c_target adrcsm_c adrcsm_c_shared)
+  target_link_libraries(${c_target} PUBLIC adrcsm)
+  set_target_properties(${c_target} PROPERTIES OUTPUT_NAME adrcsm_c LINKER_LANGUAGE CXX)
+endforeach()
+set_target_properties(adrcsm_c PROPERTIES EXPORT_NAME c)
+set_target_properties(adrcsm_c_shared PROPERTIES EXPORT_NAME c_shared
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+add_library(adrcsm::c ALIAS adrcsm_c)
+add_library(adrcsm::c_shared ALIAS adrcsm_c_shared)
+
+install(TARGETS adrcsm adrcsm_c adrcsm_c_shared EXPORT adrcsmTargets)
 install(DIRECTORY include/adrcsm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT adrcsmTargets NAMESPACE adrcsm::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adrcsm)

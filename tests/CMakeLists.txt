@@ -58,6 +58,21 @@ add_test(NAME core_lists_name_a_bad_observer
 set_tests_properties(core_lists_name_a_bad_observer PROPERTIES
   PASS_REGULAR_EXPRESSION "with O = NotAnObserver")
 
+# The C API from C99, strict: a loop around the nominal plant against the simulator's
+# traces of tests/c_api/nominal.toml, bit for bit (run.cmake runs adrcsm, then the test).
+add_executable(c_api_test c_api/c_api_test.c)
+target_link_libraries(c_api_test PRIVATE adrcsm::c m)
+set_target_properties(c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                      LINKER_LANGUAGE CXX)
+target_compile_options(c_api_test PRIVATE -Wall -Wextra -Werror -pedantic)
+if(TARGET adrcsm_cli)
+  add_test(NAME c_api_matches_the_simulator
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:adrcsm_cli> -DTEST=$<TARGET_FILE:c_api_test>
+      -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/c_api/nominal.toml
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/c_api_work
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/c_api/run.cmake)
+endif()
+
 # Another project finds the installed core with find_package(adrcsm).
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND}

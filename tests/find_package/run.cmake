@@ -9,8 +9,10 @@ endfunction()
 step(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/core -DADRCSM_BUILD_TESTS=OFF
      -DADRCSM_BUILD_TOOLS=OFF -DADRCSM_BUILD_EXAMPLES=OFF -DADRCSM_BUILD_BENCH=OFF
      -DCMAKE_INSTALL_PREFIX=${WORK_DIR}/prefix)
+step(${CMAKE_COMMAND} --build ${WORK_DIR}/core)
 step(${CMAKE_COMMAND} --install ${WORK_DIR}/core)
 step(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/consumer
      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 step(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 step(${WORK_DIR}/consumer/consumer)
+step(${WORK_DIR}/consumer/c_consumer)

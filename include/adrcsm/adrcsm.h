@@ -1,0 +1,105 @@
+/* adrcsm: the controller core from C (C99), for firmware and Simulink S-functions.
+ *
+ * The caller provides the controller's storage, so nothing allocates:
+ *
+ *   static unsigned char storage[ADRCSM_CONTROLLER_STORAGE];    (or adrcsm_controller_size())
+ *   adrcsm_param law_params[] = {{"epsilon", 30.0, NULL}, {"a", 0.5, NULL}};
+ *   adrcsm_param obs_params[] = {{"omega0", 10.0, NULL}};
+ *   adrcsm_config cfg = adrcsm_config_default();
+ *   cfg.c1 = 10.0;
+ *   cfg.law = "brl";       cfg.law_params = law_params;      cfg.law_param_count = 2;
+ *   cfg.observer = "reso"; cfg.observer_params = obs_params; cfg.observer_param_count = 1;
+ *   char err[256];
+ *   adrcsm_controller* ctl = adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof
+ * err); if (!ctl) { ... err says which parameter and its allowed range ... } every T seconds: u =
+ * adrcsm_controller_update(ctl, xd, xd_dot, xd_ddot, y, y_dot, NAN, T);
+ *
+ * Laws and observers are named by the keys of scenario files ("crl", "prl", "erl", "sprl",
+ * "dhrl", "brl", "gao"; "none", "model", "reso", "usde", "leso") and their parameters by the
+ * fields of docs/scenarios.md; a parameter not given keeps the C++ default, except those a
+ * scenario file must give (reso and leso omega0, usde k). docs/c_api.md.
+ */
+#ifndef ADRCSM_ADRCSM_H
+#define ADRCSM_ADRCSM_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Bytes of storage one controller needs at most (any law and observer); the storage must
+ * be aligned like a double (adrcsm_controller_init checks both). */
+#define ADRCSM_CONTROLLER_STORAGE 512
+
+/** One parameter: a number field by its value, a choice field ("method") by its text
+ * (value ignored). */
+typedef struct adrcsm_param {
+  const char* name;
+  double value;
+  const char* text; /**< NULL for a number field */
+} adrcsm_param;
+
+typedef struct adrcsm_config {
+  double c1;        /**< sliding-surface slope [1/s], (0, inf); required (no default) */
+  double b0;        /**< nominal input gain, finite and nonzero (default 1) */
+  double u_max;     /**< saturation |u| <= u_max, (0, inf] (default inf: none) */
+  int sampled_safe; /**< nonzero: cap the law so one sample cannot cross the surface */
+  const char* law;  /**< the law's key, e.g. "brl" */
+  const adrcsm_param* law_params;
+  size_t law_param_count;
+  const char* observer; /**< the observer's key, e.g. "reso" */
+  const adrcsm_param* observer_params;
+  size_t observer_param_count;
+} adrcsm_config;
+
+/** The fault bits of adrcsm_controller_faults() (sticky until reset). */
+enum {
+  ADRCSM_FAULT_MEASUREMENT = 1u << 0,     /**< y or y_dot not finite: last command held */
+  ADRCSM_FAULT_REFERENCE = 1u << 1,       /**< xd, xd' or xd'' not finite: held */
+  ADRCSM_FAULT_SAMPLE_TIME = 1u << 2,     /**< dt < 0 or not finite: held */
+  ADRCSM_FAULT_ESTIMATE = 1u << 3,        /**< e3_hat or the command not finite: held */
+  ADRCSM_FAULT_OBSERVER_RESTART = 1u << 4 /**< the observer restarts at the next sample */
+};
+
+/** What the controller computed at its last good sample. */
+typedef struct adrcsm_state {
+  double e1, e2, s, e3_hat, u_unsaturated, u;
+} adrcsm_state;
+
+typedef struct adrcsm_controller adrcsm_controller;
+
+/** c1 = NaN (must be set), b0 = 1, u_max = inf, sampled_safe = 0, no law, no observer. */
+adrcsm_config adrcsm_config_default(void);
+
+/** The bytes of storage a controller needs (at most ADRCSM_CONTROLLER_STORAGE). */
+size_t adrcsm_controller_size(void);
+
+/** Builds a controller in `storage` (storage_len bytes, aligned like a double). Returns it,
+ * or NULL with the reason in err (err_len bytes, always terminated when err_len > 0): an
+ * unknown law, observer or parameter (the message lists the known ones), a value outside
+ * its range ("BRL: a = -1 is outside the allowed range (0, inf)", the C++ core's text), a
+ * missing required one, or storage too small or misaligned. Allocates nothing. */
+adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
+                                          const adrcsm_config* config, char* err, size_t err_len);
+
+/** One sample: the command for the reference (xd, xd', xd'') and the measurement (y,
+ * y' = x2 + g; y' is ignored by "leso", e3_model read by "model" only, pass NAN otherwise),
+ * then the observer steps over dt [s], the period the command is held. A bad input holds
+ * the last command and sets a fault bit. */
+double adrcsm_controller_update(adrcsm_controller* ctl, double xd, double xd_dot, double xd_ddot,
+                                double y, double y_dot, double e3_model, double dt);
+
+unsigned adrcsm_controller_faults(const adrcsm_controller* ctl);
+void adrcsm_controller_clear_faults(adrcsm_controller* ctl);
+/** Every state back to its initial value; faults cleared. */
+void adrcsm_controller_reset(adrcsm_controller* ctl);
+adrcsm_state adrcsm_controller_state(const adrcsm_controller* ctl);
+/** Ends the controller's lifetime (it holds no resource; for symmetry with init). */
+void adrcsm_controller_destroy(adrcsm_controller* ctl);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ADRCSM_ADRCSM_H */

@@ -1,0 +1,302 @@
+// adrcsm C API (include/adrcsm/adrcsm.h): the core's controller behind C functions.
+//
+// A controller is one alternative of a variant over every law (with the sampled-safe switch)
+// and every observer of AllLaws x AllObservers, built in place in the caller's storage.
+// Parameters are read through the descriptors (Describe<P>::kFields), so a new law or
+// observer is reachable from C without an edit here. Nothing allocates, nothing throws:
+// every parameter is validated before a core constructor sees it, and messages are
+// formatted into the caller's buffer.
+#include <cmath>
+#include <cstdarg>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <type_traits>
+#include <variant>
+
+#include "adrcsm/adrcsm.h"
+#include "adrcsm/adrcsm.hpp"
+
+namespace {
+
+using namespace adrcsm;
+
+template <class L, class O>
+using Ctl = SlidingModeController<SampledSafe<L>, O>;
+
+template <class... V>
+struct Concat;
+template <class... A>
+struct Concat<std::variant<A...>> {
+  using type = std::variant<A...>;
+};
+template <class... A, class... B, class... Rest>
+struct Concat<std::variant<A...>, std::variant<B...>, Rest...>
+    : Concat<std::variant<A..., B...>, Rest...> {};
+
+template <class Laws, class Observers>
+struct Product;
+template <class... L, class... O>
+struct Product<TypeList<L...>, TypeList<O...>> {
+  template <class One>
+  using Row = std::variant<Ctl<One, O>...>;
+  using type = typename Concat<Row<L>...>::type;
+};
+
+using AnyCtl = Product<AllLaws<double>, AllObservers<double>>::type;
+
+/// The caller's message buffer; every write keeps it terminated.
+class Message {
+ public:
+  Message(char* buf, std::size_t len) : buf_(buf), len_(len) {
+    if (buf_ && len_ > 0) buf_[0] = '\0';
+  }
+  [[gnu::format(printf, 2, 3)]] void set(const char* format, ...) {
+    if (!buf_ || len_ == 0) return;
+    va_list args;
+    va_start(args, format);
+    std::vsnprintf(buf_, len_, format, args);
+    va_end(args);
+  }
+  /// Appends ", name" for every field of P after `prefix` (a list of the accepted names).
+  template <class P>
+  void set_with_fields(const char* prefix) {
+    set("%s", prefix);
+    bool first = true;
+    for_each_field<P>([&](const auto& f) {
+      append(first ? "%s" : ", %s", f.name);
+      first = false;
+    });
+    if (first) append("none");
+  }
+  /// Appends to the message (cut at the buffer's end).
+  [[gnu::format(printf, 2, 3)]] void append(const char* format, ...) {
+    if (!buf_ || len_ == 0) return;
+    const std::size_t used = std::strlen(buf_);
+    if (used + 1 >= len_) return;
+    va_list args;
+    va_start(args, format);
+    std::vsnprintf(buf_ + used, len_ - used, format, args);
+    va_end(args);
+  }
+
+ private:
+  char* buf_;
+  std::size_t len_;
+};
+
+const adrcsm_param* find(const char* name, const adrcsm_param* given, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (given[i].name && std::strcmp(given[i].name, name) == 0) return &given[i];
+  return nullptr;
+}
+
+/// P from the given parameters, the rest at their defaults; false with the message set.
+template <class P>
+bool read_params(P& p, const adrcsm_param* given, std::size_t n, Message& msg) {
+  const char* owner = Describe<P>::kOwner;
+  if (n > 0 && !given) {
+    msg.set("%s: %zu parameters given but the array is NULL", owner, n);
+    return false;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    bool known = false;
+    for_each_field<P>([&](const auto& f) {
+      known = known || (given[i].name && std::strcmp(given[i].name, f.name) == 0);
+    });
+    if (!known) {
+      char prefix[160];
+      std::snprintf(prefix, sizeof prefix, "%s: no parameter '%s'; its parameters are: ", owner,
+                    given[i].name ? given[i].name : "(null)");
+      msg.set_with_fields<P>(prefix);
+      return false;
+    }
+    if (find(given[i].name, given, i)) {
+      msg.set("%s: %s is given twice", owner, given[i].name);
+      return false;
+    }
+  }
+  bool ok = true;
+  for_each_field<P>([&](const auto& f) {
+    if (!ok) return;
+    using Field = std::decay_t<decltype(f)>;
+    const adrcsm_param* g = find(f.name, given, n);
+    if constexpr (kIsNumberField<Field>) {
+      if (!g) {
+        if (f.required) {
+          msg.set("%s: %s is required", owner, f.name);
+          ok = false;
+        }
+        return;
+      }
+      p.*(f.member) = static_cast<typename Field::Value>(g->value);
+    } else {
+      if (!g) return;
+      const auto* c = g->text ? f.find(g->text) : nullptr;
+      if (!c) {
+        msg.set("%s: %s = '%s' is not one of", owner, f.name, g->text ? g->text : "(null)");
+        bool first = true;
+        for (const auto& choice : f.choices) {
+          msg.append("%s '%s'", first ? "" : ",", choice.text);
+          first = false;
+        }
+        ok = false;
+        return;
+      }
+      p.*(f.member) = c->value;
+    }
+  });
+  if (!ok) return false;
+  if (const ParamError e = p.validate()) {
+    // The core's to_string(e), formatted without allocating.
+    msg.set("%s: %s = %.17g is outside the allowed range %s", e.owner, e.name, e.value, e.allowed);
+    return false;
+  }
+  return true;
+}
+
+/// Calls f(std::type_identity<T>{}) for the type of List whose Params' key is `key`; false
+/// when there is none.
+template <class F, class... Ts>
+bool with_key(const char* key, TypeList<Ts...>, F&& f) {
+  bool found = false;
+  ((!found && key && std::strcmp(key, Describe<typename Ts::Params>::kKey) == 0
+        ? (found = true, f(std::type_identity<Ts>{}))
+        : void()),
+   ...);
+  return found;
+}
+
+template <class... Ts>
+void set_keys(Message& msg, const char* prefix, TypeList<Ts...>) {
+  msg.set("%s", prefix);
+  bool first = true;
+  ((msg.append(first ? "%s" : ", %s", Describe<typename Ts::Params>::kKey), first = false), ...);
+}
+
+}  // namespace
+
+struct adrcsm_controller {
+  AnyCtl ctl;
+};
+
+static_assert(sizeof(adrcsm_controller) <= ADRCSM_CONTROLLER_STORAGE,
+              "ADRCSM_CONTROLLER_STORAGE in adrcsm.h is smaller than the largest controller");
+static_assert(alignof(adrcsm_controller) <= alignof(double),
+              "adrcsm.h promises double alignment is enough");
+
+extern "C" {
+
+adrcsm_config adrcsm_config_default(void) {
+  adrcsm_config c;
+  std::memset(&c, 0, sizeof c);
+  c.c1 = std::numeric_limits<double>::quiet_NaN();
+  c.b0 = 1.0;
+  c.u_max = std::numeric_limits<double>::infinity();
+  return c;
+}
+
+size_t adrcsm_controller_size(void) { return sizeof(adrcsm_controller); }
+
+adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
+                                          const adrcsm_config* config, char* err, size_t err_len) {
+  Message msg(err, err_len);
+  if (!storage || !config) {
+    msg.set("adrcsm_controller_init: %s is NULL", storage ? "config" : "storage");
+    return nullptr;
+  }
+  if (storage_len < sizeof(adrcsm_controller)) {
+    msg.set(
+        "adrcsm_controller_init: storage of %zu bytes, a controller needs %zu "
+        "(adrcsm_controller_size())",
+        storage_len, sizeof(adrcsm_controller));
+    return nullptr;
+  }
+  if (reinterpret_cast<std::uintptr_t>(storage) % alignof(adrcsm_controller) != 0) {
+    msg.set("adrcsm_controller_init: storage is not aligned to %zu bytes",
+            alignof(adrcsm_controller));
+    return nullptr;
+  }
+  ControllerParams<double> cp;
+  cp.c1 = config->c1;
+  cp.b0 = config->b0;
+  cp.u_max = config->u_max;
+  if (const ParamError e = cp.validate()) {
+    msg.set("%s: %s = %.17g is outside the allowed range %s", e.owner, e.name, e.value, e.allowed);
+    return nullptr;
+  }
+  adrcsm_controller* out = nullptr;
+  bool failed = false;
+  const bool law_known = with_key(config->law, AllLaws<double>{}, [&](auto law_type) {
+    using L = typename decltype(law_type)::type;
+    typename L::Params lp{};
+    if (!read_params(lp, config->law_params, config->law_param_count, msg)) {
+      failed = true;
+      return;
+    }
+    const bool obs_known = with_key(config->observer, AllObservers<double>{}, [&](auto obs_type) {
+      using O = typename decltype(obs_type)::type;
+      typename O::Params op{};
+      if (!read_params(op, config->observer_params, config->observer_param_count, msg)) {
+        failed = true;
+        return;
+      }
+      out = new (storage)
+          adrcsm_controller{AnyCtl(std::in_place_type<Ctl<L, O>>, cp,
+                                   SampledSafe<L>(L(lp), config->sampled_safe != 0), O(op))};
+    });
+    if (!obs_known && !failed) {
+      char prefix[128];
+      std::snprintf(prefix, sizeof prefix, "no observer '%s'; the observers are: ",
+                    config->observer ? config->observer : "(null)");
+      set_keys(msg, prefix, AllObservers<double>{});
+      failed = true;
+    }
+  });
+  if (!law_known) {
+    char prefix[128];
+    std::snprintf(prefix, sizeof prefix,
+                  "no law '%s'; the laws are: ", config->law ? config->law : "(null)");
+    set_keys(msg, prefix, AllLaws<double>{});
+    return nullptr;
+  }
+  return failed ? nullptr : out;
+}
+
+double adrcsm_controller_update(adrcsm_controller* ctl, double xd, double xd_dot, double xd_ddot,
+                                double y, double y_dot, double e3_model, double dt) {
+  return std::visit(
+      [&](auto& c) {
+        return c.update({xd, xd_dot, xd_ddot}, {y, y_dot, e3_model}, dt);
+      },
+      ctl->ctl);
+}
+
+unsigned adrcsm_controller_faults(const adrcsm_controller* ctl) {
+  return std::visit([](const auto& c) { return c.faults(); }, ctl->ctl);
+}
+
+void adrcsm_controller_clear_faults(adrcsm_controller* ctl) {
+  std::visit([](auto& c) { c.clear_faults(); }, ctl->ctl);
+}
+
+void adrcsm_controller_reset(adrcsm_controller* ctl) {
+  std::visit([](auto& c) { c.reset(); }, ctl->ctl);
+}
+
+adrcsm_state adrcsm_controller_state(const adrcsm_controller* ctl) {
+  return std::visit(
+      [](const auto& c) {
+        const ControllerState<double>& s = c.state();
+        return adrcsm_state{s.e1, s.e2, s.s, s.e3_hat, s.u_unsaturated, s.u};
+      },
+      ctl->ctl);
+}
+
+void adrcsm_controller_destroy(adrcsm_controller* ctl) {
+  if (ctl) ctl->~adrcsm_controller();
+}
+
+}  // extern "C"

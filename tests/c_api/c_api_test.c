@@ -1,0 +1,209 @@
+/* The C API from C99 (compiled with -std=c99 -Wall -Wextra -Werror -pedantic):
+ *
+ *   c_api_test TRACE_DIR
+ *
+ * 1. Parameter errors come back as text, with the C++ core's wording, and nothing is built.
+ * 2. A loop written here around the paper's nominal plant (x1' = x2, x2' = sin(x1) + x2 + b u,
+ *    classic RK4, the command held over T) with each controller of tests/c_api/nominal.toml
+ *    gives the trace the simulator wrote for it (TRACE_DIR/trace-NAME.csv, from adrcsm run)
+ *    bit for bit: u, e3_hat and x1 at every sample.
+ * Prints one line a failure; exits 1 if any. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "adrcsm/adrcsm.h"
+
+static int failures = 0;
+
+#define CHECK(cond, ...)                                     \
+  do {                                                       \
+    if (!(cond)) {                                           \
+      ++failures;                                            \
+      printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond); \
+      printf(__VA_ARGS__);                                   \
+      printf("\n");                                          \
+    }                                                        \
+  } while (0)
+
+/* double-aligned storage for one controller */
+static double storage[ADRCSM_CONTROLLER_STORAGE / sizeof(double)];
+
+static adrcsm_controller* build(const char* law, const adrcsm_param* lp, size_t nl, const char* obs,
+                                const adrcsm_param* op, size_t no, char* err, size_t err_len) {
+  adrcsm_config cfg = adrcsm_config_default();
+  cfg.c1 = 10.0;
+  cfg.law = law;
+  cfg.law_params = lp;
+  cfg.law_param_count = nl;
+  cfg.observer = obs;
+  cfg.observer_params = op;
+  cfg.observer_param_count = no;
+  return adrcsm_controller_init(storage, sizeof storage, &cfg, err, err_len);
+}
+
+static void expect_error(adrcsm_controller* ctl, const char* err, const char* expected) {
+  CHECK(ctl == NULL, "built a controller; expected \"%s\"", expected);
+  CHECK(strcmp(err, expected) == 0, "got \"%s\"\n     expected \"%s\"", err, expected);
+}
+
+static void errors(void) {
+  char err[256];
+  const adrcsm_param brl_bad[] = {{"epsilon", 30.0, NULL}, {"a", -1.0, NULL}};
+  const adrcsm_param reso[] = {{"omega0", 10.0, NULL}};
+  const adrcsm_param unknown[] = {{"eps", 30.0, NULL}};
+  const adrcsm_param twice[] = {{"a", 1.0, NULL}, {"a", 2.0, NULL}};
+  const adrcsm_param method[] = {{"omega0", 10.0, NULL}, {"method", 0.0, "rk4"}};
+  adrcsm_config cfg = adrcsm_config_default();
+  char small[16];
+
+  CHECK(adrcsm_controller_size() <= ADRCSM_CONTROLLER_STORAGE, "size %u",
+        (unsigned)adrcsm_controller_size());
+  expect_error(build("brl", brl_bad, 2, "reso", reso, 1, err, sizeof err), err,
+               "BRL: a = -1 is outside the allowed range (0, inf)");
+  expect_error(build("brl", unknown, 1, "reso", reso, 1, err, sizeof err), err,
+               "BRL: no parameter 'eps'; its parameters are: epsilon, a");
+  expect_error(build("brl", twice, 2, "reso", reso, 1, err, sizeof err), err,
+               "BRL: a is given twice");
+  expect_error(build("brl", NULL, 0, "reso", NULL, 0, err, sizeof err), err,
+               "RESO: omega0 is required");
+  expect_error(build("brl", NULL, 0, "reso", method, 2, err, sizeof err), err,
+               "RESO: method = 'rk4' is not one of 'euler', 'zoh'");
+  expect_error(build("blr", NULL, 0, "reso", reso, 1, err, sizeof err), err,
+               "no law 'blr'; the laws are: crl, prl, erl, sprl, dhrl, brl, gao");
+  expect_error(build("brl", NULL, 0, "rso", reso, 1, err, sizeof err), err,
+               "no observer 'rso'; the observers are: none, model, reso, usde, leso");
+  /* c1 not set: the config's NaN is outside (0, inf). */
+  cfg.law = "crl";
+  cfg.observer = "none";
+  expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
+               "controller: c1 = nan is outside the allowed range (0, inf)");
+  cfg.c1 = 10.0;
+  expect_error(adrcsm_controller_init(storage, 8, &cfg, err, sizeof err), err, err);
+  CHECK(strstr(err, "storage of 8 bytes") != NULL, "%s", err);
+  expect_error(
+      adrcsm_controller_init((char*)storage + 1, sizeof storage - 8, &cfg, err, sizeof err), err,
+      err);
+  CHECK(strstr(err, "not aligned") != NULL, "%s", err);
+  /* A message longer than the buffer is cut and terminated. */
+  CHECK(adrcsm_controller_init(storage, 8, &cfg, small, sizeof small) == NULL, "%s", small);
+  CHECK(strlen(small) == sizeof small - 1, "%s", small);
+}
+
+/* --- The nominal plant, in the order the simulator evaluates it ------------------------ */
+
+static void rate(double x1, double x2, double bu, double* d1, double* d2) {
+  *d1 = x2 + 0.0;
+  *d2 = (sin(x1) + x2) + bu;
+}
+
+static void rk4(double* x1, double* x2, double u, double b, double h) {
+  const double bu = b * u;
+  double k1a, k1b, k2a, k2b, k3a, k3b, k4a, k4b;
+  rate(*x1, *x2, bu, &k1a, &k1b);
+  rate(*x1 + 0.5 * h * k1a, *x2 + 0.5 * h * k1b, bu, &k2a, &k2b);
+  rate(*x1 + 0.5 * h * k2a, *x2 + 0.5 * h * k2b, bu, &k3a, &k3b);
+  rate(*x1 + h * k3a, *x2 + h * k3b, bu, &k4a, &k4b);
+  *x1 += h / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
+  *x2 += h / 6.0 * (k1b + 2.0 * k2b + 2.0 * k3b + k4b);
+}
+
+/* Reads column `name` of a trace CSV into out (at most n values); returns the count. */
+static long read_column(const char* path, const char* name, double* out, long n) {
+  static char line[4096];
+  FILE* f = fopen(path, "r");
+  long count = 0;
+  int col = -1, i = 0;
+  char* tok;
+  if (!f) return -1;
+  if (!fgets(line, sizeof line, f)) {
+    fclose(f);
+    return -1;
+  }
+  for (tok = strtok(line, ",\n"); tok; tok = strtok(NULL, ",\n"), ++i)
+    if (strcmp(tok, name) == 0) col = i;
+  while (col >= 0 && count < n && fgets(line, sizeof line, f)) {
+    for (i = 0, tok = strtok(line, ",\n"); tok && i < col; tok = strtok(NULL, ",\n")) ++i;
+    if (tok) out[count++] = strtod(tok, NULL);
+  }
+  fclose(f);
+  return count;
+}
+
+#define N 2000
+#define T 1e-3
+
+static void loop(const char* dir, const char* name, const char* law, const adrcsm_param* lp,
+                 size_t nl, const char* obs, const adrcsm_param* op, size_t no, double b0,
+                 double u_max, int sampled_safe) {
+  static double u[N], e3_hat[N], x1s[N], file_u[N], file_e3_hat[N], file_x1[N];
+  char path[1024], err[256];
+  adrcsm_config cfg = adrcsm_config_default();
+  adrcsm_controller* ctl;
+  double x1 = 0.2, x2 = -0.1;
+  long k, bad = 0;
+  cfg.c1 = 10.0;
+  cfg.b0 = b0;
+  cfg.u_max = u_max;
+  cfg.sampled_safe = sampled_safe;
+  cfg.law = law;
+  cfg.law_params = lp;
+  cfg.law_param_count = nl;
+  cfg.observer = obs;
+  cfg.observer_params = op;
+  cfg.observer_param_count = no;
+  ctl = adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err);
+  CHECK(ctl != NULL, "%s: %s", name, err);
+  if (!ctl) return;
+  for (k = 0; k < N; ++k) {
+    const double t = (double)k * T;
+    u[k] = adrcsm_controller_update(ctl, sin(t), cos(t), -sin(t), x1, x2 + 0.0, NAN, T);
+    e3_hat[k] = adrcsm_controller_state(ctl).e3_hat;
+    x1s[k] = x1;
+    rk4(&x1, &x2, u[k], 1.0, T);
+  }
+  CHECK(adrcsm_controller_faults(ctl) == 0, "%s: faults %u", name, adrcsm_controller_faults(ctl));
+  snprintf(path, sizeof path, "%s/trace-%s.csv", dir, name);
+  CHECK(read_column(path, "u", file_u, N) == N, "%s: column u", path);
+  CHECK(read_column(path, "e3_hat", file_e3_hat, N) == N, "%s: column e3_hat", path);
+  CHECK(read_column(path, "x1", file_x1, N) == N, "%s: column x1", path);
+  for (k = 0; k < N && bad < 3; ++k) {
+    if (memcmp(&u[k], &file_u[k], sizeof(double)) != 0 ||
+        memcmp(&e3_hat[k], &file_e3_hat[k], sizeof(double)) != 0 ||
+        memcmp(&x1s[k], &file_x1[k], sizeof(double)) != 0) {
+      ++bad;
+      CHECK(0, "%s, sample %ld: u %.17g / %.17g, e3_hat %.17g / %.17g, x1 %.17g / %.17g", name, k,
+            u[k], file_u[k], e3_hat[k], file_e3_hat[k], x1s[k], file_x1[k]);
+    }
+  }
+  /* reset() starts over: the first command again. */
+  adrcsm_controller_reset(ctl);
+  CHECK(adrcsm_controller_update(ctl, 0.0, 1.0, 0.0, 0.2, -0.1, NAN, T) == u[0], "%s reset", name);
+  /* A bad measurement holds the command and sets its fault bit. */
+  CHECK(adrcsm_controller_update(ctl, 0.0, 1.0, 0.0, NAN, 0.0, NAN, T) == u[0], "%s hold", name);
+  CHECK(adrcsm_controller_faults(ctl) == ADRCSM_FAULT_MEASUREMENT, "%s faults %u", name,
+        adrcsm_controller_faults(ctl));
+  adrcsm_controller_clear_faults(ctl);
+  CHECK(adrcsm_controller_faults(ctl) == 0, "%s clear", name);
+  adrcsm_controller_destroy(ctl);
+}
+
+int main(int argc, char** argv) {
+  const adrcsm_param brl[] = {{"epsilon", 30.0, NULL}, {"a", 0.5, NULL}};
+  const adrcsm_param reso[] = {{"omega0", 10.0, NULL}};
+  const adrcsm_param sprl[] = {{"epsilon", 30.0, NULL}, {"alpha", 0.5, NULL}, {"delta", 0.5, NULL}};
+  const adrcsm_param usde[] = {{"k", 0.05, NULL}, {"method", 0.0, "zoh"}};
+  const adrcsm_param crl[] = {{"epsilon", 20.0, NULL}};
+  const adrcsm_param leso[] = {{"omega0", 30.0, NULL}};
+  if (argc != 2) {
+    fprintf(stderr, "usage: c_api_test TRACE_DIR\n");
+    return 2;
+  }
+  errors();
+  loop(argv[1], "BRL-RESO", "brl", brl, 2, "reso", reso, 1, 1.0, INFINITY, 0);
+  loop(argv[1], "SPRL-USDE-ZOH", "sprl", sprl, 3, "usde", usde, 2, 1.0, 40.0, 1);
+  loop(argv[1], "CRL-LESO", "crl", crl, 1, "leso", leso, 1, 1.2, INFINITY, 0);
+  printf("%s\n", failures ? "FAILED" : "ok");
+  return failures ? 1 : 0;
+}
