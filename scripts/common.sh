@@ -44,8 +44,9 @@ SANITIZE_BUILD=${ADRCSM_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}
 export ASAN_SYMBOLIZER_PATH=${ASAN_SYMBOLIZER_PATH:-/usr/lib/llvm-14/bin/llvm-symbolizer}
 
 adrcsm_sanitize_configure() {
-  CXX=clang++-14 cmake -S "$ROOT" -B "$SANITIZE_BUILD" -DCMAKE_BUILD_TYPE=Sanitize \
+  CC=clang-14 CXX=clang++-14 cmake -S "$ROOT" -B "$SANITIZE_BUILD" -DCMAKE_BUILD_TYPE=Sanitize \
     -DCMAKE_CXX_FLAGS_SANITIZE="${ADRCSM_SANITIZE_OPT:--O1} -gline-tables-only" \
+    -DCMAKE_C_FLAGS_SANITIZE="${ADRCSM_SANITIZE_OPT:--O1} -gline-tables-only" \
     -DADRCSM_SANITIZE="${ADRCSM_SANITIZERS:-address,undefined}" \
     -DADRCSM_WERROR=ON -DADRCSM_FUZZ=ON -DADRCSM_WITH_MPI=ON -DADRCSM_BUILD_BENCH=OFF \
     -DADRCSM_BUILD_EXAMPLES=OFF -DADRCSM_WITH_PYTHON=OFF -DMPIEXEC_EXECUTABLE="$ROOT/scripts/mpiexec-sanitize.sh" >/dev/null
