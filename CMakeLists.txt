@@ -8,6 +8,8 @@ option(ADRCSM_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCSM_BUILD_BENCH "Build the benchmarks (not run by the tests)" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCSM_WITH_PYTHON "Build the Python module (pybind11, numpy; docs/python.md)"
        ${PROJECT_IS_TOP_LEVEL})
+option(ADRCSM_WITH_MATLAB "Build the MATLAB/Octave side: .mat outputs (libmatio; docs/matlab.md)"
+       ${PROJECT_IS_TOP_LEVEL})
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -59,15 +61,21 @@ target_include_directories(adrcsm INTERFACE
 # adrcsm::c_shared, both from one compilation. Standard library only, no exceptions, no
 # RTTI, no heap.
 add_library(adrcsm_c_objects OBJECT src/c_api/adrcsm_c.cpp)
-target_link_libraries(adrcsm_c_objects PUBLIC adrcsm)
+target_link_libraries(adrcsm_c_objects PRIVATE adrcsm)
 target_compile_options(adrcsm_c_objects PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra
                        -Wpedantic -Wconversion -Wno-sign-conversion)
-set_target_properties(adrcsm_c_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Only the adrcsm_* functions are exported (ADRCSM_C_API in adrcsm.h).
+set_target_properties(adrcsm_c_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 add_library(adrcsm_c STATIC $<TARGET_OBJECTS:adrcsm_c_objects>)
 add_library(adrcsm_c_shared SHARED $<TARGET_OBJECTS:adrcsm_c_objects>)
 foreach(c_target adrcsm_c adrcsm_c_shared)
-  target_link_libraries(${c_target} PUBLIC adrcsm)
-  set_target_properties(${c_target} PROPERTIES OUTPUT_NAME adrcsm_c LINKER_LANGUAGE CXX)
+  # A C program needs the header and libm, nothing of C++ (no exceptions, RTTI or heap).
+  target_include_directories(${c_target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${c_target} PUBLIC m)
+  set_target_properties(${c_target} PROPERTIES OUTPUT_NAME adrcsm_c)
 endforeach()
 set_target_properties(adrcsm_c PROPERTIES EXPORT_NAME c)
 set_target_properties(adrcsm_c_shared PROPERTIES EXPORT_NAME c_shared

@@ -61,9 +61,8 @@ set_tests_properties(core_lists_name_a_bad_observer PROPERTIES
 # The C API from C99, strict: a loop around the nominal plant against the simulator's
 # traces of tests/c_api/nominal.toml, bit for bit (run.cmake runs adrcsm, then the test).
 add_executable(c_api_test c_api/c_api_test.c)
-target_link_libraries(c_api_test PRIVATE adrcsm::c m)
-set_target_properties(c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
-                      LINKER_LANGUAGE CXX)
+target_link_libraries(c_api_test PRIVATE adrcsm::c)
+set_target_properties(c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(c_api_test PRIVATE -Wall -Wextra -Werror -pedantic)
 if(TARGET adrcsm_cli)
   add_test(NAME c_api_matches_the_simulator
@@ -71,6 +70,17 @@ if(TARGET adrcsm_cli)
       -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/c_api/nominal.toml
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/c_api_work
       -P ${CMAKE_CURRENT_SOURCE_DIR}/c_api/run.cmake)
+endif()
+
+# .mat outputs read back in GNU Octave (tests/matlab/).
+if(TARGET adrcsm_cli AND ADRCSM_WITH_MATLAB)
+  find_program(ADRCSM_OCTAVE NAMES octave-cli octave REQUIRED)
+  add_test(NAME mat_outputs_match_the_csvs_in_octave
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:adrcsm_cli> -DOCTAVE=${ADRCSM_OCTAVE}
+      -DSCENARIOS=${PROJECT_SOURCE_DIR}/scenarios/paper
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/matlab_work
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/matlab/run.cmake)
+  set_tests_properties(mat_outputs_match_the_csvs_in_octave PROPERTIES LABELS matlab)
 endif()
 
 # Another project finds the installed core with find_package(adrcsm).

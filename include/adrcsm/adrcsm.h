@@ -2,7 +2,7 @@
  *
  * The caller provides the controller's storage, so nothing allocates:
  *
- *   static unsigned char storage[ADRCSM_CONTROLLER_STORAGE];    (or adrcsm_controller_size())
+ *   static double storage[ADRCSM_CONTROLLER_STORAGE / sizeof(double)];   (double-aligned)
  *   adrcsm_param law_params[] = {{"epsilon", 30.0, NULL}, {"a", 0.5, NULL}};
  *   adrcsm_param obs_params[] = {{"omega0", 10.0, NULL}};
  *   adrcsm_config cfg = adrcsm_config_default();
@@ -24,6 +24,12 @@
 
 #include <stddef.h>
 
+#if defined(__GNUC__)
+#define ADRCSM_C_API __attribute__((visibility("default")))
+#else
+#define ADRCSM_C_API
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -32,8 +38,8 @@ extern "C" {
  * be aligned like a double (adrcsm_controller_init checks both). */
 #define ADRCSM_CONTROLLER_STORAGE 512
 
-/** One parameter: a number field by its value, a choice field ("method") by its text
- * (value ignored). */
+/** One parameter: a number field by its value (text NULL), a choice field ("method") by
+ * its text (value ignored). */
 typedef struct adrcsm_param {
   const char* name;
   double value;
@@ -70,33 +76,37 @@ typedef struct adrcsm_state {
 typedef struct adrcsm_controller adrcsm_controller;
 
 /** c1 = NaN (must be set), b0 = 1, u_max = inf, sampled_safe = 0, no law, no observer. */
-adrcsm_config adrcsm_config_default(void);
+ADRCSM_C_API adrcsm_config adrcsm_config_default(void);
 
 /** The bytes of storage a controller needs (at most ADRCSM_CONTROLLER_STORAGE). */
-size_t adrcsm_controller_size(void);
+ADRCSM_C_API size_t adrcsm_controller_size(void);
 
 /** Builds a controller in `storage` (storage_len bytes, aligned like a double). Returns it,
  * or NULL with the reason in err (err_len bytes, always terminated when err_len > 0): an
  * unknown law, observer or parameter (the message lists the known ones), a value outside
  * its range ("BRL: a = -1 is outside the allowed range (0, inf)", the C++ core's text), a
  * missing required one, or storage too small or misaligned. Allocates nothing. */
-adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
-                                          const adrcsm_config* config, char* err, size_t err_len);
+ADRCSM_C_API adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
+                                                       const adrcsm_config* config, char* err,
+                                                       size_t err_len);
 
 /** One sample: the command for the reference (xd, xd', xd'') and the measurement (y,
  * y' = x2 + g; y' is ignored by "leso", e3_model read by "model" only, pass NAN otherwise),
  * then the observer steps over dt [s], the period the command is held. A bad input holds
- * the last command and sets a fault bit. */
-double adrcsm_controller_update(adrcsm_controller* ctl, double xd, double xd_dot, double xd_ddot,
-                                double y, double y_dot, double e3_model, double dt);
+ * the last command and sets a fault bit; dt == 0 returns the last command and changes
+ * nothing. Every function taking ctl needs one adrcsm_controller_init returned and
+ * adrcsm_controller_destroy has not ended. */
+ADRCSM_C_API double adrcsm_controller_update(adrcsm_controller* ctl, double xd, double xd_dot,
+                                             double xd_ddot, double y, double y_dot,
+                                             double e3_model, double dt);
 
-unsigned adrcsm_controller_faults(const adrcsm_controller* ctl);
-void adrcsm_controller_clear_faults(adrcsm_controller* ctl);
+ADRCSM_C_API unsigned adrcsm_controller_faults(const adrcsm_controller* ctl);
+ADRCSM_C_API void adrcsm_controller_clear_faults(adrcsm_controller* ctl);
 /** Every state back to its initial value; faults cleared. */
-void adrcsm_controller_reset(adrcsm_controller* ctl);
-adrcsm_state adrcsm_controller_state(const adrcsm_controller* ctl);
+ADRCSM_C_API void adrcsm_controller_reset(adrcsm_controller* ctl);
+ADRCSM_C_API adrcsm_state adrcsm_controller_state(const adrcsm_controller* ctl);
 /** Ends the controller's lifetime (it holds no resource; for symmetry with init). */
-void adrcsm_controller_destroy(adrcsm_controller* ctl);
+ADRCSM_C_API void adrcsm_controller_destroy(adrcsm_controller* ctl);
 
 #ifdef __cplusplus
 }

@@ -5,7 +5,9 @@
 // Parameters are read through the descriptors (Describe<P>::kFields), so a new law or
 // observer is reachable from C without an edit here. Nothing allocates, nothing throws:
 // every parameter is validated before a core constructor sees it, and messages are
-// formatted into the caller's buffer.
+// formatted into the caller's buffer. Only the adrcsm_* functions are exported from the
+// shared library (hidden visibility), so its copies of the core's templates, compiled
+// without exceptions, never stand in for a C++ program's own.
 #include <cmath>
 #include <cstdarg>
 #include <cstdint>
@@ -60,10 +62,9 @@ class Message {
     std::vsnprintf(buf_, len_, format, args);
     va_end(args);
   }
-  /// Appends ", name" for every field of P after `prefix` (a list of the accepted names).
+  /// Appends the names of P's fields, comma-separated ("none" when it has none).
   template <class P>
-  void set_with_fields(const char* prefix) {
-    set("%s", prefix);
+  void append_fields() {
     bool first = true;
     for_each_field<P>([&](const auto& f) {
       append(first ? "%s" : ", %s", f.name);
@@ -107,10 +108,9 @@ bool read_params(P& p, const adrcsm_param* given, std::size_t n, Message& msg) {
       known = known || (given[i].name && std::strcmp(given[i].name, f.name) == 0);
     });
     if (!known) {
-      char prefix[160];
-      std::snprintf(prefix, sizeof prefix, "%s: no parameter '%s'; its parameters are: ", owner,
-                    given[i].name ? given[i].name : "(null)");
-      msg.set_with_fields<P>(prefix);
+      msg.set("%s: no parameter '%s'; its parameters are: ", owner,
+              given[i].name ? given[i].name : "(null)");
+      msg.append_fields<P>();
       return false;
     }
     if (find(given[i].name, given, i)) {
@@ -129,6 +129,11 @@ bool read_params(P& p, const adrcsm_param* given, std::size_t n, Message& msg) {
           msg.set("%s: %s is required", owner, f.name);
           ok = false;
         }
+        return;
+      }
+      if (g->text) {
+        msg.set("%s: %s is a number: give it as value, with text NULL", owner, f.name);
+        ok = false;
         return;
       }
       p.*(f.member) = static_cast<typename Field::Value>(g->value);
@@ -169,9 +174,9 @@ bool with_key(const char* key, TypeList<Ts...>, F&& f) {
   return found;
 }
 
+/// Appends the keys of the types of a TypeList, comma-separated.
 template <class... Ts>
-void set_keys(Message& msg, const char* prefix, TypeList<Ts...>) {
-  msg.set("%s", prefix);
+void append_keys(Message& msg, TypeList<Ts...>) {
   bool first = true;
   ((msg.append(first ? "%s" : ", %s", Describe<typename Ts::Params>::kKey), first = false), ...);
 }
@@ -186,6 +191,12 @@ static_assert(sizeof(adrcsm_controller) <= ADRCSM_CONTROLLER_STORAGE,
               "ADRCSM_CONTROLLER_STORAGE in adrcsm.h is smaller than the largest controller");
 static_assert(alignof(adrcsm_controller) <= alignof(double),
               "adrcsm.h promises double alignment is enough");
+static_assert(unsigned{ADRCSM_FAULT_MEASUREMENT} == unsigned{kFaultMeasurement} &&
+                  unsigned{ADRCSM_FAULT_REFERENCE} == unsigned{kFaultReference} &&
+                  unsigned{ADRCSM_FAULT_SAMPLE_TIME} == unsigned{kFaultSampleTime} &&
+                  unsigned{ADRCSM_FAULT_ESTIMATE} == unsigned{kFaultEstimate} &&
+                  unsigned{ADRCSM_FAULT_OBSERVER_RESTART} == unsigned{kFaultObserverRestart},
+              "adrcsm.h's fault bits are the core's");
 
 extern "C" {
 
@@ -248,18 +259,15 @@ adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
                                    SampledSafe<L>(L(lp), config->sampled_safe != 0), O(op))};
     });
     if (!obs_known && !failed) {
-      char prefix[128];
-      std::snprintf(prefix, sizeof prefix, "no observer '%s'; the observers are: ",
-                    config->observer ? config->observer : "(null)");
-      set_keys(msg, prefix, AllObservers<double>{});
+      msg.set("no observer '%s'; the observers are: ",
+              config->observer ? config->observer : "(null)");
+      append_keys(msg, AllObservers<double>{});
       failed = true;
     }
   });
   if (!law_known) {
-    char prefix[128];
-    std::snprintf(prefix, sizeof prefix,
-                  "no law '%s'; the laws are: ", config->law ? config->law : "(null)");
-    set_keys(msg, prefix, AllLaws<double>{});
+    msg.set("no law '%s'; the laws are: ", config->law ? config->law : "(null)");
+    append_keys(msg, AllLaws<double>{});
     return nullptr;
   }
   return failed ? nullptr : out;

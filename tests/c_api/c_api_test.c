@@ -55,11 +55,10 @@ static void errors(void) {
   const adrcsm_param unknown[] = {{"eps", 30.0, NULL}};
   const adrcsm_param twice[] = {{"a", 1.0, NULL}, {"a", 2.0, NULL}};
   const adrcsm_param method[] = {{"omega0", 10.0, NULL}, {"method", 0.0, "rk4"}};
+  const adrcsm_param as_text[] = {{"omega0", 0.0, "10"}};
   adrcsm_config cfg = adrcsm_config_default();
   char small[16];
 
-  CHECK(adrcsm_controller_size() <= ADRCSM_CONTROLLER_STORAGE, "size %u",
-        (unsigned)adrcsm_controller_size());
   expect_error(build("brl", brl_bad, 2, "reso", reso, 1, err, sizeof err), err,
                "BRL: a = -1 is outside the allowed range (0, inf)");
   expect_error(build("brl", unknown, 1, "reso", reso, 1, err, sizeof err), err,
@@ -70,6 +69,8 @@ static void errors(void) {
                "RESO: omega0 is required");
   expect_error(build("brl", NULL, 0, "reso", method, 2, err, sizeof err), err,
                "RESO: method = 'rk4' is not one of 'euler', 'zoh'");
+  expect_error(build("brl", NULL, 0, "reso", as_text, 1, err, sizeof err), err,
+               "RESO: omega0 is a number: give it as value, with text NULL");
   expect_error(build("blr", NULL, 0, "reso", reso, 1, err, sizeof err), err,
                "no law 'blr'; the laws are: crl, prl, erl, sprl, dhrl, brl, gao");
   expect_error(build("brl", NULL, 0, "rso", reso, 1, err, sizeof err), err,
@@ -80,12 +81,16 @@ static void errors(void) {
   expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
                "controller: c1 = nan is outside the allowed range (0, inf)");
   cfg.c1 = 10.0;
-  expect_error(adrcsm_controller_init(storage, 8, &cfg, err, sizeof err), err, err);
+  CHECK(adrcsm_controller_init(storage, 8, &cfg, err, sizeof err) == NULL, "built in 8 bytes");
   CHECK(strstr(err, "storage of 8 bytes") != NULL, "%s", err);
-  expect_error(
-      adrcsm_controller_init((char*)storage + 1, sizeof storage - 8, &cfg, err, sizeof err), err,
-      err);
+  CHECK(
+      adrcsm_controller_init((char*)storage + 1, sizeof storage - 8, &cfg, err, sizeof err) == NULL,
+      "built in misaligned storage");
   CHECK(strstr(err, "not aligned") != NULL, "%s", err);
+  /* No message buffer, or one of 0 bytes: the error is only the NULL. */
+  CHECK(adrcsm_controller_init(storage, 8, &cfg, NULL, 0) == NULL, "NULL err");
+  err[0] = 'x';
+  CHECK(adrcsm_controller_init(storage, 8, &cfg, err, 0) == NULL && err[0] == 'x', "err_len 0");
   /* A message longer than the buffer is cut and terminated. */
   CHECK(adrcsm_controller_init(storage, 8, &cfg, small, sizeof small) == NULL, "%s", small);
   CHECK(strlen(small) == sizeof small - 1, "%s", small);
@@ -164,6 +169,11 @@ static void loop(const char* dir, const char* name, const char* law, const adrcs
     rk4(&x1, &x2, u[k], 1.0, T);
   }
   CHECK(adrcsm_controller_faults(ctl) == 0, "%s: faults %u", name, adrcsm_controller_faults(ctl));
+  if (u_max < INFINITY) {
+    double peak = 0.0;
+    for (k = 0; k < N; ++k) peak = fabs(u[k]) > peak ? fabs(u[k]) : peak;
+    CHECK(peak == u_max, "%s: the saturation was not reached (peak |u| %.17g)", name, peak);
+  }
   snprintf(path, sizeof path, "%s/trace-%s.csv", dir, name);
   CHECK(read_column(path, "u", file_u, N) == N, "%s: column u", path);
   CHECK(read_column(path, "e3_hat", file_e3_hat, N) == N, "%s: column e3_hat", path);
@@ -192,7 +202,6 @@ static void loop(const char* dir, const char* name, const char* law, const adrcs
 int main(int argc, char** argv) {
   const adrcsm_param brl[] = {{"epsilon", 30.0, NULL}, {"a", 0.5, NULL}};
   const adrcsm_param reso[] = {{"omega0", 10.0, NULL}};
-  const adrcsm_param sprl[] = {{"epsilon", 30.0, NULL}, {"alpha", 0.5, NULL}, {"delta", 0.5, NULL}};
   const adrcsm_param usde[] = {{"k", 0.05, NULL}, {"method", 0.0, "zoh"}};
   const adrcsm_param crl[] = {{"epsilon", 20.0, NULL}};
   const adrcsm_param leso[] = {{"omega0", 30.0, NULL}};
@@ -202,7 +211,7 @@ int main(int argc, char** argv) {
   }
   errors();
   loop(argv[1], "BRL-RESO", "brl", brl, 2, "reso", reso, 1, 1.0, INFINITY, 0);
-  loop(argv[1], "SPRL-USDE-ZOH", "sprl", sprl, 3, "usde", usde, 2, 1.0, 40.0, 1);
+  loop(argv[1], "BRL-SAFE-USDE-ZOH", "brl", brl, 2, "usde", usde, 2, 1.0, 8.0, 1);
   loop(argv[1], "CRL-LESO", "crl", crl, 1, "leso", leso, 1, 1.2, INFINITY, 0);
   printf("%s\n", failures ? "FAILED" : "ok");
   return failures ? 1 : 0;

@@ -15,4 +15,8 @@ step(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/consumer
      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 step(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 step(${WORK_DIR}/consumer/consumer)
-step(${WORK_DIR}/consumer/c_consumer)
+# A C-only project (no C++ enabled) links the C API.
+step(${CMAKE_COMMAND} -S ${CONSUMER_DIR}/c_only -B ${WORK_DIR}/c_only
+     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+step(${CMAKE_COMMAND} --build ${WORK_DIR}/c_only)
+step(${WORK_DIR}/c_only/c_consumer)
