@@ -12,9 +12,16 @@ target_link_libraries(adrcsm_scenario PUBLIC adrcsm_sim PRIVATE tomlplusplus::to
                       adrcsm_warnings)
 
 # Traces, metrics.json, summary.md; figures through gnuplot.
-add_library(adrcsm_writers STATIC report/output_dir.cpp report/writers.cpp)
+add_library(adrcsm_writers STATIC report/mat.cpp report/output_dir.cpp report/writers.cpp)
 target_link_libraries(adrcsm_writers PUBLIC adrcsm_sim PRIVATE fmt::fmt nlohmann_json::nlohmann_json
                       adrcsm_warnings)
+# .mat outputs through Debian's libmatio (docs/matlab.md).
+if(ADRCSM_WITH_MATLAB)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+  target_link_libraries(adrcsm_writers PRIVATE PkgConfig::MATIO)
+  target_compile_definitions(adrcsm_writers PRIVATE ADRCSM_WITH_MATLAB=1)
+endif()
 add_subdirectory(report)
 
 # The runner: scenarios to outputs, reaching laws, sweeps (threads and MPI ranks) and the

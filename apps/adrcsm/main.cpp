@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "report/mat.hpp"
 #include "run/band.hpp"
 #include "run/law_options.hpp"
 #include "run/run.hpp"
@@ -224,6 +225,35 @@ bool sampling_ok(const std::string& file, const scenario::Scenario& sc, bool str
   return !(strict && !warnings.empty());
 }
 
+namespace {
+// --format: "csv", "mat" or both, comma-separated; false (with the error printed) otherwise.
+bool trace_formats(const std::string& text, run::RunOptions& opt) {
+  opt.csv = opt.mat = false;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string f = text.substr(start, end - start);
+    if (f == "csv") {
+      opt.csv = true;
+    } else if (f == "mat") {
+      opt.mat = true;
+    } else {
+      std::fprintf(stderr, "run: --format %s: expected csv, mat or csv,mat\n",
+                   scenario::one_line(text).c_str());
+      return false;
+    }
+    start = end + 1;
+  }
+  if (opt.mat && !report::mat_available()) {
+    std::fprintf(stderr,
+                 "run: --format mat: this adrcsm was built without .mat output "
+                 "(configure with -DADRCSM_WITH_MATLAB=ON and libmatio)\n");
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   run::MpiSession mpi(&argc, &argv);
   CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
@@ -247,6 +277,8 @@ int main(int argc, char** argv) {
   run->add_flag("--strict", strict, strict_help);
   run->add_option("--decimate", decimate, "keep every N-th trace row")
       ->check(CLI::Range(1L, 1000000000L));
+  std::string formats = "csv";
+  run->add_option("--format", formats, "trace files: csv, mat or csv,mat (default csv)");
 
   auto* check = app.add_subcommand("check", "validate a scenario file");
   check->add_option("scenario", scenario_file, "scenario file (TOML)")->required();
@@ -380,6 +412,7 @@ int main(int argc, char** argv) {
     run::RunOptions opt{
         out_dir.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(out_dir),
         !no_figures, quiet, decimate};
+    if (!trace_formats(formats, opt)) return 2;
     const run::RunOutcome outcome = run::run_scenario(sc, opt);
     if (!quiet) std::fprintf(stderr, "%s: outputs in %s\n", sc.name.c_str(), opt.out_dir.c_str());
     return outcome.ok ? 0 : 1;

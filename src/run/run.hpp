@@ -19,6 +19,8 @@ struct RunOptions {
   bool figures = true;
   bool quiet = false;
   long decimate = 1;
+  bool csv = true;   ///< trace-NAME.csv (the figures are drawn from them)
+  bool mat = false;  ///< trace-NAME.mat (report/mat.hpp)
 };
 
 struct ReachingRow {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "report/figures.hpp"
+#include "report/mat.hpp"
 #include "run.hpp"
 
 namespace adrcsm::run {
@@ -150,7 +151,31 @@ Zoom zoom_window(const scenario::Scenario& sc) {
 
 RunOutcome run_closed_loop(const scenario::Scenario& sc, const RunOptions& opt) {
   RunOutcome out;
-  out.results = simulate_scenario(sc, &opt.out_dir, opt.decimate, opt.quiet);
+  // .mat traces are whole columns: kept in memory, written after the run.
+  std::vector<std::vector<report::TraceColumns>> mat_traces(sc.controllers.size());
+  ScenarioRowSink rows;
+  if (opt.mat)
+    rows = [&](std::size_t controller, int channel, const sim::TraceRow& row) {
+      auto& channels = mat_traces[controller];
+      const auto c = static_cast<std::size_t>(channel);
+      if (channels.size() <= c) channels.resize(c + 1);
+      channels[c].add(row, opt.decimate);
+    };
+  out.results =
+      simulate_scenario(sc, opt.csv ? &opt.out_dir : nullptr, opt.decimate, opt.quiet, rows);
+  if (opt.mat) {
+    for (std::size_t i = 0; i < out.results.size(); ++i) {
+      const report::ControllerResult& r = out.results[i];
+      mat_traces[i].resize(std::max(mat_traces[i].size(), r.channels.size()));
+      for (std::size_t c = 0; c < r.channels.size(); ++c) {
+        const std::string& channel = r.channels[c].channel;
+        std::filesystem::path file = opt.out_dir / trace_name(r.name, channel);
+        file.replace_extension(".mat");
+        report::write_trace_mat(file, mat_traces[i][c], r.channels[c].metrics, sc.name,
+                                channel.empty() ? r.name : r.name + " (" + channel + ")");
+      }
+    }
+  }
   for (const auto& r : out.results) {
     if (r.status.ok()) continue;
     out.ok = false;
@@ -167,7 +192,11 @@ RunOutcome run_closed_loop(const scenario::Scenario& sc, const RunOptions& opt) 
   report::write_metrics_json(opt.out_dir / "metrics.json", sc.name, out.results);
   report::write_summary(opt.out_dir / "summary.md", sc.name, sc.description, out.results);
 
-  if (opt.figures) {
+  if (opt.figures && !opt.csv) {
+    // Not a failure: the run asked for .mat traces alone.
+    out.figure_message = "no trace figures: they are drawn from the trace CSVs (--format csv)";
+    if (!opt.quiet) std::fprintf(stderr, "%s: %s\n", sc.name.c_str(), out.figure_message.c_str());
+  } else if (opt.figures) {
     auto plant = scenario::make_plant(sc.plant);
     const Zoom zoom = zoom_window(sc);
     report::TraceFigureOptions fo{.output_unit = sc.plot.output_unit,

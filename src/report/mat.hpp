@@ -1,0 +1,60 @@
+// adrcsm outputs: MATLAB/Octave .mat files (MAT v5, through libmatio), beside the CSVs.
+#pragma once
+
+#include <filesystem>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "sim/metrics.hpp"
+#include "sim/run_types.hpp"
+
+namespace adrcsm::report {
+
+/// Whether this build writes .mat files (ADRCSM_WITH_MATLAB).
+bool mat_available();
+
+/// One controller channel's trace, column by column (sim::kTraceColumns order).
+struct TraceColumns {
+  std::vector<double> column[std::size(sim::kTraceColumns)];
+  long count = 0;  ///< rows offered, including those decimation dropped
+
+  /// Keeps every decimate-th row offered, as the trace CSV does.
+  void add(const sim::TraceRow& row, long decimate) {
+    if (count++ % decimate != 0) return;
+    for (std::size_t i = 0; i < std::size(sim::kTraceColumns); ++i)
+      column[i].push_back(row.*(sim::kTraceColumns[i].member));
+  }
+};
+
+/// trace-NAME.mat: one double column vector per trace column, named as the CSV's columns;
+/// `metrics`, a 1x1 struct with metrics.json's keys (NaN where metrics.json has null;
+/// samples as a double); and the char arrays `scenario` and `controller` (its channel too
+/// on a multi-channel plant: "BRL (joint4)"). Written to a temporary file in the same
+/// folder, then renamed: whole or not at all. Throws std::runtime_error naming `path`.
+void write_trace_mat(const std::filesystem::path& path, const TraceColumns& trace,
+                     const sim::Metrics& metrics, const std::string& scenario,
+                     const std::string& controller);
+
+/// A table of named columns for a .mat file: numbers as double column vectors, texts as
+/// cell column vectors of char arrays.
+struct MatTable {
+  struct Column {
+    std::string name;
+    std::vector<double> numbers;     ///< used when texts is empty
+    std::vector<std::string> texts;  ///< a text column
+    bool is_text = false;
+  };
+  std::vector<Column> columns;
+};
+
+/// Writes every column of `table` as a variable of its name (a name MATLAB cannot take,
+/// e.g. "controller.BRL.law.epsilon", is written with each character that is not a letter,
+/// a digit or '_' replaced by '_'), plus the char array `scenario`. Atomic as above.
+void write_table_mat(const std::filesystem::path& path, const MatTable& table,
+                     const std::string& scenario);
+
+/// The MATLAB variable name for a column name (see write_table_mat).
+std::string mat_name(const std::string& name);
+
+}  // namespace adrcsm::report

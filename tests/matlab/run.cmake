@@ -1,0 +1,35 @@
+# The .mat outputs (docs/matlab.md): `adrcsm run --format csv,mat` on a single-channel and a
+# multi-channel scenario, checked by mat_matches_csv.m in GNU Octave; `--format mat` alone
+# writes .mat files and no CSV; a bad --format is refused with its message.
+function(step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  message(STATUS "${out}")
+endfunction()
+file(REMOVE_RECURSE ${WORK_DIR})
+set(short --set simulation.duration=1.5 --set metrics.steady_window=0.5)
+step(${CLI} run ${SCENARIOS}/table2-sine.toml -o ${WORK_DIR}/t2 --format csv,mat --no-figures
+     --quiet ${short})
+step(${CLI} run ${SCENARIOS}/table4-joints-crl-brl.toml -o ${WORK_DIR}/joints --format mat,csv
+     --no-figures --quiet ${short} --set "metrics.window=[0.5, 1.5]" --decimate 3)
+foreach(dir t2 joints)
+  step(${OCTAVE} --quiet --no-window-system --eval
+       "addpath('${CMAKE_CURRENT_LIST_DIR}'), mat_matches_csv('${WORK_DIR}/${dir}')")  # a ; would split the CMake list
+endforeach()
+
+step(${CLI} run ${SCENARIOS}/table2-sine.toml -o ${WORK_DIR}/mat-only --format mat --quiet
+     ${short})
+file(GLOB csvs ${WORK_DIR}/mat-only/trace-*.csv)
+file(GLOB mats ${WORK_DIR}/mat-only/trace-*.mat)
+list(LENGTH mats n_mats)
+if(csvs OR NOT n_mats EQUAL 5)
+  message(FATAL_ERROR "--format mat: CSVs ${csvs}, ${n_mats} .mat files (expected none, 5)")
+endif()
+
+execute_process(COMMAND ${CLI} run ${SCENARIOS}/table2-sine.toml -o ${WORK_DIR}/bad
+                --format csv,xlsx RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err STREQUAL "run: --format csv,xlsx: expected csv, mat or csv,mat\n")
+  message(FATAL_ERROR "--format csv,xlsx: exit ${rc}, \"${err}\"")
+endif()
