@@ -63,7 +63,7 @@ py::object call_law(const L& law, const py::object& s) {
 template <class L>
 void bind_law(py::module_& m, py::list& all) {
   using P = typename L::Params;
-  const std::string name = class_name_of(Describe<P>::kKey);
+  const std::string name = class_name_of(Describe<P>::kOwner);
   py::class_<L> cls(m, name.c_str(), params_doc<P>(name).c_str());
   cls.def(py::init(
               [name](const py::kwargs& kw) { return L(params_from_kwargs<P>(kw, name.c_str())); }))
@@ -103,19 +103,10 @@ void bind_laws(py::module_& m, TypeList<L...>) {
 
 // --- Observers: parameter holders the controller is built from ------------------------------
 
-/// The class name of an observer key: "reso" -> "Reso"; "none" and "model" read as words
-/// ("NoObserver", "ModelObserver"), as None is Python's.
-std::string observer_class_name(const char* key) {
-  const std::string k = key;
-  if (k == "none") return "NoObserver";
-  if (k == "model") return "ModelObserver";
-  return class_name_of(key);
-}
-
 template <class O>
 void bind_observer(py::module_& m, py::list& all) {
   using P = typename O::Params;
-  const std::string name = observer_class_name(Describe<P>::kKey);
+  const std::string name = class_name_of(Describe<P>::kOwner);
   py::class_<P> cls(m, name.c_str(), params_doc<P>(name).c_str());
   cls.def(
          py::init([name](const py::kwargs& kw) { return params_from_kwargs<P>(kw, name.c_str()); }))

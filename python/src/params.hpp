@@ -154,10 +154,20 @@ void add_field_properties(Cls& cls, Get get) {
   });
 }
 
-/// The Python class name of a key: "brl" -> "Brl".
-inline std::string class_name_of(const char* key) {
-  std::string name = key;
-  if (!name.empty() && name[0] >= 'a' && name[0] <= 'z') name[0] = static_cast<char>(name[0] - 32);
+/// The Python class name of a descriptor's owner: each word capitalised, the rest lower
+/// case, the words joined ("BRL" -> "Brl", "no observer" -> "NoObserver").
+inline std::string class_name_of(const char* owner) {
+  std::string name;
+  bool word_start = true;
+  for (const char* c = owner; *c; ++c) {
+    if (*c == ' ') {
+      word_start = true;
+      continue;
+    }
+    const char lower = (*c >= 'A' && *c <= 'Z') ? static_cast<char>(*c + 32) : *c;
+    name += (word_start && lower >= 'a' && lower <= 'z') ? static_cast<char>(lower - 32) : lower;
+    word_start = false;
+  }
   return name;
 }
 
