@@ -346,6 +346,8 @@ int main(int argc, char** argv) {
   swp->add_option("--set", sw.sets, "override a scenario key in every run")->take_all();
   std::string sweep_out;
   swp->add_option("-o,--output", sweep_out, "output directory (default out/<scenario>-sweep)");
+  std::string sweep_formats = "csv";
+  swp->add_option("--format", sweep_formats, "csv (default) or csv,mat: sweep.mat as well");
   swp->add_option("--metric", sw.metrics,
                   "the metrics of summary.md, stats.json and the figures: names, several times "
                   "or comma-separated, or all (default steady_error,settling_time,"
@@ -394,6 +396,18 @@ int main(int argc, char** argv) {
         sw.seed = seed;
       }
       sw.figures = !no_figures;
+      {
+        run::RunOptions formats;
+        if (!trace_formats(sweep_formats, formats)) return 2;
+        if (!formats.csv) {
+          std::fprintf(stderr,
+                       "sweep: --format %s: sweep.csv is always written; csv,mat adds "
+                       "sweep.mat\n",
+                       scenario::one_line(sweep_formats).c_str());
+          return 2;
+        }
+        sw.mat = formats.mat;
+      }
       sw.quiet = quiet || run::mpi_rank() != 0;
       if (sweep_out.empty())
         sweep_out =

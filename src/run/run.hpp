@@ -101,6 +101,7 @@ struct SweepOptions {
   long trace_run = -1;  ///< write full outputs of this run, -1: none
   bool figures = true;
   bool quiet = false;
+  bool mat = false;  ///< also sweep.mat (report/mat.hpp), sweep.csv's columns
   /// Receives the message of bad input (one "sweep: ..." line, no newline) before sweep()
   /// returns 2; empty: the message goes to stderr.
   std::function<void(const std::string&)> on_error;

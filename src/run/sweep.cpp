@@ -22,6 +22,7 @@
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"
+#include "sweep_mat.hpp"
 #include "sweep_parallel.hpp"
 #include "sweep_report.hpp"
 #include "sweep_spec.hpp"
@@ -369,6 +370,8 @@ int sweep(const SweepOptions& opt) {
     return line;
   };
   std::optional<report::OutputFile> csv;
+  std::optional<SweepTable> mat;  // --format csv,mat: sweep.mat
+  if (writer && opt.mat) mat.emplace(columns, metric_list);
   // The statistics per grid point: the groups are the running controllers' channels, in
   // the order of a run's results.
   std::optional<SweepReport> report;
@@ -419,7 +422,10 @@ int sweep(const SweepOptions& opt) {
         for (const auto& r : results) {
           ok = ok && r.status.ok();
           stopped = stopped || (!r.status.ok() && r.status.reason != sim::StopReason::kInvalidDraw);
-          for (const auto& ch : r.channels) csv->stream() << row_text(i, values, r, ch) << '\n';
+          for (const auto& ch : r.channels) {
+            csv->stream() << row_text(i, values, r, ch) << '\n';
+            if (mat) mat->add(i, values, r, ch);
+          }
         }
         stopped_count += stopped;
         if (!results.empty() && results.front().status.reason == sim::StopReason::kInvalidDraw &&
@@ -436,6 +442,7 @@ int sweep(const SweepOptions& opt) {
   progress.end();
   if (!wrote) return 0;  // a worker rank: rank 0 writes
   csv->commit();
+  if (mat) report::write_table_mat(out_dir / "sweep.mat", mat->table(), nominal.name);
   report->commit();
 
   if (opt.trace_run >= 0) {

@@ -1,6 +1,7 @@
 # The .mat outputs (docs/matlab.md): `adrcsm run --format csv,mat` on a single-channel and a
 # multi-channel scenario, checked by mat_matches_csv.m in GNU Octave; `--format mat` alone
-# writes .mat files and no CSV; a bad --format is refused with its message.
+# writes .mat files and no CSV; a bad --format is refused with its message; `adrcsm sweep
+# --format csv,mat` (grid and draws on the joint pair) checked by sweep_mat_matches_csv.m.
 function(step)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -32,4 +33,17 @@ execute_process(COMMAND ${CLI} run ${SCENARIOS}/table2-sine.toml -o ${WORK_DIR}/
                 --format csv,xlsx RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err STREQUAL "run: --format csv,xlsx: expected csv, mat or csv,mat\n")
   message(FATAL_ERROR "--format csv,xlsx: exit ${rc}, \"${err}\"")
+endif()
+
+step(${CLI} sweep ${SCENARIOS}/table4-joints-crl-brl.toml -o ${WORK_DIR}/sweep --format csv,mat
+     --grid controller.BRL.law.epsilon=20:40:3 --vary "plant.noise_velocity_4=uniform(0,0.01)"
+     --samples 2 --no-figures --quiet ${short} --set "metrics.window=[0.5, 1.5]")
+step(${OCTAVE} --quiet --no-window-system --eval
+     "addpath('${CMAKE_CURRENT_LIST_DIR}'), sweep_mat_matches_csv('${WORK_DIR}/sweep')")
+execute_process(COMMAND ${CLI} sweep ${SCENARIOS}/table2-sine.toml -o ${WORK_DIR}/sweep-bad
+                --grid controller.BRL.law.epsilon=20:40:3 --format mat RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err STREQUAL
+   "sweep: --format mat: sweep.csv is always written; csv,mat adds sweep.mat\n")
+  message(FATAL_ERROR "sweep --format mat: exit ${rc}, \"${err}\"")
 endif()
