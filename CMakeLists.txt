@@ -36,8 +36,9 @@ if(ADRCSM_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# The Python module links the simulator's static libraries into a shared object.
-if(ADRCSM_WITH_PYTHON AND ADRCSM_BUILD_TOOLS)
+# The Python module and the MEX functions link the simulator's static libraries into
+# shared objects.
+if((ADRCSM_WITH_PYTHON OR ADRCSM_WITH_MATLAB) AND ADRCSM_BUILD_TOOLS)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 

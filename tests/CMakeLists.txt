@@ -85,12 +85,12 @@ endif()
 if(TARGET adrcsm_cli AND TARGET adrcsm_mex)
   # The MEX controller in an Octave loop against the simulator's traces of the C API's
   # scenario (tests/c_api/nominal.toml).
-  add_test(NAME mex_controller_matches_the_simulator_in_octave
+  add_test(NAME mex_functions_match_the_simulator_in_octave
     COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:adrcsm_cli> -DOCTAVE=${ADRCSM_OCTAVE}
       -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/c_api/nominal.toml -DMEX_DIR=${CMAKE_BINARY_DIR}/matlab
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mex_work
       -P ${CMAKE_CURRENT_SOURCE_DIR}/matlab/run_mex.cmake)
-  set_tests_properties(mex_controller_matches_the_simulator_in_octave PROPERTIES LABELS matlab)
+  set_tests_properties(mex_functions_match_the_simulator_in_octave PROPERTIES LABELS matlab)
 endif()
 
 # Another project finds the installed core with find_package(adrcsm).

@@ -1,0 +1,239 @@
+// adrcsm_simulate: the simulator in MATLAB and Octave (docs/matlab.md). Written to the MEX
+// API; the build makes it for Octave.
+//
+//   r = adrcsm_simulate(scenario)
+//   r = adrcsm_simulate(scenario, {'key=value', ...})
+//
+// scenario: a scenario file's path, or a struct with the file's structure (controllers as a
+// struct array in `controller`). r has one field per controller (its name made a MATLAB
+// name), each a struct with name, law, observer, completed, stopped (the reason, '' when
+// completed), trace (a struct of column vectors, the trace CSV's columns) and metrics
+// (metrics.json's keys, NaN where undefined); on a multi-channel plant `channels`, a struct
+// array of name, trace and metrics (trace and metrics are then the first channel's).
+// Scenario errors are MATLAB errors with the FILE:LINE text of `adrcsm check`.
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mex.h"
+#include "report/mat.hpp"
+#include "report/writers.hpp"
+#include "run/run.hpp"
+#include "scenario/error.hpp"
+#include "scenario/scenario.hpp"
+
+namespace {
+
+using adrcsm::report::TraceColumns;
+
+/// A bad input: its message becomes the MATLAB error, raised after every C++ object is gone.
+struct BadInput : std::exception {
+  explicit BadInput(std::string m) : message(std::move(m)) {}
+  const char* what() const noexcept override { return message.c_str(); }
+  std::string message;
+};
+
+std::string text_of(const mxArray* a) {
+  char* c = mxArrayToString(a);
+  if (!c) throw BadInput("a text that is not a char row");
+  std::string s(c);
+  mxFree(c);
+  return s;
+}
+
+toml::table to_table(const mxArray* s, std::size_t index, const std::string& where);
+toml::array cell_array(const mxArray* a, const std::string& where);
+
+/// A MATLAB number as TOML: an integer where it is one (|v| <= 2^53), else a float.
+template <class Add>
+void add_number(double v, Add&& add) {
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) <= 9007199254740992.0)
+    add(static_cast<std::int64_t>(v));
+  else
+    add(v);
+}
+
+/// Hands the TOML value of the MATLAB value a (at key path `where`) to add.
+template <class Add>
+void add_value(const mxArray* a, const std::string& where, Add&& add) {
+  if (mxIsChar(a)) {
+    add(text_of(a));
+  } else if (mxIsStruct(a)) {
+    const std::size_t n = mxGetNumberOfElements(a);
+    if (n == 1) {
+      add(to_table(a, 0, where));
+    } else {
+      toml::array arr;
+      for (std::size_t i = 0; i < n; ++i)
+        arr.push_back(to_table(a, i, where + "(" + std::to_string(i + 1) + ")"));
+      add(std::move(arr));
+    }
+  } else if (mxIsLogical(a) && mxGetNumberOfElements(a) == 1) {
+    add(mxIsLogicalScalarTrue(a));
+  } else if (mxIsDouble(a) && !mxIsComplex(a)) {
+    const std::size_t n = mxGetNumberOfElements(a);
+    const double* v = mxGetPr(a);
+    if (n == 1) {
+      add_number(v[0], add);
+    } else {
+      toml::array arr;
+      for (std::size_t i = 0; i < n; ++i) add_number(v[i], [&](auto x) { arr.push_back(x); });
+      add(std::move(arr));
+    }
+  } else if (mxIsCell(a)) {
+    add(cell_array(a, where));
+  } else {
+    throw BadInput("scenario struct: " + where + ": a " + mxGetClassName(a) +
+                   " is not a scenario value (use char, double, logical, struct or cell)");
+  }
+}
+
+// Not a template (nor is to_table): add_value's instantiations stay two, whatever the nesting.
+toml::array cell_array(const mxArray* a, const std::string& where) {
+  toml::array arr;
+  for (std::size_t i = 0; i < mxGetNumberOfElements(a); ++i)
+    add_value(mxGetCell(a, i), where + "{" + std::to_string(i + 1) + "}",
+              [&](auto&& x) { arr.push_back(std::forward<decltype(x)>(x)); });
+  return arr;
+}
+
+toml::table to_table(const mxArray* s, std::size_t index, const std::string& where) {
+  toml::table t;
+  for (int f = 0; f < mxGetNumberOfFields(s); ++f) {
+    const std::string key = mxGetFieldNameByNumber(s, f);
+    const mxArray* v = mxGetFieldByNumber(s, index, f);
+    if (!v) continue;
+    add_value(v, where.empty() ? key : where + "." + key,
+              [&](auto&& x) { t.insert_or_assign(key, std::forward<decltype(x)>(x)); });
+  }
+  return t;
+}
+
+adrcsm::scenario::Scenario load(const mxArray* scenario, const std::vector<std::string>& sets) {
+  try {
+    if (mxIsStruct(scenario)) {
+      std::ostringstream os;
+      os << to_table(scenario, 0, "") << '\n';
+      return adrcsm::scenario::load_text(os.str(), "<struct>", sets);
+    }
+    if (!mxIsChar(scenario)) throw BadInput("adrcsm_simulate(scenario): a file name or a struct");
+    return adrcsm::scenario::load(text_of(scenario), sets);
+  } catch (const adrcsm::scenario::ScenarioError& e) {
+    throw BadInput(e.what());
+  }
+}
+
+mxArray* column(const std::vector<double>& v) {
+  mxArray* a = mxCreateDoubleMatrix(v.size(), 1, mxREAL);
+  std::copy(v.begin(), v.end(), mxGetPr(a));
+  return a;
+}
+
+mxArray* trace_struct(const TraceColumns& t) {
+  std::vector<const char*> names;
+  for (const auto& c : adrcsm::sim::kTraceColumns) names.push_back(c.name);
+  mxArray* s = mxCreateStructMatrix(1, 1, static_cast<int>(names.size()), names.data());
+  for (std::size_t i = 0; i < names.size(); ++i)
+    mxSetFieldByNumber(s, 0, static_cast<int>(i), column(t.column[i]));
+  return s;
+}
+
+mxArray* metrics_struct(const adrcsm::sim::Metrics& m) {
+  std::vector<std::string> keys = adrcsm::report::metric_names();
+  keys.push_back("samples");
+  std::vector<const char*> names;
+  for (const auto& k : keys) names.push_back(k.c_str());
+  mxArray* s = mxCreateStructMatrix(1, 1, static_cast<int>(names.size()), names.data());
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    const double v = adrcsm::report::metric_value(m, keys[i]);
+    mxSetFieldByNumber(s, 0, static_cast<int>(i), mxCreateDoubleScalar(std::isfinite(v) ? v : NAN));
+  }
+  mxSetFieldByNumber(s, 0, static_cast<int>(keys.size() - 1),
+                     mxCreateDoubleScalar(static_cast<double>(m.samples)));
+  return s;
+}
+
+mxArray* simulate(int nrhs, const mxArray* prhs[]) {
+  if (nrhs < 1 || nrhs > 2) throw BadInput("r = adrcsm_simulate(scenario [, {'key=value', ...}])");
+  std::vector<std::string> sets;
+  if (nrhs == 2) {
+    if (!mxIsCell(prhs[1]))
+      throw BadInput("adrcsm_simulate: the overrides are a cell of 'key=value'");
+    for (std::size_t i = 0; i < mxGetNumberOfElements(prhs[1]); ++i)
+      sets.push_back(text_of(mxGetCell(prhs[1], i)));
+  }
+  const adrcsm::scenario::Scenario sc = load(prhs[0], sets);
+  if (sc.reaching)
+    throw BadInput(sc.file.string() + ": a [reaching] scenario; adrcsm_simulate runs closed loops");
+  std::vector<std::vector<TraceColumns>> traces(sc.controllers.size());
+  const auto results = adrcsm::run::simulate_scenario(
+      sc, nullptr, 1, true, [&](std::size_t c, int channel, const adrcsm::sim::TraceRow& row) {
+        auto& chs = traces[c];
+        const auto ch = static_cast<std::size_t>(channel);
+        if (chs.size() <= ch) chs.resize(ch + 1);
+        chs[ch].add(row, 1);
+      });
+  std::vector<std::string> fields;
+  for (const auto& r : results) {
+    std::string f = adrcsm::report::mat_name(r.name);
+    // Names that become the same MATLAB name ("BRL-1", "BRL_1") get _2, _3, ...
+    const std::string base = f;
+    for (int k = 2; std::find(fields.begin(), fields.end(), f) != fields.end(); ++k)
+      f = base + "_" + std::to_string(k);
+    fields.push_back(f);
+  }
+  std::vector<const char*> field_names;
+  for (const auto& f : fields) field_names.push_back(f.c_str());
+  mxArray* out =
+      mxCreateStructMatrix(1, 1, static_cast<int>(field_names.size()), field_names.data());
+  static const char* ctl_fields[] = {"name",    "law",   "observer", "completed",
+                                     "stopped", "trace", "metrics",  "channels"};
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    traces[i].resize(std::max(traces[i].size(), r.channels.size()));
+    mxArray* c = mxCreateStructMatrix(1, 1, 8, ctl_fields);
+    mxSetField(c, 0, "name", mxCreateString(r.name.c_str()));
+    mxSetField(c, 0, "law", mxCreateString(r.law.c_str()));
+    mxSetField(c, 0, "observer", mxCreateString(r.observer.c_str()));
+    mxSetField(c, 0, "completed", mxCreateLogicalScalar(r.status.ok()));
+    mxSetField(c, 0, "stopped", mxCreateString(r.status.ok() ? "" : r.status.message.c_str()));
+    mxSetField(c, 0, "trace", trace_struct(traces[i][0]));
+    mxSetField(c, 0, "metrics", metrics_struct(r.channels[0].metrics));
+    static const char* ch_fields[] = {"name", "trace", "metrics"};
+    mxArray* chs = mxCreateStructMatrix(1, r.channels.size(), 3, ch_fields);
+    for (std::size_t k = 0; k < r.channels.size(); ++k) {
+      mxSetField(chs, k, "name", mxCreateString(r.channels[k].channel.c_str()));
+      mxSetField(chs, k, "trace", trace_struct(traces[i][k]));
+      mxSetField(chs, k, "metrics", metrics_struct(r.channels[k].metrics));
+    }
+    mxSetField(c, 0, "channels", chs);
+    mxSetFieldByNumber(out, 0, static_cast<int>(i), c);
+  }
+  return out;
+}
+
+}  // namespace
+
+void mexFunction(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
+  (void)nlhs;
+  std::string error;
+  try {
+    plhs[0] = simulate(nrhs, prhs);
+    return;
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  // Every C++ object of the call is destroyed; a MATLAB error leaves by a jump.
+  static char message[4096];
+  std::snprintf(message, sizeof message, "%s", error.c_str());
+  error.clear();
+  error.shrink_to_fit();
+  mexErrMsgIdAndTxt("adrcsm:simulate", "%s", message);
+}

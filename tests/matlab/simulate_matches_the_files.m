@@ -1,0 +1,66 @@
+function simulate_matches_the_files(scenario, trace_dir)
+  % adrcsm_simulate(scenario) against the files `adrcsm run` wrote for it in trace_dir:
+  % every trace column bit for bit, the metrics to one unit in the last place (Octave's
+  % jsondecode does not round correctly). Then the same scenario as a struct (written here
+  % from tests/c_api/nominal.toml) gives the same traces, and an error names the key.
+  r = adrcsm_simulate(scenario);
+  info = jsondecode(fileread(fullfile(trace_dir, 'metrics.json')));
+  cs = info.controllers;
+  if !iscell(cs), cs = num2cell(cs); end
+  names = fieldnames(r);
+  if numel(names) != numel(cs), error('%d controllers, metrics.json has %d', numel(names), numel(cs)); end
+  for i = 1:numel(cs)
+    c = r.(names{i});
+    if !strcmp(c.name, cs{i}.name) || !c.completed
+      error('controller %d: %s, completed %d', i, c.name, c.completed);
+    end
+    file = fullfile(trace_dir, ['trace-' c.name '.csv']);
+    header = strsplit(strtrim(fgetl(fopen(file))), ',');
+    values = dlmread(file, ',', 1, 0);
+    for k = 1:numel(header)
+      a = c.trace.(header{k});
+      if any(typecast(a, 'uint64') != typecast(values(:, k), 'uint64'))
+        error('%s: trace column %s differs from %s', c.name, header{k}, file);
+      end
+    end
+    fields = fieldnames(cs{i}.metrics);
+    for f = 1:numel(fields)
+      j = cs{i}.metrics.(fields{f});
+      v = c.metrics.(fields{f});
+      if (isempty(j) && !isnan(v)) || (!isempty(j) && abs(v - j) > eps(j))
+        error('%s: metrics.%s = %.17g, metrics.json %.17g', c.name, fields{f}, v, j);
+      end
+    end
+    printf('%s: %d columns of %d rows and %d metrics equal the files\n', c.name, ...
+           numel(header), rows(values), numel(fields));
+  end
+  s = struct('name', 'c-api-nominal', ...
+             'simulation', struct('duration', 2.0, 'sample_time', 0.001), ...
+             'plant', struct('model', 'paper-nominal', 'b', 1.0, 'x0', [0.2 -0.1]), ...
+             'reference', struct('signal', 'sine'), 'metrics', struct('steady_window', 1.0));
+  s.controller = struct( ...
+    'name', {'BRL-RESO', 'BRL-SAFE-USDE-ZOH', 'CRL-LESO'}, 'c1', {10.0, 10.0, 10.0}, ...
+    'u_max', {inf, 8.0, inf}, 'b0', {1.0, 1.0, 1.2}, ...
+    'law', {struct('type', 'brl', 'epsilon', 30.0, 'a', 0.5), ...
+            struct('type', 'brl', 'epsilon', 30.0, 'a', 0.5, 'sampled_safe', true), ...
+            struct('type', 'crl', 'epsilon', 20.0)}, ...
+    'observer', {struct('type', 'reso', 'omega0', 10.0), ...
+                 struct('type', 'usde', 'k', 0.05, 'method', 'zoh'), ...
+                 struct('type', 'leso', 'omega0', 30.0)});
+  q = adrcsm_simulate(s);
+  for i = 1:numel(names)
+    if !isequal(q.(names{i}).trace, r.(names{i}).trace)
+      error('%s: the struct scenario gives another trace than the file', names{i});
+    end
+  end
+  printf('the struct scenario: the same %d traces\n', numel(names));
+  s.simulation.sampel_time = 1e-3;
+  try
+    adrcsm_simulate(s);
+    error('a misspelt key was accepted');
+  catch e
+    if isempty(strfind(e.message, 'sampel_time'))
+      error('the error does not name the key: %s', e.message);
+    end
+  end
+end
