@@ -14,8 +14,8 @@
 // samples/s is the throughput. Before timing, the program checks that (a), (b), (c) and
 // the diagnostic end with the same e1 to 1e-9 and aborts with a message if not. At the end it
 // prints the library/fused and expression/fused time ratios against the targets
-// (1.25x and 2x; docs/performance.md says why 1.25x), from the fastest repetition of each (and from
-// the median).
+// (1.25x and 2x; docs/performance.md says why 1.25x), from the fastest repetition of each
+// (and from the median).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
