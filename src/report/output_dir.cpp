@@ -85,8 +85,9 @@ OutputDir::OutputDir(const fs::path& final_dir) : final_(normal_absolute(final_d
   remove_stale(parent, final_.filename().string());
   staging_ = sibling(final_, "staging");
   if (!fs::create_directory(staging_, ec) || ec)
-    throw std::runtime_error("cannot create folder '" + staging_.string() +
-                             "': " + (ec ? ec.message() : "it exists"));
+    throw std::runtime_error("cannot create folder '" + final_.string() +
+                             "' (its staging folder '" + staging_.string() +
+                             "'): " + (ec ? ec.message() : "it exists"));
 }
 
 OutputDir::~OutputDir() {

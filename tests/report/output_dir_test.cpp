@@ -112,6 +112,23 @@ TEST(OutputDir, RefusesAFolderItDidNotWrite) {
   EXPECT_EQ(names(tmp.path()), (std::set<std::string>{"mine"}));
 }
 
+TEST(OutputDir, AFolderThatCannotBeMadeIsNamedAsAskedWithTheReason) {
+  // /proc takes no new folders, even from root.
+  const fs::path asked = "/proc/adrcsm-output-test";
+  try {
+    OutputDir dir(asked);
+    FAIL() << "made a folder in /proc";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("cannot create folder '" + asked.string() +
+                             "' (its staging folder '/proc/.adrcsm-output-test.staging-",
+                         0),
+              0u)
+        << what;
+    EXPECT_NE(what.find("'): "), std::string::npos) << what;
+  }
+}
+
 TEST(OutputDir, AcceptsAnEmptyFolderAndRefusesAFile) {
   TempDir tmp;
   fs::create_directory(tmp / "empty");
