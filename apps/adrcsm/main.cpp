@@ -397,16 +397,16 @@ int main(int argc, char** argv) {
       }
       sw.figures = !no_figures;
       {
-        run::RunOptions formats;
-        if (!trace_formats(sweep_formats, formats)) return 2;
-        if (!formats.csv) {
+        run::RunOptions sweep_files;
+        if (!trace_formats(sweep_formats, sweep_files)) return 2;
+        if (!sweep_files.csv) {
           std::fprintf(stderr,
                        "sweep: --format %s: sweep.csv is always written; csv,mat adds "
                        "sweep.mat\n",
                        scenario::one_line(sweep_formats).c_str());
           return 2;
         }
-        sw.mat = formats.mat;
+        sw.mat = sweep_files.mat;
       }
       sw.quiet = quiet || run::mpi_rank() != 0;
       if (sweep_out.empty())
