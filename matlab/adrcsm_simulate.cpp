@@ -28,10 +28,11 @@
 #include "run/run.hpp"
 #include "scenario/error.hpp"
 #include "scenario/scenario.hpp"
+#include "sim/trace_columns.hpp"
 
 namespace {
 
-using adrcsm::report::TraceColumns;
+using adrcsm::sim::TraceColumns;
 
 /// A bad input: its message becomes the MATLAB error, raised after every C++ object is gone.
 struct BadInput : std::exception {
@@ -172,13 +173,11 @@ mxArray* simulate(int nrhs, const mxArray* prhs[]) {
   const adrcsm::scenario::Scenario sc = load(prhs[0], sets);
   if (sc.reaching)
     throw BadInput(sc.file.string() + ": a [reaching] scenario; adrcsm_simulate runs closed loops");
-  std::vector<std::vector<TraceColumns>> traces(sc.controllers.size());
+  adrcsm::sim::ScenarioTraces traces(sc.controllers.size(),
+                                     adrcsm::sim::sample_count(sc.simulation), 1);
   const auto results = adrcsm::run::simulate_scenario(
       sc, nullptr, 1, true, [&](std::size_t c, int channel, const adrcsm::sim::TraceRow& row) {
-        auto& chs = traces[c];
-        const auto ch = static_cast<std::size_t>(channel);
-        if (chs.size() <= ch) chs.resize(ch + 1);
-        chs[ch].add(row, 1);
+        traces.add(c, channel, row);
       });
   std::vector<std::string> fields;
   for (const auto& r : results) {
@@ -197,20 +196,19 @@ mxArray* simulate(int nrhs, const mxArray* prhs[]) {
                                      "stopped", "trace", "metrics",  "channels"};
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
-    traces[i].resize(std::max(traces[i].size(), r.channels.size()));
     mxArray* c = mxCreateStructMatrix(1, 1, 8, ctl_fields);
     mxSetField(c, 0, "name", mxCreateString(r.name.c_str()));
     mxSetField(c, 0, "law", mxCreateString(r.law.c_str()));
     mxSetField(c, 0, "observer", mxCreateString(r.observer.c_str()));
     mxSetField(c, 0, "completed", mxCreateLogicalScalar(r.status.ok()));
     mxSetField(c, 0, "stopped", mxCreateString(r.status.ok() ? "" : r.status.message.c_str()));
-    mxSetField(c, 0, "trace", trace_struct(traces[i][0]));
+    mxSetField(c, 0, "trace", trace_struct(traces.at(i, 0)));
     mxSetField(c, 0, "metrics", metrics_struct(r.channels[0].metrics));
     static const char* ch_fields[] = {"name", "trace", "metrics"};
     mxArray* chs = mxCreateStructMatrix(1, r.channels.size(), 3, ch_fields);
     for (std::size_t k = 0; k < r.channels.size(); ++k) {
       mxSetField(chs, k, "name", mxCreateString(r.channels[k].channel.c_str()));
-      mxSetField(chs, k, "trace", trace_struct(traces[i][k]));
+      mxSetField(chs, k, "trace", trace_struct(traces.at(i, k)));
       mxSetField(chs, k, "metrics", metrics_struct(r.channels[k].metrics));
     }
     mxSetField(c, 0, "channels", chs);

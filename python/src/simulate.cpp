@@ -18,6 +18,7 @@
 #include "scenario/error.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/run_types.hpp"
+#include "sim/trace_columns.hpp"
 
 namespace adrcsm::python {
 namespace py = pybind11;
@@ -154,12 +155,6 @@ scenario::Scenario load(const py::object& scenario, const std::vector<std::strin
 
 // --- In-memory traces ----------------------------------------------------------------------
 
-/// One controller's channel: a column vector per trace column, every decimate-th row.
-struct Columns {
-  std::vector<double> column[std::size(sim::kTraceColumns)];
-  long count = 0;
-};
-
 py::array_t<double> to_array(std::vector<double>&& v) {
   auto* owned = new std::vector<double>(std::move(v));
   py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
@@ -187,24 +182,14 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
     throw py::value_error(sc.file.string() +
                           ": a [reaching] scenario; simulate() runs closed loops (use the laws' "
                           "reaching_time() and numeric_reaching_time())");
-  std::vector<std::vector<Columns>> traces(sc.controllers.size());  // [controller][channel]
-  const long n = sim::sample_count(sc.simulation);
-  const long rows = n / decimate + (n % decimate != 0 ? 1 : 0);
+  sim::ScenarioTraces traces(sc.controllers.size(), sim::sample_count(sc.simulation), decimate);
   std::vector<report::ControllerResult> results;
   {
     py::gil_scoped_release release;
-    results = run::simulate_scenario(
-        sc, nullptr, 1, true, [&](std::size_t ctl, int channel, const sim::TraceRow& row) {
-          std::vector<Columns>& channels = traces[ctl];
-          const auto ch = static_cast<std::size_t>(channel);
-          if (ch >= channels.size()) channels.resize(ch + 1);
-          Columns& c = channels[ch];
-          if (c.count == 0)  // every row of a run that completes, without regrowing
-            for (auto& column : c.column) column.reserve(static_cast<std::size_t>(rows));
-          if (c.count++ % decimate != 0) return;
-          for (std::size_t i = 0; i < std::size(sim::kTraceColumns); ++i)
-            c.column[i].push_back(row.*(sim::kTraceColumns[i].member));
-        });
+    results = run::simulate_scenario(sc, nullptr, 1, true,
+                                     [&](std::size_t ctl, int channel, const sim::TraceRow& row) {
+                                       traces.add(ctl, channel, row);
+                                     });
   }
   py::list controllers;
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -220,8 +205,7 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
     py::list channels;
     for (std::size_t c = 0; c < r.channels.size(); ++c) {
       py::dict trace;
-      if (traces[i].size() <= c) traces[i].resize(c + 1);  // a run stopped before its first row
-      Columns& cols = traces[i][c];
+      sim::TraceColumns& cols = traces.at(i, c);
       for (std::size_t k = 0; k < std::size(sim::kTraceColumns); ++k)
         trace[sim::kTraceColumns[k].name] = to_array(std::move(cols.column[k]));
       py::dict ch;

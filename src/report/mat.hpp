@@ -2,30 +2,19 @@
 #pragma once
 
 #include <filesystem>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "sim/metrics.hpp"
 #include "sim/run_types.hpp"
+#include "sim/trace_columns.hpp"
 
 namespace adrcsm::report {
 
 /// Whether this build writes .mat files (ADRCSM_WITH_MATLAB).
 bool mat_available();
 
-/// One controller channel's trace, column by column (sim::kTraceColumns order).
-struct TraceColumns {
-  std::vector<double> column[std::size(sim::kTraceColumns)];
-  long count = 0;  ///< rows offered, including those decimation dropped
-
-  /// Keeps every decimate-th row offered, as the trace CSV does.
-  void add(const sim::TraceRow& row, long decimate) {
-    if (count++ % decimate != 0) return;
-    for (std::size_t i = 0; i < std::size(sim::kTraceColumns); ++i)
-      column[i].push_back(row.*(sim::kTraceColumns[i].member));
-  }
-};
+using sim::TraceColumns;
 
 /// trace-NAME.mat: one double column vector per trace column, named as the CSV's columns;
 /// `metrics`, a 1x1 struct with metrics.json's keys (NaN where metrics.json has null;

@@ -152,26 +152,23 @@ Zoom zoom_window(const scenario::Scenario& sc) {
 RunOutcome run_closed_loop(const scenario::Scenario& sc, const RunOptions& opt) {
   RunOutcome out;
   // .mat traces are whole columns: kept in memory, written after the run.
-  std::vector<std::vector<report::TraceColumns>> mat_traces(sc.controllers.size());
+  sim::ScenarioTraces mat_traces(sc.controllers.size(), sim::sample_count(sc.simulation),
+                                 opt.decimate);
   ScenarioRowSink rows;
   if (opt.mat)
     rows = [&](std::size_t controller, int channel, const sim::TraceRow& row) {
-      auto& channels = mat_traces[controller];
-      const auto c = static_cast<std::size_t>(channel);
-      if (channels.size() <= c) channels.resize(c + 1);
-      channels[c].add(row, opt.decimate);
+      mat_traces.add(controller, channel, row);
     };
   out.results =
       simulate_scenario(sc, opt.csv ? &opt.out_dir : nullptr, opt.decimate, opt.quiet, rows);
   if (opt.mat) {
     for (std::size_t i = 0; i < out.results.size(); ++i) {
       const report::ControllerResult& r = out.results[i];
-      mat_traces[i].resize(std::max(mat_traces[i].size(), r.channels.size()));
       for (std::size_t c = 0; c < r.channels.size(); ++c) {
         const std::string& channel = r.channels[c].channel;
         std::filesystem::path file = opt.out_dir / trace_name(r.name, channel);
         file.replace_extension(".mat");
-        report::write_trace_mat(file, mat_traces[i][c], r.channels[c].metrics, sc.name,
+        report::write_trace_mat(file, mat_traces.at(i, c), r.channels[c].metrics, sc.name,
                                 channel.empty() ? r.name : r.name + " (" + channel + ")");
       }
     }

@@ -1,11 +1,6 @@
 # Installs adrcsm into a scratch prefix, then configures, builds and runs the consumer.
 file(REMOVE_RECURSE ${WORK_DIR})
-function(step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "step failed (${rc}): ${ARGN}\n${out}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../support/steps.cmake)
 step(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/core -DADRCSM_BUILD_TESTS=OFF
      -DADRCSM_BUILD_TOOLS=OFF -DADRCSM_BUILD_EXAMPLES=OFF -DADRCSM_BUILD_BENCH=OFF
      -DCMAKE_INSTALL_PREFIX=${WORK_DIR}/prefix)

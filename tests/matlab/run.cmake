@@ -2,13 +2,7 @@
 # multi-channel scenario, checked by mat_matches_csv.m in GNU Octave; `--format mat` alone
 # writes .mat files and no CSV; a bad --format is refused with its message; `adrcsm sweep
 # --format csv,mat` (grid and draws on the joint pair) checked by sweep_mat_matches_csv.m.
-function(step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  message(STATUS "${out}")
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../support/steps.cmake)
 file(REMOVE_RECURSE ${WORK_DIR})
 set(short --set simulation.duration=1.5 --set metrics.steady_window=0.5)
 step(${CLI} run ${SCENARIOS}/table2-sine.toml -o ${WORK_DIR}/t2 --format csv,mat --no-figures
