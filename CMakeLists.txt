@@ -125,6 +125,8 @@ if(ADRCSM_BUILD_TOOLS)
   find_package(nlohmann_json REQUIRED CONFIG)
   find_package(CLI11 REQUIRED CONFIG)
   find_package(Boost 1.74 REQUIRED)
+  # NLopt: the C library (libnlopt-dev) and its C++ header nlopt.hpp (libnlopt-cxx-dev).
+  find_package(NLopt REQUIRED CONFIG)
   add_subdirectory(src)
   add_subdirectory(apps/adrcsm)
   if(ADRCSM_WITH_PYTHON)

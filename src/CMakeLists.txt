@@ -28,10 +28,15 @@ add_subdirectory(report)
 # reproduction report, as a library that the command and the tests call in-process.
 add_library(adrcsm_run STATIC run/band.cpp run/band_study.cpp run/law_options.cpp run/reproduce.cpp run/runner.cpp run/sweep.cpp
             run/sweep_parallel.cpp run/sweep_report.cpp run/sweep_figures.cpp run/sweep_mat.cpp run/sweep_spec.cpp
-            run/sweep_stats.cpp)
+            run/sweep_stats.cpp run/swept_keys.cpp)
 target_link_libraries(adrcsm_run PUBLIC adrcsm_scenario adrcsm_writers adrcsm_report
                       PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                               adrcsm_warnings)
+# adrcsm tune: gains by NLopt's derivative-free optimisers over the runner's simulations.
+add_library(adrcsm_tune STATIC run/tune.cpp run/tune_problem.cpp run/tune_report.cpp run/tune_spec.cpp)
+target_link_libraries(adrcsm_tune PUBLIC adrcsm_run
+                      PRIVATE NLopt::nlopt muparser::muparser fmt::fmt nlohmann_json::nlohmann_json
+                              tomlplusplus::tomlplusplus adrcsm_warnings)
 option(ADRCSM_WITH_MPI "Build adrcsm sweep with MPI" OFF)
 if(ADRCSM_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)

@@ -10,6 +10,9 @@
 //   adrcsm sweep SCENARIO --grid KEY=START:STOP:COUNT ... [--samples N --vary KEY=uniform(A,B)
 //                [--seed S]] [--jobs J] [-o DIR] [--metric NAME[,NAME]] [--controllers NAME]
 //                [--log] [--trace-run K]
+//   adrcsm tune SCENARIO --free KEY=LO:HI ... --objective EXPR [--constraint EXPR ...]
+//                [--controller NAME] [--vary KEY=DIST ... --samples N [--statistic p95]]
+//                [--budget N] [--seed S] [--jobs J] [-o DIR]
 //   adrcsm keys [laws | observers | controller | reference | joint-pair]
 //                the scenario key tables of docs/scenarios.md, from the descriptors
 // Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
@@ -27,6 +30,7 @@
 #include "run/law_options.hpp"
 #include "run/run.hpp"
 #include "run/sweep_parallel.hpp"
+#include "run/tune.hpp"
 #include "scenario/reader.hpp"
 #include "scenario/sanity.hpp"
 #include "scenario/schema_docs.hpp"
@@ -226,6 +230,21 @@ bool sampling_ok(const std::string& file, const scenario::Scenario& sc, bool str
 }
 
 namespace {
+// --seed: CLI11 would wrap -1 and saturate 2^64 into a uint64_t without a word.
+bool parse_seed(const char* command, const std::string& text, std::uint64_t& seed) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  std::uint64_t value = 0;
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || ptr != end) {
+    std::fprintf(stderr, "%s: --seed %s: expected an integer in [0, 18446744073709551615]\n",
+                 command, scenario::one_line(text).c_str());
+    return false;
+  }
+  seed = value;
+  return true;
+}
+
 // --format: "csv", "mat" or both, comma-separated; false (with the error printed) otherwise.
 bool trace_formats(const std::string& text, run::RunOptions& opt) {
   opt.csv = opt.mat = false;
@@ -362,6 +381,42 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   swp->add_flag("--no-figures", no_figures, "skip the figure");
 
+  run::TuneOptions tn;
+  auto* tun = app.add_subcommand(
+      "tune",
+      "find gains that minimise a formula in the metrics, under constraints (docs/tuning.md)");
+  tun->add_option("scenario", tn.scenario, "scenario file (TOML)")->required();
+  tun->add_option("--controller", tn.controller,
+                  "the controller to tune (default: the scenario's only one)");
+  tun->add_option("--free", tn.frees,
+                  "KEY=LO:HI[:log|:linear], a key to search in [LO, HI] (log by default when "
+                  "LO > 0 and HI >= 100 LO); several")
+      ->take_all();
+  tun->add_option("--objective", tn.objective,
+                  "the formula to minimise in the metric names, e.g. \"itae + 1e-4*tv_u\"");
+  tun->add_option("--constraint", tn.constraints,
+                  "\"LHS <= RHS\" or \"LHS >= RHS\" in the metric names, e.g. \"u_max_abs <= 50\"; "
+                  "several")
+      ->take_all();
+  tun->add_option("--vary", tn.varies, "KEY=uniform(A,B) or KEY=normal(MEAN,SD): robust tuning")
+      ->take_all();
+  tun->add_option("--samples", tn.samples, "Monte Carlo draws per evaluation (the same for each)")
+      ->check(CLI::Range(1L, run::kMaxSweepRuns));
+  tun->add_option("--statistic", tn.statistic,
+                  "mean, p95 or max: how an evaluation's draws are reduced (default p95)");
+  tun->add_option("--budget", tn.budget, "evaluations in all (default 100)")
+      ->check(CLI::Range(1L, run::kMaxSweepRuns));
+  std::string tune_seed;
+  tun->add_option("--seed", tune_seed,
+                  "seed of the Monte Carlo draws, an integer in [0, 18446744073709551615] "
+                  "(default 1)");
+  tun->add_option("--jobs", tn.jobs, "threads for the draws of an evaluation")
+      ->check(CLI::Range(1, 1024));
+  tun->add_option("--set", tn.sets, "override a scenario key in every run")->take_all();
+  std::string tune_out;
+  tun->add_option("-o,--output", tune_out, "output directory (default out/<scenario>-tune)");
+  tun->add_flag("--no-figures", no_figures, "skip the figures");
+
   std::string keys_section;
   auto* keys = app.add_subcommand("keys", "print the scenario key tables (Markdown)");
   keys->add_option("section", keys_section,
@@ -379,22 +434,17 @@ int main(int argc, char** argv) {
     if (*rt) return reaching_time_command(lf, s0, rt_sampled, json);
     if (*band) return band_command(band_law, band_sampled, disturbance, band_s0, band_budget, json);
     if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
+    if (*tun) {
+      if (tun->count("--seed") > 0 && !parse_seed("tune", tune_seed, tn.seed)) return 2;
+      tn.figures = !no_figures;
+      tn.quiet = quiet;
+      tn.out_dir = tune_out.empty()
+                       ? std::filesystem::path("out") / (tn.scenario.stem().string() + "-tune")
+                       : std::filesystem::path(tune_out);
+      return run::tune(tn);
+    }
     if (*swp) {
-      if (swp->count("--seed") > 0) {
-        // CLI11 would wrap -1 and saturate 2^64 into a uint64_t without a word.
-        std::uint64_t seed = 0;
-        const char* begin = seed_text.data();
-        const char* end = begin + seed_text.size();
-        const auto [ptr, ec] = std::from_chars(begin, end, seed);
-        if (seed_text.empty() || seed_text[0] == '-' || seed_text[0] == '+' || ec != std::errc() ||
-            ptr != end) {
-          std::fprintf(stderr,
-                       "sweep: --seed %s: expected an integer in [0, 18446744073709551615]\n",
-                       scenario::one_line(seed_text).c_str());
-          return 2;
-        }
-        sw.seed = seed;
-      }
+      if (swp->count("--seed") > 0 && !parse_seed("sweep", seed_text, sw.seed)) return 2;
       sw.figures = !no_figures;
       {
         run::RunOptions sweep_files;

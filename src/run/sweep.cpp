@@ -27,6 +27,7 @@
 #include "sweep_report.hpp"
 #include "sweep_spec.hpp"
 #include "sweep_stats.hpp"
+#include "swept_keys.hpp"
 
 namespace adrcsm::run {
 namespace {
@@ -67,28 +68,6 @@ std::vector<std::string> split_names(const std::vector<std::string>& given) {
       start = comma + 1;
     }
   return out;
-}
-
-// The controller whose key `key` is (controller.NAME.KEY or controller[N].KEY, as --set
-// names them), "" for a key of no controller.
-std::string controller_of(const std::string& key,
-                          const std::vector<scenario::ControllerSpec>& controllers) {
-  constexpr std::string_view kByName = "controller.", kByIndex = "controller[";
-  if (key.starts_with(kByName)) {
-    const std::string rest = key.substr(kByName.size());
-    return rest.substr(0, rest.find('.'));
-  }
-  if (key.starts_with(kByIndex)) {
-    const std::size_t close = key.find(']');
-    std::size_t index = 0;
-    try {
-      index = std::stoul(key.substr(kByIndex.size(), close - kByIndex.size()));
-    } catch (const std::exception&) {
-      return "";
-    }
-    return index < controllers.size() ? controllers[index].name : "";
-  }
-  return "";
 }
 
 // Progress on stderr once the sweep has run a second; thread safe.
@@ -185,38 +164,7 @@ int sweep(const SweepOptions& opt) {
       std::string problem;
       for (std::size_t j = 0; j < k && problem.empty(); ++j)
         if (swept[j].key == w.key) problem = w.key + " is swept already by " + swept[j].spec;
-      if (problem.empty() && w.key.rfind("paper.", 0) == 0)
-        problem =
-            w.key + ": the [paper] values are the paper's, shown beside ours; no run reads them";
-      constexpr std::string_view kParameters = "plant.parameters.";
-      const auto* expr = std::get_if<sim::ExpressionPlantParams>(&nominal.plant);
-      if (problem.empty() && expr && w.key.rfind(kParameters, 0) == 0) {
-        // [plant.parameters] takes any name, so a misspelt one would be a new parameter no
-        // expression uses.
-        const std::string name = w.key.substr(kParameters.size());
-        std::vector<std::string> names;
-        for (const auto& [n, value] : expr->expression.parameters) names.push_back(n);
-        if (!expr->expression.parameters.count(name)) {
-          problem = w.key + ": the scenario has no parameter \"" + name + "\"";
-          if (const auto s = scenario::Reader::suggest(name, names); !s.empty())
-            problem += " (did you mean \"" + s + "\"?)";
-          problem += "; its [plant.parameters]: " +
-                     (names.empty() ? std::string("none") : scenario::join(names));
-        }
-      }
-      if (problem.empty()) {
-        // A key the schema does not know is refused whatever its value.
-        std::vector<std::string> probe = opt.sets;
-        probe.push_back(w.key + "=" + value_text(w.probe));
-        try {
-          file->load(probe);
-        } catch (const scenario::ScenarioError& e) {
-          if (!e.unknown_keys.empty())
-            problem = e.what();
-          else if (std::string(e.what()).find(scenario::kSetAlready) != std::string::npos)
-            problem = w.key + " is given by --set as well; a swept key takes the sweep's values";
-        }
-      }
+      if (problem.empty()) problem = swept_key_problem(*file, nominal, opt.sets, w.key, w.probe);
       if (!problem.empty()) {
         return fail(opt, "sweep: %s: %s\n", scenario::one_line(w.spec).c_str(), problem.c_str());
       }
@@ -292,8 +240,7 @@ int sweep(const SweepOptions& opt) {
       rest /= n;
     }
     sim::SplitMix64 s = sim::stream_for(opt.seed, static_cast<std::uint64_t>(i));
-    for (const auto& v : varies)
-      row.push_back(v.normal ? v.a + v.b * s.normal() : v.a + (v.b - v.a) * s.uniform());
+    for (const auto& v : varies) row.push_back(draw(v, s));
     return row;
   };
   auto run_overrides = [&](long i, std::size_t keep) {

@@ -141,6 +141,19 @@ int mpi_rank() {
 #endif
 }
 
+int mpi_size() {
+#ifdef ADRCSM_WITH_MPI
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) return 1;
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+#else
+  return 1;
+#endif
+}
+
 // MPI starts only under a launcher (mpirun sets these), so a plain `adrcsm run` pays
 // nothing for an MPI build.
 MpiSession::MpiSession(int* argc, char*** argv) {

@@ -32,6 +32,8 @@ bool run_each(long total, int jobs, const std::function<RunResults(long)>& fn,
 
 /// This process's MPI rank (0 without MPI) and whether it should print.
 int mpi_rank();
+/// The number of MPI ranks (1 without MPI).
+int mpi_size();
 
 /// Starts and stops MPI around main() when built with it; does nothing otherwise.
 struct MpiSession {

@@ -8,10 +8,7 @@
 #include "run.hpp"
 
 namespace adrcsm::run {
-namespace {
 
-// The whole text as a finite double; a number out of the range of doubles (1e400, or 1e-400
-// and 1e-310 that would read as 0 or as a subnormal) is refused as such.
 double parse_number(const std::string& text, const std::string& what, const std::string& spec) {
   const char* begin = text.c_str();
   char* end = nullptr;
@@ -26,8 +23,6 @@ double parse_number(const std::string& text, const std::string& what, const std:
     throw BadSpec(spec + ": " + what + " \"" + text + "\" is not a finite number");
   return v;
 }
-
-}  // namespace
 
 // KEY=START:STOP:COUNT, inclusive like linspace; COUNT an integer in [1, 1000000].
 Axis parse_grid(const std::string& spec) {

@@ -28,6 +28,17 @@ struct Vary {
   double a = 0, b = 0;
 };
 
+/// The whole of `text` as a finite double, or BadSpec "SPEC: WHAT "TEXT" is not a finite
+/// number" (a number out of the range of doubles, 1e400, or 1e-400 and 1e-310 that would read
+/// as 0 or as a subnormal, "... is out of range; allowed: ...").
+double parse_number(const std::string& text, const std::string& what, const std::string& spec);
+
+/// One draw of v from the stream s (sim::SplitMix64): A + (B - A) U or MEAN + SD N.
+template <class Stream>
+double draw(const Vary& v, Stream& s) {
+  return v.normal ? v.a + v.b * s.normal() : v.a + (v.b - v.a) * s.uniform();
+}
+
 /// KEY=START:STOP:COUNT with START and STOP finite and COUNT an integer in [1, 1000000].
 /// Throws BadSpec.
 Axis parse_grid(const std::string& spec);

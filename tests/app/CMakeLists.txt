@@ -22,6 +22,12 @@ if(ADRCSM_WITH_MPI)
 endif()
 gtest_discover_tests(sweep_test DISCOVERY_TIMEOUT 30)
 
+add_executable(tune_test tune_test.cpp)
+adrcsm_test_options(tune_test)
+target_link_libraries(tune_test PRIVATE adrcsm_test_cli nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+gtest_discover_tests(tune_test DISCOVERY_TIMEOUT 30)
+
 add_executable(loop_alloc_test loop_alloc_test.cpp)
 adrcsm_test_options(loop_alloc_test)
 target_link_libraries(loop_alloc_test PRIVATE adrcsm_sim adrcsm_test_support GTest::gtest_main)

@@ -1,0 +1,173 @@
+#include "tune_problem.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "run.hpp"
+#include "scenario/factories.hpp"
+#include "scenario/overrides.hpp"
+#include "scenario/reader.hpp"
+#include "swept_keys.hpp"
+
+namespace adrcsm::run {
+namespace {
+
+// The value the file (with --set) gives `key`, NaN when it gives none (the default).
+double value_in_file(const toml::table& root, const std::string& key) {
+  toml::table copy = root;
+  std::string path;
+  try {
+    path = scenario::apply_override(copy, key + "=0");
+  } catch (const scenario::ScenarioError&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const auto node = root.at_path(path);
+  if (const auto v = node.value<double>()) return *v;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file,
+                      const scenario::Scenario& nominal, TuneSpec& spec) {
+  std::vector<std::string> controllers;
+  for (const auto& c : nominal.controllers) controllers.push_back(c.name);
+  if (opt.controller.empty()) {
+    if (controllers.size() != 1)
+      return fmt::format("--controller: the scenario has {} controllers ({}); name the one to tune",
+                         controllers.size(), scenario::join(controllers));
+    spec.controller = controllers.front();
+  } else {
+    if (std::find(controllers.begin(), controllers.end(), opt.controller) == controllers.end())
+      return "--controller " + opt.controller + ": no controller named \"" + opt.controller +
+             "\"; the scenario has: " + scenario::join(controllers);
+    spec.controller = opt.controller;
+  }
+  try {
+    if (opt.frees.empty())
+      return "nothing to tune; give --free KEY=LO:HI, e.g. --free controller." + spec.controller +
+             ".c1=3:300";
+    toml::table root = scenario::parse(file.path().string());
+    for (const auto& s : opt.sets) scenario::apply_override(root, s);
+    for (const auto& text : opt.frees) {
+      const FreeKey k = parse_free(text);
+      const std::string where = "--free " + scenario::one_line(text);
+      for (std::size_t j = 0; j < spec.keys.size(); ++j)
+        if (spec.keys[j].key == k.key)
+          return where + ": " + k.key + " is free already by --free " + spec.key_specs[j];
+      if (std::string p = swept_key_problem(file, nominal, opt.sets, k.key, k.lo); !p.empty())
+        return where + ": " + p;
+      if (const std::string owner = controller_of(k.key, nominal.controllers);
+          !owner.empty() && owner != spec.controller)
+        return where + ": a key of controller " + owner + "; the tuned one is " + spec.controller;
+      // Every value of the box must be one the key takes: its ends and its middle.
+      for (const double u : {0.0, 0.5, 1.0}) {
+        std::vector<std::string> sets = opt.sets;
+        sets.push_back(k.key + "=" + fmt::format("{}", k.value_at(u)));
+        try {
+          file.load(sets);
+        } catch (const scenario::ScenarioError& e) {
+          return where + ": at " + k.key + " = " + fmt::format("{}", k.value_at(u)) + ": " +
+                 e.what();
+        }
+      }
+      spec.keys.push_back(k);
+      spec.key_specs.push_back(text);
+      spec.start.push_back(value_in_file(root, k.key));
+    }
+    for (const auto& text : opt.varies) {
+      const Vary v = parse_vary(text);
+      const std::string where = "--vary " + scenario::one_line(text);
+      for (const auto& k : spec.keys)
+        if (k.key == v.key) return where + ": " + v.key + " is a --free key";
+      for (const auto& w : spec.varies)
+        if (w.key == v.key) return where + ": " + v.key + " is varied already";
+      const double probe = v.normal ? v.a : 0.5 * (v.a + v.b);
+      if (std::string p = swept_key_problem(file, nominal, opt.sets, v.key, probe); !p.empty())
+        return where + ": " + p;
+      spec.varies.push_back(v);
+    }
+    if (!spec.varies.empty() && opt.samples < 1) return "--vary needs --samples N with N >= 1";
+    if (opt.samples > 0 && spec.varies.empty()) return "--samples needs at least one --vary";
+    if (!opt.statistic.empty()) {
+      if (opt.samples < 1)
+        return "--statistic " + scenario::one_line(opt.statistic) +
+               ": needs --samples and --vary; one simulation an evaluation has no statistic";
+      spec.statistic = parse_statistic(opt.statistic);
+    }
+    const auto plant = scenario::make_plant(nominal.plant);
+    for (int ch = 0; ch < plant->channels(); ++ch)
+      spec.channels.push_back(plant->channels() > 1 ? plant->channel_name(ch) : "");
+    spec.names = formula_names(spec.channels);
+    if (opt.objective.empty())
+      return "give --objective, a formula in the metric names to minimise, e.g. \"itae + "
+             "1e-4*tv_u\"; the names are " +
+             scenario::join(spec.names);
+    spec.objective = parse_objective(opt.objective, spec.names);
+    for (const auto& c : opt.constraints)
+      spec.constraints.push_back(parse_constraint(c, spec.names));
+  } catch (const BadSpec& e) {
+    return e.what();
+  } catch (const scenario::ScenarioError& e) {
+    return e.what();
+  }
+  const long n = static_cast<long>(spec.keys.size()), least = 2 * n + 2;
+  if (opt.budget < least)
+    return fmt::format(
+        "--budget {}: {} free key{} need at least 2 n + 2 = {} evaluations (the scenario's own "
+        "values, then DIRECT-L's first 2 n + 1 points)",
+        opt.budget, n, n == 1 ? "" : "s", least);
+  const long draws = std::max(1L, opt.samples);
+  if (opt.budget > kMaxSweepRuns / draws)
+    return fmt::format(
+        "--budget {} x --samples {}: more than {} simulations, the limit of one tune (and of "
+        "one sweep)",
+        opt.budget, draws, kMaxSweepRuns);
+  return "";
+}
+
+StagePlan stage_plan(long budget, std::size_t keys) {
+  const long n = static_cast<long>(keys), rest = budget - 1;
+  const long local = std::max(2 * n + 3, std::lround(0.4 * static_cast<double>(rest)));
+  if (rest - local < 2 * n + 1) return {rest, 0};
+  return {rest - local, local};
+}
+
+std::optional<std::size_t> pick_best(const std::vector<TuneEvaluation>& history) {
+  std::optional<std::size_t> best;
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    const TuneEvaluation& e = history[i];
+    if (e.in_box && e.feasible() && (!best || e.objective < history[*best].objective)) best = i;
+  }
+  return best;
+}
+
+std::size_t closest(const std::vector<TuneEvaluation>& history) {
+  if (history.empty()) return 0;
+  const std::size_t m = history.front().g.size();
+  std::vector<double> scale(m, 0.0);
+  for (const auto& e : history)
+    for (std::size_t i = 0; i < m; ++i)
+      if (std::isfinite(e.g[i])) scale[i] = std::max(scale[i], std::abs(e.g[i]));
+  std::size_t pick = 0;
+  double least = std::numeric_limits<double>::infinity();
+  bool found = false;
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    const TuneEvaluation& e = history[k];
+    if (!e.in_box) continue;
+    double v = std::isfinite(e.objective) ? 0.0 : static_cast<double>(m) + 1.0;
+    for (std::size_t i = 0; i < m; ++i)
+      v += !std::isfinite(e.g[i]) ? 1.0 : e.g[i] > 0 ? e.g[i] / scale[i] : 0.0;
+    if (!found || v < least) {
+      pick = k;
+      least = v;
+      found = true;
+    }
+  }
+  return pick;
+}
+
+}  // namespace adrcsm::run

@@ -1,0 +1,319 @@
+// adrcsm tune: its outputs (docs/tuning.md): tune.json, history.csv, summary.md, the
+// convergence figure, tuned.toml and the tuned run.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "report/figures.hpp"
+#include "report/output_dir.hpp"
+#include "run.hpp"
+#include "scenario/overrides.hpp"
+#include "scenario/reader.hpp"
+#include "tune_problem.hpp"
+
+namespace adrcsm::run {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string value_text(double v) { return fmt::format("{}", v); }
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+std::string cell(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "-"; }
+
+const char* local_name(const TuneSpec& spec) {
+  return spec.constraints.empty() ? "BOBYQA" : "COBYLA";
+}
+
+long stage_count(const TuneResult& found, const std::string& stage) {
+  return std::count_if(found.history.begin(), found.history.end(),
+                       [&](const TuneEvaluation& e) { return e.stage == stage; });
+}
+
+nlohmann::json evaluation_json(const TuneSpec& spec, const TuneEvaluation& e, std::size_t i) {
+  nlohmann::json j{{"evaluation", i},
+                   {"stage", e.stage},
+                   {"objective", number(e.objective)},
+                   {"feasible", e.in_box && e.feasible()},
+                   {"failed_draws", e.failed}};
+  j["values"] = nlohmann::json::array();
+  for (double v : e.values) j["values"].push_back(number(v));
+  j["g"] = nlohmann::json::array();
+  for (double g : e.g) j["g"].push_back(number(g));
+  if (!e.failure.empty()) j["failure"] = e.failure;
+  (void)spec;
+  return j;
+}
+
+nlohmann::json metrics_json(const TuneSpec& spec, const TuneEvaluation& e) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i < spec.names.size(); ++i) j[spec.names[i]] = number(e.metrics[i]);
+  return j;
+}
+
+void write_history(const fs::path& path, const TuneSpec& spec, const TuneResult& found) {
+  report::OutputFile f(path);
+  auto& o = f.stream();
+  o << "evaluation,stage";
+  for (const auto& k : spec.keys) o << ',' << k.key;
+  o << ",objective";
+  for (std::size_t i = 0; i < spec.constraints.size(); ++i) o << ",g" << i + 1;
+  o << ",feasible,failed_draws,objective_feasible,objective_infeasible,best_so_far\n";
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < found.history.size(); ++i) {
+    const TuneEvaluation& e = found.history[i];
+    const bool feasible = e.in_box && e.feasible();
+    if (feasible && !(e.objective >= best)) best = e.objective;
+    o << i << ',' << e.stage;
+    for (double v : e.values) o << ',' << value_text(v);
+    o << ',' << value_text(e.objective);
+    for (double g : e.g) o << ',' << value_text(g);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    o << ',' << (feasible ? "true" : "false") << ',' << e.failed << ','
+      << value_text(feasible ? e.objective : nan) << ',' << value_text(feasible ? nan : e.objective)
+      << ',' << value_text(best) << '\n';
+  }
+  f.commit();
+}
+
+report::FigureResult draw_convergence(const fs::path& dir, const TuneSpec& spec,
+                                      const TuneResult& found) {
+  report::LinePlot plot;
+  plot.name = "convergence";
+  plot.title = "adrcsm tune: " + spec.controller + ", " + std::to_string(found.history.size()) +
+               " evaluations";
+  plot.x_label = "evaluation";
+  plot.y_label = "objective: " + spec.objective->text();
+  const fs::path csv = dir / "history.csv";
+  const bool any_infeasible =
+      std::any_of(found.history.begin(), found.history.end(), [](const TuneEvaluation& e) {
+        return std::isfinite(e.objective) && !(e.in_box && e.feasible());
+      });
+  plot.series.push_back({spec.constraints.empty() ? "evaluations" : "feasible evaluations", csv,
+                         "evaluation", "objective_feasible", "", "", "points pt 7 ps 0.7"});
+  if (any_infeasible)
+    plot.series.push_back({spec.constraints.empty() ? "outside the box" : "infeasible", csv,
+                           "evaluation", "objective_infeasible", "", "", "points pt 6 ps 0.9"});
+  if (found.best)
+    plot.series.push_back({"best so far", csv, "evaluation", "best_so_far", "", "", "steps lw 2"});
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const auto& e : found.history)
+    if (std::isfinite(e.objective)) lo = std::min(lo, e.objective), hi = std::max(hi, e.objective);
+  plot.log_y = lo <= hi && report::use_log_scale(lo, hi, false);
+  // Where the local stage starts.
+  for (std::size_t i = 0; i < found.history.size(); ++i)
+    if (found.history[i].stage == "local") {
+      plot.settings.push_back(fmt::format(
+          "set arrow from {0}, graph 0 to {0}, graph 1 nohead dt 2 lc rgb 'gray40'", i));
+      plot.settings.push_back(
+          fmt::format("set label 'local ({})' at {}, graph 0.95 offset 1,0", local_name(spec), i));
+      break;
+    }
+  return report::draw(dir, plot);
+}
+
+// The scenario file with --set and the tuned values, named NAME-tuned.
+std::string tuned_toml(const TuneOptions& opt, const TuneSpec& spec,
+                       const scenario::ScenarioFile& file, const scenario::Scenario& nominal,
+                       const TuneEvaluation& best) {
+  toml::table root = scenario::parse(file.path().string());
+  for (const auto& s : opt.sets) scenario::apply_override(root, s);
+  std::string keys;
+  for (std::size_t k = 0; k < spec.keys.size(); ++k) {
+    const std::string set = spec.keys[k].key + "=" + value_text(best.values[k]);
+    scenario::apply_override(root, set);
+    keys += (keys.empty() ? "" : ", ") + spec.keys[k].key + " = " + value_text(best.values[k]);
+  }
+  root.insert_or_assign("name", nominal.name + "-tuned");
+  std::ostringstream o;
+  o << "# " << file.path().filename().string()
+    << " tuned by adrcsm tune (tune.json beside this file):\n# " << keys << "\n# objective "
+    << spec.objective->text() << " = " << value_text(best.objective) << "\n";
+  o << root << '\n';
+  return o.str();
+}
+
+void write_summary(const fs::path& path, const TuneOptions& opt, const TuneSpec& spec,
+                   const scenario::Scenario& nominal, const TuneResult& found,
+                   const std::string& figure, bool tuned_run) {
+  report::OutputFile f(path);
+  auto& o = f.stream();
+  const TuneEvaluation& start = found.history.front();
+  const TuneEvaluation& best = found.history[found.best.value_or(found.closest)];
+  o << "# adrcsm tune: " << spec.controller << " on " << nominal.name << "\n\n";
+  const long draws = std::max(1L, opt.samples);
+  o << "Objective `" << spec.objective->text() << "`";
+  if (opt.samples > 0)
+    o << ", the " << statistic_key(spec.statistic) << " over " << draws
+      << " Monte Carlo draws (the same draws for every evaluation, seed " << opt.seed << ")";
+  o << ", minimised over " << spec.keys.size() << " key" << (spec.keys.size() == 1 ? "" : "s")
+    << " in " << found.history.size() << " evaluations: 1 of the scenario as given, "
+    << stage_count(found, "global") << " global (DIRECT-L), " << stage_count(found, "local")
+    << " local (" << local_name(spec) << ").";
+  const auto failed =
+      std::count_if(found.history.begin(), found.history.end(),
+                    [](const TuneEvaluation& e) { return !std::isfinite(e.objective); });
+  if (failed > 0) {
+    const auto first =
+        std::find_if(found.history.begin(), found.history.end(),
+                     [](const TuneEvaluation& e) { return !std::isfinite(e.objective); });
+    o << ' ' << failed << " failed (no value, not drawn in the figure); the first, evaluation "
+      << (first - found.history.begin()) << ": " << first->failure << '.';
+  }
+  o << "\n\n";
+  if (!found.best)
+    o << "**No evaluation met every constraint.** The one closest to meeting them is evaluation "
+      << found.closest << "; no tuned.toml is written.\n\n";
+  else
+    o << "Best: evaluation " << *found.best << " (" << best.stage << ").\n\n";
+  o << "| key | box | scale | the scenario's | " << (found.best ? "tuned" : "closest") << " |\n";
+  o << "|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < spec.keys.size(); ++k)
+    o << "| " << spec.keys[k].key << " | [" << value_text(spec.keys[k].lo) << ", "
+      << value_text(spec.keys[k].hi) << "] | " << (spec.keys[k].log ? "log" : "linear") << " | "
+      << (std::isfinite(start.values[k]) ? value_text(start.values[k]) : "default") << " | "
+      << fmt::format("{:.6g}", best.values[k]) << " |\n";
+  o << "\n| | objective |";
+  for (const auto& c : spec.constraints) o << " `" << c.text << "`: g |";
+  o << "\n|---|---|";
+  for (std::size_t i = 0; i < spec.constraints.size(); ++i) o << "---|";
+  auto row = [&](const char* what, const TuneEvaluation& e) {
+    o << "\n| " << what << " | " << cell(e.objective) << " |";
+    for (double g : e.g) o << ' ' << cell(g) << (g <= 0 ? " (met)" : " (violated)") << " |";
+  };
+  row("the scenario's values", start);
+  row(found.best ? "tuned" : "closest", best);
+  o << "\n";
+  if (!spec.constraints.empty())
+    o << "\ng is LHS - RHS of a constraint LHS <= RHS (RHS - LHS for >=); it is met when g <= 0.";
+  if (start.failed || best.failed)
+    o << "\nFailed draws: the scenario's " << start.failed << ", the "
+      << (found.best ? "tuned" : "closest") << ' ' << best.failed << " of " << draws << '.';
+  o << "\n\n| metric | the scenario's | " << (found.best ? "tuned" : "closest")
+    << " |\n|---|---|---|\n";
+  for (std::size_t i = 0; i < spec.names.size(); ++i)
+    o << "| " << spec.names[i] << " | " << cell(start.metrics[i]) << " | " << cell(best.metrics[i])
+      << " |\n";
+  if (opt.samples > 0)
+    o << "\nThe metrics are each one's " << statistic_key(spec.statistic) << " over the draws.\n";
+  if (!figure.empty()) o << "\n![convergence](" << figure << ")\n";
+  if (tuned_run)
+    o << "\nThe tuned controller's run" << (opt.samples > 0 ? " (the scenario without draws)" : "")
+      << ": [tuned/summary.md](tuned/summary.md), with its traces and figures.\n";
+  f.commit();
+}
+
+}  // namespace
+
+int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
+                       const scenario::ScenarioFile& file, const TuneResult& found) {
+  const scenario::Scenario nominal = file.load(opt.sets);
+  report::OutputDir dir(opt.out_dir);
+  const fs::path out = dir.path();
+  bool ok = true;
+  std::vector<std::string> messages;
+  const TuneEvaluation& start = found.history.front();
+  const TuneEvaluation* best = found.best ? &found.history[*found.best] : nullptr;
+  const TuneEvaluation& shown = found.history[found.best.value_or(found.closest)];
+
+  write_history(out / "history.csv", spec, found);
+
+  nlohmann::json j;
+  j["scenario"] = nominal.name;
+  j["file"] = file.path().string();
+  j["controller"] = spec.controller;
+  j["feasible"] = best != nullptr;
+  j["objective"] = {{"expression", spec.objective->text()},
+                    {"value", best ? number(best->objective) : nullptr}};
+  j["constraints"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < spec.constraints.size(); ++i)
+    j["constraints"].push_back({{"expression", spec.constraints[i].text},
+                                {"g", number(shown.g[i])},
+                                {"met", shown.g[i] <= 0}});
+  nlohmann::json values = nlohmann::json::object();
+  for (std::size_t k = 0; k < spec.keys.size(); ++k) values[spec.keys[k].key] = shown.values[k];
+  j["best"] = best ? values : nlohmann::json(nullptr);
+  if (!best) j["closest"] = values;
+  j["best_evaluation"] = found.best ? nlohmann::json(*found.best) : nullptr;
+  j["evaluations"] = found.history.size();
+  j["budget"] = opt.budget;
+  j["free"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < spec.keys.size(); ++k)
+    j["free"].push_back({{"key", spec.keys[k].key},
+                         {"lo", spec.keys[k].lo},
+                         {"hi", spec.keys[k].hi},
+                         {"scale", spec.keys[k].log ? "log" : "linear"},
+                         {"scenario", number(spec.start[k])}});
+  j["samples"] = opt.samples;
+  j["statistic"] = opt.samples > 0 ? nlohmann::json(statistic_key(spec.statistic)) : nullptr;
+  j["seed"] = opt.seed;
+  j["vary"] = opt.varies;
+  j["set"] = opt.sets;
+  j["method"] = {{"global", "DIRECT-L (NLopt GN_ORIG_DIRECT_L)"},
+                 {"global_evaluations", stage_count(found, "global")},
+                 {"local", std::string(local_name(spec)) + " (NLopt LN_" + local_name(spec) + ")"},
+                 {"local_evaluations", stage_count(found, "local")}};
+  j["scenario_values"] = evaluation_json(spec, start, 0);
+  j["metrics"] = {{"scenario", metrics_json(spec, start)},
+                  {best ? "tuned" : "closest", metrics_json(spec, shown)}};
+  j["history"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < found.history.size(); ++i)
+    j["history"].push_back(evaluation_json(spec, found.history[i], i));
+  {
+    report::OutputFile f(out / "tune.json");
+    f.stream() << j.dump(2) << '\n';
+    f.commit();
+  }
+
+  bool tuned_run = false;
+  if (best) {
+    {
+      report::OutputFile f(out / "tuned.toml");
+      f.stream() << tuned_toml(opt, spec, file, nominal, *best);
+      f.commit();
+    }
+    // tuned.toml must load as written: its run is the tuned controller's.
+    scenario::Scenario tuned = scenario::load((out / "tuned.toml").string(), {});
+    std::erase_if(tuned.controllers, [&](const auto& c) { return c.name != spec.controller; });
+    const RunOutcome run = run_scenario(tuned, {out / "tuned", opt.figures, true, 1});
+    ok = ok && run.ok;
+    tuned_run = true;
+    if (!run.figure_message.empty()) messages.push_back("tuned run: " + run.figure_message);
+  }
+  std::string figure;
+  if (opt.figures) {
+    const report::FigureResult r = draw_convergence(out, spec, found);
+    if (r.ok) {
+      figure = "convergence.png";
+    } else {
+      ok = false;
+    }
+    if (!r.message.empty()) messages.push_back("convergence figure: " + r.message);
+  }
+  write_summary(out / "summary.md", opt, spec, nominal, found, figure, tuned_run);
+  dir.publish();
+
+  for (const auto& m : messages) std::fprintf(stderr, "tune: %s\n", scenario::one_line(m).c_str());
+  if (!best) {
+    std::string why;
+    for (std::size_t i = 0; i < spec.constraints.size(); ++i)
+      why += fmt::format("; {}: g = {}{}", spec.constraints[i].text, value_text(shown.g[i]),
+                         shown.g[i] <= 0 ? " (met)" : " (violated)");
+    if (!shown.failure.empty()) why += "; " + shown.failure;
+    std::fprintf(stderr,
+                 "tune: no evaluation of %zu met every constraint; the closest is evaluation %zu "
+                 "(%s)%s; no tuned.toml (summary.md and tune.json in %s)\n",
+                 found.history.size(), found.closest, shown.stage.c_str(), why.c_str(),
+                 opt.out_dir.c_str());
+    return 1;
+  }
+  if (!opt.quiet)
+    std::fprintf(stderr, "tune: best %s = %s at evaluation %zu of %zu; results in %s\n",
+                 spec.objective->text().c_str(), value_text(best->objective).c_str(), *found.best,
+                 found.history.size(), opt.out_dir.c_str());
+  return ok ? 0 : 1;
+}
+
+}  // namespace adrcsm::run
