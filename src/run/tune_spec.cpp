@@ -122,7 +122,13 @@ Formula::Formula(const std::string& text, const std::vector<std::string>& names,
   } catch (const mu::Parser::exception_type& e) {
     if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && !e.GetToken().empty()) {
       std::string why = where + ": unknown name \"" + e.GetToken() + "\"";
-      if (const auto s = scenario::Reader::suggest(e.GetToken(), names); !s.empty())
+      std::vector<std::string> per_channel;
+      for (const auto& n : names)
+        if (n.starts_with(e.GetToken() + "_")) per_channel.push_back(n);
+      if (!per_channel.empty())
+        why += " (a plant of several channels has one per channel: " + scenario::join(per_channel) +
+               ")";
+      else if (const auto s = scenario::Reader::suggest(e.GetToken(), names); !s.empty())
         why += " (did you mean \"" + s + "\"?)";
       throw BadSpec(why + "; the names are " + scenario::join(names));
     }
