@@ -31,6 +31,8 @@ __all__ = [c.__name__ for c in LAWS + OBSERVERS] + [
     "simulate",
     "sweep",
     "Sweep",
+    "tune",
+    "Tune",
     "to_toml",
     "Simulation",
     "ControllerRun",
@@ -142,7 +144,7 @@ class Sweep:
         return bool(np.all(self.runs["completed"]))
 
 
-_TEXT_COLUMNS = ("controller", "channel", "reason")
+_TEXT_COLUMNS = ("controller", "channel", "reason", "stage")
 
 
 def _read_sweep_csv(path: Path) -> Dict[str, np.ndarray]:
@@ -152,9 +154,9 @@ def _read_sweep_csv(path: Path) -> Dict[str, np.ndarray]:
     out: Dict[str, np.ndarray] = {}
     for i, name in enumerate(header):
         values = [r[i] for r in body]
-        if name == "run":
+        if name in ("run", "evaluation", "failed_draws"):
             out[name] = np.array([int(v) for v in values], dtype=np.int64)
-        elif name == "completed":
+        elif name in ("completed", "feasible"):
             out[name] = np.array([v == "true" for v in values], dtype=bool)
         elif name in _TEXT_COLUMNS:
             out[name] = np.array(values, dtype=str)
@@ -220,3 +222,74 @@ def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs:
         runs = _read_sweep_csv(target / "sweep.csv")
         stats = json.loads((target / "stats.json").read_text())
     return Sweep(runs, stats, Path(out_dir) if out_dir is not None else None)
+
+
+@dataclass
+class Tune:
+    """What tune() returns.
+
+    ``best`` maps each free key to its tuned value (None when no evaluation met every
+    constraint; ``result["closest"]`` then holds the least violating values); ``objective``
+    is its objective. ``result`` is tune.json as a dict (the history of every evaluation,
+    the constraints' g, the metrics of the scenario's and the tuned point); ``history``
+    holds history.csv as {column: numpy array}; ``tuned_toml`` is the text of tuned.toml
+    (None when infeasible). ``out_dir`` is where the files are, or None.
+    """
+
+    best: Optional[Dict[str, float]]
+    objective: Optional[float]
+    feasible: bool
+    result: Dict[str, Any]
+    history: Dict[str, np.ndarray]
+    tuned_toml: Optional[str]
+    out_dir: Optional[Path]
+
+
+def _free_specs(free) -> List[str]:
+    """KEY=LO:HI strings from a list of them or a dict {key: (lo, hi)} or (lo, hi, "log")."""
+    if isinstance(free, dict):
+        out = []
+        for key, value in free.items():
+            if not isinstance(value, (tuple, list)) or len(value) not in (2, 3):
+                raise ValueError(f"free {key}: expected (lo, hi) or (lo, hi, 'log'|'linear'), "
+                                 f"got {value!r}")
+            spec = f"{key}={float(value[0])!r}:{float(value[1])!r}"
+            out.append(spec + (f":{value[2]}" if len(value) == 3 else ""))
+        return out
+    return _specs(free, "KEY=LO:HI")
+
+
+def tune(scenario, free, objective: str, constraints=None, controller: Optional[str] = None,
+         vary=None, samples: int = 0, statistic: Optional[str] = None, budget: int = 100,
+         seed: int = 1, jobs: int = 1, sets=None, out_dir=None, figures: bool = False) -> Tune:
+    """Finds the values of the free keys that minimise `objective`, as ``adrcsm tune`` does.
+
+    free: "KEY=LO:HI[:log|:linear]" strings, or {key: (lo, hi)} / {key: (lo, hi, "log")};
+    objective: a formula in the metric names ("itae + 1e-4*tv_u"); constraints: a string or
+    a list of "LHS <= RHS" / "LHS >= RHS"; vary and samples: Monte Carlo draws per
+    evaluation (the same draws for each), reduced by statistic ("mean", "p95", "max");
+    sets: overrides for every run (as simulate()'s). A dict scenario is written to a
+    temporary file first. out_dir keeps the files (tune.json, history.csv, summary.md,
+    tuned.toml, tuned/ and, with figures=True, the figures). Bad input raises ValueError with
+    the command's message; constraints no evaluation meets give feasible=False.
+    docs/tuning.md describes the method.
+    """
+    if isinstance(constraints, str):
+        constraints = [constraints]
+    with tempfile.TemporaryDirectory(prefix="adrcsm-tune-") as tmp:
+        if isinstance(scenario, dict):
+            path = Path(tmp) / "scenario.toml"
+            path.write_text(to_toml(scenario))
+        else:
+            path = Path(os.fsdecode(scenario))
+        target = Path(out_dir) if out_dir is not None else Path(tmp) / "tune"
+        _core._tune(str(path), _free_specs(free), str(objective),
+                    [str(c) for c in (constraints or [])], controller or "", sets,
+                    _specs(vary, "KEY=DIST"), int(samples), statistic or "", int(budget),
+                    int(seed), int(jobs), str(target), bool(figures))
+        result = json.loads((target / "tune.json").read_text())
+        history = _read_sweep_csv(target / "history.csv")
+        tuned = target / "tuned.toml"
+        tuned_toml = tuned.read_text() if tuned.exists() else None
+    return Tune(result["best"], result["objective"]["value"], bool(result["feasible"]), result,
+                history, tuned_toml, Path(out_dir) if out_dir is not None else None)

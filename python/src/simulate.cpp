@@ -15,6 +15,7 @@
 #include "bindings.hpp"
 #include "report/writers.hpp"
 #include "run/run.hpp"
+#include "run/tune.hpp"
 #include "scenario/error.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/run_types.hpp"
@@ -259,6 +260,45 @@ int sweep(const std::string& scenario_file, const py::object& sets,
   return code;
 }
 
+/// run::tune on a scenario file into out_dir; raises ValueError with the tune's message on
+/// bad input; returns the exit code (0 done, 1 no evaluation met every constraint).
+int tune(const std::string& scenario_file, const std::vector<std::string>& frees,
+         const std::string& objective, const std::vector<std::string>& constraints,
+         const std::string& controller, const py::object& sets,
+         const std::vector<std::string>& varies, long samples, const std::string& statistic,
+         long budget, std::uint64_t seed, int jobs, const std::string& out_dir, bool figures) {
+  if (jobs < 1) throw py::value_error("tune: jobs must be >= 1");
+  if (budget < 1) throw py::value_error("tune: budget must be >= 1");
+  if (samples < 0) throw py::value_error("tune: samples must be >= 0");
+  run::TuneOptions opt;
+  opt.scenario = scenario_file;
+  opt.frees = frees;
+  opt.objective = objective;
+  opt.constraints = constraints;
+  opt.controller = controller;
+  opt.sets = override_list(sets);
+  opt.varies = varies;
+  opt.samples = samples;
+  opt.statistic = statistic;
+  opt.budget = budget;
+  opt.seed = seed;
+  opt.jobs = jobs;
+  opt.out_dir = out_dir;
+  opt.figures = figures;
+  opt.quiet = true;
+  std::string error;
+  opt.on_error = [&](const std::string& message) { error = message; };
+  int code = 0;
+  try {
+    py::gil_scoped_release release;
+    code = run::tune(opt);
+  } catch (const std::exception& e) {  // the output folder refused, a write failed
+    throw py::value_error(std::string("tune: ") + e.what());
+  }
+  if (code == 2) throw py::value_error(error);
+  return code;
+}
+
 }  // namespace
 
 void bind_simulator(py::module_& m) {
@@ -270,6 +310,10 @@ void bind_simulator(py::module_& m) {
   m.def("_sweep", &sweep, py::arg("scenario"), py::arg("sets"), py::arg("grids"), py::arg("varies"),
         py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("out_dir"),
         py::arg("metrics"), py::arg("controllers"), py::arg("figures"), py::arg("log"));
+  m.def("_tune", &tune, py::arg("scenario"), py::arg("frees"), py::arg("objective"),
+        py::arg("constraints"), py::arg("controller"), py::arg("sets"), py::arg("varies"),
+        py::arg("samples"), py::arg("statistic"), py::arg("budget"), py::arg("seed"),
+        py::arg("jobs"), py::arg("out_dir"), py::arg("figures"));
 }
 
 }  // namespace adrcsm::python

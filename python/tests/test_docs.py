@@ -23,4 +23,5 @@ def test_the_snippets_of_docs_python_md_run(capsys):
     assert "BRL: a = -1 is outside the allowed range (0, inf)" in out
     assert "Brl(epsilon=30.0, a=0.5) {'epsilon': 30.0, 'a': 0.5}" in out
     assert namespace["run"].completed and namespace["sw"].completed
+    assert namespace["tn"].feasible and namespace["tn"].result["metrics"]["tuned"]["u_max_abs"] <= 200
     assert abs(namespace["ctl"].state["u"]) == 0.0  # after reset()

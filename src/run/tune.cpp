@@ -1,15 +1,14 @@
 // adrcsm tune: the problem, its evaluations and the search.
 //
 // The search runs over the unit cube, one coordinate a free key (FreeKey::value_at). After
-// evaluation 0, the scenario as given, a global stage (NLopt's DIRECT-L, Gablonsky's
-// original, which takes the constraints as hidden ones: an infeasible or failed point is a
-// hole in the box) and a local stage from the best point so far (BOBYQA, or COBYLA with
-// constraints) share the budget. Every evaluation is a simulation, or --samples draws of
-// one reduced by --statistic; the draws are the same for every evaluation (draw j comes
-// from the stream (seed, j)), so the objective is a deterministic function of the gains and
-// the search does not chase sampling noise. NLopt asks for one point at a time, so --jobs
-// runs the draws of an evaluation in parallel; the results and their order do not depend
-// on it.
+// evaluation 0, the scenario as given, a global stage (NLopt's DIRECT-L on a merit that puts
+// every feasible point before every infeasible one: Search::merit) and a local stage from
+// the best point so far (BOBYQA, or COBYLA on the constraints) share the budget. Every evaluation
+// is a simulation, or --samples draws of one reduced by --statistic; the draws are the same for
+// every evaluation (draw j comes from the stream (seed, j)), so the objective is a deterministic
+// function of the gains and the search does not chase sampling noise. NLopt asks for one point at a
+// time, so --jobs runs the draws of an evaluation in parallel; the results and their order do not
+// depend on it.
 #include "tune.hpp"
 
 #include <fmt/format.h>
@@ -21,6 +20,7 @@
 #include <exception>
 #include <map>
 #include <nlopt.hpp>
+#include <numbers>
 #include <optional>
 
 #include "run.hpp"
@@ -183,26 +183,30 @@ class Search {
     progress_.show(static_cast<long>(history_.size()), best_);
   }
 
-  // One NLopt stage of at most `evaluations` new evaluations from `start`.
-  void stage(nlopt::algorithm algorithm, const char* name, long evaluations,
-             std::vector<double> start, bool finite_values) {
+  // One NLopt stage of at most `evaluations` new evaluations from `start`: the global one
+  // (DIRECT-L on merit()), or the local one (BOBYQA, or COBYLA on the constraints).
+  void stage(bool global, long evaluations, std::vector<double> start) {
     const std::size_t n = spec_.keys.size();
-    nlopt::opt o(algorithm, static_cast<unsigned>(n));
+    const bool constrained = !spec_.constraints.empty();
+    nlopt::opt o(global        ? nlopt::GN_DIRECT_L
+                 : constrained ? nlopt::LN_COBYLA
+                               : nlopt::LN_BOBYQA,
+                 static_cast<unsigned>(n));
     o.set_lower_bounds(std::vector<double>(n, 0.0));
     o.set_upper_bounds(std::vector<double>(n, 1.0));
     o.set_maxeval(static_cast<int>(evaluations) + 1);
-    if (!finite_values) o.set_xtol_abs(0.0);
-    if (finite_values) {
+    if (!global) {
       o.set_initial_step(std::vector<double>(n, 0.1));
       o.set_xtol_abs(std::vector<double>(n, 1e-9));
     }
-    stage_ = name;
-    finite_ = finite_values;
+    stage_ = global ? "global" : "local";
+    global_ = global;
     limit_ = std::min(budget_, static_cast<long>(history_.size()) + evaluations);
     o.set_min_objective(&Search::objective_of, this);
     std::vector<std::pair<Search*, std::size_t>> data;
     data.reserve(spec_.constraints.size());
-    for (std::size_t i = 0; i < spec_.constraints.size(); ++i) data.emplace_back(this, i);
+    for (std::size_t i = 0; i < spec_.constraints.size() && !global; ++i)
+      data.emplace_back(this, i);
     for (auto& d : data) o.add_inequality_constraint(&Search::constraint_of, &d, 0.0);
     double f = 0;
     try {
@@ -232,17 +236,40 @@ class Search {
     add(std::move(e), u);
     return history_.back();
   }
-  // The value NLopt sees for a failed evaluation: a hole for DIRECT; for the local models a
-  // finite value worse than any seen, so that they stay finite.
+  // The value the local models see for a failed evaluation: finite and worse than any seen.
   double failed_objective() const {
-    if (!finite_) return HUGE_VAL;
     if (!std::isfinite(worst_)) return 1.0;
     return worst_ + (worst_ - least_) + std::abs(worst_) + 1e-300;
+  }
+  // What DIRECT-L minimises. Without constraints the objective (a failed point as
+  // failed_objective()). With them, feasible points before infeasible ones, whatever their
+  // objective: 0.5 + atan(f / s) / pi in (0, 1) for a feasible point, 1 + V for one that
+  // violates, V = sum of max(0, g_i) / S_i, so that DIRECT-L descends the violation until it
+  // finds the feasible set, then the objective within it; a failed point is 2 + twice the
+  // largest V so far. s and S_i are evaluation 0's |f| and |g_i| (1 where 0 or undefined).
+  double merit(const TuneEvaluation& e) const {
+    if (spec_.constraints.empty())
+      return std::isfinite(e.objective) ? e.objective : failed_objective();
+    const TuneEvaluation& first = history_.front();
+    auto scale = [](double v) { return std::isfinite(v) && v != 0 ? std::abs(v) : 1.0; };
+    bool failed = !std::isfinite(e.objective);
+    double v = 0;
+    for (std::size_t i = 0; i < e.g.size(); ++i) {
+      failed = failed || !std::isfinite(e.g[i]);
+      if (e.g[i] > 0) v += e.g[i] / scale(first.g[i]);
+    }
+    if (failed) return 2.0 + 2.0 * most_violation_;
+    if (v > 0) {
+      most_violation_ = std::max(most_violation_, v);
+      return 1.0 + v;
+    }
+    return 0.5 + std::atan(e.objective / scale(first.objective)) / std::numbers::pi;
   }
   static double objective_of(const std::vector<double>& u, std::vector<double>&, void* data) {
     auto* self = static_cast<Search*>(data);
     return self->guarded([&] {
       const TuneEvaluation& e = self->at(u);
+      if (self->global_) return self->merit(e);
       return std::isfinite(e.objective) ? e.objective : self->failed_objective();
     });
   }
@@ -252,7 +279,7 @@ class Search {
     return self->guarded([&] {
       const double g = self->at(u).g[d->second];
       if (std::isfinite(g)) return g;
-      return self->finite_ ? 1.0 + 2.0 * self->g_scale_[d->second] : HUGE_VAL;
+      return 1.0 + 2.0 * self->g_scale_[d->second];
     });
   }
   // NLopt turns an exception of the callback into "nlopt failure": keep ours to rethrow.
@@ -279,7 +306,8 @@ class Search {
   double worst_ = -HUGE_VAL, least_ = HUGE_VAL;
   std::map<std::size_t, double> g_scale_;
   const char* stage_ = "";
-  bool finite_ = false;
+  bool global_ = false;
+  mutable double most_violation_ = 0;
   long limit_ = 0;
   std::exception_ptr error_;
 };
@@ -329,15 +357,13 @@ int tune(const TuneOptions& opt, TuneResult* result) {
     search.add(std::move(e), unit);
   }
   const StagePlan plan = stage_plan(opt.budget, spec.keys.size());
-  search.stage(nlopt::GN_ORIG_DIRECT_L, "global", plan.global,
-               std::vector<double>(spec.keys.size(), 0.5), false);
+  search.stage(true, plan.global, std::vector<double>(spec.keys.size(), 0.5));
   if (plan.local > 0 && search.left() > 0) {
     const std::size_t from = pick_best(search.history()).value_or(closest(search.history()));
     std::vector<double> start = search.units()[from];
     if (std::any_of(start.begin(), start.end(), [](double u) { return u < 0; }))
       start.assign(spec.keys.size(), 0.5);
-    search.stage(spec.constraints.empty() ? nlopt::LN_BOBYQA : nlopt::LN_COBYLA, "local",
-                 search.left(), start, true);
+    search.stage(false, search.left(), start);
   }
   progress.end();
 

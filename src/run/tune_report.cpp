@@ -251,7 +251,7 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
   j["seed"] = opt.seed;
   j["vary"] = opt.varies;
   j["set"] = opt.sets;
-  j["method"] = {{"global", "DIRECT-L (NLopt GN_ORIG_DIRECT_L)"},
+  j["method"] = {{"global", "DIRECT-L (NLopt GN_DIRECT_L)"},
                  {"global_evaluations", stage_count(found, "global")},
                  {"local", std::string(local_name(spec)) + " (NLopt LN_" + local_name(spec) + ")"},
                  {"local_evaluations", stage_count(found, "local")}};

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -223,6 +224,23 @@ TEST_F(Tune, TheBestPointMeetsItsConstraintInAnIndependentRun) {
   EXPECT_LE(m["chattering_index"].get<double>(), 2000.0);
   EXPECT_DOUBLE_EQ(j["constraints"][0]["g"].get<double>(), m["u_max_abs"].get<double>() - 150.0);
   EXPECT_DOUBLE_EQ(m["itae"].get<double>(), j["objective"]["value"].get<double>());
+}
+
+// From rest with the model observer, u(0) = eps B(c1) for the unit step, and B(s) = (pi/2) s
+// for s >= 2a: |u| <= 200 is eps c1 <= 400/pi, and the least ITAE lies on that curve (the
+// faster the sliding line, the better, as far as the limit lets it go).
+TEST_F(Tune, AnInputLimitEndsOnTheCurveTheFirstSampleGives) {
+  const CliResult r = tune(
+      "paper.toml", {"--free", "controller.BRL.c1=3:300", "--free",
+                     "controller.BRL.law.epsilon=10:1000", "--objective", "itae", "--constraint",
+                     "u_max_abs <= 200", "--budget", "64", "-q", "--no-figures", "-o", path("u")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = read_json(dir_ / "u" / "tune.json");
+  const double c1 = j["best"]["controller.BRL.c1"], eps = j["best"]["controller.BRL.law.epsilon"];
+  EXPECT_LE(eps * c1, 400 / std::numbers::pi * (1 + 1e-12));
+  EXPECT_GE(eps * c1, 400 / std::numbers::pi * (1 - 1e-3));
+  EXPECT_NEAR(j["metrics"]["tuned"]["u_max_abs"].get<double>(), std::numbers::pi / 2 * eps * c1,
+              1e-9);
 }
 
 TEST_F(Tune, ConstraintsNoPointMeetsGiveAClearReportAndExitStatusOne) {
