@@ -16,9 +16,10 @@ adrcsm_fuzzer(fuzz_expression adrcsm_sim)
 # --set, --grid and --vary arguments -> scenario::apply_override, scenario::load, run::sweep.
 adrcsm_fuzzer(fuzz_overrides adrcsm_run tomlplusplus::tomlplusplus)
 
-# --grid and --vary arguments -> run::parse_grid, run::parse_vary, run::count_runs, with
-# the invariants of what they accept checked.
-adrcsm_fuzzer(fuzz_sweep_spec adrcsm_run)
+# --grid and --vary arguments -> run::parse_grid, run::parse_vary, run::count_runs, and
+# tune's --free, --objective, --constraint and --statistic -> run/tune_spec.hpp, with the
+# invariants of what they accept checked.
+adrcsm_fuzzer(fuzz_sweep_spec adrcsm_tune)
 
 # A law, its parameters, T, d and s0 -> run::analyse (adrcsm band), with its promises checked.
 adrcsm_fuzzer(fuzz_band adrcsm_run)

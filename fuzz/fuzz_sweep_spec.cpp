@@ -1,8 +1,17 @@
 // libFuzzer harness: the --grid and --vary parsers of adrcsm sweep and its run count
-// (src/run/sweep_spec.hpp), called directly: no scenario, no file.
+// (src/run/sweep_spec.hpp), and the --free, --objective, --constraint and --statistic parsers
+// of adrcsm tune (src/run/tune_spec.hpp), called directly: no scenario, no file.
 //
-// The input is lines "--grid SPEC", "--vary SPEC" and "--samples N"; other lines are
-// ignored. Each SPEC goes through run::parse_grid or run::parse_vary, and what they accept
+// The input is lines "--grid SPEC", "--vary SPEC", "--samples N", "--free SPEC",
+// "--objective TEXT", "--constraint TEXT" and "--statistic TEXT"; other lines are ignored.
+// What tune's parsers accept is checked too:
+//  - a free KEY=LO:HI has LO < HI, both finite, a log scale only for LO > 0, value_at(0) ==
+//    LO and value_at(1) == HI exactly, values in [LO, HI] monotone in u, and unit_of back
+//    in [0, 1];
+//  - an objective or a constraint evaluates (any double) at the metric names set to a few
+//    values, and names only metric names;
+//  - a statistic is mean, p95 or max. Each SPEC goes through run::parse_grid or run::parse_vary,
+//  and what they accept
 // is checked against the spec's own text, read back here independently (strtod):
 //  - a grid KEY=START:STOP:COUNT has COUNT values, all finite, the first == START, the
 //    last == STOP, monotone from one to the other, and a key of the allowed characters;
@@ -17,12 +26,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fuzz_support.hpp"
 #include "run/run.hpp"
 #include "run/sweep_spec.hpp"
+#include "run/tune_spec.hpp"
 
 namespace {
 
@@ -71,6 +82,64 @@ void check_vary(const std::string& spec, const adrcsm::run::Vary& vary) {
   check(vary.normal ? vary.b > 0 : vary.a < vary.b);
 }
 
+void check_free(const adrcsm::run::FreeKey& k) {
+  check(std::isfinite(k.lo) && std::isfinite(k.hi) && k.lo < k.hi && key_ok(k.key));
+  check(!k.log || k.lo > 0);
+  check(k.value_at(0.0) == k.lo && k.value_at(1.0) == k.hi);
+  double last = k.lo;
+  for (int i = 0; i <= 16; ++i) {
+    const double v = k.value_at(i / 16.0);
+    check(std::isfinite(v) && v >= k.lo && v <= k.hi && v >= last);
+    const double u = k.unit_of(v);
+    check(u >= 0 && u <= 1);
+    last = v;
+  }
+}
+
+// The metric names of a plant of one channel and of two: a formula is parsed for both.
+const std::vector<std::vector<std::string>>& name_sets() {
+  static const std::vector<std::vector<std::string>> sets = {
+      adrcsm::run::formula_names({""}), adrcsm::run::formula_names({"joint4", "joint5"})};
+  return sets;
+}
+
+void check_names(const std::vector<std::string>& used, const std::vector<std::string>& names) {
+  for (const auto& n : used) check(std::find(names.begin(), names.end(), n) != names.end());
+}
+
+void tune_line(const std::string& line) {
+  using namespace adrcsm::run;
+  try {
+    if (line.rfind("--free ", 0) == 0) {
+      check_free(parse_free(line.substr(7)));
+    } else if (line.rfind("--statistic ", 0) == 0) {
+      const std::string text = line.substr(12);
+      const Statistic s = parse_statistic(text);
+      check(text == statistic_key(s));
+    } else if (line.rfind("--objective ", 0) == 0 || line.rfind("--constraint ", 0) == 0) {
+      const bool objective = line[2] == 'o';
+      const std::string text = line.substr(objective ? 12 : 13);
+      for (const auto& names : name_sets()) {
+        std::optional<Formula> f;
+        std::optional<Constraint> c;
+        if (objective) {
+          f.emplace(parse_objective(text, names));
+          check_names(f->used(), names);
+        } else {
+          c.emplace(parse_constraint(text, names));
+          check_names(c->lhs.used(), names);
+          check_names(c->rhs.used(), names);
+        }
+        for (const double v : {0.0, 1.0, -2.5, 1e300}) {
+          const std::vector<double> values(names.size(), v);
+          (void)(f ? (*f)(values) : c->g(values));
+        }
+      }
+    }
+  } catch (const adrcsm::run::BadSpec&) {
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -99,6 +168,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     } else if (line.rfind("--samples ", 0) == 0) {
       samples = std::strtol(line.c_str() + 10, nullptr, 10);
+    } else {
+      tune_line(line);
     }
   }
   // The exact product, saturated far above the limit.
