@@ -185,6 +185,15 @@ def _specs(given, form: str, grid: bool = False) -> List[str]:
     return [str(g) for g in given]
 
 
+def _scenario_file(scenario, tmp: Path) -> Path:
+    """The path of a scenario file, or of a dict scenario written as TOML into tmp."""
+    if isinstance(scenario, dict):
+        path = tmp / "scenario.toml"
+        path.write_text(to_toml(scenario))
+        return path
+    return Path(os.fsdecode(scenario))
+
+
 def _names(given) -> List[str]:
     """A name, a comma-separated list of names or a list of them."""
     if given is None:
@@ -210,11 +219,7 @@ def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs:
     temporary folder. Bad input raises ValueError with the command's message.
     """
     with tempfile.TemporaryDirectory(prefix="adrcsm-sweep-") as tmp:
-        if isinstance(scenario, dict):
-            path = Path(tmp) / "scenario.toml"
-            path.write_text(to_toml(scenario))
-        else:
-            path = Path(os.fsdecode(scenario))
+        path = _scenario_file(scenario, Path(tmp))
         target = Path(out_dir) if out_dir is not None else Path(tmp) / "sweep"
         _core._sweep(str(path), sets, _specs(grid, "KEY=START:STOP:COUNT", grid=True),
                      _specs(vary, "KEY=DIST"), int(samples), int(seed), int(jobs), str(target),
@@ -277,11 +282,7 @@ def tune(scenario, free, objective: str, constraints=None, controller: Optional[
     if isinstance(constraints, str):
         constraints = [constraints]
     with tempfile.TemporaryDirectory(prefix="adrcsm-tune-") as tmp:
-        if isinstance(scenario, dict):
-            path = Path(tmp) / "scenario.toml"
-            path.write_text(to_toml(scenario))
-        else:
-            path = Path(os.fsdecode(scenario))
+        path = _scenario_file(scenario, Path(tmp))
         target = Path(out_dir) if out_dir is not None else Path(tmp) / "tune"
         _core._tune(str(path), _free_specs(free), str(objective),
                     [str(c) for c in (constraints or [])], controller or "", sets,

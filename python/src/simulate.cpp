@@ -225,6 +225,25 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
   return out;
 }
 
+/// Runs command(opt) (run::sweep, run::tune) without the GIL, quiet, and turns its bad-input
+/// message (exit code 2) or an output folder it could not write into ValueError; returns
+/// the exit code otherwise.
+template <class Options, class Command>
+int run_command(Options& opt, const char* name, Command command) {
+  opt.quiet = true;
+  std::string error;
+  opt.on_error = [&](const std::string& message) { error = message; };
+  int code = 0;
+  try {
+    py::gil_scoped_release release;
+    code = command(opt);
+  } catch (const std::exception& e) {  // the output folder refused, a write failed
+    throw py::value_error(std::string(name) + ": " + e.what());
+  }
+  if (code == 2) throw py::value_error(error);
+  return code;
+}
+
 /// run::sweep on a scenario file into out_dir; raises ValueError with the sweep's message on
 /// bad input; returns the exit code (0 done, 1 a run stopped early).
 int sweep(const std::string& scenario_file, const py::object& sets,
@@ -246,18 +265,7 @@ int sweep(const std::string& scenario_file, const py::object& sets,
   opt.controllers = controllers;
   opt.figures = figures;
   opt.log = log;
-  opt.quiet = true;
-  std::string error;
-  opt.on_error = [&](const std::string& message) { error = message; };
-  int code = 0;
-  try {
-    py::gil_scoped_release release;
-    code = run::sweep(opt);
-  } catch (const std::exception& e) {  // the output folder refused, a write failed
-    throw py::value_error(std::string("sweep: ") + e.what());
-  }
-  if (code == 2) throw py::value_error(error);
-  return code;
+  return run_command(opt, "sweep", [](const run::SweepOptions& o) { return run::sweep(o); });
 }
 
 /// run::tune on a scenario file into out_dir; raises ValueError with the tune's message on
@@ -285,18 +293,7 @@ int tune(const std::string& scenario_file, const std::vector<std::string>& frees
   opt.jobs = jobs;
   opt.out_dir = out_dir;
   opt.figures = figures;
-  opt.quiet = true;
-  std::string error;
-  opt.on_error = [&](const std::string& message) { error = message; };
-  int code = 0;
-  try {
-    py::gil_scoped_release release;
-    code = run::tune(opt);
-  } catch (const std::exception& e) {  // the output folder refused, a write failed
-    throw py::value_error(std::string("tune: ") + e.what());
-  }
-  if (code == 2) throw py::value_error(error);
-  return code;
+  return run_command(opt, "tune", [](const run::TuneOptions& o) { return run::tune(o); });
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <optional>
 #include <thread>
 
+#include "progress.hpp"
 #include "report/figures.hpp"
 #include "run.hpp"
 #include "scenario/overrides.hpp"
@@ -73,32 +74,13 @@ std::vector<std::string> split_names(const std::vector<std::string>& given) {
 // Progress on stderr once the sweep has run a second; thread safe.
 class SweepProgress {
  public:
-  SweepProgress(long total, bool quiet) : total_(total), quiet_(quiet) {}
-  ~SweepProgress() { end(); }
-  /// Ends the progress line, so that the messages after it start on their own.
-  void end() {
-    if (shown_) std::fprintf(stderr, "\n");
-    shown_ = false;
-  }
-  void done_one() {
-    const long d = ++done_;
-    if (quiet_) return;
-    std::lock_guard lock(mu_);
-    if (!shown_ && std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return;
-    shown_ = true;
-    const int width = 30, filled = static_cast<int>(width * d / total_);
-    std::fprintf(stderr, "\rsweep [%s%s] %ld/%ld runs", std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), d, total_);
-    std::fflush(stderr);
-  }
+  SweepProgress(long total, bool quiet) : line_("sweep", total, quiet) {}
+  void end() { line_.end(); }
+  void done_one() { line_.show(++done_, "runs"); }
 
  private:
-  long total_;
-  bool quiet_;
+  ProgressLine line_;
   std::atomic<long> done_{0};
-  std::mutex mu_;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace

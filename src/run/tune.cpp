@@ -14,7 +14,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -23,6 +22,7 @@
 #include <numbers>
 #include <optional>
 
+#include "progress.hpp"
 #include "run.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"
@@ -42,31 +42,18 @@ namespace {
 
 std::string value_text(double v) { return fmt::format("{}", v); }
 
-// The progress line on stderr, once the tune has run a second.
+// The progress line: evaluations done and the best value so far.
 class TuneProgress {
  public:
-  TuneProgress(long total, bool quiet) : total_(total), quiet_(quiet) {}
-  ~TuneProgress() { end(); }
-  void end() {
-    if (shown_) std::fprintf(stderr, "\n");
-    shown_ = false;
-  }
+  TuneProgress(long total, bool quiet) : line_("tune", total, quiet) {}
+  void end() { line_.end(); }
   void show(long done, const std::optional<double>& best) {
-    if (quiet_) return;
-    if (!shown_ && std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return;
-    shown_ = true;
-    const int width = 30, filled = static_cast<int>(width * done / total_);
-    std::fprintf(stderr, "\rtune [%s%s] %ld/%ld evaluations, best %s   ",
-                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
-                 total_, best ? fmt::format("{:.6g}", *best).c_str() : "none feasible yet");
-    std::fflush(stderr);
+    line_.show(done, "evaluations, best " +
+                         (best ? fmt::format("{:.6g}", *best) : std::string("none feasible yet")));
   }
 
  private:
-  long total_;
-  bool quiet_;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  ProgressLine line_;
 };
 
 // Evaluates points: the draws of each, simulated on `jobs` threads, reduced.

@@ -1,0 +1,48 @@
+// The progress line of adrcsm sweep and tune on stderr: "COMMAND [#####.....] DONE/TOTAL
+// WHAT", shown once the command has run a second and redrawn in place.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <string>
+
+namespace adrcsm::run {
+
+class ProgressLine {
+ public:
+  ProgressLine(std::string command, long total, bool quiet)
+      : command_(std::move(command)), total_(total), quiet_(quiet) {}
+  ~ProgressLine() { end(); }
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  /// Ends the line, so that the messages after it start on their own.
+  void end() {
+    std::lock_guard lock(mu_);
+    if (shown_) std::fprintf(stderr, "\n");
+    shown_ = false;
+  }
+  /// Redraws the line with `done` of the total and `what` after the count; thread safe.
+  void show(long done, const std::string& what) {
+    if (quiet_) return;
+    std::lock_guard lock(mu_);
+    if (!shown_ && std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return;
+    shown_ = true;
+    const int width = 30, filled = static_cast<int>(width * done / total_);
+    // The trailing spaces clear what a longer line before left.
+    std::fprintf(stderr, "\r%s [%s%s] %ld/%ld %s   ", command_.c_str(),
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
+                 total_, what.c_str());
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string command_;
+  long total_;
+  bool quiet_;
+  std::mutex mu_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace adrcsm::run
