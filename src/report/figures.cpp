@@ -239,6 +239,17 @@ double tic_step(double range) {
   return 10.0 * decade;
 }
 
+// The y axis of a panel whose values differ only past the sixth significant digit (the
+// zoom on a settled output, 1 +- 1e-11): gnuplot's "% h" labels every tic alike ("1"), so
+// such a panel gets linear_axis's tics and labels. Empty for other panels and log scales.
+std::vector<std::string> fine_axis(const LinePlot& plot, const std::pair<double, double>& range) {
+  const auto [lo, hi] = range;
+  if (plot.log_y || !std::isfinite(lo) || !std::isfinite(hi) || lo > hi) return {};
+  const double biggest = std::max(std::abs(lo), std::abs(hi)), step = tic_step(hi - lo);
+  if (!(biggest > 0.0) || (step > 0.0 && step >= 1e-5 * biggest)) return {};
+  return linear_axis("y", lo, hi);
+}
+
 }  // namespace
 
 // The figure of `plot`, its CSV files scanned once into `cache` (several figures share them).
@@ -360,7 +371,9 @@ FigureResult detail::draw_cached(const fs::path& out_dir, const LinePlot& plot, 
   const std::size_t rows = (specs.size() + columns - 1) / columns;
   std::string body;
   if (specs.size() == 1) {
-    body = "set key below\n" + plot_command(elements[0]);
+    const std::vector<std::string> fine = fine_axis(plot, y_range[0]);
+    body = fmt::format("{}", fmt::join(fine, "\n")) + (fine.empty() ? "" : "\n") +
+           "set key below\n" + plot_command(elements[0]);
   } else {
     // Stacked panels: the figure's title over all, each panel's own above it, the x label
     // under the last only.
@@ -377,10 +390,13 @@ FigureResult detail::draw_cached(const fs::path& out_dir, const LinePlot& plot, 
       // gnuplot picks y tics for the range, not the panel's height: in a short panel they
       // crowd. About four a panel.
       const double step = tic_step(y_range[p].second - y_range[p].first);
-      body += specs.size() > 2 && !plot.log_y && step > 0.0
+      const std::vector<std::string> fine = fine_axis(plot, y_range[p]);
+      body += !fine.empty() ? fmt::format("{}\n", fmt::join(fine, "\n"))
+              : specs.size() > 2 && !plot.log_y && step > 0.0
                   ? fmt::format("set ytics {:.17g}\n", step)
                   : "set ytics autofreq\n";
       body += elements[p].empty() ? "plot NaN notitle\n" : plot_command(elements[p]);
+      if (!fine.empty()) body += "set format y '% h'\nset yrange [*:*]\n";
     }
     body += fmt::format(
         "unset multiplot\nset xrange [*:*]\nset title {} noenhanced\nset xlabel {} noenhanced\n",

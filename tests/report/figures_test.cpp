@@ -6,8 +6,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <optional>
 #include <regex>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -446,6 +449,49 @@ TEST_F(FiguresTest, OutputFigureDrawsTheReferenceFirstDashedAndAZoomPanel) {
   ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(be32(png, 16), 800u);
   EXPECT_EQ(be32(png, 20), 800u);
+}
+
+// A panel of values that differ past gnuplot's sixth digit (a settled output zoomed: 1 +-
+// 1e-11) once had every tic labelled "1". Its tics are now linear_axis's, and the labels
+// gnuplot writes with them differ; the coarse panel keeps gnuplot's own.
+TEST_F(FiguresTest, APanelOfValuesThatDifferPastTheSixthDigitHasDistinctTicLabels) {
+  {
+    std::ofstream csv(in_ / "settled.csv");
+    csv << "t,y\n" << std::setprecision(17);
+    for (int k = 0; k <= 400; ++k)
+      csv << 0.01 * k << ',' << (k < 200 ? 0.005 * k : 1 + 1e-11 * ((k % 2) ? 1 : -1)) << '\n';
+  }
+  LinePlot plot{.name = "settled",
+                .series = {{"y", in_ / "settled.csv", "t", "y"}},
+                .panels = {{.title = "all"}, {.title = "settled", .from = 2.5, .to = 4.0}}};
+  const auto result = draw(out_, plot);
+  ASSERT_TRUE(result.ok) << result.message;
+  const std::string gp = read_file(out_ / "settled.gp");
+  const auto zoom = gp.find("set title 'settled'");
+  ASSERT_NE(zoom, std::string::npos);
+  const std::string panel = gp.substr(zoom, gp.find("\nplot ", zoom) - zoom);
+  const std::string whole = gp.substr(0, zoom);
+  EXPECT_EQ(whole.find("set format y '%"), std::string::npos) << whole;
+  double step = 0;
+  std::string format;
+  std::istringstream lines(panel);
+  for (std::string line; std::getline(lines, line);) {
+    std::sscanf(line.c_str(), "set ytics %lf", &step);
+    if (line.starts_with("set format y '")) format = line.substr(14, line.size() - 15);
+  }
+  ASSERT_GT(step, 0.0) << panel;
+  ASSERT_FALSE(format.empty()) << panel;
+  std::set<std::string> labels;
+  int tics = 0;
+  for (double t = std::floor((1 - 1e-11) / step) * step; t <= 1 + 1e-11 + step; t += step, ++tics) {
+    char text[64];
+    std::snprintf(text, sizeof text, format.c_str(), t);
+    labels.insert(text);
+  }
+  EXPECT_EQ(static_cast<int>(labels.size()), tics) << format;
+  EXPECT_GE(tics, 3);
+  // The format is reset for whatever comes after the panel.
+  EXPECT_NE(gp.find("set format y '% h'", zoom), std::string::npos);
 }
 
 }  // namespace
