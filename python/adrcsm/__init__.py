@@ -12,6 +12,7 @@ import csv
 import json
 import os
 import tempfile
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, List, Optional
@@ -284,11 +285,14 @@ def tune(scenario, free, objective: str, constraints=None, controller: Optional[
     with tempfile.TemporaryDirectory(prefix="adrcsm-tune-") as tmp:
         path = _scenario_file(scenario, Path(tmp))
         target = Path(out_dir) if out_dir is not None else Path(tmp) / "tune"
-        _core._tune(str(path), _free_specs(free), str(objective),
-                    [str(c) for c in (constraints or [])], controller or "", sets,
-                    _specs(vary, "KEY=DIST"), int(samples), statistic or "", int(budget),
-                    int(seed), int(jobs), str(target), bool(figures))
+        code = _core._tune(str(path), _free_specs(free), str(objective),
+                           [str(c) for c in (constraints or [])], controller or "", sets,
+                           _specs(vary, "KEY=DIST"), int(samples), statistic or "", int(budget),
+                           int(seed), int(jobs), str(target), bool(figures))
         result = json.loads((target / "tune.json").read_text())
+        if code != 0 and result["feasible"]:
+            warnings.warn("tune: an output failed (the tuned run stopped early or a figure "
+                          "failed); the command's message is on stderr", RuntimeWarning)
         history = _read_sweep_csv(target / "history.csv")
         tuned = target / "tuned.toml"
         tuned_toml = tuned.read_text() if tuned.exists() else None

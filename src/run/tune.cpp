@@ -164,7 +164,7 @@ class Search {
     }
     for (std::size_t i = 0; i < e.g.size(); ++i)
       if (std::isfinite(e.g[i])) g_scale_[i] = std::max(g_scale_[i], std::abs(e.g[i]));
-    cache_[unit] = history_.size();
+    cache_[cell(unit)] = history_.size();
     units_.push_back(std::move(unit));
     history_.push_back(std::move(e));
     progress_.show(static_cast<long>(history_.size()), best_);
@@ -211,9 +211,17 @@ class Search {
   long left() const { return budget_ - static_cast<long>(history_.size()); }
 
  private:
+  // The cache's key of a unit point: its coordinates to 1e-12 of the box, so that a point
+  // that differs from one evaluated in the last bits only (the scenario's a = 0.5 and
+  // DIRECT's centre 0.49999999999999994 of [0.05, 0.95]) is not simulated again.
+  static std::vector<long long> cell(const std::vector<double>& u) {
+    std::vector<long long> c(u.size());
+    for (std::size_t k = 0; k < u.size(); ++k) c[k] = std::llround(u[k] * 1e12);
+    return c;
+  }
   // The evaluation at unit point u: from the cache, or run (counting against the stage).
   const TuneEvaluation& at(const std::vector<double>& u) {
-    if (const auto it = cache_.find(u); it != cache_.end()) return history_[it->second];
+    if (const auto it = cache_.find(cell(u)); it != cache_.end()) return history_[it->second];
     if (static_cast<long>(history_.size()) >= limit_) throw nlopt::forced_stop();
     std::vector<double> values(u.size());
     for (std::size_t k = 0; k < u.size(); ++k) values[k] = spec_.keys[k].value_at(u[k]);
@@ -232,8 +240,9 @@ class Search {
   // failed_objective()). With them, feasible points before infeasible ones, whatever their
   // objective: 0.5 + atan(f / s) / pi in (0, 1) for a feasible point, 1 + V for one that
   // violates, V = sum of max(0, g_i) / S_i, so that DIRECT-L descends the violation until it
-  // finds the feasible set, then the objective within it; a failed point is 2 + twice the
-  // largest V so far. s and S_i are evaluation 0's |f| and |g_i| (1 where 0 or undefined).
+  // finds the feasible set, then the objective within it. V is mapped to V / (1 + V), so
+  // that a failed point, 2, ranks after every violating one, whenever either was seen. s and
+  // S_i are evaluation 0's |f| and |g_i| (1 where 0 or undefined).
   double merit(const TuneEvaluation& e) const {
     if (spec_.constraints.empty())
       return std::isfinite(e.objective) ? e.objective : failed_objective();
@@ -245,11 +254,8 @@ class Search {
       failed = failed || !std::isfinite(e.g[i]);
       if (e.g[i] > 0) v += e.g[i] / scale(first.g[i]);
     }
-    if (failed) return 2.0 + 2.0 * most_violation_;
-    if (v > 0) {
-      most_violation_ = std::max(most_violation_, v);
-      return 1.0 + v;
-    }
+    if (failed) return 2.0;
+    if (v > 0) return 1.0 + v / (1.0 + v);
     return 0.5 + std::atan(e.objective / scale(first.objective)) / std::numbers::pi;
   }
   static double objective_of(const std::vector<double>& u, std::vector<double>&, void* data) {
@@ -288,13 +294,12 @@ class Search {
   TuneProgress& progress_;
   std::vector<TuneEvaluation> history_;
   std::vector<std::vector<double>> units_;
-  std::map<std::vector<double>, std::size_t> cache_;
+  std::map<std::vector<long long>, std::size_t> cache_;
   std::optional<double> best_;
   double worst_ = -HUGE_VAL, least_ = HUGE_VAL;
   std::map<std::size_t, double> g_scale_;
   const char* stage_ = "";
   bool global_ = false;
-  mutable double most_violation_ = 0;
   long limit_ = 0;
   std::exception_ptr error_;
 };

@@ -15,16 +15,20 @@
 namespace adrcsm::run {
 namespace {
 
+// The key as the loader names it (controller[4].c1 for controller.BRL.c1), so that two
+// spellings of one key are one key; the key itself where it names nothing.
+std::string resolved(const toml::table& root, const std::string& key) {
+  toml::table copy = root;
+  try {
+    return scenario::apply_override(copy, key + "=0");
+  } catch (const scenario::ScenarioError&) {
+    return key;
+  }
+}
+
 // The value the file (with --set) gives `key`, NaN when it gives none (the default).
 double value_in_file(const toml::table& root, const std::string& key) {
-  toml::table copy = root;
-  std::string path;
-  try {
-    path = scenario::apply_override(copy, key + "=0");
-  } catch (const scenario::ScenarioError&) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  const auto node = root.at_path(path);
+  const auto node = root.at_path(resolved(root, key));
   if (const auto v = node.value<double>()) return *v;
   return std::numeric_limits<double>::quiet_NaN();
 }
@@ -56,15 +60,16 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
       const FreeKey k = parse_free(text);
       const std::string where = "--free " + scenario::one_line(text);
       for (std::size_t j = 0; j < spec.keys.size(); ++j)
-        if (spec.keys[j].key == k.key)
+        if (resolved(root, spec.keys[j].key) == resolved(root, k.key))
           return where + ": " + k.key + " is free already by --free " + spec.key_specs[j];
       if (std::string p = swept_key_problem(file, nominal, opt.sets, k.key, k.lo); !p.empty())
         return where + ": " + p;
       if (const std::string owner = controller_of(k.key, nominal.controllers);
           !owner.empty() && owner != spec.controller)
         return where + ": a key of controller " + owner + "; the tuned one is " + spec.controller;
-      // Every value of the box must be one the key takes: its ends and its middle.
-      for (const double u : {0.0, 0.5, 1.0}) {
+      // Every value of the box must be one the key takes: its ends, its middle and a value
+      // between that no integer key takes (1/pi of the way).
+      for (const double u : {0.0, 0.5, 1.0, 0.3183098861837907}) {
         std::vector<std::string> sets = opt.sets;
         sets.push_back(k.key + "=" + fmt::format("{}", k.value_at(u)));
         try {
@@ -81,10 +86,16 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
     for (const auto& text : opt.varies) {
       const Vary v = parse_vary(text);
       const std::string where = "--vary " + scenario::one_line(text);
-      for (const auto& k : spec.keys)
-        if (k.key == v.key) return where + ": " + v.key + " is a --free key";
+      for (std::size_t j = 0; j < spec.keys.size(); ++j)
+        if (resolved(root, spec.keys[j].key) == resolved(root, v.key))
+          return where + ": " + v.key + " is free already by --free " + spec.key_specs[j];
       for (const auto& w : spec.varies)
-        if (w.key == v.key) return where + ": " + v.key + " is varied already";
+        if (resolved(root, w.key) == resolved(root, v.key))
+          return where + ": " + v.key + " is varied already";
+      if (const std::string owner = controller_of(v.key, nominal.controllers);
+          !owner.empty() && owner != spec.controller)
+        return where + ": a key of controller " + owner +
+               ", which does not run (the tuned one is " + spec.controller + ")";
       const double probe = v.normal ? v.a : 0.5 * (v.a + v.b);
       if (std::string p = swept_key_problem(file, nominal, opt.sets, v.key, probe); !p.empty())
         return where + ": " + p;

@@ -163,7 +163,9 @@ void write_summary(const fs::path& path, const TuneOptions& opt, const TuneSpec&
       << (first - found.history.begin()) << ": " << first->failure << '.';
   }
   o << "\n\n";
-  if (!found.best)
+  if (!found.best && spec.constraints.empty())
+    o << "**No evaluation had a defined objective**; no tuned.toml is written.\n\n";
+  else if (!found.best)
     o << "**No evaluation met every constraint.** The one closest to meeting them is evaluation "
       << found.closest << "; no tuned.toml is written.\n\n";
   else
@@ -302,11 +304,18 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
       why += fmt::format("; {}: g = {}{}", spec.constraints[i].text, value_text(shown.g[i]),
                          shown.g[i] <= 0 ? " (met)" : " (violated)");
     if (!shown.failure.empty()) why += "; " + shown.failure;
-    std::fprintf(stderr,
-                 "tune: no evaluation of %zu met every constraint; the closest is evaluation %zu "
-                 "(%s)%s; no tuned.toml (summary.md and tune.json in %s)\n",
-                 found.history.size(), found.closest, shown.stage.c_str(), why.c_str(),
-                 opt.out_dir.c_str());
+    if (spec.constraints.empty())
+      std::fprintf(stderr,
+                   "tune: no evaluation of %zu had a defined objective; the first: %s; no "
+                   "tuned.toml (summary.md and tune.json in %s)\n",
+                   found.history.size(), found.history.front().failure.c_str(),
+                   opt.out_dir.c_str());
+    else
+      std::fprintf(stderr,
+                   "tune: no evaluation of %zu met every constraint; the closest is evaluation "
+                   "%zu (%s)%s; no tuned.toml (summary.md and tune.json in %s)\n",
+                   found.history.size(), found.closest, shown.stage.c_str(), why.c_str(),
+                   opt.out_dir.c_str());
     return 1;
   }
   if (!opt.quiet)

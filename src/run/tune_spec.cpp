@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <regex>
+#include <string_view>
 
 #include "scenario/error.hpp"
 #include "scenario/reader.hpp"
@@ -16,12 +17,15 @@ namespace adrcsm::run {
 double FreeKey::value_at(double u) const {
   if (!(u > 0)) return lo;
   if (u >= 1) return hi;
-  const double v = log ? lo * std::pow(hi / lo, u) : lo + u * (hi - lo);
+  // In logarithms on a log scale: HI / LO itself can overflow (1e-300 to 1e300).
+  const double v =
+      log ? std::exp(std::log(lo) + u * (std::log(hi) - std::log(lo))) : lo + u * (hi - lo);
   return std::clamp(v, lo, hi);
 }
 
 double FreeKey::unit_of(double value) const {
-  const double u = log ? std::log(value / lo) / std::log(hi / lo) : (value - lo) / (hi - lo);
+  const double u = log ? (std::log(value) - std::log(lo)) / (std::log(hi) - std::log(lo))
+                       : (value - lo) / (hi - lo);
   return std::isnan(u) ? 0.0 : std::clamp(u, 0.0, 1.0);
 }
 
@@ -113,6 +117,14 @@ Formula::Formula(const std::string& text, const std::vector<std::string>& names,
                  const std::string& flag)
     : impl_(std::make_shared<Impl>()), text_(text) {
   const std::string where = flag + " \"" + scenario::one_line(text) + "\"";
+  // muParser reads "a = 1" as an assignment and "a, b" as two results: neither is the one
+  // value a formula here is.
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '=' &&
+        (i == 0 || std::string_view("<>!=").find(text[i - 1]) == std::string::npos) &&
+        (i + 1 == text.size() || text[i + 1] != '='))
+      throw BadSpec(where +
+                    ": has =, which muParser reads as an assignment; a formula is one value");
   impl_->values.assign(names.size(), 1.0);
   try {
     for (std::size_t i = 0; i < names.size(); ++i)
@@ -134,6 +146,9 @@ Formula::Formula(const std::string& text, const std::vector<std::string>& names,
     }
     throw BadSpec(where + ": " + e.GetMsg());
   }
+  if (impl_->parser.GetNumResults() != 1)
+    throw BadSpec(where + ": has " + std::to_string(impl_->parser.GetNumResults()) +
+                  " comma-separated results; a formula is one value");
   const auto& used = impl_->parser.GetUsedVar();
   for (const auto& n : names)
     if (used.count(n)) used_.push_back(n);
@@ -154,7 +169,12 @@ Formula parse_objective(const std::string& text, const std::vector<std::string>&
       throw BadSpec("--objective \"" + scenario::one_line(text) + "\": has the comparison " + op +
                     "; the objective is a number to minimise, a comparison belongs in "
                     "--constraint");
-  return Formula(text, names, "--objective");
+  Formula f(text, names, "--objective");
+  if (f.used().empty())
+    throw BadSpec("--objective \"" + scenario::one_line(text) +
+                  "\": uses no metric, so every point is as good as any; the names are " +
+                  scenario::join(names));
+  return f;
 }
 
 Constraint parse_constraint(const std::string& text, const std::vector<std::string>& names) {
@@ -178,8 +198,12 @@ Constraint parse_constraint(const std::string& text, const std::vector<std::stri
   }
   if (count != 1) throw BadSpec(where + (count ? ": has more than one comparison" : "") + form);
   const std::string lhs = text.substr(0, at), rhs = text.substr(at + len);
-  return Constraint{text, Formula(lhs, names, where + ": the left side"),
-                    Formula(rhs, names, where + ": the right side"), at_most};
+  Constraint c{text, Formula(lhs, names, where + ": the left side"),
+               Formula(rhs, names, where + ": the right side"), at_most};
+  if (c.lhs.used().empty() && c.rhs.used().empty())
+    throw BadSpec(where + ": uses no metric, so it holds everywhere or nowhere; the names are " +
+                  scenario::join(names));
+  return c;
 }
 
 }  // namespace adrcsm::run

@@ -182,28 +182,54 @@ TEST_F(Tune, ARobustEvaluationIsTheStatisticOfTheSweepsDraws) {
   EXPECT_DOUBLE_EQ(j["scenario_values"]["objective"].get<double>(), p95(f));
   EXPECT_DOUBLE_EQ(j["scenario_values"]["g"][0].get<double>(), p95(g));
   EXPECT_EQ(j["statistic"], "p95");
+  // And at the tuned point, found later in the search: the same draws there. (The value
+  // as tune.json holds it, every digit.)
+  Args at_best = {"sweep",
+                  path("s.toml"),
+                  "--controllers",
+                  "BRL",
+                  "-q",
+                  "--no-figures",
+                  "-o",
+                  path("mc-best"),
+                  "--set",
+                  "controller.BRL.c1=" + j["best"]["controller.BRL.c1"].dump()};
+  at_best.insert(at_best.end(), vary.begin(), vary.end());
+  ASSERT_EQ(run_cli(at_best).code, 0);
+  const auto best_rows = read_csv(dir_ / "mc-best" / "sweep.csv");
+  std::vector<double> f_best;
+  for (std::size_t i = 1; i < best_rows.size(); ++i)
+    f_best.push_back(std::stod(best_rows[i][itae]));
+  ASSERT_EQ(f_best.size(), 9u);
+  EXPECT_DOUBLE_EQ(j["objective"]["value"].get<double>(), p95(f_best));
 }
 
 TEST_F(Tune, TheSameSeedGivesTheSameResultForAnyNumberOfJobs) {
-  for (const char* jobs : {"1", "2"}) {
-    const CliResult r = tune("s.toml", {"--controller", "BRL",
-                                        "--free",       "controller.BRL.c1=2:40",
-                                        "--free",       "controller.BRL.observer.omega0=2:50",
-                                        "--objective",  "itae + 1e-3*iau",
-                                        "--vary",       "plant.b=normal(1,0.1)",
-                                        "--samples",    "4",
-                                        "--statistic",  "mean",
-                                        "--seed",       "9",
-                                        "--budget",     "20",
-                                        "--jobs",       jobs,
-                                        "-q",           "--no-figures",
-                                        "-o",           path(std::string("j") + jobs)});
-    ASSERT_EQ(r.code, 0) << r.err;
-  }
-  for (const char* f : {"tune.json", "history.csv", "tuned.toml"}) {
-    const std::string one = read_file(dir_ / "j1" / f);
-    EXPECT_FALSE(one.empty()) << f;
-    EXPECT_EQ(one, read_file(dir_ / "j2" / f)) << f;
+  const std::vector<Args> configurations = {
+      {"--objective", "itae + 1e-3*iau", "--statistic", "mean"},
+      {"--objective", "itae", "--constraint", "u_max_abs <= 60", "--statistic", "p95"}};
+  for (std::size_t c = 0; c < configurations.size(); ++c) {
+    const std::string tag = "c" + std::to_string(c) + "j";
+    for (const char* jobs : {"1", "2"}) {
+      Args args = {"--controller", "BRL",
+                   "--free",       "controller.BRL.c1=2:40",
+                   "--free",       "controller.BRL.observer.omega0=2:50",
+                   "--vary",       "plant.b=normal(1,0.1)",
+                   "--samples",    "4",
+                   "--seed",       "9",
+                   "--budget",     "20",
+                   "--jobs",       jobs,
+                   "-q",           "--no-figures",
+                   "-o",           path(tag + jobs)};
+      args.insert(args.end(), configurations[c].begin(), configurations[c].end());
+      const CliResult r = tune("s.toml", args);
+      ASSERT_EQ(r.code, 0) << r.err;
+    }
+    for (const char* f : {"tune.json", "history.csv", "tuned.toml"}) {
+      const std::string one = read_file(dir_ / (tag + "1") / f);
+      EXPECT_FALSE(one.empty()) << f;
+      EXPECT_EQ(one, read_file(dir_ / (tag + "2") / f)) << tag << " " << f;
+    }
   }
 }
 
@@ -219,7 +245,12 @@ TEST_F(Tune, TheBestPointMeetsItsConstraintInAnIndependentRun) {
   // Table 1's gains saturate neither but violate both (u reaches 4712, see the paper plant's
   // figure 4): evaluation 0 is infeasible.
   EXPECT_FALSE(j["history"][0]["feasible"].get<bool>());
-  const json m = read_json(dir_ / "c" / "tuned" / "metrics.json")["controllers"][0]["metrics"];
+  // tuned.toml run on its own, not tune's tuned/ folder.
+  ASSERT_EQ(run_cli({"run", path("c/tuned.toml"), "-q", "--no-figures", "-o", path("c-run")}).code,
+            0);
+  const json runs = read_json(dir_ / "c-run" / "metrics.json")["controllers"];
+  ASSERT_EQ(runs.size(), 1u);
+  const json m = runs[0]["metrics"];
   EXPECT_LE(m["u_max_abs"].get<double>(), 150.0);
   EXPECT_LE(m["chattering_index"].get<double>(), 2000.0);
   EXPECT_DOUBLE_EQ(j["constraints"][0]["g"].get<double>(), m["u_max_abs"].get<double>() - 150.0);
@@ -241,6 +272,21 @@ TEST_F(Tune, AnInputLimitEndsOnTheCurveTheFirstSampleGives) {
   EXPECT_GE(eps * c1, 400 / std::numbers::pi * (1 - 1e-3));
   EXPECT_NEAR(j["metrics"]["tuned"]["u_max_abs"].get<double>(), std::numbers::pi / 2 * eps * c1,
               1e-9);
+}
+
+// DIRECT-L starts at the box's centre, here the scenario's own c1 = 30 (the log centre of
+// [3, 300]) and a = 0.5, up to the last bits: it is not simulated twice.
+TEST_F(Tune, APointEvaluatedAlreadyIsNotSimulatedAgain) {
+  const CliResult r = tune("paper.toml", {"--free", "controller.BRL.c1=3:300", "--free",
+                                          "controller.BRL.law.a=0.05:0.95", "--objective", "itae",
+                                          "--budget", "12", "-q", "--no-figures", "-o", path("p")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json h = read_json(dir_ / "p" / "tune.json")["history"];
+  ASSERT_GE(h.size(), 2u);
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    const double c1 = h[i]["values"][0], a = h[i]["values"][1];
+    EXPECT_FALSE(std::abs(c1 - 30.0) < 1e-9 && std::abs(a - 0.5) < 1e-9) << "evaluation " << i;
+  }
 }
 
 TEST_F(Tune, ConstraintsNoPointMeetsGiveAClearReportAndExitStatusOne) {
@@ -298,6 +344,22 @@ TEST_F(Tune, BadArgumentsGetOneClearErrorLine) {
        "tune: --controller CRL: no controller named \"CRL\"; the scenario has: BRL"},
       {{"--free", "controller.BRL.c1=1:10", "--objective", "itae", "--seed", "-1"},
        "tune: --seed -1: expected an integer in [0, 18446744073709551615]"},
+      {{"--free", "controller.BRL.c1=1:10", "--objective", "itae,tv_u"},
+       "tune: --objective \"itae,tv_u\": has 2 comma-separated results; a formula is one value"},
+      {{"--free", "controller.BRL.c1=1:10", "--objective", "itae=1"},
+       "tune: --objective \"itae=1\": has =, which muParser reads as an assignment"},
+      {{"--free", "controller.BRL.c1=1:10", "--objective", "1"},
+       "tune: --objective \"1\": uses no metric, so every point is as good as any"},
+      {{"--free", "controller.BRL.c1=1:10", "--free", "controller[0].c1=1:10", "--objective",
+        "itae"},
+       "tune: --free controller[0].c1=1:10: controller[0].c1 is free already by --free "
+       "controller.BRL.c1=1:10"},
+      {{"--free", "controller.BRL.c1=1:10", "--vary", "controller[0].c1=uniform(1,2)", "--samples",
+        "3", "--objective", "itae"},
+       "tune: --vary controller[0].c1=uniform(1,2): controller[0].c1 is free already by --free "
+       "controller.BRL.c1=1:10"},
+      {{"--free", "simulation.substeps=1:3", "--objective", "itae"},
+       "tune: --free simulation.substeps=1:3: at simulation.substeps = 1.636619772367581"},
   };
   for (const auto& c : cases) {
     Args args = c.args;
@@ -321,6 +383,12 @@ TEST_F(Tune, BadArgumentsGetOneClearErrorLine) {
   EXPECT_EQ(other.err,
             "tune: --free controller.CRL.c1=1:10: a key of controller CRL; the tuned one "
             "is BRL\n");
+  const CliResult idle = tune("s.toml", {"--controller", "BRL", "--free", "controller.BRL.c1=1:10",
+                                         "--vary", "controller.CRL.c1=uniform(1,2)", "--samples",
+                                         "3", "--objective", "itae", "-q", "-o", path("bad")});
+  EXPECT_EQ(idle.err,
+            "tune: --vary controller.CRL.c1=uniform(1,2): a key of controller CRL, which does not "
+            "run (the tuned one is BRL)\n");
 }
 
 }  // namespace

@@ -67,13 +67,28 @@ TEST(FreeKey, TheLogScaleIsTheDefaultFromTwoDecadesOnAndCanBeChosen) {
             "--free k=-1e308:1e308: HI - LO overflows; give a narrower box");
 }
 
-// numpy's default percentile (linear interpolation, Hyndman and Fan's type 7), written from
-// its definition: h = (n - 1) q, x[floor h] + (h - floor h) (x[floor h + 1] - x[floor h]).
-double type7(std::vector<double> v, double q) {
+// HI / LO overflows here (1e600): the scale is computed in logarithms, so the values between
+// stay between (they were all HI).
+TEST(FreeKey, ALogBoxWhoseRatioOverflowsStillSpansIt) {
+  const FreeKey k = parse_free("k=1e-300:1e300");
+  ASSERT_TRUE(k.log);
+  EXPECT_EQ(k.value_at(0.0), 1e-300);
+  EXPECT_EQ(k.value_at(1.0), 1e300);
+  EXPECT_NEAR(std::log10(k.value_at(0.5)), 0.0, 1e-12);
+  EXPECT_NEAR(std::log10(k.value_at(0.75)), 150.0, 1e-10);
+  EXPECT_NEAR(k.unit_of(1.0), 0.5, 1e-15);
+}
+
+// numpy's default percentile, Hyndman and Fan's type 7, in their own terms: with m = 1 - p,
+// j = floor(n p + m) and g = n p + m - j, Q(p) = (1 - g) x_(j) + g x_(j+1), x_(k) the k-th
+// smallest (1-based; x_(n+1) read as x_(n)).
+double type7(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
-  const double h = static_cast<double>(v.size() - 1) * q;
-  const auto i = static_cast<std::size_t>(h);
-  return i + 1 < v.size() ? v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
+  const double n = static_cast<double>(v.size()), np_m = n * p + (1 - p);
+  const auto j = static_cast<std::size_t>(std::floor(np_m));
+  const double g = np_m - static_cast<double>(j);
+  const double xj = v[j - 1], xj1 = j < v.size() ? v[j] : v[j - 1];
+  return (1 - g) * xj + g * xj1;
 }
 
 TEST(Reduce, FiniteDrawsGiveTheirMeanP95AndMax) {
@@ -85,7 +100,7 @@ TEST(Reduce, FiniteDrawsGiveTheirMeanP95AndMax) {
     double sum = 0;
     for (double x : v) sum += x;
     EXPECT_NEAR(reduce(v, Statistic::kMean), sum / static_cast<double>(n), 1e-14 * sum) << n;
-    EXPECT_DOUBLE_EQ(reduce(v, Statistic::kP95), type7(v, 0.95)) << n;
+    EXPECT_NEAR(reduce(v, Statistic::kP95), type7(v, 0.95), 1e-13 * type7(v, 0.95)) << n;
     EXPECT_EQ(reduce(v, Statistic::kMax), *std::max_element(v.begin(), v.end())) << n;
   }
   EXPECT_TRUE(std::isnan(reduce({}, Statistic::kMean)));
@@ -145,6 +160,25 @@ TEST(Formula, ConstraintsAreGAtMostZeroEitherWay) {
             "RHS or LHS >= RHS, e.g. \"u_max_abs <= 50\"");
   EXPECT_EQ(error_of([&] { parse_constraint("u_max_abs <= ", names); }).substr(0, 45),
             "--constraint \"u_max_abs <= \": the right side ");
+}
+
+TEST(Formula, OneValueOfAtLeastOneMetric) {
+  const auto names = formula_names({""});
+  EXPECT_EQ(error_of([&] { parse_objective("itae,tv_u", names); }),
+            "--objective \"itae,tv_u\": has 2 comma-separated results; a formula is one value");
+  EXPECT_EQ(error_of([&] { parse_objective("itae=1", names); }),
+            "--objective \"itae=1\": has =, which muParser reads as an assignment; a formula is "
+            "one value");
+  EXPECT_EQ(error_of([&] { parse_objective("2*3", names); }).substr(0, 78),
+            "--objective \"2*3\": uses no metric, so every point is as good as any; the names");
+  EXPECT_EQ(error_of([&] { parse_constraint("3 <= 2", names); }).substr(0, 72),
+            "--constraint \"3 <= 2\": uses no metric, so it holds everywhere or nowhere");
+  EXPECT_EQ(error_of([&] { parse_constraint("u_max_abs <= 200, 1e9", names); }),
+            "--constraint \"u_max_abs <= 200, 1e9\": the right side \" 200, 1e9\": has 2 "
+            "comma-separated results; a formula is one value");
+  // Comparisons inside a side are the constraint's own error, not an assignment.
+  EXPECT_EQ(parse_constraint("u_max_abs>=1", names).g(std::vector<double>(names.size(), 3.0)),
+            -2.0);
 }
 
 TEST(StagePlan, SplitsTheBudgetAfterTheScenarioAndNeverStarvesDirect) {
