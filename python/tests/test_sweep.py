@@ -77,3 +77,16 @@ def test_sweep_arguments_in_their_python_forms():
     assert set(a.runs["controller"]) == {"BRL"} and "itae" in a.runs
     with pytest.raises(ValueError, match="integer count"):
         adrcsm.sweep(path, grid={"controller.BRL.law.epsilon": (50, 100, 2.7)})
+
+
+def test_a_drawn_physical_parameter_is_another_plant_in_every_draw():
+    # b = K / J: every draw of K is another input gain, so every run's iau differs.
+    path = SCENARIOS.parent / "examples" / "dc-motor.toml"
+    runs = adrcsm.sweep(path, vary=["plant.parameters.K=uniform(0.35,0.65)"], samples=5,
+                        sets=["simulation.duration=1", "metrics.steady_window=0.5"]).runs
+    assert len(np.unique(runs["plant.parameters.K"])) == 5
+    assert len(np.unique(runs["iau"])) == 5
+    # A parameter no expression uses is refused with the command's words.
+    with pytest.raises(ValueError) as e:
+        adrcsm.sweep(path, grid=["plant.parameters.K=0.4:0.6:2"], sets=["plant.parameters.L=1"])
+    assert "plant.parameters.L: not used by any expression of the plant (used: B, J, K)" in str(e.value)

@@ -36,14 +36,13 @@ std::string swept_key_problem(const scenario::ScenarioFile& file, const scenario
   if (key.rfind("paper.", 0) == 0)
     return key + ": the [paper] values are the paper's, shown beside ours; no run reads them";
   constexpr std::string_view kParameters = "plant.parameters.";
-  const auto* expr = std::get_if<sim::ExpressionPlantParams>(&nominal.plant);
-  if (expr && key.rfind(kParameters, 0) == 0) {
+  if (key.rfind(kParameters, 0) == 0) {
     // [plant.parameters] takes any name, so a misspelt one would be a new parameter no
     // expression uses.
     const std::string name = key.substr(kParameters.size());
     std::vector<std::string> names;
-    for (const auto& [n, value] : expr->expression.parameters) names.push_back(n);
-    if (!expr->expression.parameters.count(name)) {
+    for (const auto& [n, value] : nominal.plant_parameters) names.push_back(n);
+    if (!nominal.plant_parameters.count(name)) {
       std::string problem = key + ": the scenario has no parameter \"" + name + "\"";
       if (const auto s = scenario::Reader::suggest(name, names); !s.empty())
         problem += " (did you mean \"" + s + "\"?)";

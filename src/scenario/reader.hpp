@@ -21,6 +21,7 @@
 
 #include "adrcsm/describe.hpp"
 #include "error.hpp"
+#include "sim/parameters.hpp"
 
 namespace adrcsm::scenario {
 
@@ -75,9 +76,21 @@ class Reader {
          Diagnostics* diag = nullptr)
       : t_(table), prefix_(std::move(prefix)), file_(file), diag_(diag) {}
 
-  /// A reader of the table `table` at `key` of this one, recording into the same place.
+  /// A reader of the table `table` at `key` of this one, recording into the same place
+  /// (and reading expressions in the same parameters).
   Reader sub(const toml::table& table, const std::string& key) const {
-    return Reader(table, full(key), file_, diag_);
+    Reader out(table, full(key), file_, diag_);
+    out.parameters_ = parameters_;
+    out.used_parameters_ = used_parameters_;
+    return out;
+  }
+
+  /// From now on (and in its sub-readers) a number may also be written as a string, an
+  /// expression in `parameters` and pi (sim::evaluate_constant); the parameters such
+  /// expressions use are added to *used. Both must outlive the reader.
+  void accept_expressions(const sim::Parameters& parameters, std::set<std::string>& used) {
+    parameters_ = &parameters;
+    used_parameters_ = &used;
   }
 
   /// Calls fn(); a ScenarioError it throws is recorded and reading goes on (when there is no
@@ -130,16 +143,9 @@ class Reader {
     const toml::node* n = find(key);
     if (!n) {
       if (def) return *def;
-      missing(key, "a number in " + std::string(domain_text(d)));
+      missing(key, number_kind(d));
     }
-    const auto v = n->value<double>();
-    if (!n->is_number() || !v)
-      fail(n, key,
-           "expected a number in " + std::string(domain_text(d)) +
-               (*unit ? std::string(" [") + unit + "]" : "") + ", got " + type_name(*n));
-    if (!in_domain(*v, d))
-      fail(n, key, number_text(*v) + " is outside the allowed range " + domain_text(d));
-    return *v;
+    return number_value(*n, key, d, number_kind(d, unit));
   }
   bool boolean(const std::string& key, bool def) {
     const toml::node* n = find(key);
@@ -179,17 +185,12 @@ class Reader {
   std::vector<double> numbers(const std::string& key, std::size_t size, Domain d) {
     const toml::node* n = find(key);
     const std::string allowed =
-        "an array of " + std::to_string(size) + " numbers in " + domain_text(d);
+        "an array of " + std::to_string(size) + " numbers in " + domain_text(d) +
+        (parameters_ ? " (or strings: expressions in pi and the [plant.parameters])" : "");
     const toml::array* a = n ? n->as_array() : nullptr;
     if (!a || a->size() != size) fail(n, key, "expected " + allowed);
     std::vector<double> out;
-    for (const auto& e : *a) {
-      const auto v = e.value<double>();
-      if (!e.is_number() || !v) fail(&e, key, "expected " + allowed + ", got " + type_name(e));
-      if (!in_domain(*v, d))
-        fail(&e, key, number_text(*v) + " is outside the allowed range " + domain_text(d));
-      out.push_back(*v);
-    }
+    for (const auto& e : *a) out.push_back(number_value(e, key, d, allowed));
     return out;
   }
   const toml::table* table(const std::string& key, bool required) {
@@ -264,10 +265,42 @@ class Reader {
   const std::string& prefix() const { return prefix_; }
 
  private:
+  // "a number in D [unit]", and with expressions accepted "... or a string: an expression
+  // in pi and the [plant.parameters]".
+  std::string number_kind(Domain d, const char* unit = "") const {
+    return "a number in " + std::string(domain_text(d)) +
+           (*unit ? std::string(" [") + unit + "]" : "") +
+           (parameters_ ? " or a string: an expression in pi and the [plant.parameters]" : "");
+  }
+  // The value of n: a number, or (with expressions accepted) a string evaluated; in domain d.
+  double number_value(const toml::node& n, const std::string& key, Domain d,
+                      const std::string& allowed) {
+    if (const auto text = n.value_exact<std::string>(); text && parameters_) {
+      double v = 0.0;
+      try {
+        v = sim::evaluate_constant(*text, *parameters_, used_parameters_);
+      } catch (const sim::ExpressionError& e) {
+        fail(&n, key, e.what());
+      }
+      if (!in_domain(v, d))
+        fail(&n, key,
+             "\"" + *text + "\" = " + number_text(v) + " is outside the allowed range " +
+                 domain_text(d));
+      return v;
+    }
+    const auto v = n.value<double>();
+    if (!n.is_number() || !v) fail(&n, key, "expected " + allowed + ", got " + type_name(n));
+    if (!in_domain(*v, d))
+      fail(&n, key, number_text(*v) + " is outside the allowed range " + domain_text(d));
+    return *v;
+  }
+
   const toml::table& t_;
   std::string prefix_;
   const std::string& file_;
   Diagnostics* diag_;
+  const sim::Parameters* parameters_ = nullptr;
+  std::set<std::string>* used_parameters_ = nullptr;
   std::set<std::string> used_;
   std::map<std::string, std::size_t> missing_at_;  ///< missing key -> index of its error
 };

@@ -52,53 +52,62 @@ void read_two_state(Reader& r, P& p) {
   });
 }
 
-void read_expression_plant(Reader& r, sim::ExpressionPlantParams& p) {
+// [plant.parameters], of any model: name = number. A bad entry is an error of its own and is
+// left out.
+sim::Parameters read_parameters(Reader& r) {
+  sim::Parameters out;
+  const toml::table* params = r.table("parameters", false);
+  if (!params) return out;
+  Reader pr = r.sub(*params, "parameters");
+  for (auto&& [k, v] : *params) {
+    const std::string name(k.str());
+    const toml::node* node = &v;
+    pr.attempt([&] {
+      if (const std::string problem = sim::parameter_name_problem(name); !problem.empty())
+        pr.fail(node, name,
+                "not a usable parameter name (" + problem +
+                    "); allowed: " + sim::parameter_name_form());
+      out[name] = pr.number(name, std::nullopt, Domain::kFinite);
+    });
+  }
+  return out;
+}
+
+void read_expression_plant(Reader& r, sim::ExpressionPlantParams& p, const sim::Parameters& params,
+                           std::set<std::string>& used) {
   const std::size_t before = r.errors();
   read_two_state(r, p);
   auto& e = p.expression;
+  e.parameters = params;
   r.attempt([&] { e.g = r.string("g", "0"); });
   r.attempt([&] { e.h = r.string("h", std::nullopt); });
   r.attempt([&] { e.g_dot = r.string("g_dot", ""); });
-  r.attempt([&] {
-    if (const toml::table* params = r.table("parameters", false)) {
-      Reader pr = r.sub(*params, "parameters");
-      for (auto&& [k, v] : *params) {
-        const std::string name(k.str());
-        const toml::node* node = &v;
-        pr.attempt([&] {
-          if (const std::string problem = sim::parameter_name_problem(name); !problem.empty())
-            pr.fail(node, name,
-                    "not a usable parameter name (" + problem +
-                        "); allowed: " + sim::parameter_name_form());
-          e.parameters[name] = pr.number(name, std::nullopt, Domain::kFinite);
-        });
-      }
-    }
-  });
   // The expressions are compiled only when what they use was read.
   r.give_up_if_failed(before);
   try {
     sim::ExpressionPlant check(e, p.b, p.x0);
+    const auto in_g_h = check.used_parameters();
+    used.insert(in_g_h.begin(), in_g_h.end());
   } catch (const sim::ExpressionError& err) {
     r.fail(r.raw().get(err.which), err.which, err.what());
   }
 }
 
 template <sim::PaperPlantKind kKind>
-PlantSpec read_paper_plant(Reader& r) {
+PlantSpec read_paper_plant(Reader& r, const sim::Parameters&, std::set<std::string>&) {
   sim::PaperPlantParams p;
   p.kind = kKind;
   read_two_state(r, p);
   return p;
 }
 
-PlantSpec read_expression(Reader& r) {
+PlantSpec read_expression(Reader& r, const sim::Parameters& params, std::set<std::string>& used) {
   sim::ExpressionPlantParams p;
-  read_expression_plant(r, p);
+  read_expression_plant(r, p, params, used);
   return p;
 }
 
-PlantSpec read_joint_pair(Reader& r) {
+PlantSpec read_joint_pair(Reader& r, const sim::Parameters&, std::set<std::string>&) {
   sim::JointPairParams p;
   const std::size_t before = r.errors();
   read_fields(r, p);
@@ -111,9 +120,11 @@ PlantSpec read_joint_pair(Reader& r) {
 }
 
 // Every [plant] model key and its reader, in one table: the allowed keys are the table's.
+// Each reader gets the [plant.parameters] (its numbers are read as expressions in them
+// already) and adds the parameters its own expressions use.
 struct PlantModel {
   const char* key;
-  PlantSpec (*read)(Reader&);
+  PlantSpec (*read)(Reader&, const sim::Parameters&, std::set<std::string>&);
 };
 constexpr PlantModel kPlantModels[] = {
     {"paper-nominal", read_paper_plant<sim::PaperPlantKind::kNominal>},
@@ -123,17 +134,34 @@ constexpr PlantModel kPlantModels[] = {
     {Describe<sim::JointPairParams>::kKey, read_joint_pair},
 };
 
-PlantSpec read_plant(Reader& r) {
+// The [plant] table into sc.plant and sc.plant_parameters; the parameters that its
+// expressions use are added to `used`.
+void read_plant(Reader& r, Scenario& sc, std::set<std::string>& used) {
   std::vector<std::string> models;
   for (const auto& m : kPlantModels) models.emplace_back(m.key);
   const std::string model = r.string("model", std::nullopt, models);
   const std::size_t before = r.errors();
-  PlantSpec out;
+  r.attempt([&] { sc.plant_parameters = read_parameters(r); });
+  r.accept_expressions(sc.plant_parameters, used);
   for (const auto& m : kPlantModels)
-    if (model == m.key) r.attempt([&] { out = m.read(r); });
+    if (model == m.key) r.attempt([&] { sc.plant = m.read(r, sc.plant_parameters, used); });
   r.done();
   r.give_up_if_failed(before);
-  return out;
+}
+
+// A [plant.parameters] entry that no expression uses would take any value, a draw or a --set,
+// and change nothing: an error at its line.
+void check_parameters_used(Reader& plant_reader, const Scenario& sc,
+                           const std::set<std::string>& used) {
+  const toml::table* params = plant_reader.raw().get_as<toml::table>("parameters");
+  if (!params) return;
+  Reader pr = plant_reader.sub(*params, "parameters");
+  for (const auto& [name, value] : sc.plant_parameters)
+    if (!used.count(name))
+      pr.attempt([&] {
+        pr.fail(params->get(name), name,
+                "not used by any expression of the plant (used: " + sim::name_list(used) + ")");
+      });
 }
 
 ReferenceSpec read_reference(Reader& r) {
@@ -356,10 +384,12 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     simulation_read = diag.size() == before;
   });
   std::unique_ptr<sim::Plant> plant;
+  std::set<std::string> used_parameters;
   r.attempt([&] {
     Reader pr = r.sub(*r.table("plant", true), "plant");
-    sc.plant = read_plant(pr);
+    read_plant(pr, sc, used_parameters);
     plant = make_plant(sc.plant);
+    check_parameters_used(pr, sc, used_parameters);
   });
   // A stiff plant (the joint pair's smoothed friction) has a largest stable RK4 step.
   if (plant && simulation_read)

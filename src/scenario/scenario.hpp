@@ -80,6 +80,8 @@ struct Scenario {
   std::filesystem::path file;
   sim::SimConfig simulation;
   PlantSpec plant;
+  /// [plant.parameters]: every numeric plant key and expression may use them; each is used.
+  sim::Parameters plant_parameters;
   ReferenceSpec reference;
   std::vector<ControllerSpec> controllers;
   sim::MetricsConfig metrics;

@@ -1,10 +1,10 @@
 #include "paper_plants.hpp"
 
-#include <muParser.h>
-
 #include <cmath>
 #include <limits>
 #include <set>
+
+#include "muparser_support.hpp"
 
 namespace adrcsm::sim {
 
@@ -12,51 +12,6 @@ void TwoStatePlant::derivative(double t, std::span<const double> x, std::span<co
                                std::span<double> dx) const {
   dx[0] = x[1] + g(x[0], x[1], t);
   dx[1] = h(x[0], x[1], t) + b_ * u[0];
-}
-
-namespace {
-
-// The names a default muParser parser already knows: its functions and constants.
-const std::set<std::string>& builtin_names() {
-  static const std::set<std::string> names = [] {
-    std::set<std::string> out;
-    const mu::Parser p;
-    for (const auto& [name, fun] : p.GetFunDef()) out.insert(name);
-    for (const auto& [name, value] : p.GetConst()) out.insert(name);
-    return out;
-  }();
-  return names;
-}
-
-std::string builtin_list() {
-  std::string out;
-  for (const auto& n : builtin_names()) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-}  // namespace
-
-std::string parameter_name_form() {
-  return "a letter or '_', then letters, digits or '_', at most " +
-         std::to_string(kMaxParameterName) +
-         " characters; not x1, x2, u, t or a muParser function or constant (" + builtin_list() +
-         ")";
-}
-
-std::string parameter_name_problem(const std::string& name) {
-  auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
-  auto digit = [](char c) { return c >= '0' && c <= '9'; };
-  if (name.empty()) return "an empty name";
-  if (name.size() > kMaxParameterName)
-    return "a name of " + std::to_string(name.size()) + " characters, longer than " +
-           std::to_string(kMaxParameterName);
-  if (!letter(name[0])) return "a name that does not start with a letter or '_'";
-  for (const char c : name)
-    if (!letter(c) && !digit(c)) return "a name with a character other than letters, digits, '_'";
-  static const std::set<std::string> taken{"x1", "x2", "u", "t"};
-  if (taken.count(name)) return "a variable of the expressions";
-  if (builtin_names().count(name)) return "a muParser function or constant";
-  return "";
 }
 
 // ---------------------------------------------------------------------------------------
@@ -72,16 +27,7 @@ struct ExpressionPlant::Impl {
     p.DefineVar("x2", &x2);
     p.DefineVar("t", &t);
     if (allow_u) p.DefineVar("u", &u);
-    for (auto& [name, value] : parameters) {
-      try {
-        p.DefineVar(name, &value);
-      } catch (const mu::Parser::exception_type& e) {
-        // The scenario reader rejects such names first; this keeps any other caller safe
-        // (mu::ParserError is not a std::exception and would end the program).
-        throw ExpressionError("parameters", "parameter name \"" + name + "\": " + e.GetMsg() +
-                                                "; allowed: " + parameter_name_form());
-      }
-    }
+    detail::define_parameters(p, parameters);
     try {
       p.SetExpr(expr);
       p.Eval();  // parses; an unknown name is reported here
@@ -116,6 +62,14 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantConfig& config, double b,
 }
 
 ExpressionPlant::~ExpressionPlant() = default;
+
+std::set<std::string> ExpressionPlant::used_parameters() const {
+  std::set<std::string> used;
+  detail::add_used(impl_->g, impl_->parameters, used);
+  detail::add_used(impl_->h, impl_->parameters, used);
+  if (impl_->has_g_dot) detail::add_used(impl_->g_dot, impl_->parameters, used);
+  return used;
+}
 
 bool ExpressionPlant::knows_e3() const { return impl_->has_g_dot || impl_->g_is_constant; }
 

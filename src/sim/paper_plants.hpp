@@ -6,8 +6,10 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 
+#include "parameters.hpp"
 #include "plant.hpp"
 #include "rk4.hpp"
 
@@ -146,6 +148,8 @@ class ExpressionPlant final : public TwoStatePlantOf<ExpressionPlant> {
   double g_dot(double x1, double x2, double u, double t) const override;
   /// e3 needs g': known when g_dot is given or g is a constant.
   bool knows_e3() const override;
+  /// The [plant.parameters] names that g, h or g_dot use.
+  std::set<std::string> used_parameters() const;
 
  private:
   struct Impl;
@@ -162,24 +166,6 @@ struct ExpressionPlantParams {
   ExpressionPlantConfig expression;
   double b = 1.0;
   std::array<double, 2> x0{0.0, 0.0};
-};
-
-/// The longest [plant.parameters] name muParser takes (its MaxLenIdentifier).
-inline constexpr std::size_t kMaxParameterName = 100;
-
-/// What is wrong with `name` as a [plant.parameters] name, or "" when it is usable: muParser
-/// takes a letter or '_', then letters, digits or '_', at most kMaxParameterName characters,
-/// and the name must not be x1, x2, u, t or one of muParser's functions or constants.
-std::string parameter_name_problem(const std::string& name);
-
-/// The allowed form of a [plant.parameters] name, as error messages state it.
-std::string parameter_name_form();
-
-/// A user expression that did not parse: which one, where, and why.
-struct ExpressionError : std::runtime_error {
-  ExpressionError(std::string which_, std::string message)
-      : std::runtime_error(message), which(std::move(which_)) {}
-  std::string which;
 };
 
 }  // namespace adrcsm::sim

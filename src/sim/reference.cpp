@@ -1,26 +1,28 @@
 #include "reference.hpp"
 
-#include <muParser.h>
-
 #include <cmath>
 
-#include "paper_plants.hpp"
+#include "muparser_support.hpp"
 
 namespace adrcsm::sim {
 
 struct ExpressionReference::Impl {
   mutable double t = 0.0;
+  Parameters parameters;
   mu::Parser xd, xd_dot, xd_ddot;
   bool has_dot = false, has_ddot = false;
 
   void define(mu::Parser& p, const std::string& which, const std::string& expr) {
     p.DefineVar("t", &t);
+    detail::define_parameters(p, parameters);
     try {
       p.SetExpr(expr);
       p.Eval();
     } catch (const mu::Parser::exception_type& e) {
-      throw ExpressionError(which, "expression " + which + " = \"" + expr + "\": " + e.GetMsg() +
-                                       " (the only variable is t)");
+      throw ExpressionError(
+          which, "expression " + which + " = \"" + expr + "\": " + e.GetMsg() +
+                     (parameters.empty() ? " (the only variable is t)"
+                                         : " (known names: t, pi and the [plant.parameters])"));
     }
   }
   double eval(const mu::Parser& p, double at) const {
@@ -30,11 +32,21 @@ struct ExpressionReference::Impl {
 };
 
 ExpressionReference::ExpressionReference(const std::string& xd, const std::string& xd_dot,
-                                         const std::string& xd_ddot)
+                                         const std::string& xd_ddot, const Parameters& parameters,
+                                         const std::array<const char*, 3>& names)
     : impl_(std::make_unique<Impl>()) {
-  impl_->define(impl_->xd, "xd", xd);
-  if (!xd_dot.empty()) impl_->define(impl_->xd_dot, "xd_dot", xd_dot), impl_->has_dot = true;
-  if (!xd_ddot.empty()) impl_->define(impl_->xd_ddot, "xd_ddot", xd_ddot), impl_->has_ddot = true;
+  impl_->parameters = parameters;
+  impl_->define(impl_->xd, names[0], xd);
+  if (!xd_dot.empty()) impl_->define(impl_->xd_dot, names[1], xd_dot), impl_->has_dot = true;
+  if (!xd_ddot.empty()) impl_->define(impl_->xd_ddot, names[2], xd_ddot), impl_->has_ddot = true;
+}
+
+std::set<std::string> ExpressionReference::used_parameters() const {
+  std::set<std::string> used;
+  detail::add_used(impl_->xd, impl_->parameters, used);
+  if (impl_->has_dot) detail::add_used(impl_->xd_dot, impl_->parameters, used);
+  if (impl_->has_ddot) detail::add_used(impl_->xd_ddot, impl_->parameters, used);
+  return used;
 }
 
 ExpressionReference::~ExpressionReference() = default;

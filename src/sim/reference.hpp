@@ -1,13 +1,16 @@
 // adrcsm simulator: reference signals xd(t) with xd' and xd''.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <memory>
+#include <set>
 #include <string>
 #include <variant>
 
 #include "adrcsm/controller.hpp"
 #include "adrcsm/describe.hpp"
+#include "parameters.hpp"
 
 namespace adrcsm::sim {
 
@@ -106,12 +109,18 @@ class SineReference final : public ReferenceSignal {
 class ExpressionReference final : public ReferenceSignal {
  public:
   using Params = ExpressionReferenceParams;
-  /// Throws ExpressionError (paper_plants.hpp) naming "xd", "xd_dot" or "xd_ddot".
-  ExpressionReference(const std::string& xd, const std::string& xd_dot, const std::string& xd_ddot);
+  /// Throws ExpressionError (parameters.hpp) naming "xd", "xd_dot" or "xd_ddot" (or the
+  /// three `names` given: the same signal serves the disturbances, [disturbance] input).
+  /// The expressions may use pi and the names of `parameters`.
+  ExpressionReference(const std::string& xd, const std::string& xd_dot, const std::string& xd_ddot,
+                      const Parameters& parameters = {},
+                      const std::array<const char*, 3>& names = {"xd", "xd_dot", "xd_ddot"});
   explicit ExpressionReference(const ExpressionReferenceParams& p)
       : ExpressionReference(p.xd, p.xd_dot, p.xd_ddot) {}
   ~ExpressionReference() override;
   Reference<double> at(double t) const override;
+  /// The names of `parameters` the expressions use.
+  std::set<std::string> used_parameters() const;
 
  private:
   struct Impl;

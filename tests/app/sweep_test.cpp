@@ -295,6 +295,39 @@ TEST_F(Sweep, KeysNoRunReadsAreRefusedBeforeAnyRun) {
   EXPECT_NE(rows[1][6], rows[5][6]);
 }
 
+// A physical parameter drawn reaches the plant through every expression that uses it: with
+// b = K / J, each draw of K is a different input gain, so every run's iau (the command's
+// integral, which scales as 1 / b) differs; a parameter no expression uses is refused before
+// any run.
+TEST_F(Sweep, AParameterDrawnChangesTheInputGainOfEveryRun) {
+  const std::string motor = dir_.write("motor.toml", adrcsm_test::kDcMotor).string();
+  for (const Args& spec :
+       {Args{"--samples", "6", "--vary", "plant.parameters.K=uniform(0.35,0.65)"},
+        Args{"--grid", "plant.parameters.K=0.35:0.65:6"}}) {
+    Args words{"sweep", motor, "-q", "--no-figures", "-o", path("k" + spec[0])};
+    words.insert(words.end(), spec.begin(), spec.end());
+    ASSERT_EQ(run_cli(words).code, 0) << command_line(spec);
+    const auto rows = read_csv(dir_ / ("k" + spec[0]) / "sweep.csv");
+    ASSERT_EQ(rows.size(), 7u);
+    const std::size_t k = column(rows[0], "plant.parameters.K"), iau = column(rows[0], "iau");
+    std::set<std::string> ks, iaus;
+    for (std::size_t i = 1; i < rows.size(); ++i) ks.insert(rows[i][k]), iaus.insert(rows[i][iau]);
+    EXPECT_EQ(ks.size(), 6u) << command_line(spec);
+    EXPECT_EQ(iaus.size(), 6u) << command_line(spec);
+  }
+  // A parameter the file defines but no expression uses: the file itself is refused.
+  std::string text = adrcsm_test::kDcMotor;
+  text.replace(text.find("K = 0.5"), 7, "K = 0.5\nL = 2e-3");
+  const std::string unused = dir_.write("unused.toml", text).string();
+  const CliResult r = run_cli({"sweep", unused, "-q", "-o", path("u"), "--samples", "2", "--vary",
+                               "plant.parameters.L=uniform(1e-3,3e-3)"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "sweep: " + unused +
+                       ":15: plant.parameters.L: not used by any expression of the plant "
+                       "(used: B, J, K)\n");
+  EXPECT_FALSE(fs::exists(dir_ / "u"));
+}
+
 // A --vary draw outside its key's range (c1 must be > 0; normal(1, 5) draws c1 <= 0 about
 // 42% of the time) fails that run alone: its rows say completed = false, reason =
 // invalid-draw, no metrics; every other run runs. A grid value outside the range is the

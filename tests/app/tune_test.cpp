@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -202,6 +203,32 @@ TEST_F(Tune, ARobustEvaluationIsTheStatisticOfTheSweepsDraws) {
     f_best.push_back(std::stod(best_rows[i][itae]));
   ASSERT_EQ(f_best.size(), 9u);
   EXPECT_DOUBLE_EQ(j["objective"]["value"].get<double>(), p95(f_best));
+}
+
+// A robust tune over a drawn physical parameter: with b = K / J, every draw of K is another
+// plant (the sweep's iau differs in every draw), and the scenario's max over the draws is
+// the sweep's.
+TEST_F(Tune, ADrawnPhysicalParameterIsADifferentPlantInEveryDraw) {
+  dir_.write("motor.toml", adrcsm_test::kDcMotor);
+  const Args vary = {"--vary", "plant.parameters.K=uniform(0.35,0.65)", "--samples", "5", "--seed",
+                     "3"};
+  Args sweep = {"sweep", path("motor.toml"), "-q", "--no-figures", "-o", path("mc")};
+  sweep.insert(sweep.end(), vary.begin(), vary.end());
+  ASSERT_EQ(run_cli(sweep).code, 0);
+  const auto rows = read_csv(dir_ / "mc" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 6u);
+  const std::size_t iau = column(rows[0], "iau");
+  std::set<double> values;
+  for (std::size_t i = 1; i < rows.size(); ++i) values.insert(std::stod(rows[i][iau]));
+  ASSERT_EQ(values.size(), 5u);
+  Args args = {"--controller", "BRL",    "--free",      "controller.BRL.c1=5:20",
+               "--objective",  "iau",    "--statistic", "max",
+               "--budget",     "4",      "-q",          "--no-figures",
+               "-o",           path("t")};
+  args.insert(args.end(), vary.begin(), vary.end());
+  ASSERT_EQ(tune("motor.toml", args).code, 0);
+  const json j = read_json(dir_ / "t" / "tune.json");
+  EXPECT_DOUBLE_EQ(j["scenario_values"]["objective"].get<double>(), *values.rbegin());
 }
 
 TEST_F(Tune, TheSameSeedGivesTheSameResultForAnyNumberOfJobs) {

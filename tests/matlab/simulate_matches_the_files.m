@@ -63,4 +63,29 @@ function simulate_matches_the_files(scenario, trace_dir)
       error('the error does not name the key: %s', e.message);
     end
   end
+  % A plant written from its physical parameters: an override of K reaches b = K / J (the
+  % command's integral scales as 1 / b), and an override of a parameter no expression uses
+  % is refused with the command's words.
+  m = struct('name', 'motor', 'simulation', struct('duration', 1.0, 'sample_time', 0.001), ...
+             'plant', struct('model', 'expression', 'b', 'K / J', 'h', '-(B / J) * x2', ...
+                             'parameters', struct('J', 0.01, 'B', 0.1, 'K', 0.5)), ...
+             'reference', struct('signal', 'step'), 'metrics', struct('steady_window', 0.5));
+  m.controller = {struct('name', 'BRL', 'c1', 10.0, 'b0', 50.0, ...
+                        'law', struct('type', 'brl', 'epsilon', 30.0, 'a', 0.5), ...
+                        'observer', struct('type', 'reso', 'omega0', 20.0))};
+  lo = adrcsm_simulate(m, {'plant.parameters.K=0.35'});
+  hi = adrcsm_simulate(m, {'plant.parameters.K=0.65'});
+  if !(lo.BRL.metrics.iau > hi.BRL.metrics.iau)
+    error('K = 0.35 gives iau %.17g, K = 0.65 %.17g: the override did not reach b', ...
+          lo.BRL.metrics.iau, hi.BRL.metrics.iau);
+  end
+  printf('motor: iau %.6g at K = 0.35, %.6g at K = 0.65\n', lo.BRL.metrics.iau, hi.BRL.metrics.iau);
+  try
+    adrcsm_simulate(m, {'plant.parameters.L=1'});
+    error('an unused parameter was accepted');
+  catch e
+    if isempty(strfind(e.message, 'plant.parameters.L: not used by any expression of the plant (used: B, J, K)'))
+      error('the error does not name the unused parameter: %s', e.message);
+    end
+  end
 end

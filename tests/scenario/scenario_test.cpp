@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -495,7 +496,83 @@ TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
 // names the expressions already use.
 const std::string kParameterForm =
     "allowed: a letter or '_', then letters, digits or '_', at most 100 characters; not x1, x2, "
-    "u, t or a muParser function or constant (";
+    "u, t, pi or a muParser function or constant (";
+
+// --- Physical parameters in every numeric plant key ---------------------------------------
+
+TEST(ScenarioPlantParameters, BIsEvaluatedFromTheParametersAndFollowsAnOverride) {
+  TempDir dir;
+  const fs::path file = dir.write("motor.toml", adrcsm_test::kDcMotor);
+  const Scenario sc = load(file);
+  EXPECT_EQ(std::get<sim::ExpressionPlantParams>(sc.plant).b, 0.5 / 0.01);
+  // An override of a parameter is applied before the expression is evaluated.
+  const Scenario drawn = load(file, {"plant.parameters.K=0.35"});
+  EXPECT_EQ(std::get<sim::ExpressionPlantParams>(drawn.plant).b, 0.35 / 0.01);
+  EXPECT_EQ(drawn.plant_parameters.at("K"), 0.35);
+}
+
+TEST(ScenarioPlantParameters, EveryPlantModelTakesThemInItsNumbers) {
+  TempDir dir;
+  // A paper plant: b and the entries of x0.
+  std::string text = replace_line(kGood, "model = \"paper-nominal\"",
+                                  "model = \"paper-nominal\"\nb = \"2 * g0\"\n"
+                                  "x0 = [\"pi / 4\", \"-g0\"]\nparameters = { g0 = 1.5 }");
+  Scenario sc = load(dir.write("paper.toml", text));
+  const auto& paper = std::get<sim::PaperPlantParams>(sc.plant);
+  EXPECT_EQ(paper.b, 3.0);
+  EXPECT_EQ(paper.x0[0], std::numbers::pi / 4);
+  EXPECT_EQ(paper.x0[1], -1.5);
+  // The joint pair: any of its numeric keys.
+  text = replace_line(kGood, "model = \"paper-nominal\"",
+                      "model = \"joint-pair\"\ngravity_4 = \"(m1 * lc1 + m2 * l1) * 9.81\"\n"
+                      "[plant.parameters]\nm1 = 3.0\nlc1 = 0.1\nm2 = 2.0\nl1 = 0.2");
+  sc = load(dir.write("joints.toml", text));
+  EXPECT_EQ(std::get<sim::JointPairParams>(sc.plant).gravity_4, (3.0 * 0.1 + 2.0 * 0.2) * 9.81);
+}
+
+TEST(ScenarioPlantParameters, AParameterNoExpressionUsesIsAnErrorAtItsLine) {
+  const std::string text = replace_line(adrcsm_test::kDcMotor, "K = 0.5", "K = 0.5\nL = 2e-3");
+  EXPECT_EQ(message_at(text, "L = 2e-3", "plant.parameters.L"),
+            "not used by any expression of the plant (used: B, J, K)");
+  // Once b is a number, K is used by nothing (J still is, in h).
+  const std::string literal = replace_line(adrcsm_test::kDcMotor, "b = \"K / J\"", "b = 50");
+  EXPECT_EQ(message_at(literal, "K = 0.5", "plant.parameters.K"),
+            "not used by any expression of the plant (used: B, J)");
+}
+
+TEST(ScenarioPlantParameters, AnOverrideOfAParameterNoExpressionUsesIsRefused) {
+  TempDir dir;
+  const Outcome o = load_error(dir, adrcsm_test::kDcMotor, {"plant.parameters.R=2"});
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(*o.error,
+            "--set plant.parameters.R=2: plant.parameters.R: not used by any expression of the "
+            "plant (used: B, J, K)");
+}
+
+TEST(ScenarioPlantParameters, BadExpressionsAndValuesNameTheKey) {
+  const std::string& m = adrcsm_test::kDcMotor;
+  EXPECT_EQ(message_at(replace_line(m, "b = ", "b = \"K - K\""), "b = ", "plant.b"),
+            "\"K - K\" = 0 is outside the allowed range finite and nonzero");
+  std::string msg = message_at(replace_line(m, "b = ", "b = \"K / Jm\""), "b = ", "plant.b");
+  EXPECT_EQ(msg.rfind("\"K / Jm\": ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("\"Jm\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(known names: pi and the [plant.parameters]: B, J, K)"), std::string::npos)
+      << msg;
+  EXPECT_EQ(message_at(replace_line(m, "b = ", "b = \"K = J\""), "b = ", "plant.b"),
+            "\"K = J\": a lone '=' assigns; write the value's expression alone (== compares)");
+  EXPECT_EQ(message_at(replace_line(m, "b = ", "b = \"K, J\""), "b = ", "plant.b"),
+            "\"K, J\" has 2 results (a comma); expected one value");
+  EXPECT_EQ(message_at(replace_line(m, "b = ", "b = true"), "b = ", "plant.b"),
+            "expected a number in finite and nonzero or a string: an expression in pi and the "
+            "[plant.parameters], got a boolean");
+  // pi is a constant of the expressions, not a parameter name.
+  msg = message_at(replace_line(m, "K = 0.5", "K = 0.5\npi = 3"), "pi = 3", "plant.parameters.pi");
+  EXPECT_EQ(
+      msg.rfind(
+          "not a usable parameter name (the constant pi of the expressions); " + kParameterForm, 0),
+      0u)
+      << msg;
+}
 
 struct BadParameterName {
   std::string test, name, problem;

@@ -42,6 +42,39 @@ observer = { type = "reso", omega0 = 10 }
   return text;
 }
 
+/// "motor": a DC-motor position loop written from its physical parameters,
+/// J theta'' = -B theta' + K u: b = K / J and h = -(B / J) x2, J = 0.01, B = 0.1, K = 0.5
+/// (b = 50); a unit step for 1 s at 1 ms under "BRL" (c1 = 10, BRL eps = 30, a = 0.5, RESO
+/// omega0 = 20, b0 = 50), metrics over the last 0.5 s.
+inline const std::string kDcMotor = R"(name = "motor"
+[simulation]
+duration = 1.0
+sample_time = 1e-3
+
+[plant]
+model = "expression"
+b = "K / J"
+h = "-(B / J) * x2"
+
+[plant.parameters]
+J = 0.01
+B = 0.1
+K = 0.5
+
+[reference]
+signal = "step"
+
+[metrics]
+steady_window = 0.5
+
+[[controller]]
+name = "BRL"
+c1 = 10.0
+b0 = 50.0
+law = { type = "brl", epsilon = 30.0, a = 0.5 }
+observer = { type = "reso", omega0 = 20.0 }
+)";
+
 /// "base": one controller on kNominalSineTables, "BRL" (c1 = 10, BRL law eps = 30, a = 0.5)
 /// with the model observer (e3 from the plant model).
 inline const std::string kNominalBrl =
