@@ -35,7 +35,8 @@ std::vector<BandStudyRow> band_study(const scenario::Scenario& sc) {
     const double end = static_cast<double>(n - 1) * T;
     const double from = end - sc.metrics.steady_window;
     for (const auto& spec : sc.controllers) {
-      auto plant = scenario::make_plant(sc.plant);
+      auto plant = scenario::make_plant(sc);
+      const auto io = scenario::make_instruments(sc, *plant);
       const auto owned = scenario::make_controllers(spec, *plant);
       std::vector<sim::AnyController*> controllers;
       for (const auto& c : owned) controllers.push_back(c.get());
@@ -47,7 +48,8 @@ std::vector<BandStudyRow> band_study(const scenario::Scenario& sc) {
                                                 if (std::isnan(s0[i])) s0[i] = r.s;
                                                 if (r.t >= from)
                                                   seen[i] = std::max(seen[i], std::abs(r.s));
-                                              });
+                                              },
+                                              {}, io.get());
       for (std::size_t c = 0; c < nc; ++c) {
         const auto band = sim::sampled_band(spec.law, spec.sampled_safe, T, 0.0,
                                             std::isfinite(s0[c]) ? s0[c] : 0.0);

@@ -74,7 +74,8 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
           : sc.metrics.band;
   for (std::size_t index = 0; index < sc.controllers.size(); ++index) {
     const scenario::ControllerSpec& spec = sc.controllers[index];
-    auto plant = scenario::make_plant(sc.plant);
+    auto plant = scenario::make_plant(sc);
+    const auto io = scenario::make_instruments(sc, *plant);
     const int nc = plant->channels();
     const auto owned = scenario::make_controllers(spec, *plant);
     std::vector<sim::AnyController*> controllers;
@@ -98,7 +99,7 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
           if (rows) rows(index, c, row);
           metrics[c].add(row.t, row.e1, row.s, row.u);
         },
-        [&](double f) { progress(f); });
+        [&](double f) { progress(f); }, io.get());
     report::ControllerResult result{spec.name,
                                     sim::config_key(spec.law),
                                     sim::config_key(spec.observer),

@@ -17,6 +17,18 @@ std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec) {
       spec);
 }
 
+std::unique_ptr<sim::Plant> make_plant(const Scenario& sc) {
+  auto plant = make_plant(sc.plant);
+  if (!sc.instruments.wraps_plant()) return plant;
+  return std::make_unique<sim::ActuatedPlant>(std::move(plant), sc.instruments);
+}
+
+std::unique_ptr<sim::Instruments> make_instruments(const Scenario& sc, const sim::Plant& plant) {
+  if (!sc.instruments.samples_anything()) return nullptr;
+  return std::make_unique<sim::Instruments>(sc.instruments, plant.channels(),
+                                            sc.simulation.sample_time, sc.simulation.seed);
+}
+
 std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec) {
   return std::visit(
       []<class P>(const P& p) -> std::unique_ptr<sim::ReferenceSignal> {

@@ -8,7 +8,15 @@
 
 namespace adrcsm::scenario {
 
+/// The bare plant of the [plant] table.
 std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec);
+/// The plant a run integrates: the bare plant, wrapped in an ActuatedPlant when the scenario
+/// has an actuator lag or an input disturbance.
+std::unique_ptr<sim::Plant> make_plant(const Scenario& sc);
+/// The sample-time parts of the layer for a run on `plant` (sensors, the actuator's rate
+/// limit, dead zone and delay, the output disturbance), seeded with sc.simulation.seed;
+/// nullptr when the scenario has none, so that the loop runs as on the bare plant.
+std::unique_ptr<sim::Instruments> make_instruments(const Scenario& sc, const sim::Plant& plant);
 std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec);
 
 /// One controller per channel of plant, as spec says: b0 per channel when given, the

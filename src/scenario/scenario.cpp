@@ -110,6 +110,23 @@ PlantSpec read_expression(Reader& r, const sim::Parameters& params, std::set<std
 PlantSpec read_joint_pair(Reader& r, const sim::Parameters&, std::set<std::string>&) {
   sim::JointPairParams p;
   const std::size_t before = r.errors();
+  // The joint pair's own encoder and noise keys became the layer every plant has.
+  constexpr std::pair<const char*, const char*> kMoved[] = {
+      {"encoder_counts_4", "[sensor.y] counts_per_rev"},
+      {"encoder_counts_5", "[sensor.y] counts_per_rev"},
+      {"noise_position_4", "[sensor.y] noise"},
+      {"noise_position_5", "[sensor.y] noise"},
+      {"noise_velocity_4", "[sensor.y_dot] noise"},
+      {"noise_velocity_5", "[sensor.y_dot] noise"},
+      {"seed", "[simulation] seed"}};
+  for (const auto& [old_key, new_key] : kMoved)
+    if (const toml::node* n = r.find(old_key))
+      r.attempt([&] {
+        r.fail(n, old_key,
+               std::string("moved to the sensor layer, the same for every plant and both joints: "
+                           "give ") +
+                   new_key + " (docs/scenarios.md, [sensor])");
+      });
   read_fields(r, p);
   r.give_up_if_failed(before);
   if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
@@ -277,6 +294,126 @@ void read_reaching(Reader& r, Scenario& sc) {
   sc.reaching = std::move(spec);
 }
 
+// --- Sensors, actuator, disturbances -----------------------------------------------------
+
+// A delay of at most kMaxDelaySamples (its buffer is held in memory).
+void check_delay(Reader& r, double delay) {
+  if (delay > sim::kMaxDelaySamples)
+    r.fail(r.raw().get("delay"), "delay",
+           number_text(delay) + " samples exceeds the limit " +
+               number_text(sim::kMaxDelaySamples));
+}
+
+// [sensor]: [sensor.y] and [sensor.y_dot].
+void read_sensor(Reader& r, sim::InstrumentsSpec& spec) {
+  r.attempt([&] {
+    const toml::table* t = r.table("y", false);
+    if (!t) return;
+    Reader yr = r.sub(*t, "y");
+    const std::size_t before = yr.errors();
+    read_fields(yr, spec.y);
+    yr.attempt([&] { check_delay(yr, spec.y.delay); });
+    if (yr.has("quantization") && yr.has("counts_per_rev"))
+      yr.attempt([&] {
+        yr.fail(t->get("counts_per_rev"), "counts_per_rev",
+                "give quantization (a step) or counts_per_rev (an encoder), not both");
+      });
+    yr.done();
+    yr.give_up_if_failed(before);
+  });
+  r.attempt([&] {
+    const toml::table* t = r.table("y_dot", false);
+    if (!t) return;
+    Reader vr = r.sub(*t, "y_dot");
+    const std::size_t before = vr.errors();
+    read_fields(vr, spec.y_dot);
+    vr.attempt([&] { check_delay(vr, spec.y_dot.delay); });
+    if (spec.y_dot.source == sim::RateSource::kDifference)
+      for (const char* key : {"noise", "quantization", "bias", "delay"})
+        if (vr.has(key))
+          vr.attempt([&] {
+            vr.fail(t->get(key), key,
+                    "applies to source = \"measured\"; the difference of y has y's noise, "
+                    "quantisation, bias and delay ([sensor.y])");
+          });
+    vr.done();
+    vr.give_up_if_failed(before);
+  });
+  r.done();
+}
+
+void read_actuator(Reader& r, sim::InstrumentsSpec& spec) {
+  const std::size_t before = r.errors();
+  read_fields(r, spec.actuator);
+  r.attempt([&] { check_delay(r, spec.actuator.delay); });
+  r.done();
+  r.give_up_if_failed(before);
+}
+
+// [disturbance]: input and output, expressions in t, pi and the [plant.parameters]; the
+// parameters they use are added to `used`.
+void read_disturbance(Reader& r, sim::InstrumentsSpec& spec, std::set<std::string>& used) {
+  for (auto [key, out] : {std::pair{"input", &spec.disturbance.input},
+                          std::pair{"output", &spec.disturbance.output}})
+    r.attempt([&, key = key, out = out] {
+      *out = r.string(key, "");
+      if (r.has(key) && out->find_first_not_of(" \t") == std::string::npos)
+        r.fail(r.raw().get(key), key, "expected an expression in t (\"0.2 * (t >= 2)\")");
+      if (out->empty()) return;
+      try {
+        const sim::ExpressionReference signal(*out, "", "", spec.parameters,
+                                              {key, key, key});
+        const auto in_it = signal.used_parameters();
+        used.insert(in_it.begin(), in_it.end());
+      } catch (const sim::ExpressionError& e) {
+        r.fail(r.raw().get(key), key, e.what());
+      }
+    });
+  r.done();
+}
+
+// The three tables, and what of them continuous mode cannot have.
+void read_instruments(Reader& r, Scenario& sc, bool continuous, std::set<std::string>& used) {
+  sim::InstrumentsSpec& spec = sc.instruments;
+  spec.parameters = sc.plant_parameters;
+  const toml::table *sensor = nullptr, *actuator = nullptr, *disturbance = nullptr;
+  r.attempt([&] {
+    if ((sensor = r.table("sensor", false))) {
+      Reader sr = r.sub(*sensor, "sensor");
+      read_sensor(sr, spec);
+    }
+  });
+  r.attempt([&] {
+    if ((actuator = r.table("actuator", false))) {
+      Reader ar = r.sub(*actuator, "actuator");
+      read_actuator(ar, spec);
+    }
+  });
+  r.attempt([&] {
+    if ((disturbance = r.table("disturbance", false))) {
+      Reader dr = r.sub(*disturbance, "disturbance");
+      read_disturbance(dr, spec, used);
+    }
+  });
+  if (!continuous) return;
+  constexpr const char* kWhy =
+      " acts at the samples; simulation.mode = \"continuous\" has none (its controller reads the "
+      "true outputs)";
+  if (sensor) r.attempt([&] { r.fail(sensor, "sensor", std::string("the sensor layer") + kWhy); });
+  if (actuator)
+    for (const char* key : {"rate_limit", "dead_zone", "delay"})
+      if (actuator->contains(key))
+        r.attempt([&] {
+          r.fail(actuator->get(key), std::string("actuator.") + key, std::string("the actuator's ") +
+                                                                         key + kWhy);
+        });
+  if (disturbance && disturbance->contains("output"))
+    r.attempt([&] {
+      r.fail(disturbance->get("output"), "disturbance.output",
+             std::string("the output disturbance") + kWhy);
+    });
+}
+
 // What makes the RK4 step of sample_time T stable on a plant whose stable step is `limit`:
 // enough substeps, or, when even kMaxSubsteps is not, a shorter sample time.
 std::string substeps_advice(double T, double limit) {
@@ -370,6 +507,9 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
                    : sim::Mode::kContinuous;
     });
     sr.attempt([&] { s.state_bound = sr.number("state_bound", 1e8, Domain::kPositive); });
+    sr.attempt([&] {
+      s.seed = static_cast<std::uint64_t>(sr.number("seed", 1.0, Domain::kWholeNumber));
+    });
     if (times_read)
       sr.attempt([&] {
         const double samples = s.duration / s.sample_time;
@@ -389,8 +529,21 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     Reader pr = r.sub(*r.table("plant", true), "plant");
     read_plant(pr, sc, used_parameters);
     plant = make_plant(sc.plant);
-    check_parameters_used(pr, sc, used_parameters);
   });
+  bool instruments_read = false;
+  if (plant)
+    instruments_read = r.attempt([&] {
+      const std::size_t before = diag.size();
+      read_instruments(r, sc, sc.simulation.mode == sim::Mode::kContinuous, used_parameters);
+      if (diag.size() != before) throw Recorded{};
+      // The lag joins the plant's state: its RK4 step limit is the wrapped plant's.
+      if (sc.instruments.wraps_plant()) plant = make_plant(sc);
+    });
+  if (plant && instruments_read)
+    r.attempt([&] {
+      Reader pr = r.sub(*root.get_as<toml::table>("plant"), "plant");
+      check_parameters_used(pr, sc, used_parameters);
+    });
   // A stiff plant (the joint pair's smoothed friction) has a largest stable RK4 step.
   if (plant && simulation_read)
     r.attempt([&] {

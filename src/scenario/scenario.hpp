@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../sim/any_controller.hpp"
+#include "../sim/instruments.hpp"
 #include "../sim/joint_pair.hpp"
 #include "../sim/metrics.hpp"
 #include "../sim/paper_plants.hpp"
@@ -82,6 +83,8 @@ struct Scenario {
   PlantSpec plant;
   /// [plant.parameters]: every numeric plant key and expression may use them; each is used.
   sim::Parameters plant_parameters;
+  /// [sensor], [actuator] and [disturbance]: the same layer around every plant model.
+  sim::InstrumentsSpec instruments;
   ReferenceSpec reference;
   std::vector<ControllerSpec> controllers;
   sim::MetricsConfig metrics;

@@ -9,6 +9,7 @@
 #include "adrcsm/observers.hpp"
 #include "adrcsm/reaching_laws.hpp"
 #include "reader.hpp"
+#include "sim/instruments.hpp"
 #include "sim/joint_pair.hpp"
 #include "sim/reference.hpp"
 
@@ -101,7 +102,7 @@ std::string fields_table() {
 }  // namespace
 
 std::vector<std::string> schema_sections() {
-  return {"laws", "observers", "controller", "reference", "joint-pair"};
+  return {"laws", "observers", "controller", "reference", "joint-pair", "sensor", "actuator"};
 }
 
 std::string schema_markdown(const std::string& section) {
@@ -114,6 +115,10 @@ std::string schema_markdown(const std::string& section) {
   if (section == "controller") return fields_table<ControllerParams<double>>();
   if (section == "reference") return types_table("signal", sim::AllReferences{});
   if (section == "joint-pair") return fields_table<sim::JointPairParams>();
+  if (section == "sensor")
+    return "[sensor.y]:\n\n" + fields_table<sim::OutputSensorParams>() +
+           "\n[sensor.y_dot]:\n\n" + fields_table<sim::RateSensorParams>();
+  if (section == "actuator") return fields_table<sim::ActuatorParams>();
   std::string allowed;
   for (const auto& s : schema_sections()) allowed += (allowed.empty() ? "" : ", ") + s;
   throw std::invalid_argument("unknown section \"" + section + "\"; allowed: " + allowed);

@@ -14,7 +14,7 @@
 namespace adrcsm::scenario {
 
 /// The sections schema_markdown() knows, in document order:
-/// "laws", "observers", "controller", "reference", "joint-pair".
+/// "laws", "observers", "controller", "reference", "joint-pair", "sensor", "actuator".
 std::vector<std::string> schema_sections();
 
 /// The Markdown table of one section, every line ending in '\n'. laws, observers and

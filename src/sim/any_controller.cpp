@@ -48,11 +48,12 @@ class Model final : public AnyController {
     return {ev.signals, ev.state, ev.fault};
   }
   SimStatus simulate_alone(Plant& plant, const ReferenceSignal& reference, const SimConfig& config,
-                           const TraceSink& sink, const Progress& progress) override {
+                           const TraceSink& sink, const Progress& progress,
+                           Instruments* io) override {
     return std::visit(
         [&](auto* p) {
           return detail::sampled_loop(*p, reference, detail::OneController<Model>{this}, config,
-                                      sink, progress);
+                                      sink, progress, io);
         },
         plant.ref());
   }
@@ -78,9 +79,9 @@ using ObserverFor = typename WithParams<std::decay_t<Config>, AllObservers<doubl
 
 SimStatus AnyController::simulate_alone(Plant& plant, const ReferenceSignal& reference,
                                         const SimConfig& config, const TraceSink& sink,
-                                        const Progress& progress) {
+                                        const Progress& progress, Instruments* io) {
   return detail::sampled_loop(plant, reference, detail::OneController<AnyController>{this}, config,
-                              sink, progress);
+                              sink, progress, io);
 }
 
 std::function<double(double)> law_function(const LawConfig& law) {

@@ -104,10 +104,10 @@ class AnyController {
   /// simulate() in mode kSampled with this controller alone on a single-channel plant.
   /// make_controller's controllers run the loop compiled for their law and observer and
   /// for the plant's type in PlantRef (no virtual call in it but the reference and the
-  /// sink); this default runs it through this interface.
+  /// sink); this default runs it through this interface. io as for simulate().
   virtual SimStatus simulate_alone(Plant& plant, const ReferenceSignal& reference,
                                    const SimConfig& config, const TraceSink& sink,
-                                   const Progress& progress);
+                                   const Progress& progress, Instruments* io);
 };
 
 /// The band of the law's sampled map from s0 with the constant disturbance d

@@ -58,13 +58,9 @@ ParamError JointPairParams::validate() const noexcept {
   return {};
 }
 
-JointPair::JointPair(const JointPairParams& p) : params_(p), rk4_step_limit_(0.0), seeds_{} {
+JointPair::JointPair(const JointPairParams& p) : params_(p), rk4_step_limit_(0.0) {
   enforce(p.validate());
   rk4_step_limit_ = compute_rk4_step_limit(*this, params_);
-  const auto seed = static_cast<std::uint64_t>(params_.seed);
-  for (int c = 0; c < 2; ++c)
-    seeds_[c] = SplitMix64{seed * 2u + static_cast<std::uint64_t>(c)}.next();
-  reset();
 }
 
 void JointPair::check_channel(int channel) {
@@ -120,17 +116,6 @@ double JointPair::nominal_b(int channel) const {
   return 1.0 / (channel == 0 ? m.m11 : m.m22);
 }
 
-double JointPair::encoder_resolution(int channel) const {
-  check_channel(channel);
-  const double counts = channel == 0 ? params_.encoder_counts_4 : params_.encoder_counts_5;
-  return counts > 0.0 ? 2.0 * std::numbers::pi / counts : 0.0;
-}
-
-double JointPair::quantise(int channel, double q) const {
-  const double r = encoder_resolution(channel);
-  return r > 0.0 ? r * std::round(q / r) : q;
-}
-
 void JointPair::derivative(double /*t*/, std::span<const double> x, std::span<const double> u,
                            std::span<double> dx) const {
   if (x.size() != 4 || dx.size() != 4 || u.size() != 2)
@@ -153,17 +138,6 @@ void JointPair::derivative(double /*t*/, std::span<const double> x, std::span<co
   dx[3] = (m.m11 * r5 - m.m12 * r4) / det;
 }
 
-JointPair::Normals JointPair::next_normals(int channel) {
-  // Box-Muller from 53-bit uniforms: u1 in (0, 1] (log finite), u2 in [0, 1).
-  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-  std::mt19937_64& g = engines_[channel];
-  const double u1 = static_cast<double>((g() >> 11) + 1) * kScale;
-  const double u2 = static_cast<double>(g() >> 11) * kScale;
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * std::numbers::pi * u2;
-  return {radius * std::cos(angle), radius * std::sin(angle)};
-}
-
 ChannelSample JointPair::sample(int channel, double t, std::span<const double> x,
                                 std::span<const double> u_prev) {
   check_channel(channel);
@@ -177,14 +151,9 @@ ChannelSample JointPair::sample(int channel, double t, std::span<const double> x
 
   const auto i = static_cast<std::size_t>(2 * channel);
   const double q = x[i], v = x[i + 1], acc = dx[i + 1];
-  const bool j4 = channel == 0;
-  const double sigma_y = j4 ? params_.noise_position_4 : params_.noise_position_5;
-  const double sigma_v = j4 ? params_.noise_velocity_4 : params_.noise_velocity_5;
-  const Normals n = next_normals(channel);
-
   ChannelSample s;
-  s.y = quantise(channel, q) + sigma_y * n.z0;
-  s.y_dot = v + sigma_v * n.z1;
+  s.y = q;
+  s.y_dot = v;
   s.x1 = q;
   s.x1_dot = v;  // g = 0: x1' = x2
   s.x2 = v;
@@ -192,10 +161,6 @@ ChannelSample JointPair::sample(int channel, double t, std::span<const double> x
       acc - nominal_b(channel) * applied_torque(channel, u[static_cast<std::size_t>(channel)]);
   s.e3 = -h;
   return s;
-}
-
-void JointPair::reset() {
-  for (int c = 0; c < 2; ++c) engines_[c].seed(seeds_[c]);
 }
 
 }  // namespace adrcsm::sim

@@ -23,7 +23,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -103,25 +102,8 @@ struct JointPairParams {
   /// tau_max [N m], (0, inf). Typical value, not identified from the paper's robot.
   double torque_max_5 = 15.0;
 
-  // --- Encoders at the output: y = r round(q / r), r = 2 pi / counts.
-  /// Counts per output revolution [counts/rev], [0, inf), 0 = no quantisation: a 17-bit
-  /// output encoder (2^17). Typical value, not identified from the paper's robot.
-  double encoder_counts_4 = 131072.0;
-  /// [counts/rev], [0, inf), 0 = no quantisation. Typical value (2^17), not identified from
-  /// the paper's robot.
-  double encoder_counts_5 = 131072.0;
-
-  // --- Measurement noise, Gaussian, added after quantisation. 0 = off (default).
-  /// Standard deviation on y [rad], [0, inf). Off by default: a choice of this project.
-  double noise_position_4 = 0.0;
-  /// Standard deviation on y [rad], [0, inf). Off by default: a choice of this project.
-  double noise_position_5 = 0.0;
-  /// Standard deviation on y_dot [rad/s], [0, inf). Off by default: a choice of this project.
-  double noise_velocity_4 = 0.0;
-  /// Standard deviation on y_dot [rad/s], [0, inf). Off by default: a choice of this project.
-  double noise_velocity_5 = 0.0;
-  /// Noise generator seed [-], an integer in [0, 2^53]. Arbitrary choice of this project.
-  double seed = 1.0;
+  // The encoders and the measurement noise are the sensor layer's ([sensor.y] counts_per_rev,
+  // [sensor.y_dot] noise, simulation.seed: sim/instruments.hpp), as for every plant.
 
   // --- Initial state x(0) = (q0_4, 0, q0_5, 0); the paper's x(0) = 0.
   /// q4(0) [rad], finite. From the paper (section 4.2: x(0) = 0).
@@ -202,27 +184,6 @@ struct Describe<sim::JointPairParams> {
       number_field("torque_max_5", &P::torque_max_5, Domain::kPositive, "N m",
                    "joint-5 torque limit, applied torque = clamp(u, -tau_max, tau_max); typical "
                    "value, not identified from the paper's robot"),
-      number_field("encoder_counts_4", &P::encoder_counts_4, Domain::kNonNegative, "counts/rev",
-                   "joint-4 output encoder counts per revolution (2^17), 0 = no quantisation; "
-                   "typical value, not identified from the paper's robot"),
-      number_field("encoder_counts_5", &P::encoder_counts_5, Domain::kNonNegative, "counts/rev",
-                   "joint-5 output encoder counts per revolution (2^17), 0 = no quantisation; "
-                   "typical value, not identified from the paper's robot"),
-      number_field("noise_position_4", &P::noise_position_4, Domain::kNonNegative, "rad",
-                   "standard deviation of Gaussian noise on joint-4 y, 0 = off; off by default "
-                   "(choice of this project)"),
-      number_field("noise_position_5", &P::noise_position_5, Domain::kNonNegative, "rad",
-                   "standard deviation of Gaussian noise on joint-5 y, 0 = off; off by default "
-                   "(choice of this project)"),
-      number_field("noise_velocity_4", &P::noise_velocity_4, Domain::kNonNegative, "rad/s",
-                   "standard deviation of Gaussian noise on joint-4 y_dot, 0 = off; off by default "
-                   "(choice of this project)"),
-      number_field("noise_velocity_5", &P::noise_velocity_5, Domain::kNonNegative, "rad/s",
-                   "standard deviation of Gaussian noise on joint-5 y_dot, 0 = off; off by default "
-                   "(choice of this project)"),
-      number_field("seed", &P::seed, Domain::kWholeNumber, "-",
-                   "seed of the noise generators (mt19937_64, one a channel); arbitrary choice of "
-                   "this project"),
       number_field("q0_4", &P::q0_4, Domain::kFinite, "rad",
                    "initial q4; the paper's x(0) = 0 (section 4.2)"),
       number_field("q0_5", &P::q0_5, Domain::kFinite, "rad",
@@ -260,15 +221,11 @@ class JointPair final : public Plant {
   void derivative(double t, std::span<const double> x, std::span<const double> u,
                   std::span<double> dx) const override;
 
-  /// y = quantised q_c plus noise, y_dot = q_c' plus noise, x1 = q_c, x1_dot = x2 = q_c',
-  /// e3 = -(q_c'' - b_c u_c) with q_c'' from derivative(t, x, u_prev) and u_c the applied
-  /// (clamped) u_prev[c]. u_prev of size 2, or empty for zero torques. Draws one pair of
-  /// normals from this channel's generator on every call (also when the noise is off).
+  /// y = x1 = q_c, y_dot = x1_dot = x2 = q_c' (the sensor layer adds the encoder and the
+  /// noise), e3 = -(q_c'' - b_c u_c) with q_c'' from derivative(t, x, u_prev) and u_c the
+  /// applied (clamped) u_prev[c]. u_prev of size 2, or empty for zero torques.
   ChannelSample sample(int channel, double t, std::span<const double> x,
                        std::span<const double> u_prev) override;
-
-  /// Re-seeds both channels' noise generators: a repeated run gives the same samples.
-  void reset() override;
 
   const JointPairParams& params() const noexcept { return params_; }
 
@@ -284,10 +241,6 @@ class JointPair final : public Plant {
   double friction_torque(int channel, double v) const;
   /// clamp(u, -tau_max_c, tau_max_c) [N m].
   double applied_torque(int channel, double u) const;
-  /// Encoder resolution 2 pi / counts [rad], 0 without quantisation.
-  double encoder_resolution(int channel) const;
-  /// resolution * round(q / resolution), or q without quantisation.
-  double quantise(int channel, double q) const;
 
   /// Largest classic-RK4 step that is stable for the stiffest part of the model: the
   /// friction slope Fs / v_eps + Fv at rest, linearised, over every q5 [s]. A simulation
@@ -295,16 +248,10 @@ class JointPair final : public Plant {
   double max_stable_step() const override { return rk4_step_limit_; }
 
  private:
-  struct Normals {
-    double z0, z1;
-  };
-  Normals next_normals(int channel);
   static void check_channel(int channel);
 
   JointPairParams params_;
   double rk4_step_limit_;
-  std::uint64_t seeds_[2];
-  std::mt19937_64 engines_[2];
 };
 
 }  // namespace adrcsm::sim

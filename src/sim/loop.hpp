@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "instruments.hpp"
 #include "plant.hpp"
 #include "reference.hpp"
 #include "run_types.hpp"
@@ -70,9 +71,10 @@ class ProgressTicker {
 };
 
 inline TraceRow make_row(double t, const Reference<double>& r, const ChannelSample& cs, double c1,
-                         double u, double e3_hat) {
+                         double u, double e3_hat, double u_applied) {
   const double e1 = r.xd - cs.x1, e2 = r.xd_dot - cs.x1_dot;
-  return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3};
+  return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3, cs.y, cs.y_dot,
+          u_applied};
 }
 
 /// One controller, as the loop indexes controllers.
@@ -122,11 +124,12 @@ auto loop_storage(std::size_t n) {
 }
 
 /// The sampled-data loop (simulate.hpp, mode kSampled) for plant type P, reference type R
-/// and a controller range Ctls (controllers[c] points to channel c's controller).
+/// and a controller range Ctls (controllers[c] points to channel c's controller); io, when
+/// given, the sensors and the actuator between them (instruments.hpp).
 template <class P, class R, class Ctls>
 ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
                                       const SimConfig& config, const TraceSink& sink,
-                                      const Progress& progress) {
+                                      const Progress& progress, Instruments* io) {
   constexpr std::size_t kN = [] {
     if constexpr (FixedSizePlant<P>) return static_cast<std::size_t>(P::kChannels);
     return std::size_t{0};
@@ -144,8 +147,9 @@ ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& 
   auto y = loop_storage<double, kX>(x0.size());
   if (x0.size() != y.size()) throw std::logic_error("plant state size differs from kStateSize");
   std::copy(x0.begin(), x0.end(), y.begin());
-  auto u = loop_storage<double, kN>(nc), c1 = loop_storage<double, kN>(nc),
-       e3_hat = loop_storage<double, kN>(nc);
+  // u: the controllers' commands; u_plant: the actuator's outputs, held over the period.
+  auto u = loop_storage<double, kN>(nc), u_plant = loop_storage<double, kN>(nc),
+       c1 = loop_storage<double, kN>(nc), e3_hat = loop_storage<double, kN>(nc);
   auto samples = loop_storage<ChannelSample, kN>(nc);
   auto needs_rate = loop_storage<char, kN>(nc);
   const int substeps = config.substeps;
@@ -163,7 +167,9 @@ ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& 
     const auto r = reference.at(t);
     // Every channel is sampled with the commands held over the period that just ended,
     // before any controller computes its new one.
-    for (int c = 0; c < nc; ++c) samples[c] = plant.sample(c, t, y, u);
+    for (int c = 0; c < nc; ++c) samples[c] = plant.sample(c, t, y, u_plant);
+    if (io)
+      for (int c = 0; c < nc; ++c) io->measure(c, t, samples[c]);
     for (int c = 0; c < nc; ++c) {
       const ChannelSample& cs = samples[c];
       const Measurement<double> m{cs.y, needs_rate[c] ? cs.y_dot : NAN, cs.e3};
@@ -172,8 +178,10 @@ ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& 
       u[c] = up.u;
       e3_hat[c] = up.e3_hat;
     }
-    for (int c = 0; c < nc; ++c) sink(c, make_row(t, r, samples[c], c1[c], u[c], e3_hat[c]));
-    for (int s = 0; s < substeps; ++s) plant.step(t + s * h, h, y, u);
+    for (int c = 0; c < nc; ++c) u_plant[c] = io ? io->actuate(c, u[c]) : u[c];
+    for (int c = 0; c < nc; ++c)
+      sink(c, make_row(t, r, samples[c], c1[c], u[c], e3_hat[c], plant.input_at(c, t, y, u_plant)));
+    for (int s = 0; s < substeps; ++s) plant.step(t + s * h, h, y, u_plant);
     end.delivered(step, t);
     if (!RunEnd::state_ok(y, config.state_bound))
       return end.bad_state(y, t + T, config.state_bound);

@@ -16,6 +16,7 @@
 namespace adrcsm::sim {
 
 class Plant;
+class Instruments;
 class PaperPlant;
 class ExpressionPlant;
 /// A plant as its most derived type where the simulator has a loop compiled for it, as
@@ -24,9 +25,9 @@ using PlantRef = std::variant<Plant*, PaperPlant*, ExpressionPlant*>;
 
 /// What a channel's sensors report at one sample, and what only the simulator knows.
 struct ChannelSample {
-  double y = 0.0;       ///< measured output (after quantisation and noise, if any)
-  double y_dot = 0.0;   ///< measured output rate x1' = x2 + g (after noise, if any)
-  double x1 = 0.0;      ///< true output
+  double y = 0.0;       ///< measured output (the sensors' reading; x1 without sensors)
+  double y_dot = 0.0;   ///< measured output rate (x1' = x2 + g without sensors)
+  double x1 = 0.0;      ///< true output (x1, plus the output disturbance, if any)
   double x1_dot = 0.0;  ///< true output rate
   double x2 = 0.0;      ///< true second state
   /// True lumped disturbance e3 = -(g' + h) of this channel where the plant knows it,
@@ -55,6 +56,13 @@ class Plant {
   /// const: noise generators advance.
   virtual ChannelSample sample(int channel, double t, std::span<const double> x,
                                std::span<const double> u_prev) = 0;
+
+  /// What channel's plant input is at (t, x) while the actuator puts out u (the trace's
+  /// u_applied): u itself, unless a wrapper (ActuatedPlant) lags it or adds a disturbance.
+  virtual double input_at(int channel, double /*t*/, std::span<const double> /*x*/,
+                          std::span<const double> u) const {
+    return u[static_cast<std::size_t>(channel)];
+  }
 
   /// The input gain b of channel's x2' = h + b u that a controller assumes when its
   /// scenario gives no b0 (the joint pair: 1 / M_cc(0)).

@@ -1,6 +1,7 @@
 // adrcsm simulator: what a run is configured with, what it delivers and how it ended.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -14,6 +15,8 @@ struct SimConfig {
   int substeps = 1;           ///< RK4 steps of the plant per period
   Mode mode = Mode::kSampled;
   double state_bound = 1e8;  ///< |x_i| above this stops the run as diverged
+  /// Seed of the sensors' noise (instruments.hpp); a sweep derives one a run from it.
+  std::uint64_t seed = 1;
   /// Record the true e3 in the trace. Off, the e3 column is NaN unless an observer reads
   /// the model's e3, and the plant skips computing it (sweeps, benchmarks).
   bool record_e3 = true;
@@ -24,6 +27,7 @@ long sample_count(const SimConfig& config);
 
 struct TraceRow {
   double t, x1, x2, xd, e1, e2, s, u, e3_hat, e3;
+  double y_meas, y_dot_meas, u_applied;  ///< what the sensors read, what the plant got
 };
 
 /// The trace schema: each column's name in trace files and its member, in file order.
@@ -35,7 +39,8 @@ inline constexpr TraceColumn kTraceColumns[] = {
     {"t", &TraceRow::t},   {"x1", &TraceRow::x1}, {"x2", &TraceRow::x2},
     {"xd", &TraceRow::xd}, {"e1", &TraceRow::e1}, {"e2", &TraceRow::e2},
     {"s", &TraceRow::s},   {"u", &TraceRow::u},   {"e3_hat", &TraceRow::e3_hat},
-    {"e3", &TraceRow::e3}};
+    {"e3", &TraceRow::e3}, {"y_meas", &TraceRow::y_meas}, {"y_dot_meas", &TraceRow::y_dot_meas},
+    {"u_applied", &TraceRow::u_applied}};
 static_assert(sizeof(kTraceColumns) / sizeof(kTraceColumns[0]) * sizeof(double) == sizeof(TraceRow),
               "every TraceRow member is a trace column");
 

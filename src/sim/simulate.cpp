@@ -131,7 +131,8 @@ SimStatus continuous_loop(Plant& plant, const ReferenceSignal& reference,
       if (evals[c].fault) return end.fault(t, c, plant.channel_name(c), evals[c].fault, "");
       u[c] = evals[c].state.u;
       const ChannelSample cs = plant.sample(c, t, plant_state(y), u);
-      sink(c, detail::make_row(t, r, cs, controllers[c]->params().c1, u[c], evals[c].state.e3_hat));
+      sink(c, detail::make_row(t, r, cs, controllers[c]->params().c1, u[c], evals[c].state.e3_hat,
+                               plant.input_at(c, t, plant_state(y), u)));
     }
     end.delivered(step, t);  // the row is out; the step may still fail
     for (int s = 0; s < config.substeps; ++s) {
@@ -172,12 +173,18 @@ long sample_count(const SimConfig& config) {
 
 SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
                    const std::vector<AnyController*>& controllers, const SimConfig& config,
-                   const TraceSink& sink, const Progress& progress) {
-  if (config.mode == Mode::kContinuous)
+                   const TraceSink& sink, const Progress& progress, Instruments* io) {
+  if (config.mode == Mode::kContinuous) {
+    if (io)
+      throw std::invalid_argument(
+          "simulate: sensors, the actuator's rate limit, dead zone and delay and the output "
+          "disturbance act at samples; mode continuous has none");
     return continuous_loop(plant, reference, controllers, config, sink, progress);
+  }
+  if (io) io->reset();
   if (controllers.size() == 1 && plant.channels() == 1)
-    return controllers[0]->simulate_alone(plant, reference, config, sink, progress);
-  return detail::sampled_loop(plant, reference, controllers, config, sink, progress);
+    return controllers[0]->simulate_alone(plant, reference, config, sink, progress, io);
+  return detail::sampled_loop(plant, reference, controllers, config, sink, progress, io);
 }
 
 }  // namespace adrcsm::sim

@@ -265,115 +265,21 @@ TEST(JointPair, TorqueIsClampedToItsLimitInsideDerivative) {
 
 // --- Sensors ----------------------------------------------------------------------------
 
-TEST(JointPair, EncoderOutputIsAMultipleOfTheResolutionWithinHalfACount) {
-  JointPairParams p;
-  p.encoder_counts_4 = 4096.0;
-  p.encoder_counts_5 = 1000.0;
-  JointPair plant(p);
-  for (int c = 0; c < 2; ++c) {
-    const double r = plant.encoder_resolution(c);
-    EXPECT_DOUBLE_EQ(r, 2.0 * kPi / (c == 0 ? 4096.0 : 1000.0));
-    for (int i = -500; i <= 500; ++i) {
-      const double q = 0.0123457 * i + 1e-4 * std::sin(i);
-      State x{};
-      x[static_cast<std::size_t>(2 * c)] = q;
-      const ChannelSample s = plant.sample(c, 0.0, x, {});
-      const double n = s.y / r;
-      EXPECT_NEAR(n, std::round(n), 1e-9) << "q = " << q;
-      EXPECT_LE(std::abs(s.y - q), 0.5 * r * (1.0 + 1e-12)) << "q = " << q;
-      EXPECT_EQ(s.x1, q);
-    }
-  }
-  p.encoder_counts_4 = 0.0;
-  const JointPair exact(p);
-  EXPECT_EQ(exact.encoder_resolution(0), 0.0);
-  EXPECT_EQ(exact.quantise(0, 0.123456789), 0.123456789);
-}
-
-TEST(JointPair, WithoutNoiseTheSensorsReadTheQuantisedTruth) {
+// The encoders and the noise are the sensor layer's (tests/sim/instruments_test.cpp): the
+// plant itself reports the truth.
+TEST(JointPair, TheSensorsReadTheTruthTheLayerQuantises) {
   JointPair plant{JointPairParams{}};
   const State x{0.3141, -0.02, -1.234567, 0.75};
   for (int k = 0; k < 10; ++k) {
     for (int c = 0; c < 2; ++c) {
       const auto i = static_cast<std::size_t>(2 * c);
       const ChannelSample s = plant.sample(c, 0.001 * k, x, Torque{1.0, -1.0});
-      EXPECT_EQ(s.y, plant.quantise(c, x[i]));
+      EXPECT_EQ(s.y, x[i]);
       EXPECT_EQ(s.y_dot, x[i + 1]);
       EXPECT_EQ(s.x1, x[i]);
       EXPECT_EQ(s.x1_dot, x[i + 1]);
       EXPECT_EQ(s.x2, x[i + 1]);
     }
-  }
-}
-
-JointPairParams noisy(double seed) {
-  JointPairParams p;
-  p.noise_position_4 = 1e-3;
-  p.noise_position_5 = 2e-4;
-  p.noise_velocity_4 = 5e-3;
-  p.noise_velocity_5 = 0.02;
-  p.seed = seed;
-  return p;
-}
-
-std::vector<double> noise_run(JointPair& plant, int n) {
-  const State x{0.1, 0.2, 0.3, 0.4};
-  std::vector<double> out;
-  for (int k = 0; k < n; ++k) {
-    for (int c = 0; c < 2; ++c) {
-      const ChannelSample s = plant.sample(c, 0.001 * k, x, {});
-      out.push_back(s.y);
-      out.push_back(s.y_dot);
-    }
-  }
-  return out;
-}
-
-TEST(JointPair, NoiseRepeatsAfterResetAndDependsOnTheSeed) {
-  JointPair a(noisy(7.0)), b(noisy(7.0)), other(noisy(8.0));
-  const std::vector<double> first = noise_run(a, 500);
-  EXPECT_EQ(noise_run(b, 500), first);
-  EXPECT_NE(noise_run(a, 500), first);  // the generator advanced
-  a.reset();
-  EXPECT_EQ(noise_run(a, 500), first);
-  const std::vector<double> different = noise_run(other, 500);
-  int equal = 0;
-  for (std::size_t i = 0; i < first.size(); ++i) equal += first[i] == different[i];
-  EXPECT_EQ(equal, 0);
-  // Each channel has its own stream: joint 4 alone gives the same samples as interleaved.
-  a.reset();
-  const State x{0.1, 0.2, 0.3, 0.4};
-  for (int k = 0; k < 100; ++k) {
-    const ChannelSample s = a.sample(0, 0.001 * k, x, {});
-    EXPECT_EQ(s.y, first[static_cast<std::size_t>(4 * k)]);
-    EXPECT_EQ(s.y_dot, first[static_cast<std::size_t>(4 * k + 1)]);
-  }
-}
-
-TEST(JointPair, NoiseStandardDeviationMatchesItsParameter) {
-  const JointPairParams p = noisy(12345.0);
-  JointPair plant(p);
-  const State x{0.1, 0.2, 0.3, 0.4};
-  constexpr int kN = 20000;
-  for (int c = 0; c < 2; ++c) {
-    const auto i = static_cast<std::size_t>(2 * c);
-    const double sigma_y = c == 0 ? p.noise_position_4 : p.noise_position_5;
-    const double sigma_v = c == 0 ? p.noise_velocity_4 : p.noise_velocity_5;
-    double sy = 0, syy = 0, sv = 0, svv = 0, syv = 0;
-    for (int k = 0; k < kN; ++k) {
-      const ChannelSample s = plant.sample(c, 0.001 * k, x, {});
-      const double ny = (s.y - plant.quantise(c, x[i])) / sigma_y;
-      const double nv = (s.y_dot - x[i + 1]) / sigma_v;
-      sy += ny, syy += ny * ny, sv += nv, svv += nv * nv, syv += ny * nv;
-    }
-    const double my = sy / kN, mv = sv / kN;
-    const double std_y = std::sqrt((syy - kN * my * my) / (kN - 1));
-    const double std_v = std::sqrt((svv - kN * mv * mv) / (kN - 1));
-    EXPECT_NEAR(std_y, 1.0, 0.05) << "channel " << c;
-    EXPECT_NEAR(std_v, 1.0, 0.05) << "channel " << c;
-    EXPECT_LT(std::abs(my), 0.05);  // 7 standard errors
-    EXPECT_LT(std::abs(mv), 0.05);
-    EXPECT_LT(std::abs(syv / kN - my * mv), 0.05);  // y and y_dot noise uncorrelated
   }
 }
 
@@ -564,10 +470,6 @@ TEST(JointPairParams, AnInertiaThatIsNotPositiveDefiniteIsRejected) {
                  p.rotor_inertia_4 - 1e-9;
   EXPECT_TRUE(p.validate());
   p.inertia_11 += 2e-9;
-  EXPECT_FALSE(p.validate());
-  // Integers up to 2^53 are valid seeds.
-  p = {};
-  p.seed = 9007199254740992.0;
   EXPECT_FALSE(p.validate());
 }
 

@@ -1,0 +1,210 @@
+#include "instruments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "random.hpp"
+#include "reference.hpp"
+
+namespace adrcsm::sim {
+
+bool InstrumentsSpec::samples_anything() const {
+  const bool y_on = y.noise > 0 || y.quantization > 0 || y.counts_per_rev > 0 || y.bias != 0 ||
+                    y.delay > 0;
+  const bool rate_on = y_dot.source == RateSource::kDifference || y_dot.noise > 0 ||
+                       y_dot.quantization > 0 || y_dot.bias != 0 || y_dot.delay > 0 ||
+                       y_dot.filter_time_constant > 0;
+  const bool actuator_on =
+      std::isfinite(actuator.rate_limit) || actuator.dead_zone > 0 || actuator.delay > 0;
+  return y_on || rate_on || actuator_on || !disturbance.output.empty();
+}
+
+bool InstrumentsSpec::wraps_plant() const {
+  return actuator.time_constant > 0 || !disturbance.input.empty();
+}
+
+namespace {
+
+// A delay line of `delay` samples: push(v) returns the value pushed `delay` calls before;
+// until then the first value pushed (a sensor's first reading) or 0 (a command not yet
+// computed).
+class DelayLine {
+ public:
+  DelayLine(double delay, bool hold_first)
+      : buffer_(static_cast<std::size_t>(delay) + 1), hold_first_(hold_first) {}
+  double push(double v) {
+    if (buffer_.size() == 1) return v;
+    if (count_ == 0) std::fill(buffer_.begin(), buffer_.end(), hold_first_ ? v : 0.0);
+    buffer_[head_] = v;
+    head_ = (head_ + 1) % buffer_.size();
+    ++count_;
+    return buffer_[head_];  // the oldest entry: written buffer_.size() - 1 pushes ago
+  }
+  void reset() { head_ = 0, count_ = 0; }
+
+ private:
+  std::vector<double> buffer_;
+  bool hold_first_;
+  std::size_t head_ = 0;
+  long count_ = 0;
+};
+
+double quantise(double v, double step) { return step > 0 ? step * std::round(v / step) : v; }
+
+std::unique_ptr<ExpressionReference> signal(const std::string& text, const Parameters& parameters,
+                                            const char* name) {
+  if (text.empty()) return nullptr;
+  return std::make_unique<ExpressionReference>(text, "", "", parameters,
+                                               std::array<const char*, 3>{name, name, name});
+}
+
+}  // namespace
+
+struct Instruments::Channel {
+  explicit Channel(const InstrumentsSpec& spec)
+      : y_delay(spec.y.delay, true),
+        rate_delay(spec.y_dot.delay, true),
+        u_delay(spec.actuator.delay, false) {}
+  DelayLine y_delay, rate_delay, u_delay;
+  std::mt19937_64 engine;
+  double y_prev = 0.0, filtered = 0.0, rate_limited = 0.0;
+  bool first = true;
+};
+
+Instruments::Instruments(const InstrumentsSpec& spec, int channels, double sample_time,
+                         std::uint64_t seed)
+    : spec_(spec),
+      T_(sample_time),
+      y_step_(spec.y.counts_per_rev > 0 ? 2.0 * std::numbers::pi / spec.y.counts_per_rev
+                                        : spec.y.quantization),
+      filter_gain_(spec.y_dot.filter_time_constant > 0
+                       ? -std::expm1(-sample_time / spec.y_dot.filter_time_constant)
+                       : 1.0),
+      rate_step_(spec.y_dot.quantization),
+      filtering_(spec.y_dot.filter_time_constant > 0),
+      noisy_(spec.y.noise > 0 || spec.y_dot.noise > 0),
+      seed_(seed),
+      output_(signal(spec.disturbance.output, spec.parameters, "output")) {
+  channels_.reserve(static_cast<std::size_t>(channels));
+  for (int c = 0; c < channels; ++c) channels_.emplace_back(spec_);
+  reset();
+}
+
+Instruments::~Instruments() = default;
+
+void Instruments::reset() {
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    Channel& ch = channels_[c];
+    ch.engine.seed(SplitMix64{seed_ * 2u + static_cast<std::uint64_t>(c)}.next());
+    ch.y_delay.reset(), ch.rate_delay.reset(), ch.u_delay.reset();
+    ch.y_prev = ch.filtered = ch.rate_limited = 0.0;
+    ch.first = true;
+  }
+}
+
+void Instruments::measure(int channel, double t, ChannelSample& cs) {
+  Channel& ch = channels_[static_cast<std::size_t>(channel)];
+  if (output_) {
+    const Reference<double> d = output_->at(t);
+    cs.x1 += d.xd;
+    cs.x1_dot += d.xd_dot;
+  }
+  double z0 = 0.0, z1 = 0.0;
+  if (noisy_) {
+    // Box-Muller from 53-bit uniforms: u1 in (0, 1] (log finite), u2 in [0, 1).
+    constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
+    const double u1 = static_cast<double>((ch.engine() >> 11) + 1) * kScale;
+    const double u2 = static_cast<double>(ch.engine() >> 11) * kScale;
+    const double radius = std::sqrt(-2.0 * std::log(u1)), angle = 2.0 * std::numbers::pi * u2;
+    z0 = radius * std::cos(angle), z1 = radius * std::sin(angle);
+  }
+  const double y = ch.y_delay.push(quantise(cs.x1 + spec_.y.bias, y_step_) + spec_.y.noise * z0);
+  double rate = 0.0;
+  if (spec_.y_dot.source == RateSource::kDifference) {
+    rate = ch.first ? 0.0 : (y - ch.y_prev) / T_;
+  } else {
+    rate = ch.rate_delay.push(quantise(cs.x1_dot + spec_.y_dot.bias, rate_step_) +
+                              spec_.y_dot.noise * z1);
+  }
+  // Off, the filter must be the identity to the last bit: f + 1 (v - f) is not always v.
+  ch.filtered = ch.first || !filtering_ ? rate : ch.filtered + filter_gain_ * (rate - ch.filtered);
+  ch.y_prev = y;
+  ch.first = false;
+  cs.y = y;
+  cs.y_dot = ch.filtered;
+}
+
+double Instruments::actuate(int channel, double u) {
+  Channel& ch = channels_[static_cast<std::size_t>(channel)];
+  const ActuatorParams& a = spec_.actuator;
+  double v = ch.u_delay.push(u);
+  if (std::isfinite(a.rate_limit)) {
+    const double step = a.rate_limit * T_;
+    ch.rate_limited += std::clamp(v - ch.rate_limited, -step, step);
+    v = ch.rate_limited;
+  }
+  if (a.dead_zone > 0) v = std::abs(v) <= a.dead_zone ? 0.0 : v - std::copysign(a.dead_zone, v);
+  return v;
+}
+
+// --- ActuatedPlant ------------------------------------------------------------------------
+
+ActuatedPlant::ActuatedPlant(std::unique_ptr<Plant> inner, const InstrumentsSpec& spec)
+    : inner_(std::move(inner)),
+      inner_size_(inner_->state_size()),
+      tau_(spec.actuator.time_constant),
+      input_(signal(spec.disturbance.input, spec.parameters, "input")),
+      inputs_(static_cast<std::size_t>(inner_->channels())) {
+  if (state_size() > kMaxState)
+    throw std::invalid_argument("actuator lag: the plant's " + std::to_string(inner_size_) +
+                                " states and one lag state a channel exceed " +
+                                std::to_string(kMaxState));
+}
+
+ActuatedPlant::~ActuatedPlant() = default;
+
+std::size_t ActuatedPlant::state_size() const {
+  return inner_size_ + (tau_ > 0 ? static_cast<std::size_t>(inner_->channels()) : 0);
+}
+
+std::vector<double> ActuatedPlant::initial_state() const {
+  std::vector<double> x = inner_->initial_state();
+  x.resize(state_size(), 0.0);
+  return x;
+}
+
+std::span<const double> ActuatedPlant::inputs(double t, std::span<const double> x,
+                                              std::span<const double> u) const {
+  const double d = input_ ? input_->at(t).xd : 0.0;
+  for (std::size_t c = 0; c < inputs_.size(); ++c)
+    inputs_[c] = (tau_ > 0 ? x[inner_size_ + c] : (u.empty() ? 0.0 : u[c])) + d;
+  return inputs_;
+}
+
+void ActuatedPlant::derivative(double t, std::span<const double> x, std::span<const double> u,
+                               std::span<double> dx) const {
+  inner_->derivative(t, x.first(inner_size_), inputs(t, x, u), dx.first(inner_size_));
+  if (tau_ > 0)
+    for (std::size_t c = 0; c < inputs_.size(); ++c)
+      dx[inner_size_ + c] = (u[c] - x[inner_size_ + c]) / tau_;
+}
+
+ChannelSample ActuatedPlant::sample(int channel, double t, std::span<const double> x,
+                                    std::span<const double> u_prev) {
+  return inner_->sample(channel, t, x.first(inner_size_), inputs(t, x, u_prev));
+}
+
+double ActuatedPlant::input_at(int channel, double t, std::span<const double> x,
+                               std::span<const double> u) const {
+  return inputs(t, x, u)[static_cast<std::size_t>(channel)];
+}
+
+double ActuatedPlant::max_stable_step() const {
+  // Classic RK4 on y' = -y / tau is stable for h / tau < 2.785; keep a margin.
+  return std::min(inner_->max_stable_step(),
+                  tau_ > 0 ? 2.5 * tau_ : std::numeric_limits<double>::infinity());
+}
+
+}  // namespace adrcsm::sim
