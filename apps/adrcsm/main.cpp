@@ -13,7 +13,7 @@
 //   adrcsm tune SCENARIO --free KEY=LO:HI ... --objective EXPR [--constraint EXPR ...]
 //                [--controller NAME] [--vary KEY=DIST ... --samples N [--statistic p95]]
 //                [--budget N] [--seed S] [--jobs J] [-o DIR]
-//   adrcsm keys [laws | observers | controller | reference | joint-pair]
+//   adrcsm keys [laws | observers | controller | reference | joint-pair | sensor | actuator]
 //                the scenario key tables of docs/scenarios.md, from the descriptors
 // Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
 #include <CLI/CLI.hpp>
@@ -419,8 +419,9 @@ int main(int argc, char** argv) {
 
   std::string keys_section;
   auto* keys = app.add_subcommand("keys", "print the scenario key tables (Markdown)");
-  keys->add_option("section", keys_section,
-                   "laws, observers, controller, reference or joint-pair (default: all)");
+  keys->add_option(
+      "section", keys_section,
+      "laws, observers, controller, reference, joint-pair, sensor or actuator (default: all)");
 
   try {
     app.parse(argc, argv);

@@ -11,7 +11,8 @@ import pytest
 import adrcsm
 from conftest import SCENARIOS, read_trace_csv, run_cli
 
-COLUMNS = ["t", "x1", "x2", "xd", "e1", "e2", "s", "u", "e3_hat", "e3"]
+COLUMNS = ["t", "x1", "x2", "xd", "e1", "e2", "s", "u", "e3_hat", "e3", "y_meas", "y_dot_meas",
+           "u_applied"]
 
 
 def bits(a):

@@ -42,14 +42,14 @@ std::vector<BandStudyRow> band_study(const scenario::Scenario& sc) {
       for (const auto& c : owned) controllers.push_back(c.get());
       const auto nc = static_cast<std::size_t>(plant->channels());
       std::vector<double> s0(nc, kNan), seen(nc, 0.0);
-      const sim::SimStatus st = sim::simulate(*plant, *reference, controllers, config,
-                                              [&](int c, const sim::TraceRow& r) {
-                                                const auto i = static_cast<std::size_t>(c);
-                                                if (std::isnan(s0[i])) s0[i] = r.s;
-                                                if (r.t >= from)
-                                                  seen[i] = std::max(seen[i], std::abs(r.s));
-                                              },
-                                              {}, io.get());
+      const sim::SimStatus st = sim::simulate(
+          *plant, *reference, controllers, config,
+          [&](int c, const sim::TraceRow& r) {
+            const auto i = static_cast<std::size_t>(c);
+            if (std::isnan(s0[i])) s0[i] = r.s;
+            if (r.t >= from) seen[i] = std::max(seen[i], std::abs(r.s));
+          },
+          {}, io.get());
       for (std::size_t c = 0; c < nc; ++c) {
         const auto band = sim::sampled_band(spec.law, spec.sampled_safe, T, 0.0,
                                             std::isfinite(s0[c]) ? s0[c] : 0.0);

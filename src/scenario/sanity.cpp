@@ -27,6 +27,12 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
                        " s is not below simulation.duration = " + sim::six_digits(duration) +
                        " s: the run has " + std::to_string(n) + " sample" + (n == 1 ? "" : "s")});
   }
+  if (const double tau = sc.instruments.actuator.time_constant; tau > 0 && tau < T)
+    out.push_back({"actuator.time_constant",
+                   sim::six_digits(tau) +
+                       " s is shorter than simulation.sample_time = " + sim::six_digits(T) +
+                       " s: the lag settles within one sample, so it hardly shapes the held "
+                       "command; is this the time constant meant?"});
   // The first sample of every channel, the same for every controller: x1 and x1' at t = 0.
   const Reference<double> r0 = make_reference(sc.reference)->at(0.0);
   std::vector<sim::ChannelSample> first;

@@ -22,7 +22,8 @@ struct SamplingWarning {
 ///   LESO need omega0 T < 2, USDE T / k < 2);
 /// - c1 T >= 1 (the surface's time constant 1 / c1 no longer spans a sample);
 /// - Gao's law with q T >= 1;
-/// - a law whose nominal sampled map diverges from the first sample's s (adrcsm/band.hpp).
+/// - a law whose nominal sampled map diverges from the first sample's s (adrcsm/band.hpp);
+/// - an actuator lag whose time constant is shorter than the sample time.
 /// For mode = "continuous", only a sampled_safe law (it has no effect there). None for a
 /// [reaching] scenario.
 std::vector<SamplingWarning> sampling_warnings(const Scenario& sc);

@@ -300,8 +300,7 @@ void read_reaching(Reader& r, Scenario& sc) {
 void check_delay(Reader& r, double delay) {
   if (delay > sim::kMaxDelaySamples)
     r.fail(r.raw().get("delay"), "delay",
-           number_text(delay) + " samples exceeds the limit " +
-               number_text(sim::kMaxDelaySamples));
+           number_text(delay) + " samples exceeds the limit " + number_text(sim::kMaxDelaySamples));
 }
 
 // [sensor]: [sensor.y] and [sensor.y_dot].
@@ -353,16 +352,15 @@ void read_actuator(Reader& r, sim::InstrumentsSpec& spec) {
 // [disturbance]: input and output, expressions in t, pi and the [plant.parameters]; the
 // parameters they use are added to `used`.
 void read_disturbance(Reader& r, sim::InstrumentsSpec& spec, std::set<std::string>& used) {
-  for (auto [key, out] : {std::pair{"input", &spec.disturbance.input},
-                          std::pair{"output", &spec.disturbance.output}})
+  for (auto [key, out] :
+       {std::pair{"input", &spec.disturbance.input}, std::pair{"output", &spec.disturbance.output}})
     r.attempt([&, key = key, out = out] {
       *out = r.string(key, "");
       if (r.has(key) && out->find_first_not_of(" \t") == std::string::npos)
         r.fail(r.raw().get(key), key, "expected an expression in t (\"0.2 * (t >= 2)\")");
       if (out->empty()) return;
       try {
-        const sim::ExpressionReference signal(*out, "", "", spec.parameters,
-                                              {key, key, key});
+        const sim::ExpressionReference signal(*out, "", "", spec.parameters, {key, key, key});
         const auto in_it = signal.used_parameters();
         used.insert(in_it.begin(), in_it.end());
       } catch (const sim::ExpressionError& e) {
@@ -404,8 +402,8 @@ void read_instruments(Reader& r, Scenario& sc, bool continuous, std::set<std::st
     for (const char* key : {"rate_limit", "dead_zone", "delay"})
       if (actuator->contains(key))
         r.attempt([&] {
-          r.fail(actuator->get(key), std::string("actuator.") + key, std::string("the actuator's ") +
-                                                                         key + kWhy);
+          r.fail(actuator->get(key), std::string("actuator.") + key,
+                 std::string("the actuator's ") + key + kWhy);
         });
   if (disturbance && disturbance->contains("output"))
     r.attempt([&] {
@@ -507,9 +505,8 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
                    : sim::Mode::kContinuous;
     });
     sr.attempt([&] { s.state_bound = sr.number("state_bound", 1e8, Domain::kPositive); });
-    sr.attempt([&] {
-      s.seed = static_cast<std::uint64_t>(sr.number("seed", 1.0, Domain::kWholeNumber));
-    });
+    sr.attempt(
+        [&] { s.seed = static_cast<std::uint64_t>(sr.number("seed", 1.0, Domain::kWholeNumber)); });
     if (times_read)
       sr.attempt([&] {
         const double samples = s.duration / s.sample_time;

@@ -116,8 +116,8 @@ std::string schema_markdown(const std::string& section) {
   if (section == "reference") return types_table("signal", sim::AllReferences{});
   if (section == "joint-pair") return fields_table<sim::JointPairParams>();
   if (section == "sensor")
-    return "[sensor.y]:\n\n" + fields_table<sim::OutputSensorParams>() +
-           "\n[sensor.y_dot]:\n\n" + fields_table<sim::RateSensorParams>();
+    return "[sensor.y]:\n\n" + fields_table<sim::OutputSensorParams>() + "\n[sensor.y_dot]:\n\n" +
+           fields_table<sim::RateSensorParams>();
   if (section == "actuator") return fields_table<sim::ActuatorParams>();
   std::string allowed;
   for (const auto& s : schema_sections()) allowed += (allowed.empty() ? "" : ", ") + s;

@@ -189,11 +189,11 @@ struct Describe<sim::RateSensorParams> {
   static constexpr const char* kOwner = "sensor.y_dot";
   static constexpr const char* kDoc = "the measured output rate y'";
   static constexpr auto kFields = std::tuple{
-      choice_field("source", &P::source,
-                   {{"measured", sim::RateSource::kMeasured},
-                    {"difference", sim::RateSource::kDifference}},
-                   "a rate sensor (x1' with the keys below), or the backward difference (y_m[k] - "
-                   "y_m[k-1]) / T of the measured y, 0 at k = 0"),
+      choice_field(
+          "source", &P::source,
+          {{"measured", sim::RateSource::kMeasured}, {"difference", sim::RateSource::kDifference}},
+          "a rate sensor (x1' with the keys below), or the backward difference (y_m[k] - "
+          "y_m[k-1]) / T of the measured y, 0 at k = 0"),
       number_field("noise", &P::noise, Domain::kNonNegative, "output units/s",
                    "standard deviation of additive Gaussian noise, 0 = off (source = measured)"),
       number_field("quantization", &P::quantization, Domain::kPositive, "output units/s",

@@ -73,8 +73,7 @@ class ProgressTicker {
 inline TraceRow make_row(double t, const Reference<double>& r, const ChannelSample& cs, double c1,
                          double u, double e3_hat, double u_applied) {
   const double e1 = r.xd - cs.x1, e2 = r.xd_dot - cs.x1_dot;
-  return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3, cs.y, cs.y_dot,
-          u_applied};
+  return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3, cs.y, cs.y_dot, u_applied};
 }
 
 /// One controller, as the loop indexes controllers.

@@ -35,12 +35,19 @@ struct TraceColumn {
   const char* name;
   double TraceRow::*member;
 };
-inline constexpr TraceColumn kTraceColumns[] = {
-    {"t", &TraceRow::t},   {"x1", &TraceRow::x1}, {"x2", &TraceRow::x2},
-    {"xd", &TraceRow::xd}, {"e1", &TraceRow::e1}, {"e2", &TraceRow::e2},
-    {"s", &TraceRow::s},   {"u", &TraceRow::u},   {"e3_hat", &TraceRow::e3_hat},
-    {"e3", &TraceRow::e3}, {"y_meas", &TraceRow::y_meas}, {"y_dot_meas", &TraceRow::y_dot_meas},
-    {"u_applied", &TraceRow::u_applied}};
+inline constexpr TraceColumn kTraceColumns[] = {{"t", &TraceRow::t},
+                                                {"x1", &TraceRow::x1},
+                                                {"x2", &TraceRow::x2},
+                                                {"xd", &TraceRow::xd},
+                                                {"e1", &TraceRow::e1},
+                                                {"e2", &TraceRow::e2},
+                                                {"s", &TraceRow::s},
+                                                {"u", &TraceRow::u},
+                                                {"e3_hat", &TraceRow::e3_hat},
+                                                {"e3", &TraceRow::e3},
+                                                {"y_meas", &TraceRow::y_meas},
+                                                {"y_dot_meas", &TraceRow::y_dot_meas},
+                                                {"u_applied", &TraceRow::u_applied}};
 static_assert(sizeof(kTraceColumns) / sizeof(kTraceColumns[0]) * sizeof(double) == sizeof(TraceRow),
               "every TraceRow member is a trace column");
 

@@ -34,7 +34,6 @@ namespace adrcsm::sim {
 /// only: std::invalid_argument otherwise).
 SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
                    const std::vector<AnyController*>& controllers, const SimConfig& config,
-                   const TraceSink& sink, const Progress& progress = {},
-                   Instruments* io = nullptr);
+                   const TraceSink& sink, const Progress& progress = {}, Instruments* io = nullptr);
 
 }  // namespace adrcsm::sim

@@ -51,7 +51,7 @@ bool on_path(const std::string& program) {
 const std::string kScenario =
     adrcsm_test::nominal_pair("clitest", "two controllers on the nominal plant");
 
-const char* kHeader = "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3";
+const char* kHeader = "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3,y_meas,y_dot_meas,u_applied";
 const std::vector<std::string> kMetricKeys{"steady_error", "settling_time", "first_entry_time",
                                            "iau",          "tv_u",          "chattering_index",
                                            "u_max_abs",    "e_ave",         "e_max",
@@ -164,12 +164,15 @@ TEST(CliRun, WritesTracesMetricsAndSummary) {
     EXPECT_EQ(trace[0], kHeader);
     for (std::size_t k = 1; k < trace.size(); ++k) {
       const auto f = fields(trace[k]);
-      ASSERT_EQ(f.size(), 10u) << trace[k];
+      ASSERT_EQ(f.size(), 13u) << trace[k];
       ASSERT_NEAR(f[0], static_cast<double>(k - 1) * T, 1e-12);
       // xd = sin(t), e1 = xd - x1, s = c1 e1 + e2.
       ASSERT_NEAR(f[3], std::sin(f[0]), 1e-15);
       ASSERT_EQ(f[4], f[3] - f[1]);
       ASSERT_NEAR(f[6], (name == "BRL" ? 30.0 : 10.0) * f[4] + f[5], 1e-12 * (1 + std::abs(f[6])));
+      // Without sensors and actuator the controller reads the output, the plant gets u.
+      ASSERT_EQ(f[10], f[1]);
+      ASSERT_EQ(f[12], f[7]);
     }
   }
   const json m = json::parse(read_file(out / "metrics.json"));

@@ -30,7 +30,7 @@ if(NOT rc EQUAL 2 OR NOT err STREQUAL "run: --format csv,xlsx: expected csv, mat
 endif()
 
 step(${CLI} sweep ${SCENARIOS}/table4-joints-crl-brl.toml -o ${WORK_DIR}/sweep --format csv,mat
-     --grid controller.BRL.law.epsilon=20:40:3 --vary "plant.noise_velocity_4=uniform(0,0.01)"
+     --grid controller.BRL.law.epsilon=20:40:3 --vary "sensor.y_dot.noise=uniform(0,0.01)"
      --samples 2 --no-figures --quiet ${short} --set "metrics.window=[0.5, 1.5]")
 step(${OCTAVE} --quiet --no-window-system --eval
      "addpath('${CMAKE_CURRENT_LIST_DIR}'), sweep_mat_matches_csv('${WORK_DIR}/sweep')")

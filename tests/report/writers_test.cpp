@@ -38,12 +38,12 @@ TEST(TraceWriter, WritesTheHeaderAndANegativeNanAsNan) {
   {
     TraceWriter w(tmp / "trace.csv");
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    w.write({0.0, 1.0, -nan, 0.5, 0.25, -nan, 2.0, -3.0, nan, -nan});
+    w.write({0.0, 1.0, -nan, 0.5, 0.25, -nan, 2.0, -3.0, nan, -nan, 1.0, -nan, -2.5});
     w.commit();
   }
   EXPECT_EQ(adrcsm_test::read_file(tmp / "trace.csv"),
-            trace_header() + "\n0,1,nan,0.5,0.25,nan,2,-3,nan,nan\n");
-  EXPECT_EQ(trace_header(), "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3");
+            trace_header() + "\n0,1,nan,0.5,0.25,nan,2,-3,nan,nan,1,nan,-2.5\n");
+  EXPECT_EQ(trace_header(), "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3,y_meas,y_dot_meas,u_applied");
 }
 
 }  // namespace

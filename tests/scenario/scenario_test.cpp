@@ -227,7 +227,7 @@ std::vector<PartialError> partial_errors() {
        "substep =",
        "simulation.substep",
        {"did you mean \"substeps\"",
-        "allowed here: duration, mode, sample_time, state_bound, substeps"}},
+        "allowed here: duration, mode, sample_time, seed, state_bound, substeps"}},
       {"UnknownKey_InAControllerNamesTheControllerIndex",
        replace_line(kGood, "c1 = 10", "c1 = 10\numax = 5"),
        "umax",
@@ -349,7 +349,7 @@ TEST(ScenarioErrors, TypoOfARequiredKeyIsReportedAtItsLineBeforeTheMissingKey) {
             (std::vector<std::string>{
                 f + ":" + std::to_string(line_of(text, "sampel_time")) +
                     ": simulation.sampel_time: unknown key (did you mean \"sample_time\"?); "
-                    "allowed here: duration, mode, sample_time, state_bound, substeps",
+                    "allowed here: duration, mode, sample_time, seed, state_bound, substeps",
                 f + ":" + std::to_string(line_of(text, "[simulation]")) +
                     ": simulation.sample_time: missing; required, a number in (0, inf)"}));
 }

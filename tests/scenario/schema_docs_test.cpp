@@ -108,7 +108,7 @@ TEST(SchemaDocs, JointPairTableHasARowPerField) {
     ++fields;
     EXPECT_EQ(count_of(table, std::string("| `") + f.name + "` |"), 1u) << f.name;
   });
-  EXPECT_EQ(fields, 28u);
+  EXPECT_EQ(fields, 21u);
   EXPECT_EQ(count_of(table, "\n"), fields + 2);  // header, rule, a row per field
 }
 
