@@ -83,6 +83,7 @@ def test_a_drawn_physical_parameter_is_another_plant_in_every_draw():
     # b = K / J: every draw of K is another input gain, so every run's iau differs.
     path = SCENARIOS.parent / "examples" / "dc-motor.toml"
     runs = adrcsm.sweep(path, vary=["plant.parameters.K=uniform(0.35,0.65)"], samples=5,
+                        controllers=["BRL"],
                         sets=["simulation.duration=1", "metrics.steady_window=0.5"]).runs
     assert len(np.unique(runs["plant.parameters.K"])) == 5
     assert len(np.unique(runs["iau"])) == 5

@@ -139,14 +139,17 @@ struct TraceFigureOptions {
   double zoom_from = std::numeric_limits<double>::quiet_NaN();
   double zoom_to = std::numeric_limits<double>::quiet_NaN();
   std::string zoom_note{};
+  /// The sensors change y (noise, quantisation, bias, delay): the output figure draws each
+  /// trace's measured y_meas lightly, in grey, behind its true output.
+  bool measured = false;
 };
 
 /// The standard figures of one scenario, one colour per trace in all of them:
-/// <stem>-output (the reference xd first, dashed, then x1 of each trace vs t; a second
-/// panel of the zoom window), <stem>-e1, <stem>-e1-log (|e1| on a log scale, with the
-/// band), <stem>-u (one panel per trace: a chattering command is a band that would hide the
-/// others), <stem>-phase (e2 vs e1 with the sliding line e2 = -c1 e1 for
-/// each distinct c1) and <stem>-e3 (e3_hat of each trace beside what its observer
+/// <stem>-output (the reference xd first, dashed, then x1 of each trace vs t, behind them
+/// the measured y_meas when options.measured; a second panel of the zoom window), <stem>-e1,
+/// <stem>-e1-log (|e1| on a log scale, with the band), <stem>-u (one panel per trace: a chattering
+/// command is a band that would hide the others), <stem>-phase (e2 vs e1 with the sliding line e2 =
+/// -c1 e1 for each distinct c1) and <stem>-e3 (e3_hat of each trace beside what its observer
 /// estimates, e3 + (b0 - b) u, and the true e3 where known). Stops at the first figure that
 /// fails; `files` then lists the figures already written.
 FigureResult draw_trace_figures(const std::filesystem::path& out_dir, const std::string& stem,

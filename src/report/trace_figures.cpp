@@ -25,6 +25,8 @@ FigureResult draw_trace_figures(const fs::path& out_dir, const std::string& stem
     if (!info.error.empty()) return failure(info.error);
     for (const char* column : {"t", "x1", "xd", "e1", "e2", "u", "e3_hat", "e3"})
       if (!info.find(column)) return failure(missing_column(info, t.csv, column));
+    if (options.measured && !info.find("y_meas"))
+      return failure(missing_column(info, t.csv, "y_meas"));
   }
   // One colour per trace in every figure: gnuplot's line type i + 1.
   const auto colour = [](std::size_t i) { return fmt::format("lines lt {} lw 1.5", i + 1); };
@@ -63,9 +65,18 @@ FigureResult draw_trace_figures(const fs::path& out_dir, const std::string& stem
                                .x_column = "t",
                                .y_column = "xd",
                                .style = "lines lc rgb 'black' dt 2 lw 2.5"}};
+  // What the sensors read, thin and grey behind the truth it measures.
+  if (options.measured)
+    for (Series& s : each("t", "y_meas", ": measured y")) {
+      s.style = "lines lc rgb 'gray70' lw 1";
+      outputs.push_back(std::move(s));
+    }
   for (Series& s : each("t", "x1", "")) outputs.push_back(std::move(s));
-  LinePlot output = figure("output", "output x1 and reference xd", time,
-                           fmt::format("x1, xd [{}]", out), std::move(outputs));
+  LinePlot output = figure(
+      "output",
+      options.measured ? "output x1, measured y and reference xd" : "output x1 and reference xd",
+      time, fmt::format("{} [{}]", options.measured ? "x1, y, xd" : "x1, xd", out),
+      std::move(outputs));
   if (options.zoom_from < options.zoom_to) {
     output.panels = {
         {.title = "the whole run"},

@@ -203,7 +203,8 @@ RunOutcome run_closed_loop(const scenario::Scenario& sc, const RunOptions& opt) 
                                   .band = out.results.empty() ? NAN : out.results.front().band,
                                   .zoom_from = zoom.from,
                                   .zoom_to = zoom.to,
-                                  .zoom_note = zoom.note};
+                                  .zoom_note = zoom.note,
+                                  .measured = sc.instruments.senses_y()};
     for (int c = 0; c < plant->channels(); ++c) {
       std::vector<report::TraceSeries> series;
       for (const auto& spec : sc.controllers) {

@@ -263,7 +263,13 @@ int sweep(const SweepOptions& opt) {
   // Run i's scenario, or the first line of why its draw is invalid.
   auto load_run = [&](long i, std::string& why) -> std::optional<scenario::Scenario> {
     try {
-      return keep_running(file->load(run_overrides(i, columns.size())));
+      scenario::Scenario sc = keep_running(file->load(run_overrides(i, columns.size())));
+      // A Monte Carlo run draws its own noise; a grid point keeps the scenario's (every point
+      // is then compared under the same noise, and is what adrcsm run --set gives).
+      if (opt.samples > 0)
+        sc.simulation.seed =
+            sim::run_noise_seed(sc.simulation.seed, opt.seed, static_cast<std::uint64_t>(i));
+      return sc;
     } catch (const scenario::ScenarioError& e) {
       const std::string text = e.what();
       why = text.substr(0, text.find('\n'));

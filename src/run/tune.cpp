@@ -84,6 +84,11 @@ class Evaluator {
         return RunResults{r};
       }
       std::erase_if(sc.controllers, [&](const auto& c) { return c.name != spec_.controller; });
+      // Draw j's noise is run j's of adrcsm sweep with the same --seed and --samples; without
+      // draws, the scenario's own.
+      if (opt_.samples > 0)
+        sc.simulation.seed =
+            sim::run_noise_seed(sc.simulation.seed, opt_.seed, static_cast<std::uint64_t>(j));
       return simulate_scenario(sc, nullptr, 1, true);
     });
     TuneEvaluation e;

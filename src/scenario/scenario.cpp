@@ -300,7 +300,8 @@ void read_reaching(Reader& r, Scenario& sc) {
 void check_delay(Reader& r, double delay) {
   if (delay > sim::kMaxDelaySamples)
     r.fail(r.raw().get("delay"), "delay",
-           number_text(delay) + " samples exceeds the limit " + number_text(sim::kMaxDelaySamples));
+           std::to_string(static_cast<long long>(delay)) + " samples exceeds the limit " +
+               std::to_string(static_cast<long long>(sim::kMaxDelaySamples)));
 }
 
 // [sensor]: [sensor.y] and [sensor.y_dot].

@@ -10,9 +10,12 @@
 
 namespace adrcsm::sim {
 
+bool InstrumentsSpec::senses_y() const {
+  return y.noise > 0 || y.quantization > 0 || y.counts_per_rev > 0 || y.bias != 0 || y.delay > 0;
+}
+
 bool InstrumentsSpec::samples_anything() const {
-  const bool y_on =
-      y.noise > 0 || y.quantization > 0 || y.counts_per_rev > 0 || y.bias != 0 || y.delay > 0;
+  const bool y_on = senses_y();
   const bool rate_on = y_dot.source == RateSource::kDifference || y_dot.noise > 0 ||
                        y_dot.quantization > 0 || y_dot.bias != 0 || y_dot.delay > 0 ||
                        y_dot.filter_time_constant > 0;

@@ -90,6 +90,8 @@ struct InstrumentsSpec {
   bool samples_anything() const;
   /// Whether the plant must be wrapped (the actuator lag, the input disturbance).
   bool wraps_plant() const;
+  /// Whether the measured y differs from the output (noise, quantisation, bias or delay).
+  bool senses_y() const;
 };
 
 /// The layer's sample-time parts for every channel of one run. Allocates only when built.

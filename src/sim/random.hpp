@@ -37,4 +37,14 @@ inline SplitMix64 stream_for(std::uint64_t seed, std::uint64_t index) noexcept {
   return SplitMix64{s.next() ^ (index * 0xD1B54A32D192ED03ull)};
 }
 
+/// The noise seed (simulation.seed) of run `index` of a sweep or of draw `index` of a tune
+/// seeded `sweep_seed`, on a scenario whose own simulation.seed is `seed`: every run its own
+/// stream, the same on any number of threads or ranks, and another for another scenario seed.
+/// 53 bits, as simulation.seed takes: `adrcsm run --set simulation.seed=N` repeats the run.
+inline std::uint64_t run_noise_seed(std::uint64_t seed, std::uint64_t sweep_seed,
+                                    std::uint64_t index) noexcept {
+  constexpr std::uint64_t kNoise = 0x6E6F697365ull;  // "noise": not the draws' own stream
+  return (stream_for(sweep_seed ^ kNoise, index).next() >> 11) ^ (seed & ((1ull << 53) - 1));
+}
+
 }  // namespace adrcsm::sim

@@ -17,6 +17,8 @@ add_executable(sweep_test sweep_test.cpp)
 adrcsm_test_options(sweep_test)
 target_link_libraries(sweep_test PRIVATE adrcsm_test_cli nlohmann_json::nlohmann_json
                       GTest::gtest_main)
+# sim/random.hpp (header-only): the noise seed a sweep's run gets, computed by the test.
+target_include_directories(sweep_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(ADRCSM_WITH_MPI)
   target_compile_definitions(sweep_test PRIVATE ADRCSM_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()

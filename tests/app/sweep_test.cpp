@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/random.hpp"
 #include "support/cli.hpp"
 #include "support/files.hpp"
 #include "support/scenarios.hpp"
@@ -375,6 +376,74 @@ TEST_F(Sweep, SeedOutsideTheUnsigned64BitRangeIsRejected) {
   ASSERT_EQ(sweep(mc, {"--seed", "18446744073709551615", "-o", path("max")}).code, 0);
   ASSERT_EQ(sweep(mc, {"--seed", "0", "-o", path("zero")}).code, 0);
   EXPECT_NE(read_file(dir_ / "max" / "sweep.csv"), read_file(dir_ / "zero" / "sweep.csv"));
+}
+
+// Sensor noise in a sweep: each Monte Carlo run draws its own stream, simulation.seed mixed
+// with the sweep's --seed and the run's index (sim::run_noise_seed), so run i is `adrcsm run`
+// with that seed and run i's draw; a grid point keeps the scenario's seed. The same bytes for
+// any number of jobs and ranks.
+TEST_F(Sweep, SensorNoiseIsAStreamPerRunTheSameOnAnyJobsAndRanks) {
+  std::string text = adrcsm_test::kDcMotor;
+  text.replace(text.find("[reference]"), 11,
+               "[sensor.y]\nnoise = 2e-4\n[sensor.y_dot]\nnoise = 1e-2\n\n[reference]");
+  const std::string noisy = dir_.write("noisy.toml", text).string();
+  const Args mc = {"--samples", "4", "--vary", "sensor.y_dot.noise=uniform(0,1e-2)",
+                   "--seed",    "9", "-q",     "--no-figures"};
+  auto run_sweep = [&](const std::string& out, const Args& more) {
+    Args words{"sweep", noisy, "-o", path(out)};
+    words.insert(words.end(), mc.begin(), mc.end());
+    words.insert(words.end(), more.begin(), more.end());
+    return run_cli(words);
+  };
+  ASSERT_EQ(run_sweep("n1", {"--jobs", "1"}).code, 0);
+  ASSERT_EQ(run_sweep("n2", {"--jobs", "2"}).code, 0);
+  EXPECT_EQ(read_file(dir_ / "n1" / "sweep.csv"), read_file(dir_ / "n2" / "sweep.csv"));
+  const auto rows = read_csv(dir_ / "n1" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  const std::size_t tv = column(rows[0], "tv_u"), key = column(rows[0], "sensor.y_dot.noise");
+  for (const std::size_t i : {std::size_t{1}, std::size_t{3}}) {
+    const std::uint64_t seed = adrcsm::sim::run_noise_seed(1, 9, i - 1);
+    const CliResult one = run_cli({"run", noisy, "-q", "--no-figures", "-o", path("one"), "--set",
+                                   "simulation.seed=" + std::to_string(seed), "--set",
+                                   "sensor.y_dot.noise=" + rows[i][key]});
+    ASSERT_EQ(one.code, 0) << one.err;
+    const json m = read_json(dir_ / "one" / "metrics.json");
+    EXPECT_EQ(m["controllers"][0]["metrics"]["tv_u"].get<double>(), std::stod(rows[i][tv]))
+        << "run " << i - 1;
+  }
+  // A grid point's noise is the scenario's: the same as adrcsm run at that point.
+  ASSERT_EQ(run_cli({"sweep", noisy, "-q", "--no-figures", "-o", path("g"), "--grid",
+                     "controller.BRL.c1=10:12:2"})
+                .code,
+            0);
+  const auto grid = read_csv(dir_ / "g" / "sweep.csv");
+  ASSERT_EQ(run_cli({"run", noisy, "-q", "--no-figures", "-o", path("g12"), "--set",
+                     "controller.BRL.c1=12"})
+                .code,
+            0);
+  EXPECT_EQ(
+      read_json(dir_ / "g12" / "metrics.json")["controllers"][0]["metrics"]["tv_u"].get<double>(),
+      std::stod(grid[2][column(grid[0], "tv_u")]));
+#ifdef ADRCSM_MPIRUN
+  Args mpi = {"env",
+              "OMPI_ALLOW_RUN_AS_ROOT=1",
+              "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
+              ADRCSM_MPIRUN,
+              "-n",
+              "2",
+              "--oversubscribe",
+              ADRCSM_CLI,
+              "sweep",
+              noisy,
+              "-o",
+              path("nm"),
+              "--jobs",
+              "1"};
+  mpi.insert(mpi.end(), mc.begin(), mc.end());
+  const CliResult m = adrcsm_test::run_command(mpi);
+  ASSERT_EQ(m.code, 0) << command_line(mpi) << "\n" << m.err;
+  EXPECT_EQ(read_file(dir_ / "n1" / "sweep.csv"), read_file(dir_ / "nm" / "sweep.csv"));
+#endif
 }
 
 TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {

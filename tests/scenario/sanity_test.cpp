@@ -53,6 +53,17 @@ TEST(SamplingWarnings, ForwardEulerObserversWarnFromTheirStabilityLimitOn) {
             Keys{"controller.C.observer"});
 }
 
+TEST(SamplingWarnings, AnActuatorLagShorterThanTheSampleTimeWarns) {
+  // The lag's RK4 step needs T / substeps <= 2.5 tau: 4 substeps at tau = 0.4 ms.
+  const std::string lag = "c1 = 10\n" + kLaw + "[actuator]\ntime_constant = ";
+  EXPECT_EQ(keys(warnings_of(lag + "1e-3\n")), Keys{});
+  const auto at = warnings_of(lag + "4e-4\n", {"simulation.substeps=4"});
+  ASSERT_EQ(keys(at), Keys{"actuator.time_constant"});
+  EXPECT_EQ(at[0].text,
+            "0.0004 s is shorter than simulation.sample_time = 0.001 s: the lag settles within one "
+            "sample, so it hardly shapes the held command; is this the time constant meant?");
+}
+
 TEST(SamplingWarnings, GaoWarnsFromQTimesTheSampleTimeOne) {
   const std::string gao = "law = { type = \"gao\", epsilon = 5, q = ";
   EXPECT_EQ(keys(warnings_of("c1 = 10\n" + gao + "999 }\n")), Keys{});

@@ -574,6 +574,133 @@ TEST(ScenarioPlantParameters, BadExpressionsAndValuesNameTheKey) {
       << msg;
 }
 
+// --- Sensors, actuator, disturbances ------------------------------------------------------
+
+// kDcMotor with `lines` added after its [plant.parameters].
+std::string motor_with(const std::string& lines) {
+  return replace_line(adrcsm_test::kDcMotor, "K = 0.5", "K = 0.5\n\n" + lines);
+}
+
+TEST(ScenarioInstruments, EveryPartIsReadIntoTheSpec) {
+  TempDir dir;
+  const Scenario sc = load(dir.write(
+      "m.toml", motor_with("[sensor.y]\ncounts_per_rev = 4096\nnoise = 1e-5\ndelay = 2\n"
+                           "[sensor.y_dot]\nsource = \"difference\"\nfilter_time_constant = 2e-3\n"
+                           "[actuator]\ndelay = 1\nrate_limit = 5e3\ndead_zone = 0.01\n"
+                           "time_constant = 2e-3\n[disturbance]\ninput = \"-0.1 / K * (t >= 2)\"\n"
+                           "output = \"1e-3 * sin(t)\"")));
+  const sim::InstrumentsSpec& i = sc.instruments;
+  EXPECT_EQ(i.y.counts_per_rev, 4096);
+  EXPECT_EQ(i.y.noise, 1e-5);
+  EXPECT_EQ(i.y.delay, 2);
+  EXPECT_EQ(i.y_dot.source, sim::RateSource::kDifference);
+  EXPECT_EQ(i.y_dot.filter_time_constant, 2e-3);
+  EXPECT_EQ(i.actuator.delay, 1);
+  EXPECT_EQ(i.actuator.rate_limit, 5e3);
+  EXPECT_EQ(i.actuator.dead_zone, 0.01);
+  EXPECT_EQ(i.actuator.time_constant, 2e-3);
+  EXPECT_EQ(i.disturbance.input, "-0.1 / K * (t >= 2)");
+  EXPECT_EQ(i.disturbance.output, "1e-3 * sin(t)");
+  EXPECT_TRUE(i.samples_anything());
+  EXPECT_TRUE(i.wraps_plant());
+  EXPECT_EQ(sc.simulation.seed, 1u);
+  // The lag joins the plant's state: one state a channel.
+  EXPECT_EQ(make_plant(sc)->state_size(), 3u);
+  EXPECT_EQ(make_plant(sc.plant)->state_size(), 2u);
+}
+
+TEST(ScenarioInstruments, BadValuesNameTheKeyAndTheRange) {
+  struct Case {
+    std::string lines, at, key, message;
+  };
+  const std::vector<Case> cases{
+      {"[sensor.y]\nnoise = -1e-3", "noise", "sensor.y.noise",
+       "-0.001 is outside the allowed range [0, inf)"},
+      {"[sensor.y]\nquantization = 0", "quantization", "sensor.y.quantization",
+       "0 is outside the allowed range (0, inf)"},
+      {"[sensor.y]\ndelay = -1", "delay", "sensor.y.delay",
+       "-1 is outside the allowed range integer in [0, 9007199254740992]"},
+      {"[sensor.y]\ndelay = 2.5", "delay", "sensor.y.delay",
+       "2.5 is outside the allowed range integer in [0, 9007199254740992]"},
+      {"[sensor.y_dot]\ndelay = 200000", "delay", "sensor.y_dot.delay",
+       "200000 samples exceeds the limit 100000"},
+      {"[sensor.y]\nquantization = 1e-3\ncounts_per_rev = 4096", "counts_per_rev",
+       "sensor.y.counts_per_rev",
+       "give quantization (a step) or counts_per_rev (an encoder), not both"},
+      {"[sensor.y_dot]\nsource = \"difference\"\nnoise = 1e-3", "noise", "sensor.y_dot.noise",
+       "applies to source = \"measured\"; the difference of y has y's noise, quantisation, bias "
+       "and delay ([sensor.y])"},
+      {"[sensor.y_dot]\nsource = \"differance\"", "source", "sensor.y_dot.source",
+       "\"differance\" is not one of \"measured\", \"difference\" (did you mean \"difference\"?)"},
+      {"[sensor.y]\nnosie = 1e-3", "nosie", "sensor.y.nosie",
+       "unknown key (did you mean \"noise\"?); allowed here: bias, counts_per_rev, delay, noise, "
+       "quantization"},
+      {"[actuator]\nrate_limit = 0", "rate_limit", "actuator.rate_limit",
+       "0 is outside the allowed range (0, inf]"},
+      {"[actuator]\ntime_constant = -2e-3", "time_constant", "actuator.time_constant",
+       "-0.002 is outside the allowed range (0, inf)"},
+      {"[disturbance]\ninput = \"\"", "input", "disturbance.input",
+       "expected an expression in t (\"0.2 * (t >= 2)\")"},
+      {"[disturbance]\ninput = \"Kx * (t >= 2)\"", "input", "disturbance.input", ""},
+  };
+  for (const Case& c : cases) {
+    const std::string text = motor_with(c.lines);
+    const std::string msg = message_at(text, c.at + " =", c.key);
+    if (c.message.empty())
+      EXPECT_NE(msg.find("\"Kx\""), std::string::npos) << msg;
+    else
+      EXPECT_EQ(msg, c.message) << c.lines;
+  }
+  // The lag's RK4 step limit is the plant's: 2.5 tau.
+  EXPECT_EQ(message_at(motor_with("[actuator]\ntime_constant = 2e-4"), "sample_time",
+                       "simulation.sample_time"),
+            "the RK4 step sample_time / substeps = 0.001 s exceeds the plant's stable step "
+            "5e-04 s; use substeps >= 2");
+}
+
+TEST(ScenarioInstruments, ADisturbanceUsesParametersAndTheContinuousModeRefusesSampledParts) {
+  TempDir dir;
+  // load is used by the disturbance alone: not an unused parameter.
+  const Scenario sc = load(
+      dir.write("m.toml", replace_line(motor_with("[disturbance]\ninput = \"load / K * (t >= 2)\""),
+                                       "K = 0.5", "K = 0.5\nload = -0.1")));
+  EXPECT_EQ(sc.plant_parameters.at("load"), -0.1);
+  const std::string continuous =
+      replace_line(motor_with("[sensor.y]\nnoise = 1e-5\n[actuator]\ndead_zone = 0.1\n"
+                              "time_constant = 0.01\n[disturbance]\noutput = \"0\"\n"
+                              "input = \"0.1\""),
+                   "sample_time", "sample_time = 1e-3\nmode = \"continuous\"");
+  const Outcome o = load_error(dir, continuous);
+  ASSERT_TRUE(o.error);
+  const std::string why =
+      " acts at the samples; simulation.mode = \"continuous\" has none (its controller reads the "
+      "true outputs)";
+  const std::string f = o.file.string() + ":";
+  EXPECT_EQ(*o.error, f + std::to_string(line_of(continuous, "[sensor.y]")) +
+                          ": sensor: the sensor layer" + why + "\n" + f +
+                          std::to_string(line_of(continuous, "dead_zone")) +
+                          ": actuator.dead_zone: the actuator's dead_zone" + why + "\n" + f +
+                          std::to_string(line_of(continuous, "output =")) +
+                          ": disturbance.output: the output disturbance" + why);
+}
+
+TEST(ScenarioInstruments, TheJointPairsOldSensorKeysNameTheirNewPlace) {
+  const std::string joints = replace_line(kGood, "model = \"paper-nominal\"",
+                                          "model = \"joint-pair\"\nseed = 3\n"
+                                          "noise_velocity_4 = 0.002");
+  TempDir dir;
+  const Outcome o = load_error(dir, joints);
+  ASSERT_TRUE(o.error);
+  const std::string f = o.file.string() + ":";
+  EXPECT_EQ(*o.error,
+            f + std::to_string(line_of(joints, "noise_velocity_4")) +
+                ": plant.noise_velocity_4: moved to the sensor layer, the same for every plant and "
+                "both joints: give [sensor.y_dot] noise (docs/scenarios.md, [sensor])\n" +
+                f + std::to_string(line_of(joints, "seed = 3")) +
+                ": plant.seed: moved to the sensor layer, the same for every plant and both "
+                "joints: give [simulation] seed (docs/scenarios.md, [sensor])");
+}
+
 struct BadParameterName {
   std::string test, name, problem;
 };
