@@ -90,4 +90,5 @@ def test_a_drawn_physical_parameter_is_another_plant_in_every_draw():
     # A parameter no expression uses is refused with the command's words.
     with pytest.raises(ValueError) as e:
         adrcsm.sweep(path, grid=["plant.parameters.K=0.4:0.6:2"], sets=["plant.parameters.L=1"])
-    assert "plant.parameters.L: not used by any expression of the plant (used: B, J, K)" in str(e.value)
+    assert str(e.value) == ("sweep: --set plant.parameters.L=1: plant.parameters.L: not used by any "
+                            "expression of the plant (used: B, J, K, load)")
