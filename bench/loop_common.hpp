@@ -60,18 +60,31 @@ inline sim::SimConfig loop_config() {
   return cfg;
 }
 
-/// One 10 s run through adrcsm::sim::simulate; the sink only accumulates |e1| (and keeps
+/// The sensors of the noisy variant: an encoder of 4096 counts a revolution with noise of
+/// sd 1e-4 on y, noise of sd 1e-3 on the measured y'.
+inline sim::InstrumentsSpec noisy_sensors() {
+  sim::InstrumentsSpec spec;
+  spec.y.counts_per_rev = 4096;
+  spec.y.noise = 1e-4;
+  spec.y_dot.noise = 1e-3;
+  return spec;
+}
+
+/// One 10 s run through adrcsm::sim::simulate (io: the sensor layer, if any); the sink only accumulates |e1| (and keeps
 /// the last e1). Resets the plant and the controller first, so every call is the same run.
 inline LoopResult run_library(sim::Plant& plant, sim::AnyController& ctl,
-                              const sim::ReferenceSignal& ref, const sim::SimConfig& cfg) {
+                              const sim::ReferenceSignal& ref, const sim::SimConfig& cfg,
+                              sim::Instruments* io = nullptr) {
   plant.reset();
   ctl.reset();
   LoopResult out;
-  const sim::SimStatus st =
-      sim::simulate(plant, ref, {&ctl}, cfg, [&out](int, const sim::TraceRow& row) {
+  const sim::SimStatus st = sim::simulate(
+      plant, ref, {&ctl}, cfg,
+      [&out](int, const sim::TraceRow& row) {
         out.sum_abs_e1 += std::abs(row.e1);
         out.final_e1 = row.e1;
-      });
+      },
+      {}, io);
   out.samples = st.ok() ? st.samples : -1;
   return out;
 }

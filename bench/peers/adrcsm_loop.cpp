@@ -2,10 +2,11 @@
 // loop_bench (a), through adrcsm::sim::simulate with the built-in unmatched plant, as a
 // user of the library would run it.
 //
-//   adrcsm_loop [--expression | --fused] [MIN_SECONDS]
+//   adrcsm_loop [--expression | --fused | --noisy] [MIN_SECONDS]
 //
 // --expression runs loop_bench's (b) instead (ExpressionPlant), --fused its hand-fused loop
-// (c): both are there for profiling (docs/performance.md), the peers use the default.
+// (c), --noisy (a) with the sensor layer on (an encoder and noise, bench::noisy_sensors()):
+// all are there for profiling (docs/performance.md), the peers use the default.
 //
 // Runs the 10 s loop once (untimed: the result), then times runs until MIN_SECONDS
 // (default 1) have passed, at least one, and prints, like every peer:
@@ -20,13 +21,16 @@
 #include "../loop_common.hpp"
 
 int main(int argc, char** argv) {
-  enum class Which { kLibrary, kExpression, kFused } which = Which::kLibrary;
+  enum class Which { kLibrary, kExpression, kFused, kNoisy } which = Which::kLibrary;
   int arg = 1;
   if (arg < argc && std::strcmp(argv[arg], "--expression") == 0) {
     which = Which::kExpression;
     ++arg;
   } else if (arg < argc && std::strcmp(argv[arg], "--fused") == 0) {
     which = Which::kFused;
+    ++arg;
+  } else if (arg < argc && std::strcmp(argv[arg], "--noisy") == 0) {
+    which = Which::kNoisy;
     ++arg;
   }
   const double min_seconds = arg < argc ? std::atof(argv[arg]) : 1.0;
@@ -36,9 +40,11 @@ int main(int argc, char** argv) {
   const auto ctl = adrcsm::bench::make_brl_reso_controller();
   const adrcsm::sim::SineReference ref(1.0, 1.0, 0.0, 0.0);
   const adrcsm::sim::SimConfig cfg = adrcsm::bench::loop_config();
+  adrcsm::sim::Instruments sensors(adrcsm::bench::noisy_sensors(), 1, cfg.sample_time, cfg.seed);
+  adrcsm::sim::Instruments* io = which == Which::kNoisy ? &sensors : nullptr;
   auto run = [&] {
     return which == Which::kFused ? adrcsm::bench::run_fused()
-                                  : adrcsm::bench::run_library(*plant, *ctl, ref, cfg);
+                                  : adrcsm::bench::run_library(*plant, *ctl, ref, cfg, io);
   };
 
   const adrcsm::bench::LoopResult first = run();

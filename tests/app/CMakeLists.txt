@@ -62,3 +62,9 @@ add_test(NAME reproduce_main_job
     ${PROJECT_SOURCE_DIR}/scenarios/paper)
 # COST: the longest test starts first, beside the others, not alone at the end.
 set_tests_properties(reproduce_main_job PROPERTIES LABELS main-job TIMEOUT 300 COST 1000)
+
+# Every example scenario is valid: `adrcsm check` on each (their runs are the docs' numbers).
+file(GLOB ADRCSM_EXAMPLE_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/examples/*.toml)
+add_test(NAME example_scenarios_check
+  COMMAND sh -c "for f in \"$@\"; do \"$0\" -q check \"$f\" || exit 1; done"
+    $<TARGET_FILE:adrcsm_cli> ${ADRCSM_EXAMPLE_SCENARIOS})
