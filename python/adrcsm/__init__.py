@@ -59,8 +59,8 @@ class ChannelRun:
 class ControllerRun:
     """One controller of a scenario, as metrics.json and its trace CSV record it.
 
-    ``trace`` maps each column of the trace CSV (t, x1, x2, xd, e1, e2, s, u, e3_hat, e3) to
-    a numpy array; ``metrics`` has metrics.json's keys (None where a metric is undefined).
+    ``trace`` maps each column of the trace CSV (t, x1, x2, xd, e1, e2, s, u, e3_hat, e3,
+    y_meas, y_dot_meas, u_applied: docs/simulation.md) to a numpy array; ``metrics`` has metrics.json's keys (None where a metric is undefined).
     On a multi-channel plant (the joint pair) they are the first channel's, and
     ``channels`` holds every channel by name.
     """
