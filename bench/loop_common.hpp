@@ -70,8 +70,9 @@ inline sim::InstrumentsSpec noisy_sensors() {
   return spec;
 }
 
-/// One 10 s run through adrcsm::sim::simulate (io: the sensor layer, if any); the sink only accumulates |e1| (and keeps
-/// the last e1). Resets the plant and the controller first, so every call is the same run.
+/// One 10 s run through adrcsm::sim::simulate (io: the sensor layer, if any); the sink only
+/// accumulates |e1| (and keeps the last e1). Resets the plant and the controller first, so every
+/// call is the same run.
 inline LoopResult run_library(sim::Plant& plant, sim::AnyController& ctl,
                               const sim::ReferenceSignal& ref, const sim::SimConfig& cfg,
                               sim::Instruments* io = nullptr) {

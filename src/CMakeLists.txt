@@ -3,7 +3,8 @@ add_library(adrcsm_sim STATIC
   sim/any_controller.cpp sim/joint_pair.cpp sim/metrics.cpp sim/paper_plants.cpp
   sim/instruments.cpp sim/parameters.cpp sim/plant.cpp sim/reference.cpp sim/simulate.cpp)
 target_include_directories(adrcsm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(adrcsm_sim PUBLIC adrcsm::adrcsm PRIVATE muparser::muparser adrcsm_warnings)
+target_link_libraries(adrcsm_sim PUBLIC adrcsm::adrcsm PRIVATE Boost::headers muparser::muparser
+                      adrcsm_warnings)
 
 # Scenario files.
 add_library(adrcsm_scenario STATIC scenario/factories.cpp scenario/overrides.cpp

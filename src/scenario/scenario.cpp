@@ -120,13 +120,14 @@ PlantSpec read_joint_pair(Reader& r, const sim::Parameters&, std::set<std::strin
       {"noise_velocity_5", "[sensor.y_dot] noise"},
       {"seed", "[simulation] seed"}};
   for (const auto& [old_key, new_key] : kMoved)
-    if (const toml::node* n = r.find(old_key))
-      r.attempt([&] {
-        r.fail(n, old_key,
-               std::string("moved to the sensor layer, the same for every plant and both joints: "
-                           "give ") +
-                   new_key + " (docs/scenarios.md, [sensor])");
-      });
+    if (r.has(old_key))  // find() only then: an absent one is no key to suggest
+      if (const toml::node* n = r.find(old_key))
+        r.attempt([&] {
+          r.fail(n, old_key,
+                 std::string("moved to the sensor layer, the same for every plant and both joints: "
+                             "give ") +
+                     new_key + " (docs/scenarios.md, [sensor])");
+        });
   read_fields(r, p);
   r.give_up_if_failed(before);
   if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
@@ -353,21 +354,36 @@ void read_actuator(Reader& r, sim::InstrumentsSpec& spec) {
 // [disturbance]: input and output, expressions in t, pi and the [plant.parameters]; the
 // parameters they use are added to `used`.
 void read_disturbance(Reader& r, sim::InstrumentsSpec& spec, std::set<std::string>& used) {
-  for (auto [key, out] :
-       {std::pair{"input", &spec.disturbance.input}, std::pair{"output", &spec.disturbance.output}})
+  sim::DisturbanceParams& d = spec.disturbance;
+  for (auto [key, out] : {std::pair{"input", &d.input}, std::pair{"output", &d.output},
+                          std::pair{"output_dot", &d.output_dot}})
     r.attempt([&, key = key, out = out] {
       *out = r.string(key, "");
       if (r.has(key) && out->find_first_not_of(" \t") == std::string::npos)
         r.fail(r.raw().get(key), key, "expected an expression in t (\"0.2 * (t >= 2)\")");
-      if (out->empty()) return;
+    });
+  if (!d.output_dot.empty() && d.output.empty())
+    r.attempt([&] {
+      r.fail(r.raw().get("output_dot"), "output_dot", "is the rate of output; give output too");
+    });
+  // Compiled as the simulator compiles them (ExpressionError names input, output or
+  // output_dot), for the parameters they use.
+  auto compile = [&](const std::string& text, const std::string& rate, const char* key,
+                     const char* rate_key) {
+    if (text.empty()) return;
+    r.attempt([&] {
       try {
-        const sim::ExpressionReference signal(*out, "", "", spec.parameters, {key, key, key});
+        const sim::ExpressionReference signal(text, rate, "", spec.parameters,
+                                              {key, rate_key, key});
         const auto in_it = signal.used_parameters();
         used.insert(in_it.begin(), in_it.end());
       } catch (const sim::ExpressionError& e) {
-        r.fail(r.raw().get(key), key, e.what());
+        r.fail(r.raw().get(e.which), e.which, e.what());
       }
     });
+  };
+  compile(d.input, "", "input", "input");
+  compile(d.output, d.output_dot, "output", "output_dot");
   r.done();
 }
 
@@ -529,6 +545,8 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     plant = make_plant(sc.plant);
   });
   bool instruments_read = false;
+  if (!plant)  // the layer's tables are not read without a plant, and are no unknown keys
+    for (const char* key : {"sensor", "actuator", "disturbance"}) r.find(key);
   if (plant)
     instruments_read = r.attempt([&] {
       const std::size_t before = diag.size();
@@ -548,6 +566,18 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       const double step = sc.simulation.sample_time / sc.simulation.substeps,
                    limit = plant->max_stable_step();
       if (step <= limit) return;
+      // The actuator's lag, integrated with the plant, may be what sets the limit.
+      if (const double tau = sc.instruments.actuator.time_constant;
+          tau > 0 && limit == sim::ActuatedPlant::lag_step_limit(tau)) {
+        const toml::table& a = *root.get_as<toml::table>("actuator");
+        Reader(a, "actuator", path)
+            .fail(a.get("time_constant"), "time_constant",
+                  number_text(tau) +
+                      " s: the lag is integrated with the plant, and its RK4 step "
+                      "sample_time / substeps = " +
+                      number_text(step) + " s exceeds 2.5 tau = " + number_text(limit) + " s; " +
+                      substeps_advice(sc.simulation.sample_time, limit));
+      }
       const toml::table& sim_table = *root.get_as<toml::table>("simulation");
       const toml::node* n = sim_table.get("substeps");
       Reader(sim_table, "simulation", path)

@@ -1,6 +1,7 @@
 #include "instruments.hpp"
 
 #include <algorithm>
+#include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -54,16 +55,38 @@ class DelayLine {
   long count_ = 0;
 };
 
-double quantise(double v, double step) { return step > 0 ? step * std::round(v / step) : v; }
+// step * round(v / step), round half away from zero as std::round, inline: libm's round is a
+// call of 20 instructions, this is exact for every double. |q| < 2^52: q - trunc(q) is exact;
+// beyond, q is an integer already.
+double quantise(double v, double step) {
+  const double q = v / step;
+  if (!(std::abs(q) < 0x1p52)) return step * q;
+  double r = static_cast<double>(static_cast<std::int64_t>(q));
+  const double frac = q - r;
+  if (frac >= 0.5) r += 1.0;
+  if (frac <= -0.5) r -= 1.0;
+  return step * std::copysign(r, q);  // -0.3 rounds to -0, as std::round does
+}
 
-std::unique_ptr<ExpressionReference> signal(const std::string& text, const Parameters& parameters,
-                                            const char* name) {
+// The disturbance `text` (and its rate, "" for a difference), named `name` in errors.
+std::unique_ptr<ExpressionReference> signal(const std::string& text, const std::string& rate,
+                                            const Parameters& parameters, const char* name,
+                                            const char* rate_name) {
   if (text.empty()) return nullptr;
-  return std::make_unique<ExpressionReference>(text, "", "", parameters,
-                                               std::array<const char*, 3>{name, name, name});
+  return std::make_unique<ExpressionReference>(text, rate, "", parameters,
+                                               std::array<const char*, 3>{name, rate_name, name});
 }
 
 }  // namespace
+
+// SplitMix64 as a uniform random bit generator (random.hpp: the same numbers everywhere).
+struct NoiseEngine {
+  using result_type = std::uint64_t;
+  static constexpr result_type min() { return 0; }
+  static constexpr result_type max() { return ~result_type{0}; }
+  result_type operator()() noexcept { return bits.next(); }
+  SplitMix64 bits{0};
+};
 
 struct Instruments::Channel {
   explicit Channel(const InstrumentsSpec& spec)
@@ -71,7 +94,8 @@ struct Instruments::Channel {
         rate_delay(spec.y_dot.delay, true),
         u_delay(spec.actuator.delay, false) {}
   DelayLine y_delay, rate_delay, u_delay;
-  std::mt19937_64 engine;
+  NoiseEngine engine;
+  boost::random::normal_distribution<double> normal;  // Marsaglia and Tsang's ziggurat
   double y_prev = 0.0, filtered = 0.0, rate_limited = 0.0;
   bool first = true;
 };
@@ -87,9 +111,11 @@ Instruments::Instruments(const InstrumentsSpec& spec, int channels, double sampl
                        : 1.0),
       rate_step_(spec.y_dot.quantization),
       filtering_(spec.y_dot.filter_time_constant > 0),
-      noisy_(spec.y.noise > 0 || spec.y_dot.noise > 0),
+      actuating_(std::isfinite(spec.actuator.rate_limit) || spec.actuator.dead_zone > 0 ||
+                 spec.actuator.delay > 0),
       seed_(seed),
-      output_(signal(spec.disturbance.output, spec.parameters, "output")) {
+      output_(signal(spec.disturbance.output, spec.disturbance.output_dot, spec.parameters,
+                     "output", "output_dot")) {
   channels_.reserve(static_cast<std::size_t>(channels));
   for (int c = 0; c < channels; ++c) channels_.emplace_back(spec_);
   reset();
@@ -100,7 +126,8 @@ Instruments::~Instruments() = default;
 void Instruments::reset() {
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     Channel& ch = channels_[c];
-    ch.engine.seed(SplitMix64{seed_ * 2u + static_cast<std::uint64_t>(c)}.next());
+    ch.engine.bits = stream_for(seed_, static_cast<std::uint64_t>(c));
+    ch.normal.reset();
     ch.y_delay.reset(), ch.rate_delay.reset(), ch.u_delay.reset();
     ch.y_prev = ch.filtered = ch.rate_limited = 0.0;
     ch.first = true;
@@ -110,36 +137,38 @@ void Instruments::reset() {
 void Instruments::measure(int channel, double t, ChannelSample& cs) {
   Channel& ch = channels_[static_cast<std::size_t>(channel)];
   if (output_) {
-    const Reference<double> d = output_->at(t);
-    cs.x1 += d.xd;
-    cs.x1_dot += d.xd_dot;
+    cs.x1 += output_->value(t);
+    cs.x1_dot += output_->rate(t);
   }
-  double z0 = 0.0, z1 = 0.0;
-  if (noisy_) {
-    // Box-Muller from 53-bit uniforms: u1 in (0, 1] (log finite), u2 in [0, 1).
-    constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-    const double u1 = static_cast<double>((ch.engine() >> 11) + 1) * kScale;
-    const double u2 = static_cast<double>(ch.engine() >> 11) * kScale;
-    const double radius = std::sqrt(-2.0 * std::log(u1)), angle = 2.0 * std::numbers::pi * u2;
-    z0 = radius * std::cos(angle), z1 = radius * std::sin(angle);
-  }
-  const double y = ch.y_delay.push(quantise(cs.x1 + spec_.y.bias, y_step_) + spec_.y.noise * z0);
-  double rate = 0.0;
-  if (spec_.y_dot.source == RateSource::kDifference) {
+  // Each part only where it is on: off, it is skipped, not applied at zero (the identity
+  // to the last bit either way; skipping is what keeps the noisy loop cheap).
+  const OutputSensorParams& ys = spec_.y;
+  double y = cs.x1;
+  if (ys.bias != 0) y += ys.bias;
+  if (y_step_ > 0) y = quantise(y, y_step_);               // y_step_ > 0: a step is given
+  if (ys.noise > 0) y += ys.noise * ch.normal(ch.engine);  // y's normal first, then y_dot's
+  if (ys.delay > 0) y = ch.y_delay.push(y);
+  const RateSensorParams& vs = spec_.y_dot;
+  double rate = cs.x1_dot;
+  if (vs.source == RateSource::kDifference) {
     rate = ch.first ? 0.0 : (y - ch.y_prev) / T_;
+    ch.y_prev = y;
   } else {
-    rate = ch.rate_delay.push(quantise(cs.x1_dot + spec_.y_dot.bias, rate_step_) +
-                              spec_.y_dot.noise * z1);
+    if (vs.bias != 0) rate += vs.bias;
+    if (rate_step_ > 0) rate = quantise(rate, rate_step_);
+    if (vs.noise > 0) rate += vs.noise * ch.normal(ch.engine);
+    if (vs.delay > 0) rate = ch.rate_delay.push(rate);
   }
-  // Off, the filter must be the identity to the last bit: f + 1 (v - f) is not always v.
-  ch.filtered = ch.first || !filtering_ ? rate : ch.filtered + filter_gain_ * (rate - ch.filtered);
-  ch.y_prev = y;
+  // Off, the filter must be skipped: f + 1 (v - f) is not always v.
+  if (filtering_)
+    rate = ch.filtered = ch.first ? rate : ch.filtered + filter_gain_ * (rate - ch.filtered);
   ch.first = false;
   cs.y = y;
-  cs.y_dot = ch.filtered;
+  cs.y_dot = rate;
 }
 
 double Instruments::actuate(int channel, double u) {
+  if (!actuating_) return u;
   Channel& ch = channels_[static_cast<std::size_t>(channel)];
   const ActuatorParams& a = spec_.actuator;
   double v = ch.u_delay.push(u);
@@ -158,7 +187,7 @@ ActuatedPlant::ActuatedPlant(std::unique_ptr<Plant> inner, const InstrumentsSpec
     : inner_(std::move(inner)),
       inner_size_(inner_->state_size()),
       tau_(spec.actuator.time_constant),
-      input_(signal(spec.disturbance.input, spec.parameters, "input")),
+      input_(signal(spec.disturbance.input, "", spec.parameters, "input", "input")),
       inputs_(static_cast<std::size_t>(inner_->channels())) {
   if (state_size() > kMaxState)
     throw std::invalid_argument("actuator lag: the plant's " + std::to_string(inner_size_) +
@@ -180,7 +209,7 @@ std::vector<double> ActuatedPlant::initial_state() const {
 
 std::span<const double> ActuatedPlant::inputs(double t, std::span<const double> x,
                                               std::span<const double> u) const {
-  const double d = input_ ? input_->at(t).xd : 0.0;
+  const double d = input_ ? input_->value(t) : 0.0;
   for (std::size_t c = 0; c < inputs_.size(); ++c)
     inputs_[c] = (tau_ > 0 ? x[inner_size_ + c] : (u.empty() ? 0.0 : u[c])) + d;
   return inputs_;
@@ -207,7 +236,7 @@ double ActuatedPlant::input_at(int channel, double t, std::span<const double> x,
 double ActuatedPlant::max_stable_step() const {
   // Classic RK4 on y' = -y / tau is stable for h / tau < 2.785; keep a margin.
   return std::min(inner_->max_stable_step(),
-                  tau_ > 0 ? 2.5 * tau_ : std::numeric_limits<double>::infinity());
+                  tau_ > 0 ? lag_step_limit(tau_) : std::numeric_limits<double>::infinity());
 }
 
 }  // namespace adrcsm::sim

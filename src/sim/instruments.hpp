@@ -16,16 +16,15 @@
 //   plant input   lag state v_l with tau_a v_l' = u_a - v_l (integrated with the plant, v_l(0) =
 //                 0), or u_a without a lag; plus d_in(t) at every RK4 stage
 //
-// z0, z1: one Box-Muller pair of standard normals a sample and channel, from a mt19937_64
-// seeded with SplitMix64(2 seed + c) (the joint pair's own generator before this layer, so
-// its scenarios keep their numbers). A delay of D samples delivers the first reading for
-// k < D.
+// z0, z1: standard normals, one a noisy signal and sample (z0 first), by Boost.Random's
+// ziggurat (Marsaglia and Tsang) over channel c's SplitMix64 stream stream_for(seed, c)
+// (random.hpp): the same numbers on every platform. A delay of D samples delivers the first
+// reading for k < D.
 #pragma once
 
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -73,8 +72,9 @@ struct ActuatorParams {
 
 /// [disturbance]: expressions in t, pi and the [plant.parameters]; "" = off.
 struct DisturbanceParams {
-  std::string input;   ///< added to the plant input, at every RK4 stage
-  std::string output;  ///< added to the plant output (x1), and its rate to x1'
+  std::string input;       ///< added to the plant input, at every RK4 stage
+  std::string output;      ///< added to the plant output (x1), and its rate to x1'
+  std::string output_dot;  ///< the output disturbance's rate; "": a central difference
 };
 
 /// The whole layer of a scenario.
@@ -115,7 +115,7 @@ class Instruments {
   struct Channel;
   InstrumentsSpec spec_;
   double T_, y_step_, filter_gain_, rate_step_;
-  bool filtering_, noisy_;
+  bool filtering_, actuating_;
   std::uint64_t seed_;
   std::vector<Channel> channels_;
   std::unique_ptr<ExpressionReference> output_;
@@ -141,8 +141,14 @@ class ActuatedPlant final : public Plant {
   double input_at(int channel, double t, std::span<const double> x,
                   std::span<const double> u) const override;
   double nominal_b(int channel) const override { return inner_->nominal_b(channel); }
-  /// The inner plant's, and RK4's on the lag (h < 2.78 tau_a, 2.5 tau_a kept).
+  /// The inner plant's, and RK4's on the lag (lag_step_limit).
   double max_stable_step() const override;
+  /// RK4 on tau v' = -v is stable for h < 2.785 tau: 2.5 tau, a margin kept.
+  static double lag_step_limit(double tau) { return 2.5 * tau; }
+  void want_disturbance(bool on) override {
+    Plant::want_disturbance(on);
+    inner_->want_disturbance(on);
+  }
   bool knows_e3() const override { return inner_->knows_e3(); }
   void reset() override { inner_->reset(); }
   const Plant& inner() const { return *inner_; }

@@ -28,6 +28,8 @@ struct ExpressionPlant::Impl {
     p.DefineVar("t", &t);
     if (allow_u) p.DefineVar("u", &u);
     detail::define_parameters(p, parameters);
+    if (const std::string problem = assignment_problem(expr); !problem.empty())
+      throw ExpressionError(which, "expression " + which + " = \"" + expr + "\": " + problem);
     try {
       p.SetExpr(expr);
       p.Eval();  // parses; an unknown name is reported here

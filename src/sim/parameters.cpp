@@ -51,6 +51,14 @@ std::string parameter_name_problem(const std::string& name) {
   return "";
 }
 
+std::string assignment_problem(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '=' && (i == 0 || std::string("=<>!").find(text[i - 1]) == std::string::npos) &&
+        (i + 1 == text.size() || text[i + 1] != '='))
+      return "a lone '=' assigns; write the value's expression alone (== compares)";
+  return "";
+}
+
 std::string name_list(const std::set<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -61,12 +69,8 @@ double evaluate_constant(const std::string& text, const Parameters& parameters,
                          std::set<std::string>* used) {
   Parameters values = parameters;  // the parser binds to its own copy
   // muParser's assignment (K = 3) would set the parser's copy and return the value.
-  for (std::size_t i = 0; i < text.size(); ++i)
-    if (text[i] == '=' && (i == 0 || std::string("=<>!").find(text[i - 1]) == std::string::npos) &&
-        (i + 1 == text.size() || text[i + 1] != '='))
-      throw ExpressionError("value", "\"" + text +
-                                         "\": a lone '=' assigns; write the value's "
-                                         "expression alone (== compares)");
+  if (const std::string problem = assignment_problem(text); !problem.empty())
+    throw ExpressionError("value", "\"" + text + "\": " + problem);
   mu::Parser p;
   detail::define_parameters(p, values);
   try {

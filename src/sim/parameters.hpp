@@ -41,6 +41,10 @@ using Parameters = std::map<std::string, double>;
 double evaluate_constant(const std::string& text, const Parameters& parameters,
                          std::set<std::string>* used = nullptr);
 
+/// What is wrong with `text` as an expression of a scenario, "" if nothing: a lone '='
+/// (muParser's assignment, which would change a parameter at every evaluation).
+std::string assignment_problem(const std::string& text);
+
 /// "B, J, K", or "none": the names of a set as errors list them.
 std::string name_list(const std::set<std::string>& names);
 

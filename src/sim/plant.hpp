@@ -85,7 +85,7 @@ class Plant {
 
   /// Whether sample() must compute the true e3. Off, a plant may return NaN and skip its
   /// cost; the simulator turns it on when the trace records e3 or an observer reads it.
-  void want_disturbance(bool on) { want_e3_ = on; }
+  virtual void want_disturbance(bool on) { want_e3_ = on; }
   bool disturbance_wanted() const { return want_e3_; }
 
   static constexpr std::size_t kMaxState = 16;

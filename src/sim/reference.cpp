@@ -15,6 +15,8 @@ struct ExpressionReference::Impl {
   void define(mu::Parser& p, const std::string& which, const std::string& expr) {
     p.DefineVar("t", &t);
     detail::define_parameters(p, parameters);
+    if (const std::string problem = assignment_problem(expr); !problem.empty())
+      throw ExpressionError(which, "expression " + which + " = \"" + expr + "\": " + problem);
     try {
       p.SetExpr(expr);
       p.Eval();
@@ -39,6 +41,17 @@ ExpressionReference::ExpressionReference(const std::string& xd, const std::strin
   impl_->define(impl_->xd, names[0], xd);
   if (!xd_dot.empty()) impl_->define(impl_->xd_dot, names[1], xd_dot), impl_->has_dot = true;
   if (!xd_ddot.empty()) impl_->define(impl_->xd_ddot, names[2], xd_ddot), impl_->has_ddot = true;
+}
+
+double ExpressionReference::value(double t) const { return impl_->eval(impl_->xd, t); }
+
+double ExpressionReference::rate(double t) const {
+  constexpr double h = 1e-4;
+  const Impl& m = *impl_;
+  if (m.has_dot) return m.eval(m.xd_dot, t);
+  if (t < h)
+    return (-3 * m.eval(m.xd, t) + 4 * m.eval(m.xd, t + h) - m.eval(m.xd, t + 2 * h)) / (2 * h);
+  return (m.eval(m.xd, t + h) - m.eval(m.xd, t - h)) / (2 * h);
 }
 
 std::set<std::string> ExpressionReference::used_parameters() const {

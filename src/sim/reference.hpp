@@ -119,6 +119,10 @@ class ExpressionReference final : public ReferenceSignal {
       : ExpressionReference(p.xd, p.xd_dot, p.xd_ddot) {}
   ~ExpressionReference() override;
   Reference<double> at(double t) const override;
+  /// xd alone, and xd' alone (as at() computes them): one evaluation, or the two or three
+  /// of the difference, where at() makes up to seven.
+  double value(double t) const;
+  double rate(double t) const;
   /// The names of `parameters` the expressions use.
   std::set<std::string> used_parameters() const;
 

@@ -651,11 +651,33 @@ TEST(ScenarioInstruments, BadValuesNameTheKeyAndTheRange) {
     else
       EXPECT_EQ(msg, c.message) << c.lines;
   }
-  // The lag's RK4 step limit is the plant's: 2.5 tau.
-  EXPECT_EQ(message_at(motor_with("[actuator]\ntime_constant = 2e-4"), "sample_time",
-                       "simulation.sample_time"),
-            "the RK4 step sample_time / substeps = 0.001 s exceeds the plant's stable step "
-            "5e-04 s; use substeps >= 2");
+  // The lag is integrated with the plant: RK4's step limit on it, 2.5 tau, is its key's.
+  EXPECT_EQ(message_at(motor_with("[actuator]\ntime_constant = 2e-4"), "time_constant",
+                       "actuator.time_constant"),
+            "2e-04 s: the lag is integrated with the plant, and its RK4 step sample_time / "
+            "substeps = 0.001 s exceeds 2.5 tau = 5e-04 s; use substeps >= 2");
+  // A lone '=' would assign to a parameter at every evaluation.
+  EXPECT_EQ(message_at(motor_with("[disturbance]\noutput = \"K = K + 1\""),
+                       "output =", "disturbance.output"),
+            "expression output = \"K = K + 1\": a lone '=' assigns; write the value's expression "
+            "alone (== compares)");
+  EXPECT_EQ(message_at(motor_with("[disturbance]\noutput_dot = \"0\""), "output_dot",
+                       "disturbance.output_dot"),
+            "is the rate of output; give output too");
+}
+
+// A plant that fails to read leaves the layer's tables unread, not unknown: one error.
+TEST(ScenarioInstruments, ABadPlantIsOneErrorBesideTheLayersTables) {
+  const std::string text =
+      replace_line(motor_with("[sensor.y]\nnoise = 1e-5\n[actuator]\ndelay = 1\n[disturbance]\n"
+                              "input = \"0.1\""),
+                   "b = ", "b = \"K - K\"");
+  TempDir dir;
+  const Outcome o = load_error(dir, text);
+  ASSERT_TRUE(o.error);
+  EXPECT_EQ(*o.error, o.file.string() + ":" + std::to_string(line_of(text, "b = ")) +
+                          ": plant.b: \"K - K\" = 0 is outside the allowed range finite and "
+                          "nonzero");
 }
 
 TEST(ScenarioInstruments, ADisturbanceUsesParametersAndTheContinuousModeRefusesSampledParts) {
@@ -684,6 +706,17 @@ TEST(ScenarioInstruments, ADisturbanceUsesParametersAndTheContinuousModeRefusesS
                           ": disturbance.output: the output disturbance" + why);
 }
 
+TEST(ScenarioInstruments, AnOutputDisturbancesRateIsItsExpressionWhenGiven) {
+  TempDir dir;
+  const Scenario sc = load(dir.write(
+      "m.toml", motor_with("[disturbance]\noutput = \"0.2 * (t >= 0.5)\"\noutput_dot = \"0\"")));
+  sim::Instruments io(sc.instruments, 1, 1e-3, 1);
+  sim::ChannelSample cs;
+  io.measure(0, 0.5, cs);
+  EXPECT_EQ(cs.x1, 0.2);
+  EXPECT_EQ(cs.x1_dot, 0.0);  // the step's rate as given, not a difference across it
+}
+
 TEST(ScenarioInstruments, TheJointPairsOldSensorKeysNameTheirNewPlace) {
   const std::string joints = replace_line(kGood, "model = \"paper-nominal\"",
                                           "model = \"joint-pair\"\nseed = 3\n"
@@ -699,6 +732,12 @@ TEST(ScenarioInstruments, TheJointPairsOldSensorKeysNameTheirNewPlace) {
                 f + std::to_string(line_of(joints, "seed = 3")) +
                 ": plant.seed: moved to the sensor layer, the same for every plant and both "
                 "joints: give [simulation] seed (docs/scenarios.md, [sensor])");
+  // Absent, the old keys are neither allowed nor suggested.
+  const Outcome typo = load_error(
+      dir, replace_line(kGood, "model = \"paper-nominal\"", "model = \"joint-pair\"\nsed = 3"));
+  ASSERT_TRUE(typo.error);
+  EXPECT_EQ(typo.error->find("seed"), std::string::npos) << *typo.error;
+  EXPECT_EQ(typo.error->find("encoder_counts"), std::string::npos) << *typo.error;
 }
 
 struct BadParameterName {

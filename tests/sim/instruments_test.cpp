@@ -47,7 +47,9 @@ Readings read(const InstrumentsSpec& spec, long n, std::uint64_t seed = 1, int c
   return out;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+}
 
 // --- Sensors ----------------------------------------------------------------------------
 
@@ -71,6 +73,47 @@ TEST(Sensor, QuantisationRoundsToTheStepExactly) {
     const double n = e.y[static_cast<std::size_t>(k)] / step;
     EXPECT_NEAR(n, std::round(n), 1e-9);
     EXPECT_LE(std::abs(e.y[static_cast<std::size_t>(k)] - true_y(k)), 0.5 * step * (1 + 1e-12));
+  }
+}
+
+// The quantiser is written inline (libm's round is a call): it must be std::round's
+// step * round(v / step), half away from zero, for every double, halves and huge ones too.
+TEST(Sensor, QuantisationIsStdRoundForEveryKindOfValue) {
+  std::vector<double> values{0.0,
+                             -0.0,
+                             0.125,
+                             -0.125,
+                             0.375,
+                             -0.375,
+                             0.4999999999999999,
+                             -0.4999999999999999,
+                             0.5000000000000001,
+                             1e15 + 0.5,
+                             -(1e15 + 0.5),
+                             0x1p52 + 1,
+                             -0x1p52 - 3,
+                             1e300,
+                             -1e300,
+                             5e-324,
+                             0.25 * 3};
+  std::mt19937_64 g(3);
+  for (int i = 0; i < 20000; ++i) {
+    double v;
+    std::uint64_t bits = g();
+    std::memcpy(&v, &bits, sizeof v);
+    if (std::isfinite(v)) values.push_back(v);
+    values.push_back(std::ldexp(static_cast<double>(g() >> 11), -50) - 4096.0);
+  }
+  for (const double step : {0.25, 1e-3, 2.0 * std::numbers::pi / 4096}) {
+    InstrumentsSpec spec;
+    spec.y.quantization = step;
+    Instruments io(spec, 1, kT, 1);
+    for (const double v : values) {
+      ChannelSample cs;
+      cs.x1 = v;
+      io.measure(0, 0.0, cs);
+      ASSERT_TRUE(same_bits(cs.y, step * std::round(v / step))) << v << " step " << step;
+    }
   }
 }
 
