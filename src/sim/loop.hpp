@@ -166,9 +166,10 @@ ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& 
     const auto r = reference.at(t);
     // Every channel is sampled with the commands held over the period that just ended,
     // before any controller computes its new one.
-    for (int c = 0; c < nc; ++c) samples[c] = plant.sample(c, t, y, u_plant);
-    if (io)
-      for (int c = 0; c < nc; ++c) io->measure(c, t, samples[c]);
+    for (int c = 0; c < nc; ++c) {
+      samples[c] = plant.sample(c, t, y, u_plant);
+      if (io) io->measure(c, t, samples[c]);
+    }
     for (int c = 0; c < nc; ++c) {
       const ChannelSample& cs = samples[c];
       const Measurement<double> m{cs.y, needs_rate[c] ? cs.y_dot : NAN, cs.e3};
@@ -176,8 +177,8 @@ ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& 
       if (up.faults) return end.fault(t, c, plant.channel_name(c), up.faults, "");
       u[c] = up.u;
       e3_hat[c] = up.e3_hat;
+      u_plant[c] = io ? io->actuate(c, u[c]) : u[c];  // every channel has been sampled
     }
-    for (int c = 0; c < nc; ++c) u_plant[c] = io ? io->actuate(c, u[c]) : u[c];
     for (int c = 0; c < nc; ++c)
       sink(c, make_row(t, r, samples[c], c1[c], u[c], e3_hat[c], plant.input_at(c, t, y, u_plant)));
     for (int s = 0; s < substeps; ++s) plant.step(t + s * h, h, y, u_plant);
