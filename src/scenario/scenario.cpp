@@ -305,40 +305,41 @@ void check_delay(Reader& r, double delay) {
                std::to_string(static_cast<long long>(sim::kMaxDelaySamples)));
 }
 
+// One measured signal's table [sensor.KEY] into p (a described struct with a delay), then
+// extra(reader, table) for the checks across its keys.
+template <class P, class Extra>
+void read_signal(Reader& r, const char* key, P& p, Extra&& extra) {
+  r.attempt([&] {
+    const toml::table* t = r.table(key, false);
+    if (!t) return;
+    Reader sr = r.sub(*t, key);
+    const std::size_t before = sr.errors();
+    read_fields(sr, p);
+    sr.attempt([&] { check_delay(sr, p.delay); });
+    extra(sr, *t);
+    sr.done();
+    sr.give_up_if_failed(before);
+  });
+}
+
 // [sensor]: [sensor.y] and [sensor.y_dot].
 void read_sensor(Reader& r, sim::InstrumentsSpec& spec) {
-  r.attempt([&] {
-    const toml::table* t = r.table("y", false);
-    if (!t) return;
-    Reader yr = r.sub(*t, "y");
-    const std::size_t before = yr.errors();
-    read_fields(yr, spec.y);
-    yr.attempt([&] { check_delay(yr, spec.y.delay); });
+  read_signal(r, "y", spec.y, [](Reader& yr, const toml::table& t) {
     if (yr.has("quantization") && yr.has("counts_per_rev"))
       yr.attempt([&] {
-        yr.fail(t->get("counts_per_rev"), "counts_per_rev",
+        yr.fail(t.get("counts_per_rev"), "counts_per_rev",
                 "give quantization (a step) or counts_per_rev (an encoder), not both");
       });
-    yr.done();
-    yr.give_up_if_failed(before);
   });
-  r.attempt([&] {
-    const toml::table* t = r.table("y_dot", false);
-    if (!t) return;
-    Reader vr = r.sub(*t, "y_dot");
-    const std::size_t before = vr.errors();
-    read_fields(vr, spec.y_dot);
-    vr.attempt([&] { check_delay(vr, spec.y_dot.delay); });
-    if (spec.y_dot.source == sim::RateSource::kDifference)
-      for (const char* key : {"noise", "quantization", "bias", "delay"})
-        if (vr.has(key))
-          vr.attempt([&] {
-            vr.fail(t->get(key), key,
-                    "applies to source = \"measured\"; the difference of y has y's noise, "
-                    "quantisation, bias and delay ([sensor.y])");
-          });
-    vr.done();
-    vr.give_up_if_failed(before);
+  read_signal(r, "y_dot", spec.y_dot, [&](Reader& vr, const toml::table& t) {
+    if (spec.y_dot.source != sim::RateSource::kDifference) return;
+    for (const char* key : {"noise", "quantization", "bias", "delay"})
+      if (vr.has(key))
+        vr.attempt([&] {
+          vr.fail(t.get(key), key,
+                  "applies to source = \"measured\"; the difference of y has y's noise, "
+                  "quantisation, bias and delay ([sensor.y])");
+        });
   });
   r.done();
 }

@@ -54,6 +54,20 @@ double number(const json& j) { return j.is_null() ? std::nan("") : j.get<double>
 
 bool has_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+#ifdef ADRCSM_MPIRUN
+// mpirun with two ranks of adrcsm (as root, oversubscribed): the words before its arguments.
+Args mpirun_two_ranks() {
+  return {"env",
+          "OMPI_ALLOW_RUN_AS_ROOT=1",
+          "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
+          ADRCSM_MPIRUN,
+          "-n",
+          "2",
+          "--oversubscribe",
+          ADRCSM_CLI};
+}
+#endif
+
 class Sweep : public ::testing::Test {
  protected:
   void SetUp() override { dir_.write("s.toml", adrcsm_test::kUnmatchedPair); }
@@ -425,20 +439,10 @@ TEST_F(Sweep, SensorNoiseIsAStreamPerRunTheSameOnAnyJobsAndRanks) {
       read_json(dir_ / "g12" / "metrics.json")["controllers"][0]["metrics"]["tv_u"].get<double>(),
       std::stod(grid[2][column(grid[0], "tv_u")]));
 #ifdef ADRCSM_MPIRUN
-  Args mpi = {"env",
-              "OMPI_ALLOW_RUN_AS_ROOT=1",
-              "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
-              ADRCSM_MPIRUN,
-              "-n",
-              "2",
-              "--oversubscribe",
-              ADRCSM_CLI,
-              "sweep",
-              noisy,
-              "-o",
-              path("nm"),
-              "--jobs",
-              "1"};
+  Args mpi = mpirun_two_ranks();
+  for (const std::string& w : {std::string("sweep"), noisy, std::string("-o"), path("nm"),
+                               std::string("--jobs"), std::string("1")})
+    mpi.push_back(w);
   mpi.insert(mpi.end(), mc.begin(), mc.end());
   const CliResult m = adrcsm_test::run_command(mpi);
   ASSERT_EQ(m.code, 0) << command_line(mpi) << "\n" << m.err;
@@ -457,14 +461,7 @@ TEST_F(Sweep, MpiRanksGiveTheThreadedBytes) {
                      "--seed",    "5",
                      "-q",        "--no-figures"};
   ASSERT_EQ(sweep(grid, {"-o", path("t"), "--jobs", "2"}).code, 0);
-  Args mpi = {"env",
-              "OMPI_ALLOW_RUN_AS_ROOT=1",
-              "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
-              ADRCSM_MPIRUN,
-              "-n",
-              "2",
-              "--oversubscribe",
-              ADRCSM_CLI};
+  Args mpi = mpirun_two_ranks();
   for (const std::string& w : sweep_args(grid, {"-o", path("m"), "--jobs", "1"})) mpi.push_back(w);
   const CliResult m = adrcsm_test::run_command(mpi);
   ASSERT_EQ(m.code, 0) << command_line(mpi) << "\n" << m.err;
