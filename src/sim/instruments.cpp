@@ -1,3 +1,5 @@
+// adrcsm simulator: the sensor, actuator and disturbance layer (instruments.hpp): its sample-time
+// parts (Instruments) and the wrapper that lags and disturbs a plant's input (ActuatedPlant).
 #include "instruments.hpp"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// adrcsm simulator: [plant.parameters] names, and the constant expressions over them
+// (parameters.hpp).
 #include "parameters.hpp"
 
 #include <set>
