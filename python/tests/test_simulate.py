@@ -196,3 +196,15 @@ def test_values_that_are_not_toml_raise_type_errors():
         adrcsm.simulate(path, [1, 2])
     with pytest.raises(TypeError, match="overrides must be"):
         adrcsm.simulate(path, "simulation.duration=1")
+
+
+def test_an_override_of_a_parameter_no_expression_uses_is_refused():
+    path = SCENARIOS.parent / "examples" / "dc-motor.toml"
+    with pytest.raises(ValueError) as e:
+        adrcsm.simulate(path, overrides=["plant.parameters.L=1"])
+    assert str(e.value).endswith(
+        "plant.parameters.L: not used by any expression of the plant (used: B, J, K, load)")
+    # A drawn K reaches b = K / J: the command's integral scales as 1 / b.
+    lo = adrcsm.simulate(path, overrides={"plant.parameters.K": 0.35, "simulation.duration": 1})
+    hi = adrcsm.simulate(path, overrides={"plant.parameters.K": 0.65, "simulation.duration": 1})
+    assert lo.controllers["BRL"].metrics["iau"] > hi.controllers["BRL"].metrics["iau"]

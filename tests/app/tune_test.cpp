@@ -229,6 +229,15 @@ TEST_F(Tune, ADrawnPhysicalParameterIsADifferentPlantInEveryDraw) {
   ASSERT_EQ(tune("motor.toml", args).code, 0);
   const json j = read_json(dir_ / "t" / "tune.json");
   EXPECT_DOUBLE_EQ(j["scenario_values"]["objective"].get<double>(), *values.rbegin());
+  // A parameter no expression uses, here one --free would add: refused before any run.
+  const CliResult unused =
+      tune("motor.toml", {"--controller", "BRL", "--free", "plant.parameters.L=1:2", "--objective",
+                          "iau", "-q", "--no-figures", "-o", path("u")});
+  EXPECT_EQ(unused.code, 2);
+  EXPECT_NE(unused.err.find("plant.parameters.L: the scenario has no parameter \"L\""),
+            std::string::npos)
+      << unused.err;
+  EXPECT_FALSE(fs::exists(dir_ / "u"));
 }
 
 TEST_F(Tune, TheSameSeedGivesTheSameResultForAnyNumberOfJobs) {
