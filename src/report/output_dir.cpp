@@ -24,6 +24,21 @@ fs::path normal_absolute(const fs::path& p) {
   return out;
 }
 
+// The folder `p` (normal and absolute) names: a symlink followed to its target, as often as
+// the target is a link again (up to 40, the kernel's limit), made or not. Publishing then
+// renames into the target and keeps the link; renaming onto the link would replace it.
+fs::path follow_links(fs::path p, const fs::path& asked) {
+  for (int hops = 0; hops < 40; ++hops) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec)) || ec) return p;
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) throw std::runtime_error("output path '" + asked.string() + "': " + ec.message());
+    p = normal_absolute(target.is_absolute() ? target : p.parent_path() / target);
+  }
+  throw std::runtime_error("output path '" + asked.string() +
+                           "': too many levels of symbolic links");
+}
+
 // The pid in ".<name>.<kind>-<pid>-<n>", or 0 when `entry` is not such a name.
 pid_t pid_of(const std::string& entry, const std::string& name, const char* kind) {
   const std::string prefix = "." + name + "." + kind + "-";
@@ -62,7 +77,8 @@ fs::path sibling(const fs::path& final_path, const char* kind) {
 
 }  // namespace
 
-OutputDir::OutputDir(const fs::path& final_dir) : final_(normal_absolute(final_dir)) {
+OutputDir::OutputDir(const fs::path& final_dir)
+    : final_(follow_links(normal_absolute(final_dir), final_dir)) {
   if (final_.filename().empty() || final_ == final_.root_path())
     throw std::runtime_error("cannot write outputs to '" + final_dir.string() +
                              "': name a folder below it");

@@ -22,7 +22,8 @@ namespace adrcsm::report {
 /// no longer has go with the old folder.
 ///
 /// A final folder that exists must be empty or carry the marker: adrcsm never replaces a
-/// folder it did not write.
+/// folder it did not write. A final path that is a symbolic link names its target (followed
+/// through links to links): the outputs go there and the link stays.
 class OutputDir {
  public:
   /// The file that marks a folder as adrcsm's output.

@@ -178,6 +178,39 @@ TEST(OutputDir, ATrailingSlashNamesTheSameFolder) {
   EXPECT_TRUE(fs::exists(tmp / "out" / OutputDir::kMarker));
 }
 
+// -o naming a symlink writes into its target and keeps the link, for a link to a folder
+// that exists (empty, or a run's), to one not made yet, relative or through another link.
+TEST(OutputDir, ASymlinkIsFollowedToItsTargetAndStaysALink) {
+  TempDir tmp;
+  fs::create_directory(tmp / "target");
+  fs::create_directory_symlink("target", tmp / "link");       // relative
+  fs::create_directory_symlink(tmp / "link", tmp / "link2");  // absolute, to a link
+  fs::create_directory_symlink(tmp / "later", tmp / "dangling");
+  for (const char* name : {"link", "link", "link2", "dangling"}) {
+    {
+      OutputDir dir(tmp / name);
+      write_in(dir, "a.csv", std::string(name) + "\n");
+      dir.publish();
+    }
+    EXPECT_TRUE(fs::is_symlink(tmp / name)) << name;
+    EXPECT_EQ(read_file(tmp / name / "a.csv"), std::string(name) + "\n") << name;
+  }
+  EXPECT_EQ(read_file(tmp / "target" / "a.csv"), "link2\n");
+  EXPECT_EQ(read_file(tmp / "later" / "a.csv"), "dangling\n");
+  EXPECT_EQ(names(tmp.path()),
+            (std::set<std::string>{"target", "link", "link2", "later", "dangling"}));
+  // A loop of links is refused with its name.
+  fs::create_directory_symlink(tmp / "loop-b", tmp / "loop-a");
+  fs::create_directory_symlink(tmp / "loop-a", tmp / "loop-b");
+  try {
+    OutputDir dir(tmp / "loop-a");
+    FAIL() << "a loop of symlinks was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "output path '" + (tmp / "loop-a").string() + "': too many levels of symbolic links");
+  }
+}
+
 TEST(OutputFile, NamesTheFileAndTheReasonWhenItCannotBeWritten) {
   TempDir tmp;
   try {
