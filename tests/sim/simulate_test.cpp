@@ -112,6 +112,9 @@ void expect_rows_near(const TraceRow& a, const TraceRow& b, double tol, long k) 
   near(a.u, b.u, "u");
   near(a.e3_hat, b.e3_hat, "e3_hat");
   near(a.e3, b.e3, "e3");
+  near(a.y_meas, b.y_meas, "y_meas");
+  near(a.y_dot_meas, b.y_dot_meas, "y_dot_meas");
+  near(a.u_applied, b.u_applied, "u_applied");
 }
 
 // --- (a) The sampled loop = the six documented steps --------------------------------------
@@ -131,7 +134,8 @@ std::vector<TraceRow> hand_loop(SlidingModeController<Law, Obs> ctl, const Unmat
     const double u = ctl.update(r, {x[0], Obs::kEstimatesRate ? kNan : y_dot, e3}, T);
     EXPECT_EQ(ctl.faults(), 0u);
     const double e1 = r.xd - x[0], e2 = r.xd_dot - y_dot;
-    rows.push_back({t, x[0], x[1], r.xd, e1, e2, c1 * e1 + e2, u, ctl.state().e3_hat, e3});
+    rows.push_back(
+        {t, x[0], x[1], r.xd, e1, e2, c1 * e1 + e2, u, ctl.state().e3_hat, e3, x[0], y_dot, u});
     for (int j = 0; j < substeps; ++j) x = rk4(plant, x, u, T / substeps);
   }
   return rows;
