@@ -119,7 +119,8 @@ PlantSpec read_joint_pair(Reader& r, const sim::Parameters&, std::set<std::strin
       {"noise_velocity_4", "[sensor.y_dot] noise"},
       {"noise_velocity_5", "[sensor.y_dot] noise"},
       {"seed", "[simulation] seed"}};
-  for (const auto& [old_key, new_key] : kMoved)
+  for (const auto& moved : kMoved) {
+    const char *old_key = moved.first, *new_key = moved.second;  // (clang 14 captures no binding)
     if (r.has(old_key))  // find() only then: an absent one is no key to suggest
       if (const toml::node* n = r.find(old_key))
         r.attempt([&] {
@@ -128,6 +129,7 @@ PlantSpec read_joint_pair(Reader& r, const sim::Parameters&, std::set<std::strin
                              "give ") +
                      new_key + " (docs/scenarios.md, [sensor])");
         });
+  }
   read_fields(r, p);
   r.give_up_if_failed(before);
   if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
@@ -174,8 +176,8 @@ void check_parameters_used(Reader& plant_reader, const Scenario& sc,
   const toml::table* params = plant_reader.raw().get_as<toml::table>("parameters");
   if (!params) return;
   Reader pr = plant_reader.sub(*params, "parameters");
-  for (const auto& [name, value] : sc.plant_parameters)
-    if (!used.count(name))
+  for (const auto& entry : sc.plant_parameters)
+    if (const std::string& name = entry.first; !used.count(name))
       pr.attempt([&] {
         pr.fail(params->get(name), name,
                 "not used by any expression of the plant (used: " + sim::name_list(used) + ")");

@@ -25,8 +25,11 @@ namespace {
 constexpr double kT = 1e-3;
 
 // The true output and rate at sample k of the test signal: y = sin(3 t) + t / 7.
-double true_y(long k) { return std::sin(3.0 * kT * k) + kT * k / 7.0; }
-double true_rate(long k) { return 3.0 * std::cos(3.0 * kT * k) + 1.0 / 7.0; }
+double true_y(long k) {
+  const double t = kT * static_cast<double>(k);
+  return std::sin(3.0 * t) + t / 7.0;
+}
+double true_rate(long k) { return 3.0 * std::cos(3.0 * kT * static_cast<double>(k)) + 1.0 / 7.0; }
 
 // What the layer reports for samples 0 .. n-1 of the test signal on one channel.
 struct Readings {
@@ -216,7 +219,7 @@ TEST(Sensor, TheOutputDisturbanceIsPartOfTheTrueOutput) {
   spec.parameters = {{"A", 0.3}};
   const Readings r = read(spec, 400);
   for (long k = 0; k < 400; ++k) {
-    const double t = kT * k, d = 0.3 * std::sin(2 * std::numbers::pi * t);
+    const double t = kT * static_cast<double>(k), d = 0.3 * std::sin(2 * std::numbers::pi * t);
     const auto i = static_cast<std::size_t>(k);
     EXPECT_NEAR(r.x1[i], true_y(k) + d, 1e-15);
     EXPECT_EQ(r.y[i], r.x1[i]);  // no sensor parts: the reading is the output
