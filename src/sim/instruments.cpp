@@ -22,9 +22,11 @@ bool InstrumentsSpec::samples_anything() const {
   const bool rate_on = y_dot.source == RateSource::kDifference || y_dot.noise > 0 ||
                        y_dot.quantization > 0 || y_dot.bias != 0 || y_dot.delay > 0 ||
                        y_dot.filter_time_constant > 0;
-  const bool actuator_on =
-      std::isfinite(actuator.rate_limit) || actuator.dead_zone > 0 || actuator.delay > 0;
-  return y_on || rate_on || actuator_on || !disturbance.output.empty();
+  return y_on || rate_on || actuates() || !disturbance.output.empty();
+}
+
+bool InstrumentsSpec::actuates() const {
+  return std::isfinite(actuator.rate_limit) || actuator.dead_zone > 0 || actuator.delay > 0;
 }
 
 bool InstrumentsSpec::wraps_plant() const {
@@ -111,10 +113,7 @@ Instruments::Instruments(const InstrumentsSpec& spec, int channels, double sampl
       filter_gain_(spec.y_dot.filter_time_constant > 0
                        ? -std::expm1(-sample_time / spec.y_dot.filter_time_constant)
                        : 1.0),
-      rate_step_(spec.y_dot.quantization),
-      filtering_(spec.y_dot.filter_time_constant > 0),
-      actuating_(std::isfinite(spec.actuator.rate_limit) || spec.actuator.dead_zone > 0 ||
-                 spec.actuator.delay > 0),
+      actuating_(spec.actuates()),
       seed_(seed),
       output_(signal(spec.disturbance.output, spec.disturbance.output_dot, spec.parameters,
                      "output", "output_dot")) {
@@ -157,12 +156,12 @@ void Instruments::measure(int channel, double t, ChannelSample& cs) {
     ch.y_prev = y;
   } else {
     if (vs.bias != 0) rate += vs.bias;
-    if (rate_step_ > 0) rate = quantise(rate, rate_step_);
+    if (vs.quantization > 0) rate = quantise(rate, vs.quantization);
     if (vs.noise > 0) rate += vs.noise * ch.normal(ch.engine);
     if (vs.delay > 0) rate = ch.rate_delay.push(rate);
   }
   // Off, the filter must be skipped: f + 1 (v - f) is not always v.
-  if (filtering_)
+  if (vs.filter_time_constant > 0)
     rate = ch.filtered = ch.first ? rate : ch.filtered + filter_gain_ * (rate - ch.filtered);
   ch.first = false;
   cs.y = y;

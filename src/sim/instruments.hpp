@@ -90,6 +90,8 @@ struct InstrumentsSpec {
   bool samples_anything() const;
   /// Whether the plant must be wrapped (the actuator lag, the input disturbance).
   bool wraps_plant() const;
+  /// Whether the actuator's sample-time parts act (delay, rate limit, dead zone).
+  bool actuates() const;
   /// Whether the measured y differs from the output (noise, quantisation, bias or delay).
   bool senses_y() const;
 };
@@ -114,8 +116,8 @@ class Instruments {
  private:
   struct Channel;
   InstrumentsSpec spec_;
-  double T_, y_step_, filter_gain_, rate_step_;
-  bool filtering_, actuating_;
+  double T_, y_step_, filter_gain_;
+  bool actuating_;  ///< spec_.actuates(), read once a sample
   std::uint64_t seed_;
   std::vector<Channel> channels_;
   std::unique_ptr<ExpressionReference> output_;
