@@ -78,10 +78,14 @@ enum Fault : unsigned {
   kFaultMeasurement = 1u << 0,  ///< y or y_dot not finite: last command held
   kFaultReference = 1u << 1,    ///< xd, xd' or xd'' not finite: last command held
   kFaultSampleTime = 1u << 2,   ///< dt < 0 or not finite: last command held
-  kFaultEstimate = 1u << 3,     ///< e3_hat or the command not finite: last command held
-  /// The observer's state went non-finite after a finite but extreme sample (e.g.
-  /// xd'' = 1.7e308): that sample's command was applied, and the observer restarts from the
-  /// next good sample's measurement, as on its first sample.
+  /// e3_hat or the command not finite, even with the observer restarted: last command held
+  kFaultEstimate = 1u << 3,
+  /// The observer restarted, as on its first sample, for one of two reasons. Its step left a
+  /// state not finite or out of range (observer_state_limit()) after a finite but extreme
+  /// sample (e.g. xd'' = 1.7e308): that sample's command was applied, and the observer
+  /// restarts from the next good sample's measurement. Or its state alone made a sample's
+  /// estimate or command non-finite (restarted, the observer gives a finite one): the
+  /// observer restarts from that sample, whose command is the restarted observer's.
   kFaultObserverRestart = 1u << 4,
 };
 
@@ -120,41 +124,34 @@ class SlidingModeController {
   /// its step over a sample (SampledSafe).
   Evaluation evaluate(const Reference<T>& r, const Measurement<T>& m,
                       T dt_s = T(0)) const noexcept {
-    auto fault = [](unsigned f) {
-      Evaluation ev{};
-      ev.fault = f;
-      return ev;
-    };
-    if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot))
-      return fault(kFaultReference);
-    if (!std::isfinite(m.y)) return fault(kFaultMeasurement);
-    T y_dot = m.y_dot;
-    if constexpr (Obs::kEstimatesRate) {
-      y_dot = obs_.rate_estimate();
-    } else if (!std::isfinite(y_dot)) {
-      return fault(kFaultMeasurement);
-    }
-    const ObserverSignals<T> sig{m.y, r.xd_dot - y_dot, r.xd_ddot, p_.b0, m.e3_model};
-    const T e1 = r.xd - m.y;
-    const T s = SlidingSurface<T>{p_.c1}(e1, sig.e2);
-    const T e3_hat = obs_.estimate(sig);
-    const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - held_rate(law_, s, dt_s)) / p_.b0;
-    if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
-    return {
-        sig, {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};
+    return evaluate_with(obs_, r, m, dt_s);
   }
 
   /// One sample: compute the command from the reference and measurement of this
   /// instant, then step the observer over dt_s [s] (the period the command is held).
   /// dt_s == 0 returns the last command and leaves every state as it is. A bad input
   /// (see Fault) holds the last command, leaves the observer as it is and sets a fault.
-  /// A step that leaves the observer's state non-finite sets kFaultObserverRestart: the
-  /// observer restarts from the next sample, so one extreme sample cannot hold the command
-  /// for ever (a non-finite state would make every later estimate a kFaultEstimate).
+  /// The observer restarts (kFaultObserverRestart) when its step leaves a state not finite
+  /// or out of range, from the next sample; and when the sample's estimate or command is not
+  /// finite but the restarted observer's is, from this sample, which then gets the
+  /// restarted observer's command. So no state of the observer can hold the command for
+  /// ever: only a sample that is bad in itself is held over (kFaultEstimate).
   T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
     if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
     if (dt_s == T(0)) return state_.u;
-    const Evaluation ev = evaluate(r, m, dt_s);
+    Evaluation ev = evaluate(r, m, dt_s);
+    if constexpr (Obs::kStates > 0) {
+      if (ev.fault == kFaultEstimate) {
+        Obs restarted = obs_;
+        restarted.reset();
+        const Evaluation again = evaluate_with(restarted, r, m, dt_s);
+        if (again.fault == kFaultNone) {
+          obs_ = restarted;
+          faults_ |= kFaultObserverRestart;
+          ev = again;
+        }
+      }
+    }
     if (ev.fault != kFaultNone) return hold(static_cast<Fault>(ev.fault));
     if (!obs_.advance(ev.signals, ev.state.u, dt_s)) faults_ |= kFaultObserverRestart;
     state_ = ev.state;
@@ -177,6 +174,32 @@ class SlidingModeController {
   Obs& observer() noexcept { return obs_; }
 
  private:
+  Evaluation evaluate_with(const Obs& obs, const Reference<T>& r, const Measurement<T>& m,
+                           T dt_s) const noexcept {
+    auto fault = [](unsigned f) {
+      Evaluation ev{};
+      ev.fault = f;
+      return ev;
+    };
+    if (!std::isfinite(r.xd) || !std::isfinite(r.xd_dot) || !std::isfinite(r.xd_ddot))
+      return fault(kFaultReference);
+    if (!std::isfinite(m.y)) return fault(kFaultMeasurement);
+    T y_dot = m.y_dot;
+    if constexpr (Obs::kEstimatesRate) {
+      y_dot = obs.rate_estimate();
+    } else if (!std::isfinite(y_dot)) {
+      return fault(kFaultMeasurement);
+    }
+    const ObserverSignals<T> sig{m.y, r.xd_dot - y_dot, r.xd_ddot, p_.b0, m.e3_model};
+    const T e1 = r.xd - m.y;
+    const T s = SlidingSurface<T>{p_.c1}(e1, sig.e2);
+    const T e3_hat = obs.estimate(sig);
+    const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - held_rate(law_, s, dt_s)) / p_.b0;
+    if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
+    return {
+        sig, {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};
+  }
+
   T hold(Fault f) noexcept {
     faults_ |= f;
     return state_.u;

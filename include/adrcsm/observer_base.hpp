@@ -12,12 +12,28 @@
 
 namespace adrcsm {
 
+/// The largest magnitude an observer's state may reach: 2^(max_exponent / 2), about
+/// sqrt(max) (1.3e154 in double, 1.8e19 in float), far beyond any physical signal. A state
+/// past it comes from an extreme sample (an applied u = DBL_MAX steps LESO's z2 to
+/// dt * DBL_MAX), and there the observer no longer works even while finite: a gain times
+/// the state may overflow, and an increment of physical size is lost in the state's
+/// rounding (a LESO left at z3 = -2.5e306, with the command u = 2.5e306 cancelling it in
+/// z2', steps by exactly 0 and keeps the command there for ever, with no fault). advance()
+/// treats such a state as a non-finite one (observers.hpp).
+template <std::floating_point T>
+constexpr T observer_state_limit() noexcept {
+  T x = T(1);
+  for (int i = 0; i < std::numeric_limits<T>::max_exponent / 2; ++i) x *= T(2);
+  return x;
+}
+
 namespace detail {
-/// Whether every entry of x is finite (false for inf and NaN).
+/// Whether every entry of x is finite and within +-observer_state_limit() (false for NaN).
 template <std::floating_point T, std::size_t N>
-constexpr bool all_finite(const std::array<T, N>& x) noexcept {
+constexpr bool state_in_range(const std::array<T, N>& x) noexcept {
+  constexpr T limit = observer_state_limit<T>();
   for (const T v : x)
-    if (!std::isfinite(v)) return false;
+    if (!(v <= limit && v >= -limit)) return false;
   return true;
 }
 }  // namespace detail

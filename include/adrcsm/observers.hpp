@@ -25,13 +25,16 @@
 // 2 / omega0 for RESO and LESO (every pole at -omega0) and 2 k for USDE (pole -1/k).
 // The simulator warns when a scenario's sample time reaches it (docs/simulation.md).
 //
-// A state that stays sane: advance() returns false when the step left a non-finite state
-// (a finite but extreme sample, e.g. xd'' = 1.7e308 into RESO or y = DBL_MAX into LESO,
-// overflows). The observer has then reset itself to its unstarted state, as reset() does,
-// so that the next sample's estimate() is the started observer's and the next advance()
-// starts it again from that sample's measurement (start()); the controller reports it as
-// kFaultObserverRestart. set_state() takes what it is given: a simulator that integrates
-// rates() checks the states itself.
+// A state that stays sane: advance() returns false when the step left a state that is not
+// finite or lies beyond +-observer_state_limit() (observer_base.hpp): a finite but extreme
+// sample, e.g. xd'' = 1.7e308 into RESO or y = DBL_MAX into LESO, overflows, and an
+// applied u = DBL_MAX steps LESO's z2 to 1.8e305. The observer has then reset itself to its
+// unstarted state, as reset() does, so that the next sample's estimate() is the started
+// observer's and the next advance() starts it again from that sample's measurement
+// (start()); the controller reports it as kFaultObserverRestart (the controller also
+// restarts an observer whose state alone makes a sample's estimate or command non-finite:
+// controller.hpp). set_state() takes what it is given: a simulator that integrates rates()
+// checks the states itself.
 #pragma once
 
 #include <array>
@@ -135,7 +138,8 @@ class Reso : public detail::ObserverBase<T, ResoParams<T>, 1> {
     z_ = p_.e3_hat0 - p_.omega0 * sig.e2;
     started_ = true;
   }
-  /// false: z went non-finite, the observer restarts from the next sample (file comment).
+  /// false: z went non-finite or out of range; the observer restarts from the next sample
+  /// (file comment).
   bool advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     if (!started_) start(sig);
     if (p_.method == Discretization::kZeroOrderHold) {
@@ -145,7 +149,7 @@ class Reso : public detail::ObserverBase<T, ResoParams<T>, 1> {
     } else {
       z_ += dt * rates(sig, u)[0];
     }
-    if (std::isfinite(z_)) return true;
+    if (detail::state_in_range(state())) return true;
     reset();
     return false;
   }
@@ -215,7 +219,7 @@ class Usde : public detail::ObserverBase<T, UsdeParams<T>, 3> {
     return (sig.e2 - e2_f_) / p_.k - xdd_f_ + sig.b0 * u_f_;
   }
   void start(const ObserverSignals<T>&) noexcept {}  // the filters start at zero
-  /// false: a filter went non-finite; all restart from zero (file comment).
+  /// false: a filter went non-finite or out of range; all restart from zero (file comment).
   bool advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     // Every filter has the same pole; its step fraction is shared.
     const T gain =
@@ -223,7 +227,7 @@ class Usde : public detail::ObserverBase<T, UsdeParams<T>, 3> {
     e2_f_ += gain * (sig.e2 - e2_f_);
     xdd_f_ += gain * (sig.xd_ddot - xdd_f_);
     u_f_ += gain * (u - u_f_);
-    if (detail::all_finite(state())) return true;
+    if (detail::state_in_range(state())) return true;
     reset();
     return false;
   }
@@ -313,7 +317,8 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
     z_[1] = z_[2] = T(0);
     started_ = true;
   }
-  /// false: z went non-finite, the observer restarts from the next sample's y (file comment).
+  /// false: z went non-finite or out of range; the observer restarts from the next sample's y
+  /// (file comment).
   bool advance(const ObserverSignals<T>& sig, T u, T dt) noexcept {
     if (!started_) start(sig);
     if (p_.method == Discretization::kZeroOrderHold) {
@@ -327,7 +332,7 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
       const State d = rates(sig, u);
       for (std::size_t i = 0; i < 3; ++i) z_[i] += dt * d[i];
     }
-    if (detail::all_finite(state())) return true;
+    if (detail::state_in_range(state())) return true;
     reset();
     return false;
   }
@@ -397,7 +402,7 @@ concept Observer = std::floating_point<typename O::Scalar> &&
     requires(O& obs, const ObserverSignals<typename O::Scalar>& sig, typename O::Scalar v) {
   { std::as_const(obs).estimate(sig) } -> std::same_as<typename O::Scalar>;
   obs.start(sig);
-  { obs.advance(sig, v, v) } -> std::same_as<bool>;  // false: state non-finite, restarted
+  { obs.advance(sig, v, v) } -> std::same_as<bool>;  // false: state out of range, restarted
   { std::as_const(obs).max_stable_step() } -> std::same_as<typename O::Scalar>;
   obs.reset();
   { O::kName } -> std::convertible_to<const char*>;

@@ -10,7 +10,9 @@
 #include <limits>
 #include <new>
 #include <optional>
+#include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -535,6 +537,236 @@ TYPED_TEST(ObserverRestart, RestartsFromTheNextSampleAndConvergesAgain) {
       plant.rk4(x, u, dt);
     }
   }
+}
+
+}  // namespace
+}  // namespace adrcsm
+
+namespace adrcsm {
+namespace {
+
+// --- One bad sample, for every law x observer x precision: the controller recovers. -------
+//
+// The controller runs on synthetic signals, y = sin t, y' = cos t, xd = 0.5 + sin t (so
+// e1 = 0.5 and s = c1 e1 + e2 stays near 5, away from the laws' kinks at s = 0), and one
+// sample, or two, is replaced by a glitch: DBL_MAX, -DBL_MAX (FLT_MAX for float), 1.7e308's
+// share of the range, NaN or inf in one input, or a bad dt. Its twin never sees the glitch:
+// it evaluates the true sample, and its observer is stepped with the command the glitched
+// controller applied, as a second observer of the same plant would be. After the glitch
+// both observers see the same inputs, and being linear, their difference follows the
+// observer's own step without input: it contracts by rho per sample, rho = |1 - p dt|
+// (forward Euler) or exp(-p dt) (zero-order hold), p the pole (RESO and LESO omega0, USDE
+// 1 / k), with the polynomial 1 + n + n^2 / 2 of LESO's triple pole. The command's
+// difference, delta = |u - u_twin| / (1 + |u_twin|), is checked to stay below delta0 = 1e4
+// (the glitch's command, up to u_max = 1e6, steps LESO's z2 by u_max dt = 1e3, which c1 = 10
+// turns into 1e4) and must then be below the tolerance after N samples, N the least n
+// with delta0 rho^n poly(n) <= tol (stateless observers: N = 0, the same command at once).
+// A restart happens at the glitch's step or at the next sample (the first whose estimate
+// reads the state), so faults are allowed up to the first sample after the glitch, and
+// never after it.
+
+template <class T>
+struct GlitchSample {
+  Reference<T> r;
+  Measurement<T> m;
+  T dt;
+};
+
+template <class T>
+GlitchSample<T> true_sample(int k, T dt) {
+  const double t = k * static_cast<double>(dt);
+  return {
+      {static_cast<T>(0.5 + std::sin(t)), static_cast<T>(std::cos(t)),
+       static_cast<T>(-std::sin(t))},
+      {static_cast<T>(std::sin(t)), static_cast<T>(std::cos(t)), static_cast<T>(std::cos(2.0 * t))},
+      dt};
+}
+
+// A glitch: which input (0 y, 1 y', 2 xd, 3 xd', 4 xd'', 5 e3_model, 6 dt), and the values
+// of its consecutive samples.
+template <class T>
+struct GlitchSpec {
+  int input;
+  std::vector<T> values;
+};
+
+template <class T>
+std::vector<GlitchSpec<T>> glitch_set() {
+  constexpr T kMaxT = std::numeric_limits<T>::max();
+  constexpr T kInf = std::numeric_limits<T>::infinity();
+  constexpr T kNan = std::numeric_limits<T>::quiet_NaN();
+  const T huge = static_cast<T>(1.7e308 / std::numeric_limits<double>::max()) * kMaxT;
+  std::vector<GlitchSpec<T>> set;
+  for (int input = 0; input < 6; ++input)
+    for (const T v : {kMaxT, -kMaxT, huge, kNan, kInf, -kInf}) set.push_back({input, {v}});
+  set.push_back({4, {kMaxT, -kMaxT}});  // USDE's pair (the filter of xd'' overflows)
+  for (const T v : {T(-1e-3), kNan, kInf}) set.push_back({6, {v}});
+  return set;
+}
+
+template <class T>
+GlitchSample<T> glitched(GlitchSample<T> g, int input, T v) {
+  switch (input) {
+    case 0:
+      g.m.y = v;
+      break;
+    case 1:
+      g.m.y_dot = v;
+      break;
+    case 2:
+      g.r.xd = v;
+      break;
+    case 3:
+      g.r.xd_dot = v;
+      break;
+    case 4:
+      g.r.xd_ddot = v;
+      break;
+    case 5:
+      g.m.e3_model = v;
+      break;
+    default:
+      g.dt = v;
+      break;
+  }
+  return g;
+}
+
+template <class Obs>
+std::vector<Obs> recovery_variants() {
+  if constexpr (Obs::kStates == 0) {
+    return {Obs{}};
+  } else {
+    typename Obs::Params zoh{};
+    zoh.method = Discretization::kZeroOrderHold;
+    return {Obs{}, Obs(zoh)};
+  }
+}
+
+// The samples after which the command's difference from the twin's is below tol (above).
+template <class Obs>
+int recovery_samples(const Obs& obs, double dt, double delta0, double tol) {
+  if constexpr (Obs::kStates == 0) {
+    return 0;
+  } else {
+    double pole = 0.0;
+    if constexpr (requires { obs.params().omega0; }) {
+      pole = static_cast<double>(obs.params().omega0);
+    } else {
+      pole = 1.0 / static_cast<double>(obs.params().k);
+    }
+    const double rho = obs.params().method == Discretization::kZeroOrderHold
+                           ? std::exp(-pole * dt)
+                           : std::abs(1.0 - pole * dt);
+    for (int n = 0;; ++n) {
+      const double nd = static_cast<double>(n);
+      const double poly = Obs::kEstimatesRate ? 1.0 + nd + nd * nd / 2.0 : 1.0;
+      if (delta0 * std::pow(rho, nd) * poly <= tol) return n;
+    }
+  }
+}
+
+struct RecoveryTally {
+  int cases = 0;
+  int restarted = 0;  // cases whose observer restarted
+  int disturbed = 0;  // cases whose command, after the glitch, first differed beyond tol
+};
+
+template <class Law, class Obs>
+void check_recovery(const Law& law, const Obs& obs, typename Law::Scalar u_max,
+                    RecoveryTally& tally) {
+  using T = typename Law::Scalar;
+  constexpr bool kFloat = std::is_same_v<T, float>;
+  // Tolerance: both controllers compute in T, with states that differ; 1e-3 in float covers
+  // its rounding (6e-8) amplified by LESO's gains (w0^3 dt = 125).
+  const double tol = kFloat ? 1e-3 : 1e-7;
+  const double delta0 = 1e4;
+  const T dt = T(1e-3);
+  const int n_rec = recovery_samples(obs, static_cast<double>(dt), delta0, tol);
+  const ControllerParams<T> p{.c1 = T(10), .b0 = T(1), .u_max = u_max};
+  const int k0 = 200;
+  for (const auto& spec : glitch_set<T>()) {
+    ++tally.cases;
+    SlidingModeController ctl(p, law, obs);
+    SlidingModeController twin(p, law, obs);
+    const int k_end = k0 + static_cast<int>(spec.values.size()) - 1;
+    const int n = k_end + n_rec + 20;
+    bool restarted = false;
+    double worst_before_n = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const GlitchSample<T> g = true_sample(k, dt);
+      const auto tw = twin.evaluate(g.r, g.m, g.dt);
+      ASSERT_EQ(tw.fault, kFaultNone) << k;
+      T u = T(0);
+      if (k >= k0 && k <= k_end) {
+        const auto bad = glitched(g, spec.input, spec.values[static_cast<std::size_t>(k - k0)]);
+        u = ctl.update(bad.r, bad.m, bad.dt);
+        twin.observer().advance(tw.signals, tw.state.u, g.dt);  // the twin never saw it
+      } else {
+        u = ctl.update(g.r, g.m, g.dt);
+        twin.observer().advance(tw.signals, u, g.dt);
+      }
+      auto where = [&] {
+        return std::string(Law::kName) + " x " + Obs::kName + (kFloat ? " float" : " double") +
+               " u_max " + std::to_string(static_cast<double>(u_max)) + ", input " +
+               std::to_string(spec.input) + " = " +
+               std::to_string(static_cast<double>(spec.values[0])) + ", k = " + std::to_string(k);
+      };
+      ASSERT_TRUE(std::isfinite(u)) << where();
+      if (k < k0) {
+        ASSERT_EQ(u, tw.state.u) << where();
+        ASSERT_EQ(ctl.faults(), 0u) << where();
+        continue;
+      }
+      if ((ctl.faults() & kFaultObserverRestart) != 0u) restarted = true;
+      if (k <= k_end + 1) {
+        ctl.clear_faults();
+        if (k == k_end) continue;
+      }
+      if (k > k_end + 1) {
+        ASSERT_EQ(ctl.faults(), 0u) << where();
+      }
+      if (k <= k_end) continue;
+      const double delta = std::abs(static_cast<double>(u) - static_cast<double>(tw.state.u)) /
+                           (1.0 + std::abs(static_cast<double>(tw.state.u)));
+      if (k == k_end + 1 && delta > tol) ++tally.disturbed;
+      if (k <= k_end + n_rec) {
+        worst_before_n = std::max(worst_before_n, delta);
+        ASSERT_LE(delta, delta0) << where();
+      } else {
+        ASSERT_LE(delta, tol) << where() << " (N = " << n_rec << ", worst before " << worst_before_n
+                              << ")";
+      }
+    }
+    if (restarted) ++tally.restarted;
+  }
+}
+
+template <class Law>
+class EveryLawRecovers : public ::testing::Test {};
+using LawsBothPrecisions = adrcsm_test::TypesOf<AllLaws<double>, AllLaws<float>>;
+TYPED_TEST_SUITE(EveryLawRecovers, LawsBothPrecisions);
+
+template <class... O, class F>
+void for_each_type(TypeList<O...>, F&& f) {
+  (f(std::type_identity<O>{}), ...);
+}
+
+TYPED_TEST(EveryLawRecovers, FromAnExtremeSampleInEveryInputWithEveryObserver) {
+  using Law = TypeParam;
+  using T = typename Law::Scalar;
+  RecoveryTally tally;
+  for (const T u_max : {std::numeric_limits<T>::infinity(), T(1e6)}) {
+    for_each_type(AllObservers<T>{}, [&](auto tag) {
+      using Obs = typename decltype(tag)::type;
+      for (const Obs& obs : recovery_variants<Obs>()) check_recovery(Law{}, obs, u_max, tally);
+    });
+  }
+  // 8 observer variants (RESO, USDE, LESO with both steps) x 2 saturations x 40 glitches;
+  // some restart the observer, some leave the command off the twin's after the glitch.
+  EXPECT_EQ(tally.cases, 8 * 2 * 40);
+  EXPECT_GT(tally.restarted, 0);
+  EXPECT_GT(tally.disturbed, 0);
 }
 
 }  // namespace
