@@ -61,11 +61,14 @@ typedef struct adrcsm_config {
 
 /** The fault bits of adrcsm_controller_faults() (sticky until reset). */
 enum {
-  ADRCSM_FAULT_MEASUREMENT = 1u << 0,     /**< y or y_dot not finite: last command held */
-  ADRCSM_FAULT_REFERENCE = 1u << 1,       /**< xd, xd' or xd'' not finite: held */
-  ADRCSM_FAULT_SAMPLE_TIME = 1u << 2,     /**< dt < 0 or not finite: held */
-  ADRCSM_FAULT_ESTIMATE = 1u << 3,        /**< e3_hat or the command not finite: held */
-  ADRCSM_FAULT_OBSERVER_RESTART = 1u << 4 /**< the observer restarts at the next sample */
+  ADRCSM_FAULT_MEASUREMENT = 1u << 0,      /**< y or y_dot not finite: last command held */
+  ADRCSM_FAULT_REFERENCE = 1u << 1,        /**< xd, xd' or xd'' not finite: held */
+  ADRCSM_FAULT_SAMPLE_TIME = 1u << 2,      /**< dt < 0 or not finite: held */
+  ADRCSM_FAULT_ESTIMATE = 1u << 3,         /**< e3_hat or the command not finite: held */
+  ADRCSM_FAULT_OBSERVER_RESTART = 1u << 4, /**< the observer restarts at the next sample */
+  /** C API only: ctl is no controller (NULL, storage adrcsm_controller_init never filled or
+   * failed on, or destroyed); every call on it is refused */
+  ADRCSM_FAULT_NOT_INITIALIZED = 1u << 14
 };
 
 /** What the controller computed at its last good sample. */
@@ -94,8 +97,15 @@ ADRCSM_C_API adrcsm_controller* adrcsm_controller_init(void* storage, size_t sto
  * y' = x2 + g; y' is ignored by "leso", e3_model read by "model" only, pass NAN otherwise),
  * then the observer steps over dt [s], the period the command is held. A bad input holds
  * the last command and sets a fault bit; dt == 0 returns the last command and changes
- * nothing. Every function taking ctl needs one adrcsm_controller_init returned and
- * adrcsm_controller_destroy has not ended. */
+ * nothing.
+ *
+ * Every function taking ctl wants a controller adrcsm_controller_init returned that
+ * adrcsm_controller_destroy has not ended. Init writes a tag word at the start of the storage
+ * (destroy, and an init that fails, clear it), and every function refuses storage without
+ * it (NULL, zeroed or garbage memory, a destroyed controller) and changes nothing: update
+ * returns NaN, state all NaN, faults ADRCSM_FAULT_NOT_INITIALIZED alone, reset, clear_faults
+ * and destroy do nothing. A byte-for-byte copy of a controller's storage is the same
+ * controller. */
 ADRCSM_C_API double adrcsm_controller_update(adrcsm_controller* ctl, double xd, double xd_dot,
                                              double xd_ddot, double y, double y_dot,
                                              double e3_model, double dt);
@@ -105,7 +115,8 @@ ADRCSM_C_API void adrcsm_controller_clear_faults(adrcsm_controller* ctl);
 /** Every state back to its initial value; faults cleared. */
 ADRCSM_C_API void adrcsm_controller_reset(adrcsm_controller* ctl);
 ADRCSM_C_API adrcsm_state adrcsm_controller_state(const adrcsm_controller* ctl);
-/** Ends the controller's lifetime (it holds no resource; for symmetry with init). */
+/** Ends the controller's lifetime (it holds no resource): clears the tag, so the storage is
+ * refused until the next init. */
 ADRCSM_C_API void adrcsm_controller_destroy(adrcsm_controller* ctl);
 
 #ifdef __cplusplus

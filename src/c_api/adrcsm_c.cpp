@@ -10,6 +10,7 @@
 // without exceptions, never stand in for a C++ program's own.
 #include <cmath>
 #include <cstdarg>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -183,14 +184,54 @@ void append_keys(Message& msg, TypeList<Ts...>) {
 
 }  // namespace
 
+// The storage: a tag word, then the controller. Init writes kLive into the tag with the
+// controller it builds in `body`, destroy (and a failed init) clears it, and every other
+// function refuses storage without it, so zeroed or garbage storage never runs as whatever
+// its bytes decode to. The tag is a constant, not the address: a controller copied byte for
+// byte (a Simulink DWork restored) stays one. The variant lives in a byte array so that the
+// struct is standard layout and the tag its first word.
 struct adrcsm_controller {
-  AnyCtl ctl;
+  std::uint64_t tag;
+  alignas(AnyCtl) unsigned char body[sizeof(AnyCtl)];
 };
+
+namespace {
+
+constexpr std::uint64_t kLive = 0x61647263736d4c56;  // "adrcsmLV"
+
+/// True when ctl is storage a successful init filled and destroy has not ended. The tag is
+/// read as bytes: storage init never filled holds no object to read a member of.
+bool live(const adrcsm_controller* ctl) {
+  if (!ctl || reinterpret_cast<std::uintptr_t>(ctl) % alignof(adrcsm_controller) != 0) return false;
+  std::uint64_t tag;
+  std::memcpy(&tag, ctl, sizeof tag);
+  return tag == kLive;
+}
+
+/// Makes storage (at least a controller's size, aligned) not a controller.
+void clear_tag(void* storage) {
+  const std::uint64_t none = 0;
+  std::memcpy(storage, &none, sizeof none);
+}
+
+AnyCtl& any(adrcsm_controller* ctl) { return *std::launder(reinterpret_cast<AnyCtl*>(ctl->body)); }
+const AnyCtl& any(const adrcsm_controller* ctl) {
+  return *std::launder(reinterpret_cast<const AnyCtl*>(ctl->body));
+}
+
+}  // namespace
 
 static_assert(sizeof(adrcsm_controller) <= ADRCSM_CONTROLLER_STORAGE,
               "ADRCSM_CONTROLLER_STORAGE in adrcsm.h is smaller than the largest controller");
 static_assert(alignof(adrcsm_controller) <= alignof(double),
               "adrcsm.h promises double alignment is enough");
+static_assert(offsetof(adrcsm_controller, tag) == 0, "the tag is the storage's first word");
+static_assert(std::is_standard_layout_v<adrcsm_controller> && std::is_trivially_copyable_v<AnyCtl>,
+              "adrcsm.h promises a copy of the storage's bytes is the same controller");
+static_assert((ADRCSM_FAULT_NOT_INITIALIZED &
+               (kFaultMeasurement | kFaultReference | kFaultSampleTime | kFaultEstimate |
+                kFaultObserverRestart)) == 0,
+              "ADRCSM_FAULT_NOT_INITIALIZED is none of the core's fault bits");
 static_assert(unsigned{ADRCSM_FAULT_MEASUREMENT} == unsigned{kFaultMeasurement} &&
                   unsigned{ADRCSM_FAULT_REFERENCE} == unsigned{kFaultReference} &&
                   unsigned{ADRCSM_FAULT_SAMPLE_TIME} == unsigned{kFaultSampleTime} &&
@@ -230,6 +271,8 @@ adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
             alignof(adrcsm_controller));
     return nullptr;
   }
+  // Until it succeeds the storage is no controller (a failed init leaves none behind).
+  clear_tag(storage);
   ControllerParams<double> cp;
   cp.c1 = config->c1;
   cp.b0 = config->b0;
@@ -254,9 +297,11 @@ adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
         failed = true;
         return;
       }
-      out = new (storage)
-          adrcsm_controller{AnyCtl(std::in_place_type<Ctl<L, O>>, cp,
-                                   SampledSafe<L>(L(lp), config->sampled_safe != 0), O(op))};
+      auto* c = new (storage) adrcsm_controller;
+      new (c->body) AnyCtl(std::in_place_type<Ctl<L, O>>, cp,
+                           SampledSafe<L>(L(lp), config->sampled_safe != 0), O(op));
+      c->tag = kLive;
+      out = c;
     });
     if (!obs_known && !failed) {
       msg.set("no observer '%s'; the observers are: ",
@@ -275,36 +320,46 @@ adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
 
 double adrcsm_controller_update(adrcsm_controller* ctl, double xd, double xd_dot, double xd_ddot,
                                 double y, double y_dot, double e3_model, double dt) {
+  if (!live(ctl)) return std::numeric_limits<double>::quiet_NaN();
   return std::visit(
       [&](auto& c) {
         return c.update({xd, xd_dot, xd_ddot}, {y, y_dot, e3_model}, dt);
       },
-      ctl->ctl);
+      any(ctl));
 }
 
 unsigned adrcsm_controller_faults(const adrcsm_controller* ctl) {
-  return std::visit([](const auto& c) { return c.faults(); }, ctl->ctl);
+  if (!live(ctl)) return ADRCSM_FAULT_NOT_INITIALIZED;
+  return std::visit([](const auto& c) { return c.faults(); }, any(ctl));
 }
 
 void adrcsm_controller_clear_faults(adrcsm_controller* ctl) {
-  std::visit([](auto& c) { c.clear_faults(); }, ctl->ctl);
+  if (!live(ctl)) return;
+  std::visit([](auto& c) { c.clear_faults(); }, any(ctl));
 }
 
 void adrcsm_controller_reset(adrcsm_controller* ctl) {
-  std::visit([](auto& c) { c.reset(); }, ctl->ctl);
+  if (!live(ctl)) return;
+  std::visit([](auto& c) { c.reset(); }, any(ctl));
 }
 
 adrcsm_state adrcsm_controller_state(const adrcsm_controller* ctl) {
+  if (!live(ctl)) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return adrcsm_state{nan, nan, nan, nan, nan, nan};
+  }
   return std::visit(
       [](const auto& c) {
         const ControllerState<double>& s = c.state();
         return adrcsm_state{s.e1, s.e2, s.s, s.e3_hat, s.u_unsaturated, s.u};
       },
-      ctl->ctl);
+      any(ctl));
 }
 
 void adrcsm_controller_destroy(adrcsm_controller* ctl) {
-  if (ctl) ctl->~adrcsm_controller();
+  if (!live(ctl)) return;
+  any(ctl).~AnyCtl();
+  clear_tag(ctl);
 }
 
 }  // extern "C"

@@ -7,6 +7,8 @@
  *    classic RK4, the command held over T) with each controller of tests/c_api/nominal.toml
  *    gives the trace the simulator wrote for it (TRACE_DIR/trace-NAME.csv, from adrcsm run)
  *    bit for bit: u, e3_hat and x1 at every sample.
+ * 3. Storage init did not fill (zeroed, garbage, NULL, destroyed, or a failed init's) is
+ *    refused by every call and left as it was; a byte copy of a controller is the same one.
  * Prints one line a failure; exits 1 if any. */
 #include <math.h>
 #include <stdio.h>
@@ -26,6 +28,9 @@ static int failures = 0;
       printf("\n");                                          \
     }                                                        \
   } while (0)
+
+#define N 2000 /* samples of a loop */
+#define T 1e-3 /* its sample time [s] */
 
 /* double-aligned storage for one controller */
 static double storage[ADRCSM_CONTROLLER_STORAGE / sizeof(double)];
@@ -96,6 +101,65 @@ static void errors(void) {
   CHECK(strlen(small) == sizeof small - 1, "%s", small);
 }
 
+/* Every call on ctl, which is no controller: update NaN, state NaN, faults the C API's bit,
+ * reset and clear_faults and destroy nothing (the bytes of `bytes` are unchanged). */
+static void expect_refused(adrcsm_controller* ctl, const char* what) {
+  static unsigned char before[ADRCSM_CONTROLLER_STORAGE];
+  const size_t bytes = ctl ? sizeof before : 0;
+  adrcsm_state st;
+  if (ctl) memcpy(before, ctl, bytes);
+  CHECK(isnan(adrcsm_controller_update(ctl, 0.0, 1.0, 0.0, 0.2, -0.1, NAN, T)), "%s: update", what);
+  CHECK(adrcsm_controller_faults(ctl) == ADRCSM_FAULT_NOT_INITIALIZED, "%s: faults %u", what,
+        adrcsm_controller_faults(ctl));
+  st = adrcsm_controller_state(ctl);
+  CHECK(isnan(st.e1) && isnan(st.e2) && isnan(st.s) && isnan(st.e3_hat) &&
+            isnan(st.u_unsaturated) && isnan(st.u),
+        "%s: state u = %g", what, st.u);
+  adrcsm_controller_reset(ctl);
+  adrcsm_controller_clear_faults(ctl);
+  adrcsm_controller_destroy(ctl);
+  CHECK(adrcsm_controller_faults(ctl) == ADRCSM_FAULT_NOT_INITIALIZED, "%s: faults after reset",
+        what);
+  CHECK(!ctl || memcmp(before, ctl, bytes) == 0, "%s: the storage was written", what);
+}
+
+static void not_initialized(void) {
+  static double other[ADRCSM_CONTROLLER_STORAGE / sizeof(double)];
+  const adrcsm_param brl[] = {{"epsilon", 30.0, NULL}, {"a", 0.5, NULL}};
+  const adrcsm_param reso[] = {{"omega0", 10.0, NULL}};
+  const adrcsm_param bad[] = {{"a", -1.0, NULL}};
+  char err[256];
+  adrcsm_controller* ctl;
+  double u;
+  memset(storage, 0, sizeof storage);
+  expect_refused((adrcsm_controller*)storage, "zeroed storage");
+  memset(storage, 0xa5, sizeof storage);
+  expect_refused((adrcsm_controller*)storage, "garbage storage");
+  expect_refused(NULL, "NULL");
+  /* A controller works; destroyed, it is refused. */
+  ctl = build("brl", brl, 2, "reso", reso, 1, err, sizeof err);
+  CHECK(ctl != NULL, "%s", err);
+  if (!ctl) return;
+  u = adrcsm_controller_update(ctl, 0.0, 1.0, 0.0, 0.2, -0.1, NAN, T);
+  CHECK(!isnan(u) && adrcsm_controller_faults(ctl) == 0, "live: u %g, faults %u", u,
+        adrcsm_controller_faults(ctl));
+  /* A copy of its bytes is the same controller: the next command equals the original's. */
+  memcpy(other, storage, sizeof other);
+  u = adrcsm_controller_update(ctl, 0.1, 1.0, 0.0, 0.25, -0.05, NAN, T);
+  CHECK(
+      adrcsm_controller_update((adrcsm_controller*)other, 0.1, 1.0, 0.0, 0.25, -0.05, NAN, T) == u,
+      "the copy gives another command than the original's %g", u);
+  adrcsm_controller_destroy((adrcsm_controller*)other);
+  adrcsm_controller_destroy(ctl);
+  expect_refused(ctl, "destroyed");
+  expect_refused((adrcsm_controller*)other, "a destroyed copy");
+  /* A failed init over a live controller leaves no controller behind. */
+  ctl = build("brl", brl, 2, "reso", reso, 1, err, sizeof err);
+  CHECK(ctl != NULL, "%s", err);
+  CHECK(build("brl", bad, 1, "reso", reso, 1, err, sizeof err) == NULL, "built with a = -1");
+  expect_refused((adrcsm_controller*)storage, "storage of a failed init");
+}
+
 /* --- The nominal plant, in the order the simulator evaluates it ------------------------ */
 
 static void rate(double x1, double x2, double bu, double* d1, double* d2) {
@@ -135,9 +199,6 @@ static long read_column(const char* path, const char* name, double* out, long n)
   fclose(f);
   return count;
 }
-
-#define N 2000
-#define T 1e-3
 
 static void loop(const char* dir, const char* name, const char* law, const adrcsm_param* lp,
                  size_t nl, const char* obs, const adrcsm_param* op, size_t no, double b0,
@@ -210,6 +271,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   errors();
+  not_initialized();
   loop(argv[1], "BRL-RESO", "brl", brl, 2, "reso", reso, 1, 1.0, INFINITY, 0);
   loop(argv[1], "BRL-SAFE-USDE-ZOH", "brl", brl, 2, "usde", usde, 2, 1.0, 8.0, 1);
   loop(argv[1], "CRL-LESO", "crl", crl, 1, "leso", leso, 1, 1.2, INFINITY, 0);
