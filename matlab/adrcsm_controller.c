@@ -14,7 +14,12 @@
  *   adrcsm_controller('destroy', h)
  *
  * Errors are MATLAB errors with the C API's message (the C++ core's text for a value out
- * of range). Up to SLOTS controllers live in a static table; nothing is allocated. */
+ * of range). A field of cfg other than those above is an error that lists them; a sparse or
+ * complex number and a char array of more than one row are errors naming the argument or
+ * field (the MEX API would read them as something else). Up to SLOTS controllers live in a
+ * static table; nothing is allocated. A handle names its slot and the slot's generation (the
+ * count of creates in it), so a destroyed controller's handle is refused, never taken for
+ * the controller created next in its slot. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -27,10 +32,30 @@
 
 static double storage[SLOTS][ADRCSM_CONTROLLER_STORAGE / sizeof(double)];
 static adrcsm_controller* live[SLOTS];
+/* Creates in each slot so far: the controller in slot i has handle
+ * (generation[i] - 1) * SLOTS + i + 1, exact in a double. */
+static double generation[SLOTS];
+
+static const char* const cfg_fields[] = {"c1", "b0", "u_max", "sampled_safe", "law", "observer"};
+#define CFG_FIELDS (sizeof cfg_fields / sizeof cfg_fields[0])
+
+/* Refuses what the MEX API would read as another value: a sparse array (its data are the
+ * nonzeros alone), a complex number (the real part) and a char array of more than one row
+ * (read column by column). `what` names the argument or field. */
+static void check_plain(const mxArray* a, const char* id, const char* what) {
+  if (mxIsSparse(a)) mexErrMsgIdAndTxt(id, "%s must be a full array, not sparse", what);
+  if (mxIsComplex(a)) mexErrMsgIdAndTxt(id, "%s must be real, not complex", what);
+  if (mxIsChar(a) && (mxGetNumberOfDimensions(a) > 2 || mxGetM(a) > 1))
+    mexErrMsgIdAndTxt(id, "%s must be a text of one row, not a char array of %d rows", what,
+                      (int)mxGetM(a));
+}
 
 static double field_number(const mxArray* s, const char* name, double fallback) {
   const mxArray* f = mxGetField(s, 0, name);
+  char what[64];
   if (!f) return fallback;
+  snprintf(what, sizeof what, "cfg.%s", name);
+  check_plain(f, "adrcsm:config", what);
   if (!mxIsDouble(f) && !mxIsLogical(f))
     mexErrMsgIdAndTxt("adrcsm:config", "cfg.%s must be a number", name);
   if (mxGetNumberOfElements(f) != 1)
@@ -46,7 +71,10 @@ static const char* read_part(const mxArray* s, const char* what, adrcsm_param* p
   const mxArray* type;
   if (!s || !mxIsStruct(s) || mxGetNumberOfElements(s) != 1)
     mexErrMsgIdAndTxt("adrcsm:config", "cfg.%s must be a struct with a field 'type'", what);
+  char where[160];
   type = mxGetField(s, 0, "type");
+  snprintf(where, sizeof where, "cfg.%s.type", what);
+  if (type) check_plain(type, "adrcsm:config", where);
   if (!type || !mxIsChar(type) || mxGetString(type, key, (mwSize)key_len) != 0)
     mexErrMsgIdAndTxt("adrcsm:config", "cfg.%s.type must be a key such as 'brl' or 'reso'", what);
   count = mxGetNumberOfFields(s);
@@ -59,6 +87,8 @@ static const char* read_part(const mxArray* s, const char* what, adrcsm_param* p
     params[*n].name = name;
     params[*n].value = 0.0;
     params[*n].text = NULL;
+    snprintf(where, sizeof where, "cfg.%s.%s", what, name);
+    if (v) check_plain(v, "adrcsm:config", where);
     if (v && mxIsChar(v)) {
       if (mxGetString(v, text[*n], 64) != 0)
         mexErrMsgIdAndTxt("adrcsm:config", "cfg.%s.%s: a text of at most 63 characters", what,
@@ -74,16 +104,41 @@ static const char* read_part(const mxArray* s, const char* what, adrcsm_param* p
   return key;
 }
 
+/* The slot of the live controller prhs[1] names. A handle of a slot's earlier generation is
+ * a destroyed controller's; one of no generation yet was never given out. */
 static int handle_of(int nrhs, const mxArray* prhs[]) {
-  double h;
+  double h, k, gen;
   int slot;
   if (nrhs < 2 || !mxIsDouble(prhs[1]) || mxGetNumberOfElements(prhs[1]) != 1)
     mexErrMsgIdAndTxt("adrcsm:handle", "the second argument must be a controller handle");
+  check_plain(prhs[1], "adrcsm:handle", "the controller handle");
   h = mxGetScalar(prhs[1]);
-  slot = (int)h - 1;
-  if (h != floor(h) || slot < 0 || slot >= SLOTS || !live[slot])
+  if (!(h >= 1.0 && h <= 9007199254740992.0) || h != floor(h))
     mexErrMsgIdAndTxt("adrcsm:handle", "no controller with handle %g", h);
+  k = h - 1.0;
+  gen = floor(k / SLOTS) + 1.0;
+  slot = (int)(k - (gen - 1.0) * SLOTS);
+  if (gen > generation[slot]) mexErrMsgIdAndTxt("adrcsm:handle", "no controller with handle %g", h);
+  if (gen < generation[slot] || !live[slot])
+    mexErrMsgIdAndTxt("adrcsm:handle", "the controller with handle %g was destroyed", h);
   return slot;
+}
+
+/* Refuses a field of cfg that is not one of cfg_fields, with their names. */
+static void check_cfg_fields(const mxArray* s) {
+  int i;
+  size_t k;
+  for (i = 0; i < mxGetNumberOfFields(s); ++i) {
+    const char* name = mxGetFieldNameByNumber(s, i);
+    char list[128] = "";
+    for (k = 0; k < CFG_FIELDS && strcmp(name, cfg_fields[k]) != 0; ++k) continue;
+    if (k < CFG_FIELDS) continue;
+    for (k = 0; k < CFG_FIELDS; ++k) {
+      if (k > 0) strcat(list, ", ");
+      strcat(list, cfg_fields[k]);
+    }
+    mexErrMsgIdAndTxt("adrcsm:config", "cfg: no field '%s'; its fields are: %s", name, list);
+  }
 }
 
 static void create(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
@@ -97,6 +152,7 @@ static void create(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   if (nrhs != 2 || !mxIsStruct(prhs[1]) || mxGetNumberOfElements(prhs[1]) != 1)
     mexErrMsgIdAndTxt("adrcsm:config", "adrcsm_controller('create', cfg): cfg must be a struct");
   s = prhs[1];
+  check_cfg_fields(s);
   cfg.c1 = field_number(s, "c1", NAN);
   cfg.b0 = field_number(s, "b0", 1.0);
   cfg.u_max = field_number(s, "u_max", INFINITY);
@@ -111,12 +167,14 @@ static void create(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   if (slot == SLOTS) mexErrMsgIdAndTxt("adrcsm:full", "%d controllers exist; destroy one", SLOTS);
   live[slot] = adrcsm_controller_init(storage[slot], sizeof storage[slot], &cfg, err, sizeof err);
   if (!live[slot]) mexErrMsgIdAndTxt("adrcsm:config", "%s", err);
-  plhs[0] = mxCreateDoubleScalar((double)(slot + 1));
+  generation[slot] += 1.0;
+  plhs[0] = mxCreateDoubleScalar((generation[slot] - 1.0) * SLOTS + (double)(slot + 1));
 }
 
 void mexFunction(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   char cmd[16];
   int slot;
+  if (nrhs >= 1) check_plain(prhs[0], "adrcsm:usage", "CMD");
   if (nrhs < 1 || !mxIsChar(prhs[0]) || mxGetString(prhs[0], cmd, sizeof cmd) != 0)
     mexErrMsgIdAndTxt("adrcsm:usage",
                       "adrcsm_controller(CMD, ...): CMD is 'create', 'update', 'reset', "
@@ -130,6 +188,11 @@ void mexFunction(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
     const double* r;
     const double* m;
     size_t nm;
+    if (nrhs == 5) {
+      check_plain(prhs[2], "adrcsm:usage", "the reference [xd xd_dot xd_ddot]");
+      check_plain(prhs[3], "adrcsm:usage", "the measurement [y y_dot]");
+      check_plain(prhs[4], "adrcsm:usage", "T");
+    }
     if (nrhs != 5 || !mxIsDouble(prhs[2]) || mxGetNumberOfElements(prhs[2]) != 3 ||
         !mxIsDouble(prhs[3]) || (nm = mxGetNumberOfElements(prhs[3])) < 2 || nm > 3 ||
         !mxIsDouble(prhs[4]) || mxGetNumberOfElements(prhs[4]) != 1)
