@@ -8,9 +8,11 @@
 // struct array in `controller`). r has one field per controller (its name made a MATLAB
 // name), each a struct with name, law, observer, completed, stopped (the reason, '' when
 // completed), trace (a struct of column vectors, the trace CSV's columns) and metrics
-// (metrics.json's keys, NaN where undefined); on a multi-channel plant `channels`, a struct
-// array of name, trace and metrics (trace and metrics are then the first channel's).
-// Scenario errors are MATLAB errors with the FILE:LINE text of `adrcsm check`.
+// (metrics.json's keys, NaN where undefined); on a multi-channel plant `channels`, a struct array
+// of name, trace and metrics (trace and metrics are then the first channel's). Scenario errors are
+// MATLAB errors with the FILE:LINE text of `adrcsm check`. A struct nested more than kMaxNesting
+// levels, a sparse or complex number and a char array of more than one row are errors naming the
+// field.
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -27,6 +29,7 @@
 #include "report/writers.hpp"
 #include "run/run.hpp"
 #include "scenario/error.hpp"
+#include "scenario/nesting.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/trace_columns.hpp"
 
@@ -41,16 +44,49 @@ struct BadInput : std::exception {
   std::string message;
 };
 
-std::string text_of(const mxArray* a) {
-  char* c = mxArrayToString(a);
-  if (!c) throw BadInput("a text that is not a char row");
+/// Refuses what the MEX API would read as another value: a sparse array (its data are the
+/// nonzeros alone), a complex number (the real part) and a char array of more than one row
+/// (read column by column). `what` names the argument or field.
+void check_plain(const mxArray* a, const std::string& what) {
+  if (mxIsSparse(a)) throw BadInput(what + " must be a full array, not sparse");
+  if (mxIsComplex(a)) throw BadInput(what + " must be real, not complex");
+  if (mxIsChar(a) && (mxGetNumberOfDimensions(a) > 2 || mxGetM(a) > 1))
+    throw BadInput(what + " must be a text of one row, not a char array of " +
+                   std::to_string(mxGetM(a)) + " rows");
+}
+
+/// The text of a char row (`what` names it in the error).
+std::string text_of(const mxArray* a, const std::string& what) {
+  check_plain(a, what);
+  char* c = mxIsChar(a) ? mxArrayToString(a) : nullptr;
+  if (!c) throw BadInput(what + " must be a text (a char row)");
   std::string s(c);
   mxFree(c);
   return s;
 }
 
-toml::table to_table(const mxArray* s, std::size_t index, const std::string& where);
-toml::array cell_array(const mxArray* a, const std::string& where);
+/// A field path for an error, cut in the middle when it is very long.
+std::string shown_path(const std::string& where) {
+  constexpr std::size_t kKeep = 60;
+  if (where.size() <= 2 * kKeep + 5) return where;
+  return where.substr(0, kKeep) + " ... " + where.substr(where.size() - kKeep);
+}
+
+/// A value nested `depth` levels below the scenario struct (each struct and each array, cell
+/// or struct array is one) is refused past kMaxNesting, before it is read further.
+void check_depth(std::size_t depth, const std::string& where) {
+  using adrcsm::scenario::kMaxNesting;
+  if (depth > kMaxNesting)
+    throw BadInput("scenario struct: " + shown_path(where) + ": nested more than " +
+                   std::to_string(kMaxNesting) + " levels deep; allowed: at most " +
+                   std::to_string(kMaxNesting) +
+                   " levels of structs and arrays (a struct array or cell is one, each of its "
+                   "structs one more)");
+}
+
+toml::table to_table(const mxArray* s, std::size_t index, const std::string& where,
+                     std::size_t depth);
+toml::array cell_array(const mxArray* a, const std::string& where, std::size_t depth);
 
 /// A MATLAB number as TOML: an integer where it is one (|v| <= 2^53), else a float.
 template <class Add>
@@ -61,35 +97,41 @@ void add_number(double v, Add&& add) {
     add(v);
 }
 
-/// Hands the TOML value of the MATLAB value a (at key path `where`) to add.
+/// Hands the TOML value of the MATLAB value a (at key path `where`, in a table `depth` levels
+/// below the scenario struct) to add.
 template <class Add>
-void add_value(const mxArray* a, const std::string& where, Add&& add) {
+void add_value(const mxArray* a, const std::string& where, std::size_t depth, Add&& add) {
+  check_plain(a, "scenario struct: " + shown_path(where));
   if (mxIsChar(a)) {
-    add(text_of(a));
+    add(text_of(a, "scenario struct: " + shown_path(where)));
   } else if (mxIsStruct(a)) {
     const std::size_t n = mxGetNumberOfElements(a);
     if (n == 1) {
-      add(to_table(a, 0, where));
+      check_depth(depth + 1, where);
+      add(to_table(a, 0, where, depth + 1));
     } else {
+      check_depth(depth + 2, where);
       toml::array arr;
       for (std::size_t i = 0; i < n; ++i)
-        arr.push_back(to_table(a, i, where + "(" + std::to_string(i + 1) + ")"));
+        arr.push_back(to_table(a, i, where + "(" + std::to_string(i + 1) + ")", depth + 2));
       add(std::move(arr));
     }
   } else if (mxIsLogical(a) && mxGetNumberOfElements(a) == 1) {
     add(mxIsLogicalScalarTrue(a));
-  } else if (mxIsDouble(a) && !mxIsComplex(a)) {
+  } else if (mxIsDouble(a)) {
     const std::size_t n = mxGetNumberOfElements(a);
     const double* v = mxGetPr(a);
     if (n == 1) {
       add_number(v[0], add);
     } else {
+      check_depth(depth + 1, where);
       toml::array arr;
       for (std::size_t i = 0; i < n; ++i) add_number(v[i], [&](auto x) { arr.push_back(x); });
       add(std::move(arr));
     }
   } else if (mxIsCell(a)) {
-    add(cell_array(a, where));
+    check_depth(depth + 1, where);
+    add(cell_array(a, where, depth + 1));
   } else {
     throw BadInput("scenario struct: " + where + ": a " + mxGetClassName(a) +
                    " is not a scenario value (use char, double, logical, struct or cell)");
@@ -97,21 +139,24 @@ void add_value(const mxArray* a, const std::string& where, Add&& add) {
 }
 
 // Not a template (nor is to_table): add_value's instantiations stay two, whatever the nesting.
-toml::array cell_array(const mxArray* a, const std::string& where) {
+// `depth`: the array's (cell_array) or the table's (to_table) levels below the scenario
+// struct, which add_value checked before the call.
+toml::array cell_array(const mxArray* a, const std::string& where, std::size_t depth) {
   toml::array arr;
   for (std::size_t i = 0; i < mxGetNumberOfElements(a); ++i)
-    add_value(mxGetCell(a, i), where + "{" + std::to_string(i + 1) + "}",
+    add_value(mxGetCell(a, i), where + "{" + std::to_string(i + 1) + "}", depth,
               [&](auto&& x) { arr.push_back(std::forward<decltype(x)>(x)); });
   return arr;
 }
 
-toml::table to_table(const mxArray* s, std::size_t index, const std::string& where) {
+toml::table to_table(const mxArray* s, std::size_t index, const std::string& where,
+                     std::size_t depth) {
   toml::table t;
   for (int f = 0; f < mxGetNumberOfFields(s); ++f) {
     const std::string key = mxGetFieldNameByNumber(s, f);
     const mxArray* v = mxGetFieldByNumber(s, index, f);
     if (!v) continue;
-    add_value(v, where.empty() ? key : where + "." + key,
+    add_value(v, where.empty() ? key : where + "." + key, depth,
               [&](auto&& x) { t.insert_or_assign(key, std::forward<decltype(x)>(x)); });
   }
   return t;
@@ -120,12 +165,15 @@ toml::table to_table(const mxArray* s, std::size_t index, const std::string& whe
 adrcsm::scenario::Scenario load(const mxArray* scenario, const std::vector<std::string>& sets) {
   try {
     if (mxIsStruct(scenario)) {
+      if (mxGetNumberOfElements(scenario) != 1)
+        throw BadInput("adrcsm_simulate(scenario): the scenario struct must be 1x1");
       std::ostringstream os;
-      os << to_table(scenario, 0, "") << '\n';
+      os << to_table(scenario, 0, "", 0) << '\n';
       return adrcsm::scenario::load_text(os.str(), "<struct>", sets);
     }
     if (!mxIsChar(scenario)) throw BadInput("adrcsm_simulate(scenario): a file name or a struct");
-    return adrcsm::scenario::load(text_of(scenario), sets);
+    return adrcsm::scenario::load(text_of(scenario, "adrcsm_simulate(scenario): the file name"),
+                                  sets);
   } catch (const adrcsm::scenario::ScenarioError& e) {
     throw BadInput(e.what());
   }
@@ -168,7 +216,8 @@ mxArray* simulate(int nrhs, const mxArray* prhs[]) {
     if (!mxIsCell(prhs[1]))
       throw BadInput("adrcsm_simulate: the overrides are a cell of 'key=value'");
     for (std::size_t i = 0; i < mxGetNumberOfElements(prhs[1]); ++i)
-      sets.push_back(text_of(mxGetCell(prhs[1], i)));
+      sets.push_back(text_of(mxGetCell(prhs[1], i), "adrcsm_simulate: override " +
+                                                        std::to_string(i + 1) + " ('key=value')"));
   }
   const adrcsm::scenario::Scenario sc = load(prhs[0], sets);
   if (sc.reaching)

@@ -1,0 +1,99 @@
+function simulate_options_and_limits(scenario)
+  % adrcsm_simulate's inputs beyond the plain ones: the values the MEX API would read as
+  % others (sparse, complex, char matrices) refused with the field's name, and a struct or
+  % cell nested past the scenario nesting limit refused with its path, Octave still running.
+  base = struct('name', 'limits', 'simulation', struct('duration', 0.2, 'sample_time', 1e-3), ...
+                'plant', struct('model', 'paper-nominal', 'b', 1.0, 'x0', [0 0.5]), ...
+                'reference', struct('signal', 'sine'), 'metrics', struct('steady_window', 0.1));
+  ctl = struct('name', 'A', 'c1', 10.0, 'law', struct('type', 'brl', 'epsilon', 30.0, 'a', 0.5), ...
+               'observer', struct('type', 'reso', 'omega0', 10.0));
+
+  % Values the MEX API would read as others.
+  s = base;
+  s.controller = {ctl};
+  one = adrcsm_simulate(s);
+  if one.A.trace.x1(1) != 0 || one.A.trace.x2(1) != 0.5
+    error('x0 = [0 0.5] starts at (%g, %g)', one.A.trace.x1(1), one.A.trace.x2(1));
+  end
+  expect_error(@() adrcsm_simulate(setfield(s, 'plant', setfield(s.plant, 'x0', sparse([0 0.5])))), ...
+               'scenario struct: plant.x0 must be a full array, not sparse');
+  expect_error(@() adrcsm_simulate(setfield(s, 'plant', setfield(s.plant, 'b', complex(1, 2)))), ...
+               'scenario struct: plant.b must be real, not complex');
+  expect_error(@() adrcsm_simulate(setfield(s, 'name', ['ab'; 'cd'])), ...
+               'scenario struct: name must be a text of one row, not a char array of 2 rows');
+  c = ctl;
+  c.law.sampled_safe = sparse(true);
+  expect_error(@() adrcsm_simulate(setfield(s, 'controller', {c})), ...
+               'scenario struct: controller{1}.law.sampled_safe must be a full array, not sparse');
+  expect_error(@() adrcsm_simulate(setfield(s, 'metrics', {complex(1, 1)})), ...
+               'scenario struct: metrics{1} must be real, not complex');
+  expect_error(@() adrcsm_simulate(s, {['simulation.duration=1'; 'simulation.duration=2']}), ...
+               'override 1 (''key=value'') must be a text of one row, not a char array of 2 rows');
+  expect_error(@() adrcsm_simulate(s, {3}), 'override 1 (''key=value'') must be a text (a char row)');
+  expect_error(@() adrcsm_simulate(['ab'; 'cd']), ...
+               'adrcsm_simulate(scenario): the file name must be a text of one row, not a char array of 2 rows');
+  printf('sparse, complex and char matrices: refused\n');
+
+  % Nesting: plant is 1 level deep, the struct plant.deep 2, each .x (or cell {1}) one more;
+  % past 64 the error names the path, cut in the middle.
+  limit = 64;
+  nested = [': nested more than 64 levels deep; allowed: at most 64 levels of structs and ' ...
+            'arrays (a struct array or cell is one, each of its structs one more)'];
+  for depth = [limit, limit + 1, 40000]
+    deep = 1;
+    for i = 1:depth - 1
+      deep = struct('x', deep);
+    end
+    s.plant.deep = deep;
+    if depth <= limit
+      % Within the limit: the scenario reader's word on the unknown key.
+      got = message_of(@() adrcsm_simulate(s));
+      if isempty(strfind(got, 'plant.deep: unknown key'))
+        error('depth %d: %s', depth, got);
+      end
+    else
+      expect_error(@() adrcsm_simulate(s), ['scenario struct: ' ...
+                   shortened(['plant.deep' repmat('.x', 1, limit - 1)]) nested]);
+    end
+  end
+  deep = 1;
+  for i = 1:40000
+    deep = {deep};
+  end
+  s.plant.deep = deep;
+  expect_error(@() adrcsm_simulate(s), ['scenario struct: ' ...
+               shortened(['plant.deep' repmat('{1}', 1, limit - 1)]) nested]);
+  s.plant = rmfield(s.plant, 'deep');
+  clear deep;
+  again = adrcsm_simulate(s);
+  if !isequal(again.A.trace, one.A.trace)
+    error('after the nesting errors the run differs');
+  end
+  printf('structs and cells past %d levels: refused with their path; Octave runs on\n', limit);
+end
+
+function got = message_of(f)
+  try
+    f();
+  catch e
+    % Octave puts the MEX function's name before its message, MATLAB does not.
+    got = regexprep(e.message, '^(adrcsm_simulate: )+', '');
+    return;
+  end
+  error('no error');
+end
+
+function expect_error(f, message)
+  got = message_of(f);
+  want = regexprep(message, '^adrcsm_simulate: ', '');
+  if !strcmp(got, want)
+    error('expected "%s", got "%s"', want, got);
+  end
+end
+
+% A path of more than 125 characters as the errors show it: 60 of each end around " ... ".
+function p = shortened(p)
+  if numel(p) > 125
+    p = [p(1:60) ' ... ' p(end - 59:end)];
+  end
+end
