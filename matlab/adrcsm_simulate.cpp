@@ -5,14 +5,14 @@
 //   r = adrcsm_simulate(scenario, {'key=value', ...})
 //
 // scenario: a scenario file's path, or a struct with the file's structure (controllers as a
-// struct array in `controller`). r has one field per controller (its name made a MATLAB
-// name), each a struct with name, law, observer, completed, stopped (the reason, '' when
-// completed), trace (a struct of column vectors, the trace CSV's columns) and metrics
-// (metrics.json's keys, NaN where undefined); on a multi-channel plant `channels`, a struct array
-// of name, trace and metrics (trace and metrics are then the first channel's). Scenario errors are
-// MATLAB errors with the FILE:LINE text of `adrcsm check`. A struct nested more than kMaxNesting
-// levels, a sparse or complex number and a char array of more than one row are errors naming the
-// field.
+// struct array in `controller`; a 1x1 struct there is one controller). r has one field per
+// controller (its name made a MATLAB name), each a struct with name, law, observer,
+// completed, stopped (the reason, '' when completed), trace (a struct of column vectors, the
+// trace CSV's columns) and metrics (metrics.json's keys, NaN where undefined); on a
+// multi-channel plant `channels`, a struct array of name, trace and metrics (trace and
+// metrics are then the first channel's). Scenario errors are MATLAB errors with the
+// FILE:LINE text of `adrcsm check`. A struct nested more than kMaxNesting levels, a sparse
+// or complex number and a char array of more than one row are errors naming the field.
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -84,6 +84,12 @@ void check_depth(std::size_t depth, const std::string& where) {
                    "structs one more)");
 }
 
+/// The keys whose value the scenario wants as an array of tables ([[controller]]): a 1x1
+/// struct there is an array of one.
+bool array_of_tables(const std::string& where) {
+  return where == "controller" || where == "target" || where == "reaching.laws";
+}
+
 toml::table to_table(const mxArray* s, std::size_t index, const std::string& where,
                      std::size_t depth);
 toml::array cell_array(const mxArray* a, const std::string& where, std::size_t depth);
@@ -106,7 +112,7 @@ void add_value(const mxArray* a, const std::string& where, std::size_t depth, Ad
     add(text_of(a, "scenario struct: " + shown_path(where)));
   } else if (mxIsStruct(a)) {
     const std::size_t n = mxGetNumberOfElements(a);
-    if (n == 1) {
+    if (n == 1 && !array_of_tables(where)) {
       check_depth(depth + 1, where);
       add(to_table(a, 0, where, depth + 1));
     } else {

@@ -1,20 +1,31 @@
 function simulate_options_and_limits(scenario)
-  % adrcsm_simulate's inputs beyond the plain ones: the values the MEX API would read as
-  % others (sparse, complex, char matrices) refused with the field's name, and a struct or
-  % cell nested past the scenario nesting limit refused with its path, Octave still running.
+  % adrcsm_simulate's inputs beyond the plain ones: a 1x1 struct controller (one
+  % controller), the values the MEX API would read as others (sparse, complex, char
+  % matrices) refused with the field's name, and a struct or cell nested past the scenario
+  % nesting limit refused with its path, Octave still running.
   base = struct('name', 'limits', 'simulation', struct('duration', 0.2, 'sample_time', 1e-3), ...
                 'plant', struct('model', 'paper-nominal', 'b', 1.0, 'x0', [0 0.5]), ...
                 'reference', struct('signal', 'sine'), 'metrics', struct('steady_window', 0.1));
   ctl = struct('name', 'A', 'c1', 10.0, 'law', struct('type', 'brl', 'epsilon', 30.0, 'a', 0.5), ...
                'observer', struct('type', 'reso', 'omega0', 10.0));
 
-  % Values the MEX API would read as others.
+  % One controller as a 1x1 struct: the same run as a cell of one.
   s = base;
-  s.controller = {ctl};
+  s.controller = ctl;
   one = adrcsm_simulate(s);
+  s.controller = {ctl};
+  cell_one = adrcsm_simulate(s);
+  if !isequal(fieldnames(one), {'A'}) || !one.A.completed || !isequal(one.A.trace, cell_one.A.trace)
+    error('a 1x1 struct controller is not the run of a cell of one');
+  end
   if one.A.trace.x1(1) != 0 || one.A.trace.x2(1) != 0.5
     error('x0 = [0 0.5] starts at (%g, %g)', one.A.trace.x1(1), one.A.trace.x2(1));
   end
+  printf('a 1x1 struct controller: one controller, %d rows\n', rows(one.A.trace.t));
+
+  % Values the MEX API would read as others.
+  s = base;
+  s.controller = ctl;
   expect_error(@() adrcsm_simulate(setfield(s, 'plant', setfield(s.plant, 'x0', sparse([0 0.5])))), ...
                'scenario struct: plant.x0 must be a full array, not sparse');
   expect_error(@() adrcsm_simulate(setfield(s, 'plant', setfield(s.plant, 'b', complex(1, 2)))), ...
@@ -23,8 +34,8 @@ function simulate_options_and_limits(scenario)
                'scenario struct: name must be a text of one row, not a char array of 2 rows');
   c = ctl;
   c.law.sampled_safe = sparse(true);
-  expect_error(@() adrcsm_simulate(setfield(s, 'controller', {c})), ...
-               'scenario struct: controller{1}.law.sampled_safe must be a full array, not sparse');
+  expect_error(@() adrcsm_simulate(setfield(s, 'controller', c)), ...
+               'scenario struct: controller(1).law.sampled_safe must be a full array, not sparse');
   expect_error(@() adrcsm_simulate(setfield(s, 'metrics', {complex(1, 1)})), ...
                'scenario struct: metrics{1} must be real, not complex');
   expect_error(@() adrcsm_simulate(s, {['simulation.duration=1'; 'simulation.duration=2']}), ...
