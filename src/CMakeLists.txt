@@ -7,7 +7,7 @@ target_link_libraries(adrcsm_sim PUBLIC adrcsm::adrcsm PRIVATE Boost::headers mu
                       adrcsm_warnings)
 
 # Scenario files.
-add_library(adrcsm_scenario STATIC scenario/factories.cpp scenario/overrides.cpp
+add_library(adrcsm_scenario STATIC scenario/factories.cpp scenario/nesting.cpp scenario/overrides.cpp
             scenario/reader.cpp scenario/report_keys.cpp scenario/sanity.cpp scenario/scenario.cpp scenario/schema_docs.cpp)
 target_link_libraries(adrcsm_scenario PUBLIC adrcsm_sim PRIVATE tomlplusplus::tomlplusplus
                       adrcsm_warnings)

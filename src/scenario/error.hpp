@@ -7,9 +7,39 @@
 
 namespace adrcsm::scenario {
 
+/// `text` with every run of more than kLongRun characters without a space shortened to its
+/// first 240 and last 60 bytes around "...[N bytes]...": an error that echoes a 4 MB key or
+/// value stays readable. Cuts fall between UTF-8 characters.
+inline std::string shortened(const std::string& text) {
+  constexpr std::size_t kLongRun = 1024, kHead = 240, kTail = 60;
+  std::string out;
+  const auto boundary = [&](std::size_t i) {  // back to the start of a UTF-8 character
+    while (i > 0 && (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) --i;
+    return i;
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    std::size_t end = text.find(' ', i);
+    if (end == std::string::npos) end = text.size();
+    if (end - i <= kLongRun) {
+      out.append(text, i, end - i);
+    } else {
+      const std::size_t head = boundary(i + kHead), tail = boundary(end - kTail);
+      out.append(text, i, head - i);
+      out += "...[";
+      out += std::to_string(end - i);
+      out += " bytes]...";
+      out.append(text, tail, end - tail);
+    }
+    if (end < text.size()) out += ' ';
+    i = end + 1;
+  }
+  return out;
+}
+
 /// A scenario that cannot be used: one line, FILE:LINE: KEY: what is wrong; allowed: ...
 /// `text` with its control characters escaped (\n, \r, \t, \xHH), so that an error that
-/// echoes a user's string stays one line. Printable text, backslashes included, is kept.
+/// echoes a user's string stays one line, and shortened(). Printable text, backslashes
+/// included, is kept.
 inline std::string one_line(const std::string& text) {
   static const char* const kHex = "0123456789abcdef";
   std::string out;
@@ -30,7 +60,7 @@ inline std::string one_line(const std::string& text) {
       out += ch;
     }
   }
-  return out;
+  return shortened(out);
 }
 
 /// One error a line when a file has several.

@@ -8,3 +8,6 @@ target_compile_definitions(schema_docs_test PRIVATE ADRCSM_DOCS_DIR="${PROJECT_S
 
 # Sampling sanity warnings.
 adrcsm_src_test(sanity_test adrcsm_scenario adrcsm_test_cli)
+
+# The nesting limit, and --set keys read as TOML reads dotted keys.
+adrcsm_src_test(nesting_test adrcsm_scenario tomlplusplus::tomlplusplus)

@@ -71,7 +71,9 @@ std::string expect_error_at(const Outcome& o, int line, const std::string& key) 
   if (!o.error) return "";
   const std::string& e = *o.error;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-  const std::string prefix = o.file.string() + ":" + std::to_string(line) + ": " + key + ": ";
+  // A key past 1024 characters is shown shortened (one_line), as every error shows it.
+  const std::string prefix =
+      shortened(o.file.string() + ":" + std::to_string(line) + ": " + key + ": ");
   EXPECT_EQ(e.rfind(prefix, 0), 0u) << "error: " << e << "\nexpected prefix: " << prefix;
   return e.size() >= prefix.size() ? e.substr(prefix.size()) : e;
 }
