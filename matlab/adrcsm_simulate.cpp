@@ -3,13 +3,15 @@
 //
 //   r = adrcsm_simulate(scenario)
 //   r = adrcsm_simulate(scenario, {'key=value', ...})
+//   r = adrcsm_simulate(scenario, ..., 'decimate', N)
 //
 // scenario: a scenario file's path, or a struct with the file's structure (controllers as a
 // struct array in `controller`; a 1x1 struct there is one controller). r has one field per
 // controller (its name made a MATLAB name), each a struct with name, law, observer,
 // completed, stopped (the reason, '' when completed), trace (a struct of column vectors, the
-// trace CSV's columns) and metrics (metrics.json's keys, NaN where undefined); on a
-// multi-channel plant `channels`, a struct array of name, trace and metrics (trace and
+// trace CSV's columns; with 'decimate', N every N-th row from the first, as adrcsm run
+// --decimate N) and metrics (metrics.json's keys, NaN where undefined, from every sample);
+// on a multi-channel plant `channels`, a struct array of name, trace and metrics (trace and
 // metrics are then the first channel's). Scenario errors are MATLAB errors with the
 // FILE:LINE text of `adrcsm check`. A struct nested more than kMaxNesting levels, a sparse
 // or complex number and a char array of more than one row are errors naming the field.
@@ -215,21 +217,51 @@ mxArray* metrics_struct(const adrcsm::sim::Metrics& m) {
   return s;
 }
 
+/// The largest 'decimate', as adrcsm run --decimate.
+constexpr double kMaxDecimate = 1e9;
+
+/// N of 'decimate', N: an integer in [1, kMaxDecimate].
+long decimate_of(const mxArray* a) {
+  const std::string allowed = "an integer in [1, 1000000000]";
+  check_plain(a, "adrcsm_simulate: decimate");
+  if (!mxIsNumeric(a) || mxGetNumberOfElements(a) != 1)
+    throw BadInput("adrcsm_simulate: decimate must be " + allowed);
+  const double v = mxGetScalar(a);
+  if (!(v >= 1 && v <= kMaxDecimate) || v != std::floor(v)) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%.17g", v);
+    throw BadInput("adrcsm_simulate: decimate = " + std::string(got) + " is not " + allowed);
+  }
+  return static_cast<long>(v);
+}
+
 mxArray* simulate(int nrhs, const mxArray* prhs[]) {
-  if (nrhs < 1 || nrhs > 2) throw BadInput("r = adrcsm_simulate(scenario [, {'key=value', ...}])");
+  const char* usage = "r = adrcsm_simulate(scenario [, {'key=value', ...}] [, 'decimate', N])";
+  if (nrhs < 1) throw BadInput(usage);
   std::vector<std::string> sets;
-  if (nrhs == 2) {
-    if (!mxIsCell(prhs[1]))
-      throw BadInput("adrcsm_simulate: the overrides are a cell of 'key=value'");
+  int next = 1;
+  if (nrhs > 1 && mxIsCell(prhs[1])) {
     for (std::size_t i = 0; i < mxGetNumberOfElements(prhs[1]); ++i)
       sets.push_back(text_of(mxGetCell(prhs[1], i), "adrcsm_simulate: override " +
                                                         std::to_string(i + 1) + " ('key=value')"));
+    next = 2;
+  }
+  long decimate = 1;
+  for (; next < nrhs; next += 2) {
+    const std::string option = text_of(
+        prhs[next],
+        "adrcsm_simulate: argument " + std::to_string(next + 1) +
+            (next == 1 ? " (a cell of 'key=value' or an option name)" : " (an option name)"));
+    if (option != "decimate")
+      throw BadInput("adrcsm_simulate: no option '" + option + "'; the options are: decimate");
+    if (next + 1 == nrhs) throw BadInput("adrcsm_simulate: 'decimate' needs a value (N)");
+    decimate = decimate_of(prhs[next + 1]);
   }
   const adrcsm::scenario::Scenario sc = load(prhs[0], sets);
   if (sc.reaching)
     throw BadInput(sc.file.string() + ": a [reaching] scenario; adrcsm_simulate runs closed loops");
   adrcsm::sim::ScenarioTraces traces(sc.controllers.size(),
-                                     adrcsm::sim::sample_count(sc.simulation), 1);
+                                     adrcsm::sim::sample_count(sc.simulation), decimate);
   const auto results = adrcsm::run::simulate_scenario(
       sc, nullptr, 1, true, [&](std::size_t c, int channel, const adrcsm::sim::TraceRow& row) {
         traces.add(c, channel, row);

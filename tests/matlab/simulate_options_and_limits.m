@@ -1,8 +1,8 @@
 function simulate_options_and_limits(scenario)
   % adrcsm_simulate's inputs beyond the plain ones: a 1x1 struct controller (one
-  % controller), the values the MEX API would read as others (sparse, complex, char
-  % matrices) refused with the field's name, and a struct or cell nested past the scenario
-  % nesting limit refused with its path, Octave still running.
+  % controller), 'decimate', N against the full trace, the values the MEX API would read as
+  % others (sparse, complex, char matrices) refused with the field's name, and a struct or
+  % cell nested past the scenario nesting limit refused with its path, Octave still running.
   base = struct('name', 'limits', 'simulation', struct('duration', 0.2, 'sample_time', 1e-3), ...
                 'plant', struct('model', 'paper-nominal', 'b', 1.0, 'x0', [0 0.5]), ...
                 'reference', struct('signal', 'sine'), 'metrics', struct('steady_window', 0.1));
@@ -22,6 +22,42 @@ function simulate_options_and_limits(scenario)
     error('x0 = [0 0.5] starts at (%g, %g)', one.A.trace.x1(1), one.A.trace.x2(1));
   end
   printf('a 1x1 struct controller: one controller, %d rows\n', rows(one.A.trace.t));
+
+  % Every N-th row from the first, as adrcsm run --decimate N; the metrics are of every sample.
+  whole = adrcsm_simulate(scenario);
+  names = fieldnames(whole);
+  for n = [3 7]
+    d = adrcsm_simulate(scenario, 'decimate', n);
+    for i = 1:numel(names)
+      a = whole.(names{i});
+      b = d.(names{i});
+      columns = fieldnames(a.trace);
+      for k = 1:numel(columns)
+        if !isequal(b.trace.(columns{k}), a.trace.(columns{k})(1:n:end))
+          error('decimate %d: %s column %s is not every %d-th row', n, names{i}, columns{k}, n);
+        end
+      end
+      if !isequal(b.metrics, a.metrics)
+        error('decimate %d: %s metrics differ', n, names{i});
+      end
+    end
+  end
+  short = adrcsm_simulate(scenario, {'simulation.duration=1'}, 'decimate', 10);
+  if rows(short.(names{1}).trace.t) != 100
+    error('duration 1 at decimate 10: %d rows', rows(short.(names{1}).trace.t));
+  end
+  range = 'is not an integer in [1, 1000000000]';
+  expect_error(@() adrcsm_simulate(scenario, 'decimate', 0), ['decimate = 0 ' range]);
+  expect_error(@() adrcsm_simulate(scenario, 'decimate', 2.5), ['decimate = 2.5 ' range]);
+  expect_error(@() adrcsm_simulate(scenario, 'decimate', 2e9), ['decimate = 2000000000 ' range]);
+  expect_error(@() adrcsm_simulate(scenario, 'decimate', [2 3]), ...
+               'decimate must be an integer in [1, 1000000000]');
+  expect_error(@() adrcsm_simulate(scenario, 'decimate', sparse(3)), ...
+               'decimate must be a full array, not sparse');
+  expect_error(@() adrcsm_simulate(scenario, 'decimate'), '''decimate'' needs a value (N)');
+  expect_error(@() adrcsm_simulate(scenario, 'decimat', 3), ...
+               'no option ''decimat''; the options are: decimate');
+  printf('decimate 3 and 7: every N-th row of %d traces, the same metrics\n', numel(names));
 
   % Values the MEX API would read as others.
   s = base;
