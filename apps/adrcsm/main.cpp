@@ -165,6 +165,9 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
     j["analytic"] = row.kind == ReachKind::kFinite ? nlohmann::json(row.analytic) : nullptr;
     j["numeric"] = row.numeric ? nlohmann::json(*row.numeric) : nullptr;
     if (row.rounded_to_zero) j["numeric_rounded_to_zero"] = *row.rounded_to_zero;
+    if (row.gave_up_after) j["numeric_gave_up_after_steps"] = *row.gave_up_after;
+    if (!row.refused.empty()) j["numeric_not_computed"] = row.refused;
+    if (row.disagreement) j["numeric_disagreement"] = *row.disagreement;
     j["kind"] = reach_kind_key(row.kind);
     if (sampled) j["sampled"] = run::band_json(band_request, *sampled);
     std::cout << j.dump() << '\n';
@@ -185,6 +188,10 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
   if (row.numeric)
     std::printf("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n",
                 *row.numeric);
+  else if (row.gave_up_after)
+    std::printf("numeric:      %s\n", row.refused.c_str());
+  else if (!row.refused.empty())
+    std::printf("numeric:      refused: %s\n", row.refused.c_str());
   else if (row.rounded_to_zero)
     std::printf(
         "numeric:      s = 0 not reached (s rounded to 0 at %.12g s; the law is "
@@ -192,6 +199,9 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
         *row.rounded_to_zero);
   else
     std::printf("numeric:      s = 0 not reached within %g s\n", row.horizon);
+  if (row.disagreement)
+    std::printf("WARNING:      the numeric time disagrees with the closed form by %.3g %%\n",
+                100.0 * *row.disagreement);
   std::printf("Theorem 1 C = %.12f\n", brl_constant());
   if (sampled) {
     std::printf("sampled every %g s%s:\n", sf.sample_time, sf.safe ? ", sampled-safe" : "");

@@ -32,7 +32,18 @@ struct ReachingRow {
   /// subnormals, or a slope too steep for the time-left test): that time, and numeric none.
   std::optional<double> rounded_to_zero{};
   double horizon = 0.0;  ///< how long the integration ran at most [s]
+  /// The integration gave up after this many steps, neither at s = 0 nor at the horizon
+  /// (numeric none): not a finding about the law.
+  std::optional<long> gave_up_after{};
+  std::string refused{};  ///< why the integration was not run (numeric none); empty if it ran
+  /// |numeric - closed form| / closed form, set when a finite closed form and the numeric
+  /// time differ by more than kReachingAgreement, or the integration did not reach 0.
+  std::optional<double> disagreement{};
 };
+
+/// The relative difference between the closed-form and the numeric reaching time above
+/// which a row says they disagree.
+inline constexpr double kReachingAgreement = 1e-3;
 
 /// A law's reaching time from s0 by its closed form and by numeric_reaching_time (up to
 /// 10 x the closed form + 1 s for a finite-time law, t_max otherwise). The closed form's
@@ -40,8 +51,9 @@ struct ReachingRow {
 ReachingRow reaching_row(const std::string& name, const sim::LawConfig& law, double s0,
                          double t_max);
 
-/// The numeric column: seconds to 9 decimals, "not reached", or "not reached (s rounded to
-/// 0 at T s; the law is asymptotic)".
+/// The numeric column: seconds to 9 decimals, "not reached", "not reached (s rounded to
+/// 0 at T s; the law is asymptotic)", "integration gave up after N steps (at t = T s)" or
+/// "refused: REASON"; with ", disagrees with the closed form by X %" where it does.
 std::string numeric_text(const ReachingRow& row);
 
 /// The closed-form column of a reaching-time table: seconds to 9 decimals, "asymptotic"
@@ -74,9 +86,23 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
 /// Runs a scenario and writes its outputs to options.out_dir (created).
 RunOutcome run_scenario(const scenario::Scenario& sc, const RunOptions& options);
 
+/// What numeric_reaching() found: the time s reached 0 (kReached), that it did not before
+/// t_max (kNotReached), that the integration gave up after `steps` steps at t = `seconds`
+/// (kGaveUp), or that it was not run, for `reason` (kRefused).
+struct NumericReaching {
+  enum class Status { kReached, kNotReached, kGaveUp, kRefused };
+  Status status = Status::kNotReached;
+  double seconds = 0.0;
+  long steps = 0;
+  std::string reason{};
+};
+
 /// First time s' = law(s) from s0 reaches 0, by Boost.Odeint's adaptive Dormand-Prince
-/// stepper with dense output and bisection on the crossing step; none before t_max, for a
-/// non-finite s0, or when it gives up after 1e6 steps (s running into the subnormals).
+/// stepper with dense output and bisection on the crossing step. Refused for an s0 that is
+/// not finite or subnormal, or where s' is not finite at s0; gives up after 1e6 steps.
+NumericReaching numeric_reaching(const sim::LawConfig& law, double s0, double t_max);
+
+/// numeric_reaching()'s time; none when s did not reach 0, gave up or was refused.
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max);
 
 /// The most runs one sweep may have: the product of the --grid COUNTs and --samples.

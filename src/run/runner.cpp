@@ -261,7 +261,7 @@ constexpr int kMaxBisections = 2100;
 constexpr long kMaxTraceSteps = 10000000;
 }  // namespace
 
-std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
+NumericReaching numeric_reaching(const sim::LawConfig& law, double s0, double t_max) {
   // Dormand-Prince with relative error control only: near a finite-time law's zero the
   // steps shrink with the remaining time instead of stepping over it. s has reached 0 when
   // it changes sign or is 0 (bisected on the dense output), or when the time left at the
@@ -270,12 +270,21 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
   // 0 runs s into the subnormals, where the steps round it to 0 or past it (SPRL from
   // s0 = 1e-300 "reaches" 0 at 7.75 s), and a steep enough slope passes the time-left test;
   // reaching_row() takes the closed form's word over such a crossing. The absolute tolerance scales
-  // with |s0| below 1: a fixed 1e-300 was as large as s0 = 1e-299 and the steps stalled. None after
-  // kMaxReachingSteps steps (or for a non-finite s0).
+  // with |s0| below 1: a fixed 1e-300 was as large as s0 = 1e-299 and the steps stalled. After
+  // kMaxReachingSteps steps it gives up, and says so: that is no finding about the law.
   namespace odeint = boost::numeric::odeint;
   using State = std::array<double, 1>;
-  if (s0 == 0.0) return 0.0;
-  if (!std::isfinite(s0)) return std::nullopt;
+  using Status = NumericReaching::Status;
+  auto refuse = [](std::string reason) {
+    return NumericReaching{Status::kRefused, 0.0, 0, std::move(reason)};
+  };
+  auto reached = [](double t, long steps) {
+    return NumericReaching{Status::kReached, t, steps, {}};
+  };
+  if (s0 == 0.0) return reached(0.0, 0);
+  if (!std::isfinite(s0)) return refuse("s0 is not finite");
+  if (std::abs(s0) < std::numeric_limits<double>::min())
+    return refuse("s0 is subnormal: no relative precision to integrate from");
   const auto f = sim::law_function(law);
   auto system = [&](const State& x, State& dx, double) { dx[0] = f(x[0]); };
   const double abs_tol =
@@ -286,11 +295,21 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
   const bool positive = s0 > 0;
   auto crossed = [&](double v) { return v == 0.0 || (v > 0) != positive; };
   const double first_time_left = std::abs(s0) / std::abs(f(s0));
-  if (!std::isfinite(first_time_left)) return std::nullopt;  // s' overflows at s0
-  for (long step = 0; step < kMaxReachingSteps && stepper.current_time() < t_max; ++step) {
+  if (!std::isfinite(first_time_left))
+    return refuse(
+        fmt::format("s' = {:.3g} at s0 = {:.3g}: the rate overflows or lies in the "
+                    "subnormals, where no relative precision is left",
+                    f(s0), s0));
+  long step = 0;
+  double s_before = s0;
+  for (; step < kMaxReachingSteps && stepper.current_time() < t_max; ++step) {
     const auto [t0, t1] = stepper.do_step(system);
     const double s = stepper.current_state()[0];
-    if (!std::isfinite(s)) return std::nullopt;
+    if (!std::isfinite(s))
+      return NumericReaching{
+          Status::kGaveUp, t1, step + 1,
+          fmt::format("integration gave up after {} steps (s went non-finite at t = {:.9g} s)",
+                      step + 1, t1)};
     if (crossed(s)) {
       // Down to 1e-15 relative, or to adjacent doubles where that is finer than their
       // spacing (a subnormal crossing time).
@@ -302,14 +321,14 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
         stepper.calc_state(tm, mid);
         (crossed(mid[0]) ? hi : lo) = tm;
       }
-      return hi;
+      return reached(hi, step + 1);
     }
     // Finite-time laws: |s| / |s'| -> 0 as s -> 0. Asymptotic ones keep it near 1/slope,
     // so it must also have shrunk far below its value at s0.
     const double rate = std::abs(f(s));
     const double time_left = std::abs(s) / rate;
     const bool far_below_start = time_left < 1e-6 * first_time_left;
-    if (time_left < 1e-12 * t1 && far_below_start) return t1 + time_left;
+    if (time_left < 1e-12 * t1 && far_below_start) return reached(t1 + time_left, step + 1);
     // A subnormal s at a normal rate that one step would have carried past 0, still on its
     // side: the steps can no longer move s (no relative precision is left; BRL from s0 =
     // 1e-300 stalled 3 subnormals above 0 at t = 2e-151 s, 4e-163 s short). What is left of
@@ -317,8 +336,17 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
     if (std::abs(s) < std::numeric_limits<double>::min() &&
         rate >= std::numeric_limits<double>::min() && rate * (t1 - t0) >= std::abs(s) &&
         far_below_start)
-      return t1 + time_left;
+      return reached(t1 + time_left, step + 1);
   }
+  if (stepper.current_time() >= t_max) return NumericReaching{Status::kNotReached, t_max, step, {}};
+  return NumericReaching{Status::kGaveUp, stepper.current_time(), step,
+                         fmt::format("integration gave up after {} steps (at t = {:.9g} s)", step,
+                                     stepper.current_time())};
+}
+
+std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max) {
+  const NumericReaching r = numeric_reaching(law, s0, t_max);
+  if (r.status == NumericReaching::Status::kReached) return r.seconds;
   return std::nullopt;
 }
 
@@ -327,20 +355,55 @@ ReachingRow reaching_row(const std::string& name, const sim::LawConfig& law, dou
   const auto analytic = sim::reaching_time(law, s0);
   ReachingRow row{name, sim::config_key(law), analytic.kind, analytic.seconds, std::nullopt};
   row.horizon = analytic.kind == ReachKind::kFinite ? 10.0 * analytic.seconds + 1.0 : t_max;
-  row.numeric = numeric_reaching_time(law, s0, row.horizon);
+  const NumericReaching numeric = numeric_reaching(law, s0, row.horizon);
+  switch (numeric.status) {
+    case NumericReaching::Status::kReached:
+      row.numeric = numeric.seconds;
+      break;
+    case NumericReaching::Status::kNotReached:
+      break;
+    case NumericReaching::Status::kGaveUp:
+      row.gave_up_after = numeric.steps;
+      row.refused = numeric.reason;
+      break;
+    case NumericReaching::Status::kRefused:
+      row.refused = numeric.reason;
+      break;
+  }
   if (analytic.kind == ReachKind::kAsymptotic && row.numeric && s0 != 0.0) {
     row.rounded_to_zero = row.numeric;
     row.numeric.reset();
+  }
+  // Two independent computations of one number: a difference beyond kReachingAgreement, or
+  // a finite closed form the integration did not reach (without giving up or refusing), is
+  // said, not left for the reader to spot.
+  if (analytic.kind == ReachKind::kFinite && row.refused.empty()) {
+    if (analytic.seconds < std::numeric_limits<double>::min()) {
+      // The closed form itself underflowed (|s0| / eps below DBL_MIN): nothing to compare.
+    } else if (row.numeric) {
+      const double rel = std::abs(*row.numeric - analytic.seconds) / analytic.seconds;
+      if (!(rel <= kReachingAgreement)) row.disagreement = rel;
+    } else {
+      row.disagreement = 1.0;
+    }
   }
   return row;
 }
 
 std::string numeric_text(const ReachingRow& row) {
-  if (row.numeric) return fmt::format("{:.9f}", *row.numeric);
-  if (row.rounded_to_zero)
-    return fmt::format("not reached (s rounded to 0 at {:.9g} s; the law is asymptotic)",
+  std::string text;
+  if (row.numeric)
+    text = fmt::format("{:.9f}", *row.numeric);
+  else if (!row.refused.empty())
+    text = row.gave_up_after ? row.refused : "refused: " + row.refused;
+  else if (row.rounded_to_zero)
+    text = fmt::format("not reached (s rounded to 0 at {:.9g} s; the law is asymptotic)",
                        *row.rounded_to_zero);
-  return "not reached";
+  else
+    text = fmt::format("not reached within {:.9g} s", row.horizon);
+  if (row.disagreement)
+    text += fmt::format(", disagrees with the closed form by {:.3g} %", 100.0 * *row.disagreement);
+  return text;
 }
 
 namespace {
