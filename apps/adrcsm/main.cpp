@@ -26,6 +26,7 @@
 #include <optional>
 
 #include "report/mat.hpp"
+#include "report/output_dir.hpp"
 #include "run/band.hpp"
 #include "run/law_options.hpp"
 #include "run/run.hpp"
@@ -284,6 +285,8 @@ bool trace_formats(const std::string& text, run::RunOptions& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First, before any thread: Ctrl-C and SIGTERM take this process's staging folders along.
+  report::remove_staging_on_signals();
   run::MpiSession mpi(&argc, &argv);
   CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
   app.require_subcommand(1);

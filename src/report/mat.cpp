@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 
+#include "output_dir.hpp"
 #include "writers.hpp"
 
 #if defined(ADRCSM_WITH_MATLAB)
@@ -25,6 +27,24 @@ std::string mat_name(const std::string& name) {
   return out.substr(0, 63);  // namelengthmax
 }
 
+std::vector<std::string> mat_names(const std::vector<std::string>& names,
+                                   const std::vector<std::string>& taken) {
+  std::set<std::string> used(taken.begin(), taken.end());
+  std::vector<std::string> out;
+  for (const auto& n : names) {
+    const std::string base = mat_name(n);
+    std::string name = base;
+    for (int k = 2; used.count(name); ++k) {
+      std::string suffix(1, '_');
+      suffix += std::to_string(k);
+      name = base.substr(0, 63 - suffix.size()) + suffix;
+    }
+    used.insert(name);
+    out.push_back(name);
+  }
+  return out;
+}
+
 #if defined(ADRCSM_WITH_MATLAB)
 
 bool mat_available() { return true; }
@@ -39,7 +59,8 @@ class MatFile {
         temp_(path.parent_path() /
               ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()))) {
     mat_ = Mat_CreateVer(temp_.c_str(), nullptr, MAT_FT_MAT5);
-    if (!mat_) throw std::runtime_error(path_.string() + ": cannot create the .mat file");
+    if (!mat_)
+      throw std::runtime_error(user_path(path_).string() + ": cannot create the .mat file");
   }
   ~MatFile() {
     if (mat_) Mat_Close(mat_);
@@ -53,10 +74,11 @@ class MatFile {
 
   /// Writes var and frees it.
   void write(matvar_t* var) {
-    if (!var) throw std::runtime_error(path_.string() + ": cannot make a .mat variable");
+    if (!var) throw std::runtime_error(user_path(path_).string() + ": cannot make a .mat variable");
     const int rc = Mat_VarWrite(mat_, var, MAT_COMPRESSION_NONE);
     Mat_VarFree(var);
-    if (rc != 0) throw std::runtime_error(path_.string() + ": cannot write a .mat variable");
+    if (rc != 0)
+      throw std::runtime_error(user_path(path_).string() + ": cannot write a .mat variable");
   }
   void column(const std::string& name, const std::vector<double>& v) {
     std::size_t dims[2] = {v.size(), 1};
@@ -72,10 +94,11 @@ class MatFile {
   void commit() {
     const int rc = Mat_Close(mat_);
     mat_ = nullptr;
-    if (rc != 0) throw std::runtime_error(path_.string() + ": cannot close the .mat file");
+    if (rc != 0)
+      throw std::runtime_error(user_path(path_).string() + ": cannot close the .mat file");
     std::error_code ec;
     std::filesystem::rename(temp_, path_, ec);
-    if (ec) throw std::runtime_error(path_.string() + ": " + ec.message());
+    if (ec) throw std::runtime_error(user_path(path_).string() + ": " + ec.message());
     committed_ = true;
   }
   mat_t* get() { return mat_; }
@@ -107,7 +130,7 @@ void write_trace_mat(const std::filesystem::path& path, const TraceColumns& trac
   fields.push_back(nullptr);  // the list's end
   std::size_t dims[2] = {1, 1};
   matvar_t* st = Mat_VarCreateStruct2("metrics", 2, dims, fields.data());
-  if (!st) throw std::runtime_error(path.string() + ": cannot make the metrics struct");
+  if (!st) throw std::runtime_error(user_path(path).string() + ": cannot make the metrics struct");
   for (std::size_t i = 0; i + 1 < names.size(); ++i) {
     const double v = metric_value(metrics, names[i]);
     Mat_VarSetStructFieldByName(st, fields[i], 0, scalar(std::isfinite(v) ? v : std::nan("")));
@@ -122,15 +145,20 @@ void write_trace_mat(const std::filesystem::path& path, const TraceColumns& trac
 void write_table_mat(const std::filesystem::path& path, const MatTable& table,
                      const std::string& scenario) {
   MatFile f(path);
-  for (const auto& c : table.columns) {
-    const std::string name = mat_name(c.name);
+  std::vector<std::string> column_names;
+  for (const auto& c : table.columns) column_names.push_back(c.name);
+  const std::vector<std::string> names = mat_names(column_names, {"scenario"});
+  for (std::size_t k = 0; k < table.columns.size(); ++k) {
+    const auto& c = table.columns[k];
+    const std::string& name = names[k];
     if (!c.is_text) {
       f.column(name, c.numbers);
       continue;
     }
     std::size_t dims[2] = {c.texts.size(), 1};
     matvar_t* cell = Mat_VarCreate(name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0);
-    if (!cell) throw std::runtime_error(path.string() + ": cannot make the cell " + name);
+    if (!cell)
+      throw std::runtime_error(user_path(path).string() + ": cannot make the cell " + name);
     for (std::size_t i = 0; i < c.texts.size(); ++i) {
       std::size_t d[2] = {1, c.texts[i].size()};
       // Copied (flag 0), so that Mat_VarFree of the cell frees what it owns.
@@ -150,12 +178,12 @@ bool mat_available() { return false; }
 
 void write_trace_mat(const std::filesystem::path& path, const TraceColumns&, const sim::Metrics&,
                      const std::string&, const std::string&) {
-  throw std::runtime_error(path.string() +
+  throw std::runtime_error(user_path(path).string() +
                            ": this adrcsm was built without .mat output (ADRCSM_WITH_MATLAB=OFF)");
 }
 
 void write_table_mat(const std::filesystem::path& path, const MatTable&, const std::string&) {
-  throw std::runtime_error(path.string() +
+  throw std::runtime_error(user_path(path).string() +
                            ": this adrcsm was built without .mat output (ADRCSM_WITH_MATLAB=OFF)");
 }
 

@@ -39,11 +39,17 @@ struct MatTable {
 
 /// Writes every column of `table` as a variable of its name (a name MATLAB cannot take,
 /// e.g. "controller.BRL.law.epsilon", is written with each character that is not a letter,
-/// a digit or '_' replaced by '_'), plus the char array `scenario`. Atomic as above.
+/// a digit or '_' replaced by '_', made unique by mat_names), plus the char array
+/// `scenario`. Atomic as above.
 void write_table_mat(const std::filesystem::path& path, const MatTable& table,
                      const std::string& scenario);
 
 /// The MATLAB variable name for a column name (see write_table_mat).
 std::string mat_name(const std::string& name);
+
+/// The MATLAB names of `names`, all different and none in `taken`: names that become one
+/// MATLAB name ("a-b.c1", "a_b.c1") get _2, _3, ... in order, within namelengthmax (63).
+std::vector<std::string> mat_names(const std::vector<std::string>& names,
+                                   const std::vector<std::string>& taken = {});
 
 }  // namespace adrcsm::report

@@ -8,7 +8,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <set>
 #include <stdexcept>
+#include <thread>
 
 namespace adrcsm::report {
 namespace {
@@ -69,6 +72,21 @@ void remove_stale(const fs::path& parent, const std::string& name) {
   }
 }
 
+// The staging folders of this process that are not published or removed yet: what a signal
+// removes (remove_staging_on_signals).
+std::mutex& staging_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<fs::path>& live_staging() {
+  static std::set<fs::path> folders;
+  return folders;
+}
+void forget_staging(const fs::path& p) {
+  const std::lock_guard lock(staging_mutex());
+  live_staging().erase(p);
+}
+
 fs::path sibling(const fs::path& final_path, const char* kind) {
   static std::atomic<unsigned> counter{0};
   return final_path.parent_path() / ("." + final_path.filename().string() + "." + kind + "-" +
@@ -100,16 +118,21 @@ OutputDir::OutputDir(const fs::path& final_dir)
     throw std::runtime_error("cannot create folder '" + parent.string() + "': " + ec.message());
   remove_stale(parent, final_.filename().string());
   staging_ = sibling(final_, "staging");
-  if (!fs::create_directory(staging_, ec) || ec)
-    throw std::runtime_error("cannot create folder '" + final_.string() +
-                             "' (its staging folder '" + staging_.string() +
-                             "'): " + (ec ? ec.message() : "it exists"));
+  {
+    const std::lock_guard lock(staging_mutex());
+    if (!fs::create_directory(staging_, ec) || ec)
+      throw std::runtime_error("cannot create folder '" + final_.string() +
+                               "' (its staging folder '" + staging_.string() +
+                               "'): " + (ec ? ec.message() : "it exists"));
+    live_staging().insert(staging_);
+  }
 }
 
 OutputDir::~OutputDir() {
   if (published_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
+  forget_staging(staging_);
 }
 
 void OutputDir::publish() {
@@ -125,6 +148,7 @@ void OutputDir::publish() {
       throw std::runtime_error("cannot move outputs into '" + final_.string() +
                                "': " + ec.message());
     published_ = true;
+    forget_staging(staging_);
     return;
   }
   // The final folder exists: exchange the two in one step, then delete the old run.
@@ -143,15 +167,68 @@ void OutputDir::publish() {
       throw std::runtime_error("cannot move outputs into '" + final_.string() +
                                "': " + ec.message());
     }
+    forget_staging(staging_);
     staging_ = old;
   }
   published_ = true;
   fs::remove_all(staging_, ec);  // now the old run; a leftover is removed as stale next time
+  forget_staging(staging_);
+}
+
+void remove_staging_on_signals() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    sigset_t watched;
+    sigemptyset(&watched);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction now {};
+      if (::sigaction(sig, nullptr, &now) == 0 && now.sa_handler == SIG_DFL)
+        sigaddset(&watched, sig);  // an ignored signal stays ignored (nohup, a shell's &)
+    }
+    ::pthread_sigmask(SIG_BLOCK, &watched, nullptr);
+    std::thread([watched] {
+      int sig = 0;
+      while (::sigwait(&watched, &sig) != 0) {
+      }
+      {
+        const std::lock_guard lock(staging_mutex());  // no new staging folder from here on
+        for (const auto& folder : live_staging()) {
+          std::error_code ec;
+          fs::remove_all(folder, ec);
+        }
+        // The process ends as the signal would have ended it.
+        ::signal(sig, SIG_DFL);
+        sigset_t one;
+        sigemptyset(&one);
+        sigaddset(&one, sig);
+        ::pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+        ::raise(sig);
+      }
+    }).detach();
+  });
+}
+
+fs::path user_path(const fs::path& path) {
+  fs::path out;
+  for (const auto& part : path) {
+    const std::string name = part.string();
+    const std::size_t at = name.rfind(".staging-");
+    if (name.size() > 1 && name[0] == '.' && at != std::string::npos && at > 1) {
+      const std::string folder = name.substr(1, at - 1);
+      if (pid_of(name, folder, "staging") > 0) {
+        out /= folder;
+        continue;
+      }
+    }
+    out /= part;
+  }
+  return out;
 }
 
 OutputFile::OutputFile(fs::path path) : path_(std::move(path)), out_(nullptr) {
   const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write '" + path_.string() + "': " + reason(errno));
+  if (fd < 0)
+    throw std::runtime_error("cannot write '" + user_path(path_).string() + "': " + reason(errno));
   buffer_ = std::make_unique<Buffer>(fd);
   out_.rdbuf(buffer_.get());
 }
@@ -166,8 +243,14 @@ OutputFile::~OutputFile() {
 void OutputFile::commit() {
   out_.flush();
   if (!buffer_->close() || !out_)
-    throw std::runtime_error("error writing '" + path_.string() + "': " + reason(buffer_->error()));
+    throw std::runtime_error("error writing '" + user_path(path_).string() +
+                             "': " + reason(buffer_->error()));
   committed_ = true;
+}
+
+std::string OutputFile::write_error() const {
+  if (buffer_->error() == 0 && out_) return "";
+  return "error writing '" + user_path(path_).string() + "': " + reason(buffer_->error());
 }
 
 bool OutputFile::Buffer::drain() {

@@ -49,10 +49,23 @@ class OutputDir {
   bool published_ = false;
 };
 
+/// Makes SIGINT, SIGTERM and SIGHUP (those not ignored when it is called) remove every
+/// staging folder of this process before the process ends by the signal as it would have
+/// (exit status 128 + N from a shell). The signals are blocked in the calling thread, and so
+/// in every thread it starts later, and taken by one watching thread: call it first in
+/// main(), before any thread. For the command, not for a library in a host process (Python,
+/// Octave) whose signals are its own.
+void remove_staging_on_signals();
+
+/// `path` as the user named it: a part that is a staging folder of OutputDir
+/// (".NAME.staging-PID-N") is shown as NAME, so that an error while writing names the
+/// output folder the user asked for, not the staging folder that exists only meanwhile.
+std::filesystem::path user_path(const std::filesystem::path& path);
+
 /// A file opened for writing at its final path. commit() flushes and closes it and throws
-/// std::runtime_error naming the file and the reason on any write error; destroyed without
-/// commit() (an exception while writing), it removes the partial file. Whole-or-nothing
-/// for a run's folder comes from OutputDir.
+/// std::runtime_error naming the file (as user_path shows it) and the reason on any write error;
+/// destroyed without commit() (an exception while writing), it removes the partial file.
+/// Whole-or-nothing for a run's folder comes from OutputDir.
 class OutputFile {
  public:
   explicit OutputFile(std::filesystem::path path);
@@ -61,6 +74,9 @@ class OutputFile {
   OutputFile& operator=(const OutputFile&) = delete;
   std::ostream& stream() { return out_; }
   void commit();
+  /// A write has failed (out of space, say): the error commit() would throw, "" while none.
+  /// A long writer checks it as it goes, so that it stops early, not after all its work.
+  std::string write_error() const;
   const std::filesystem::path& path() const { return path_; }
 
  private:

@@ -101,4 +101,47 @@ TEST(OutputFolder, ARunRefusesAFolderWithFilesItDidNotWrite) {
   EXPECT_EQ(read_file(dir / "out" / "thesis.tex"), "years of work\n");
 }
 
+// SIGINT (Ctrl-C) and SIGTERM end a run as they would, and take its staging folder with
+// them: nothing is left beside the folder of the last complete run.
+TEST(OutputFolder, SigintAndSigtermRemoveTheStagingFolder) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    TempDir dir;
+    dir.write("s.toml", adrcsm_test::nominal_pair("signal", "two controllers"));
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      if (::chdir(dir.path().c_str()) != 0) ::_exit(127);
+      ::execl(ADRCSM_CLI, ADRCSM_CLI, "-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
+              "simulation.duration=100000", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (staged_bytes(dir.path()) < (1u << 20) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const bool reached = staged_bytes(dir.path()) >= (1u << 20);
+    ::kill(pid, sig);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(reached) << "the run wrote no 1 MB trace within 60 s";
+    ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << WEXITSTATUS(status);
+    EXPECT_EQ(WTERMSIG(status), sig);
+    EXPECT_EQ(names(dir.path()), (std::set<std::string>{"s.toml"}));
+  }
+}
+
+// A write that fails (files limited to 64 KiB, as a full disk) names the file in the folder
+// the user asked for, not in the staging folder, and the run publishes nothing.
+TEST(OutputFolder, AWriteErrorNamesTheUsersFolder) {
+  TempDir dir;
+  dir.write("s.toml", adrcsm_test::kNominalBrl);
+  const auto r = adrcsm_test::run_cli_with_file_limit(
+      {"-q", "run", "s.toml", "-o", "out", "--no-figures", "--set", "simulation.duration=20"}, 64,
+      dir.path());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "adrcsm: error writing '" + (dir / "out" / "trace-BRL.csv").string() +
+                       "': File too large\n");
+  EXPECT_EQ(names(dir.path()), (std::set<std::string>{"s.toml"}));
+}
+
 }  // namespace

@@ -237,6 +237,38 @@ TEST(OutputFile, AFullDeviceIsAnErrorAtCommitAndTheDeviceStays) {
   EXPECT_TRUE(fs::is_character_file("/dev/full"));  // an uncommitted file goes; a device never
 }
 
+// A long writer learns of a failed write as it goes, before commit: the buffer's 64 KiB went
+// to the device and failed.
+TEST(OutputFile, AFailedWriteIsSeenBeforeCommit) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  OutputFile f("/dev/full");
+  f.stream() << std::string(100, 'x');
+  EXPECT_EQ(f.write_error(), "");  // still in the buffer
+  f.stream() << std::string(1 << 17, 'x');
+  EXPECT_EQ(f.write_error(), "error writing '/dev/full': No space left on device");
+}
+
+// Errors name the folder the user asked for: a staging folder of OutputDir is shown as its
+// final name, and only a staging folder's name (with a pid and a count) is.
+TEST(OutputFile, ErrorsNameTheUsersFolderNotTheStagingFolder) {
+  EXPECT_EQ(user_path("/a/.out.staging-123-4/trace-BRL.csv"), fs::path("/a/out/trace-BRL.csv"));
+  EXPECT_EQ(user_path("rel/.x.y.staging-9-1/s.mat"), fs::path("rel/x.y/s.mat"));
+  for (const char* kept : {"/a/.out.staging-x-4/f", "/a/.staging-1-2/f", "/a/out.staging-1-2/f",
+                           "/a/.out.old-1-2/f", "/a/.out.staging-12/f"})
+    EXPECT_EQ(user_path(kept), fs::path(kept)) << kept;
+  TempDir tmp;
+  OutputDir dir(tmp / "out");
+  const fs::path staged = dir.path() / "missing" / "a.csv";
+  try {
+    OutputFile f(staged);
+    FAIL() << "opened a file in a folder that does not exist";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write '" +
+                                         (tmp / "out" / "missing" / "a.csv").string() +
+                                         "': No such file or directory");
+  }
+}
+
 TEST(OutputFile, IsRemovedWhenNotCommitted) {
   TempDir tmp;
   {

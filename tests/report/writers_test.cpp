@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "report/mat.hpp"
 #include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
@@ -44,6 +45,21 @@ TEST(TraceWriter, WritesTheHeaderAndANegativeNanAsNan) {
   EXPECT_EQ(adrcsm_test::read_file(tmp / "trace.csv"),
             trace_header() + "\n0,1,nan,0.5,0.25,nan,2,-3,nan,nan,1,nan,-2.5\n");
   EXPECT_EQ(trace_header(), "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3,y_meas,y_dot_meas,u_applied");
+}
+
+// Names that become one MATLAB name are numbered in order, a taken name included, and every
+// one stays within namelengthmax (63) with its suffix: matio refused the second before.
+TEST(MatNames, NamesOfOneMatlabNameAreNumberedInOrder) {
+  EXPECT_EQ(mat_names({"controller.a-b.c1", "controller.a_b.c1", "controller.a.b.c1", "x"}),
+            (std::vector<std::string>{"controller_a_b_c1", "controller_a_b_c1_2",
+                                      "controller_a_b_c1_3", "x"}));
+  EXPECT_EQ(mat_names({"scenario", "1st"}, {"scenario"}),
+            (std::vector<std::string>{"scenario_2", "x1st"}));
+  const std::string long_name(80, 'k');
+  const auto names = mat_names({long_name, long_name + "-", long_name + "+"});
+  EXPECT_EQ(names[0], std::string(63, 'k'));
+  EXPECT_EQ(names[1], std::string(61, 'k') + "_2");
+  EXPECT_EQ(names[2], std::string(61, 'k') + "_3");
 }
 
 }  // namespace

@@ -63,4 +63,16 @@ inline CliResult run_cli(const std::vector<std::string>& args,
   return run_command(words, cwd);
 }
 
+/// Runs `adrcsm ARGS...` as run_cli does, with files limited to `kib` KiB (ulimit -f) and
+/// SIGXFSZ ignored: a write past the limit fails with EFBIG, as one to a full disk fails
+/// with ENOSPC, and the command sees it as a write error.
+inline CliResult run_cli_with_file_limit(const std::vector<std::string>& args, long kib,
+                                         const std::filesystem::path& cwd = {}) {
+  std::vector<std::string> words{
+      "bash", "-c", "trap '' XFSZ; ulimit -f " + std::to_string(kib) + " && exec \"$0\" \"$@\"",
+      ADRCSM_CLI};
+  words.insert(words.end(), args.begin(), args.end());
+  return run_command(words, cwd);
+}
+
 }  // namespace adrcsm_test
