@@ -266,15 +266,10 @@ mxArray* simulate(int nrhs, const mxArray* prhs[]) {
       sc, nullptr, 1, true, [&](std::size_t c, int channel, const adrcsm::sim::TraceRow& row) {
         traces.add(c, channel, row);
       });
-  std::vector<std::string> fields;
-  for (const auto& r : results) {
-    std::string f = adrcsm::report::mat_name(r.name);
-    // Names that become the same MATLAB name ("BRL-1", "BRL_1") get _2, _3, ...
-    const std::string base = f;
-    for (int k = 2; std::find(fields.begin(), fields.end(), f) != fields.end(); ++k)
-      f = base + "_" + std::to_string(k);
-    fields.push_back(f);
-  }
+  // Names that become the same MATLAB name ("BRL-1", "BRL_1") get _2, _3, ...
+  std::vector<std::string> names;
+  for (const auto& r : results) names.push_back(r.name);
+  const std::vector<std::string> fields = adrcsm::report::mat_names(names);
   std::vector<const char*> field_names;
   for (const auto& f : fields) field_names.push_back(f.c_str());
   mxArray* out =

@@ -339,7 +339,8 @@ int sweep(const SweepOptions& opt) {
   }
 
   bool ok = true;
-  long invalid_count = 0, first_invalid = -1, stopped_count = 0;
+  long invalid_count = 0, first_invalid = -1, stopped_count = 0, emitted = 0;
+  constexpr long kBlock = 1024;  // runs between the checks of the output (run_each)
   std::string first_invalid_why;
   SweepProgress progress(total, opt.quiet);
   const bool wrote = run_each(
@@ -373,11 +374,31 @@ int sweep(const SweepOptions& opt) {
           for (const auto& ch : r.channels) report->add(group++, r.status, ch.metrics);
         if (i % draws == draws - 1)
           report->end_point(std::vector<double>(values.begin(), values.begin() + axes.size()));
-      });
+        emitted = i + 1;
+      },
+      kBlock,
+      // A write to sweep.csv failed (the disk is full): the runs end at the next block.
+      [&] { return writer && !csv->write_error().empty(); });
   progress.end();
   if (!wrote) return 0;  // a worker rank: rank 0 writes
+  if (const std::string error = csv->write_error(); !error.empty())
+    return fail(opt,
+                "sweep: %s; stopped after %ld of %ld runs, nothing published (%s is as it "
+                "was)\n",
+                error.c_str(), emitted, total, opt.out_dir.c_str());
   csv->commit();
-  if (mat) report::write_table_mat(out_dir / "sweep.mat", mat->table(), nominal.name);
+  if (mat) {
+    // sweep.csv holds every result: a .mat that cannot be written costs itself only.
+    try {
+      report::write_table_mat(out_dir / "sweep.mat", mat->table(), nominal.name);
+    } catch (const std::exception& e) {
+      std::error_code ec;
+      std::filesystem::remove(out_dir / "sweep.mat", ec);
+      std::fprintf(stderr, "sweep: sweep.mat not written: %s; sweep.csv and the rest are\n",
+                   e.what());
+      ok = false;
+    }
+  }
   report->commit();
 
   if (opt.trace_run >= 0) {

@@ -236,14 +236,24 @@ std::vector<RunResults> run_block(long start, long end, int jobs,
 }  // namespace
 
 bool run_each(long total, int jobs, const std::function<RunResults(long)>& fn,
-              const std::function<void(long, RunResults&)>& emit, long block) {
+              const std::function<void(long, RunResults&)>& emit, long block,
+              const std::function<bool()>& stop) {
   bool emitter = false;
   for (long start = 0; start < total; start += block) {
     const long end = std::min(total, start + block);
     std::vector<RunResults> results = run_block(start, end, jobs, fn);
-    if (results.empty()) continue;  // a worker rank
-    emitter = true;
-    for (long i = start; i < end; ++i) emit(i, results[i - start]);
+    if (!results.empty()) {  // rank 0
+      emitter = true;
+      for (long i = start; i < end; ++i) emit(i, results[i - start]);
+    }
+    if (!stop) continue;
+    int halt = !results.empty() && stop() ? 1 : 0;
+#ifdef ADRCSM_WITH_MPI
+    int initialized = 0;
+    MPI_Initialized(&initialized);
+    if (initialized && mpi_size() > 1) MPI_Bcast(&halt, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#endif
+    if (halt) break;
   }
   return emitter || (total == 0 && mpi_rank() == 0);
 }

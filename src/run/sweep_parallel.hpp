@@ -26,9 +26,12 @@ std::vector<RunResults> run_all(long total, int jobs, const std::function<RunRes
 
 /// run_all() in blocks of `block` runs: after each block, rank 0 calls emit(i, results of
 /// run i) for the block's runs in index order, so that memory holds one block, not every
-/// run. Returns whether this process emitted (rank 0), false on the other ranks.
+/// run. Returns whether this process emitted (rank 0), false on the other ranks. When
+/// `stop` is given, rank 0 asks it after each block and every rank ends there if it says
+/// true (a write that failed: no point in running on); `stop` is then not asked again.
 bool run_each(long total, int jobs, const std::function<RunResults(long)>& fn,
-              const std::function<void(long, RunResults&)>& emit, long block = 4096);
+              const std::function<void(long, RunResults&)>& emit, long block = 4096,
+              const std::function<bool()>& stop = {});
 
 /// This process's MPI rank (0 without MPI) and whether it should print.
 int mpi_rank();

@@ -26,6 +26,7 @@ using adrcsm_test::command_line;
 using adrcsm_test::read_csv;
 using adrcsm_test::read_file;
 using adrcsm_test::run_cli;
+using adrcsm_test::run_cli_with_file_limit;
 using adrcsm_test::TempDir;
 using Args = std::vector<std::string>;
 using nlohmann::json;
@@ -822,6 +823,40 @@ TEST_F(Sweep, TheCdfDataAreTheCompletedRunsSortedValues) {
                      static_cast<double>(i + 1) / static_cast<double>(expected.size()))
         << i;
   }
+}
+
+// A sweep whose sweep.csv cannot be written (files limited to 64 KiB, as a full disk) stops
+// at the end of the first block of 1024 runs, not after all 3000, and publishes nothing:
+// the error names the user's folder, and no staging folder is left.
+TEST_F(Sweep, AWriteErrorStopsTheSweepAtTheNextBlockAndPublishesNothing) {
+  const CliResult r = run_cli_with_file_limit(
+      sweep_args({"--grid", "controller.BRL.c1=10:30:3000", "-o", path("full"), "-q"}), 64);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "sweep: error writing '" + path("full") +
+                       "/sweep.csv': File too large; stopped after 1024 of 3000 runs, nothing "
+                       "published (" +
+                       path("full") + " is as it was)\n");
+  std::set<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(dir_.path()))
+    left.insert(e.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{"s.toml"}));
+}
+
+// Keys of one MATLAB name ("a-b" and "a_b" controllers' c1) are numbered in sweep.mat; matio
+// refused the second name before, and the whole sweep was lost after its runs.
+TEST_F(Sweep, SweptKeysOfOneMatlabNameAreNumberedInSweepMat) {
+  std::string text = adrcsm_test::kUnmatchedPair;
+  text.replace(text.find("name = \"BRL\""), 12, "name = \"a-b\"");
+  text.replace(text.find("name = \"CRL\""), 12, "name = \"a_b\"");
+  dir_.write("s.toml", text);
+  const CliResult r =
+      sweep({"--grid", "controller.a-b.c1=10:30:2", "--grid", "controller.a_b.c1=10:30:2",
+             "--format", "csv,mat", "-o", path("mat"), "-q", "--no-figures"});
+  if (r.err.find("built without .mat output") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_GT(std::filesystem::file_size(dir_ / "mat" / "sweep.mat"), 0u);
+  EXPECT_EQ(read_csv(dir_ / "mat" / "sweep.csv").size(), 4u * 2u + 1u);
 }
 
 }  // namespace
