@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 
 #include "run.hpp"
@@ -127,13 +128,41 @@ void write_reaching(std::ostream& o, const RunOutcome& run) {
 int reproduce(const std::filesystem::path& scenario_dir, const std::filesystem::path& out_dir,
               bool quiet) {
   std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(scenario_dir))
-    if (e.path().extension() == ".toml") files.push_back(e.path());
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(scenario_dir, ec), end; !ec && it != end;
+       it.increment(ec))
+    if (it->path().extension() == ".toml") files.push_back(it->path());
+  if (ec) {
+    std::fprintf(stderr, "reproduce: cannot read the scenario folder %s: %s\n",
+                 scenario_dir.string().c_str(), ec.message().c_str());
+    return 2;
+  }
   std::sort(files.begin(), files.end());
   if (files.empty()) {
     std::fprintf(stderr, "reproduce: no scenario files (*.toml) in %s\n",
                  scenario_dir.string().c_str());
     return 2;
+  }
+  // Every scenario is loaded before any runs: a bad file, or two scenarios of one name (one
+  // output folder), is an error before the work, not after it.
+  std::vector<scenario::Scenario> scenarios;
+  std::map<std::string, std::filesystem::path> file_of;
+  for (const auto& file : files) {
+    try {
+      scenarios.push_back(scenario::load(file));
+    } catch (const scenario::ScenarioError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
+    const std::string& name = scenarios.back().name;
+    if (const auto [at, fresh] = file_of.emplace(name, file); !fresh) {
+      std::fprintf(stderr,
+                   "reproduce: %s: name = \"%s\" is the name of %s too; each scenario writes "
+                   "into the folder of its name, so names must differ\n",
+                   file.string().c_str(), scenario::one_line(name).c_str(),
+                   at->second.string().c_str());
+      return 2;
+    }
   }
   report::OutputDir dir(out_dir);
   report::OutputFile md(dir.path() / "report.md");
@@ -143,14 +172,7 @@ int reproduce(const std::filesystem::path& scenario_dir, const std::filesystem::
        "in the adrcsm column is computed by this run; the paper's column is what the paper "
        "states. docs/reproduction.md explains the readings made and the differences.\n\n";
   bool ok = true;
-  for (const auto& file : files) {
-    scenario::Scenario sc;
-    try {
-      sc = scenario::load(file);
-    } catch (const scenario::ScenarioError& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      return 2;
-    }
+  for (const auto& sc : scenarios) {
     if (!quiet) std::fprintf(stderr, "reproduce: %s\n", sc.name.c_str());
     const RunOutcome run = run_scenario(sc, {dir.path() / sc.name, true, quiet, 1});
     ok = ok && run.ok;

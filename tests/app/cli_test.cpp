@@ -106,6 +106,31 @@ TEST(CliCheck, MissingFileExitsTwo) {
   EXPECT_EQ(r.err.rfind("nope.toml: cannot read", 0), 0u) << r.err;
 }
 
+// --- reproduce ---------------------------------------------------------------------------
+
+// Two scenarios of one name would write one folder: refused before any run, naming both
+// files, and nothing is written (the second overwrote the first's folder before).
+TEST(CliReproduce, TwoScenariosOfOneNameAreRefusedBeforeAnyRun) {
+  TempDir dir;
+  const std::string text = adrcsm_test::nominal_pair("same", "one name twice");
+  fs::create_directory(dir / "scenarios");
+  dir.write("scenarios/a.toml", text);
+  dir.write("scenarios/b.toml", text);
+  const CliResult r =
+      run_cli({"-q", "reproduce", "--scenarios", "scenarios", "-o", "out"}, dir.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err,
+            "reproduce: scenarios/b.toml: name = \"same\" is the name of scenarios/a.toml "
+            "too; each scenario writes into the folder of its name, so names must differ\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  // A folder that cannot be read is named with the reason.
+  const CliResult missing =
+      run_cli({"-q", "reproduce", "--scenarios", "nope", "-o", "out"}, dir.path());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.err,
+            "reproduce: cannot read the scenario folder nope: No such file or directory\n");
+}
+
 // --- run ---------------------------------------------------------------------------------
 
 // Metrics recomputed from a trace with the documented definitions.
