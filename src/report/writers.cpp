@@ -92,7 +92,7 @@ void write_metrics_json(const std::filesystem::path& path, const std::string& sc
     root["controllers"].push_back(std::move(c));
   }
   OutputFile f(path);
-  f.stream() << root.dump(2) << '\n';
+  f.stream() << root.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   f.commit();
 }
 

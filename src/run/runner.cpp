@@ -476,7 +476,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
       root["laws"].push_back(j);
     }
     report::OutputFile f(opt.out_dir / "metrics.json");
-    f.stream() << root.dump(2) << '\n';
+    f.stream() << root.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     f.commit();
   }
   {

@@ -23,7 +23,9 @@ static_assert(static_cast<int>(sim::StopReason::kInvalidDraw) + 1 == kReasons,
 // summary.md lists the statistics of at most this many grid points (stats.json has all).
 constexpr std::size_t kSummaryPoints = 20;
 
-std::string json_string(const std::string& s) { return nlohmann::json(s).dump(); }
+std::string json_string(const std::string& s) {
+  return nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 // A JSON number, or null when it is not finite.
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }

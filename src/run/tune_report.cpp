@@ -114,6 +114,32 @@ report::FigureResult draw_convergence(const fs::path& dir, const TuneSpec& spec,
   return report::draw(dir, plot);
 }
 
+// `text` for a TOML comment: control characters escaped (scenario::one_line), and a byte
+// that is not part of valid UTF-8 written \xHH, as TOML allows valid UTF-8 only.
+std::string comment_text(const std::string& text) {
+  const std::string line = scenario::one_line(text);
+  std::string out;
+  for (std::size_t i = 0; i < line.size();) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    const std::size_t n = c < 0x80         ? 1
+                          : (c >> 5) == 6  ? 2
+                          : (c >> 4) == 14 ? 3
+                          : (c >> 3) == 30 ? 4
+                                           : 0;
+    bool valid = n > 0 && i + n <= line.size();
+    for (std::size_t k = 1; valid && k < n; ++k)
+      valid = (static_cast<unsigned char>(line[i + k]) & 0xC0) == 0x80;
+    if (valid) {
+      out.append(line, i, n);
+      i += n;
+    } else {
+      out += fmt::format("\\x{:02x}", c);
+      ++i;
+    }
+  }
+  return out;
+}
+
 // The scenario file with --set and the tuned values, named NAME-tuned.
 std::string tuned_toml(const TuneOptions& opt, const TuneSpec& spec,
                        const scenario::ScenarioFile& file, const scenario::Scenario& nominal,
@@ -127,10 +153,13 @@ std::string tuned_toml(const TuneOptions& opt, const TuneSpec& spec,
     keys += (keys.empty() ? "" : ", ") + spec.keys[k].key + " = " + value_text(best.values[k]);
   }
   root.insert_or_assign("name", nominal.name + "-tuned");
+  // The comment lines echo a file name and the user's objective: each stays one comment
+  // line of valid UTF-8 whatever they hold (a newline there would start a key).
   std::ostringstream o;
-  o << "# " << file.path().filename().string()
-    << " tuned by adrcsm tune (tune.json beside this file):\n# " << keys << "\n# objective "
-    << spec.objective->text() << " = " << value_text(best.objective) << "\n";
+  o << "# " << comment_text(file.path().filename().string())
+    << " tuned by adrcsm tune (tune.json beside this file):\n# " << comment_text(keys)
+    << "\n# objective " << comment_text(spec.objective->text()) << " = "
+    << value_text(best.objective) << "\n";
   o << root << '\n';
   return o.str();
 }
@@ -265,7 +294,7 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
     j["history"].push_back(evaluation_json(spec, found.history[i], i));
   {
     report::OutputFile f(out / "tune.json");
-    f.stream() << j.dump(2) << '\n';
+    f.stream() << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     f.commit();
   }
 

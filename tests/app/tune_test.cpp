@@ -121,6 +121,23 @@ TEST_F(Tune, FindsTheKnownOptimumOfAQuadraticToOneThousandth) {
             tuned["controllers"][0]["metrics"]["e_max"]);
 }
 
+// tuned.toml's header echoes the scenario's file name: a name with a newline, a key after it
+// and a byte that is no UTF-8 stays one comment line, and tuned.toml loads as written (a
+// newline there started a key, or broke the file after the whole budget).
+TEST_F(Tune, TheHeaderOfTunedTomlStaysACommentWhateverTheFileName) {
+  const std::string name = "q\nname = \"injected\"\n\xff.toml";
+  dir_.write(name, kQuadratic);
+  const CliResult r = tune(name, {"--free", "plant.parameters.p=-3:5", "--objective", "e_max",
+                                  "--budget", "5", "-q", "--no-figures", "-o", path("o")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string tuned = read_file(dir_ / "o" / "tuned.toml");
+  EXPECT_EQ(tuned.rfind("# q\\nname = \"injected\"\\n\\xff.toml tuned by adrcsm tune", 0), 0u)
+      << tuned;
+  const CliResult check = run_cli({"check", path("o/tuned.toml")});
+  EXPECT_EQ(check.code, 0) << check.err;
+  EXPECT_EQ(check.out, path("o/tuned.toml") + ": ok (1 controller)\n");
+}
+
 // The paper's bounds, read as a decade either side of Table 1's c1 = 30 and eps = 100.
 TEST_F(Tune, OnThePaperPlantSixtyFourEvaluationsBeatAnEightByEightGrid) {
   const std::string objective = "ise + 1e-6*tv_u";
