@@ -8,12 +8,14 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "adrcsm/adrcsm.hpp"
 #include "bindings.hpp"
 #include "params.hpp"
 #include "run/run.hpp"
+#include "scenario/reader.hpp"
 #include "sim/any_controller.hpp"
 
 namespace adrcsm::python {
@@ -276,16 +278,41 @@ void init_module(py::module_& m) {
       "numeric_reaching_time",
       [](const py::object& law, double s0, double t_max) -> py::object {
         const sim::LawConfig config = law_config(law, AllLaws<double>{});
-        std::optional<double> t;
+        // The domain of `adrcsm reaching-time --s0`, and its message.
+        if (!in_domain(s0, Domain::kZeroOrNormal))
+          throw py::value_error("numeric_reaching_time: s0 = " + scenario::number_text(s0) +
+                                " is outside the allowed range " +
+                                domain_text(Domain::kZeroOrNormal));
+        if (!in_domain(t_max, Domain::kPositiveOrInf))
+          throw py::value_error("numeric_reaching_time: t_max = " + scenario::number_text(t_max) +
+                                " is outside the allowed range " +
+                                domain_text(Domain::kPositiveOrInf));
+        run::NumericReaching r;
         {
           py::gil_scoped_release release;
-          t = run::numeric_reaching_time(config, s0, t_max);
+          r = run::numeric_reaching(config, s0, t_max);
         }
-        return t ? py::object(py::float_(*t)) : py::object(py::none());
+        using Status = run::NumericReaching::Status;
+        switch (r.status) {
+          case Status::kReached:
+            return py::float_(r.seconds);
+          case Status::kNotReached:
+            return py::none();
+          case Status::kGaveUp:  // no finding about the law
+            throw std::runtime_error("numeric_reaching_time: " + r.reason);
+          case Status::kRefused:
+            break;
+        }
+        throw py::value_error("numeric_reaching_time: refused: " + r.reason);
       },
       py::arg("law"), py::arg("s0"), py::arg("t_max") = 100.0,
       "First time s' = law(s) from s0 reaches 0, integrated numerically (adaptive "
-      "Dormand-Prince, the crossing bisected); None if not before t_max");
+      "Dormand-Prince, the crossing bisected); None if s does not reach 0 before t_max.\n\n"
+      "s0: 0 or a finite normal number (adrcsm reaching-time --s0's range); t_max: (0, inf]. "
+      "ValueError for an s0 or t_max outside those and, with the reason, where the "
+      "integration is refused (\"refused: ...\", e.g. s0 / s' overflows); RuntimeError where it "
+      "gives up (\"integration gave up after N steps ...\"). Neither is a finding about the "
+      "law.");
   bind_simulator(m);
 }
 

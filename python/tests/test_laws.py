@@ -2,12 +2,14 @@
 formulas written here, the closed-form reaching times against numeric integration, and the
 parameter errors."""
 
+import json
 import math
 
 import numpy as np
 import pytest
 
 import adrcsm
+from conftest import run_cli
 
 S = np.concatenate([
     [0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e-12, -1e-12, 0.999, 1.0, 1.001, 2.0, 6.0, -6.0, 1e6, -1e6],
@@ -151,3 +153,47 @@ def test_array_likes_are_arrays_and_everything_else_a_type_error():
     assert adrcsm.Brl(epsilon=np.float32(2.0)).epsilon == 2.0
     with pytest.raises(ValueError, match="s0 must be finite"):
         adrcsm.Brl().reaching_kind(float("nan"))
+
+
+def test_numeric_reaching_time_refuses_the_s0_the_command_refuses(cli):
+    law = adrcsm.Brl()
+    for s0 in (5e-324, -1e-310, float("nan"), float("inf")):
+        p = run_cli(cli, "reaching-time", "--law", "brl", "--s0", repr(s0), check=False)
+        assert p.returncode == 2
+        command = p.stderr.strip().removeprefix("reaching-time: --s0 = ")
+        with pytest.raises(ValueError) as e:
+            adrcsm.numeric_reaching_time(law, s0)
+        assert str(e.value) == "numeric_reaching_time: s0 = " + command
+    assert str(e.value).endswith("is outside the allowed range 0 or a finite normal number, "
+                                 "|x| >= 2.2250738585072014e-308 (subnormals are rejected)")
+    # The least normal numbers and 0 are in it.
+    assert adrcsm.numeric_reaching_time(law, 0.0) == 0.0
+    assert adrcsm.numeric_reaching_time(law, 2.2250738585072014e-308) is not None
+    for t_max in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match=r"t_max = .* is outside the allowed range \(0, inf\]"):
+            adrcsm.numeric_reaching_time(law, 1.0, t_max=t_max)
+
+
+def test_numeric_reaching_time_says_why_it_has_no_time(cli):
+
+    def command_says(law, *flags):
+        p = run_cli(cli, "reaching-time", "--law", law, *flags, "--json")
+        return json.loads(p.stdout)["numeric_not_computed"]
+
+    # s0 / s' overflows at s0: the integration is refused, with the command's reason.
+    crl = adrcsm.Crl(epsilon=1e-300)
+    with pytest.raises(ValueError) as e:
+        adrcsm.numeric_reaching_time(crl, 1e300)
+    assert str(e.value) == "numeric_reaching_time: refused: " + command_says(
+        "crl", "--epsilon", "1e-300", "--s0", "1e300")
+    assert "the rate overflows or lies in the subnormals" in str(e.value)
+    # s' overflows on the first step: the integration gives up, with the command's reason.
+    prl = adrcsm.Prl(epsilon=1e308)
+    with pytest.raises(RuntimeError) as e:
+        adrcsm.numeric_reaching_time(prl, 1e300)
+    assert str(e.value) == "numeric_reaching_time: " + command_says(
+        "prl", "--epsilon", "1e308", "--s0", "1e300")
+    assert "integration gave up after 1 steps" in str(e.value)
+    # Not reached within t_max is still None, reached still the seconds.
+    assert adrcsm.numeric_reaching_time(adrcsm.Sprl(), 6.0, t_max=1.0) is None
+    assert adrcsm.numeric_reaching_time(adrcsm.Crl(epsilon=4.0), 6.0) == pytest.approx(1.5)
