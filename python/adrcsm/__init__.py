@@ -204,6 +204,15 @@ def _names(given) -> List[str]:
     return [str(g) for g in given]
 
 
+def _jobs(command: str, jobs) -> int:
+    """jobs as an int, refused as ``adrcsm sweep --jobs`` and ``adrcsm tune --jobs`` refuse
+    it outside 1 to 1024 (before a C++ int could not hold it)."""
+    jobs = int(jobs)
+    if not 1 <= jobs <= _core._MAX_JOBS:
+        raise ValueError(f"{command}: jobs: Value {jobs} not in range 1 to {_core._MAX_JOBS}")
+    return jobs
+
+
 def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs: int = 1,
           sets=None, metrics=None, controllers=None, out_dir=None, figures: bool = False,
           log: bool = False) -> Sweep:
@@ -214,8 +223,8 @@ def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs:
     samples draws per grid point; sets: overrides for every run (as simulate()'s); metrics,
     controllers: a name, a comma-separated list or a list of names, as --metric and
     --controllers take them. A dict scenario is written to a temporary file first, which its
-    errors name. The runs go on `jobs`
-    threads; the results are the same for any jobs. out_dir keeps the files (sweep.csv,
+    errors name. The runs go on `jobs` threads, 1 to 1024 as ``--jobs`` takes them; the
+    results are the same for any jobs. out_dir keeps the files (sweep.csv,
     stats.json, summary.md and, with figures=True, the figures); without it they go to a
     temporary folder. Bad input raises ValueError with the command's message.
     """
@@ -223,7 +232,7 @@ def sweep(scenario, grid=None, vary=None, samples: int = 0, seed: int = 1, jobs:
         path = _scenario_file(scenario, Path(tmp))
         target = Path(out_dir) if out_dir is not None else Path(tmp) / "sweep"
         _core._sweep(str(path), sets, _specs(grid, "KEY=START:STOP:COUNT", grid=True),
-                     _specs(vary, "KEY=DIST"), int(samples), int(seed), int(jobs), str(target),
+                     _specs(vary, "KEY=DIST"), int(samples), int(seed), _jobs("sweep", jobs), str(target),
                      _names(metrics), _names(controllers), bool(figures), bool(log))
         runs = _read_sweep_csv(target / "sweep.csv")
         stats = json.loads((target / "stats.json").read_text())
@@ -273,8 +282,8 @@ def tune(scenario, free, objective: str, constraints=None, controller: Optional[
     free: "KEY=LO:HI[:log|:linear]" strings, or {key: (lo, hi)} / {key: (lo, hi, "log")};
     objective: a formula in the metric names ("itae + 1e-4*tv_u"); constraints: a string or
     a list of "LHS <= RHS" / "LHS >= RHS"; vary and samples: Monte Carlo draws per
-    evaluation (the same draws for each), reduced by statistic ("mean", "p95", "max");
-    sets: overrides for every run (as simulate()'s). A dict scenario is written to a
+    evaluation (the same draws for each), reduced by statistic ("mean", "p95", "max"), on
+    `jobs` threads (1 to 1024); sets: overrides for every run (as simulate()'s). A dict scenario is written to a
     temporary file first. out_dir keeps the files (tune.json, history.csv, summary.md,
     tuned.toml, tuned/ and, with figures=True, the figures). Bad input raises ValueError with
     the command's message; constraints no evaluation meets give feasible=False.
@@ -288,7 +297,7 @@ def tune(scenario, free, objective: str, constraints=None, controller: Optional[
         code = _core._tune(str(path), _free_specs(free), str(objective),
                            [str(c) for c in (constraints or [])], controller or "", sets,
                            _specs(vary, "KEY=DIST"), int(samples), statistic or "", int(budget),
-                           int(seed), int(jobs), str(target), bool(figures))
+                           int(seed), _jobs("tune", jobs), str(target), bool(figures))
         result = json.loads((target / "tune.json").read_text())
         if code != 0 and result["feasible"]:
             warnings.warn("tune: an output failed (the tuned run stopped early or a figure "

@@ -244,6 +244,16 @@ int run_command(Options& opt, const char* name, Command command) {
   return code;
 }
 
+/// The most threads `adrcsm sweep --jobs` and `adrcsm tune --jobs` take (apps/adrcsm/main.cpp).
+constexpr int kMaxJobs = 1024;
+
+/// The command's refusal of a --jobs outside [1, kMaxJobs], for `jobs`.
+void check_jobs(const char* name, long long jobs) {
+  if (jobs < 1 || jobs > kMaxJobs)
+    throw py::value_error(std::string(name) + ": jobs: Value " + std::to_string(jobs) +
+                          " not in range 1 to " + std::to_string(kMaxJobs));
+}
+
 /// run::sweep on a scenario file into out_dir; raises ValueError with the sweep's message on
 /// bad input; returns the exit code (0 done, 1 a run stopped early).
 int sweep(const std::string& scenario_file, const py::object& sets,
@@ -251,7 +261,7 @@ int sweep(const std::string& scenario_file, const py::object& sets,
           long samples, std::uint64_t seed, int jobs, const std::string& out_dir,
           const std::vector<std::string>& metrics, const std::vector<std::string>& controllers,
           bool figures, bool log) {
-  if (jobs < 1) throw py::value_error("sweep: jobs must be >= 1");
+  check_jobs("sweep", jobs);
   run::SweepOptions opt;
   opt.scenario = scenario_file;
   opt.sets = override_list(sets);
@@ -275,7 +285,7 @@ int tune(const std::string& scenario_file, const std::vector<std::string>& frees
          const std::string& controller, const py::object& sets,
          const std::vector<std::string>& varies, long samples, const std::string& statistic,
          long budget, std::uint64_t seed, int jobs, const std::string& out_dir, bool figures) {
-  if (jobs < 1) throw py::value_error("tune: jobs must be >= 1");
+  check_jobs("tune", jobs);
   if (budget < 1) throw py::value_error("tune: budget must be >= 1");
   if (samples < 0) throw py::value_error("tune: samples must be >= 0");
   run::TuneOptions opt;
@@ -304,6 +314,7 @@ void bind_simulator(py::module_& m) {
       "The scenario dict as the TOML text simulate() reads; errors in a dict name lines of it");
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("overrides") = py::none(),
         py::arg("decimate") = 1);
+  m.attr("_MAX_JOBS") = kMaxJobs;
   m.def("_sweep", &sweep, py::arg("scenario"), py::arg("sets"), py::arg("grids"), py::arg("varies"),
         py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("out_dir"),
         py::arg("metrics"), py::arg("controllers"), py::arg("figures"), py::arg("log"));

@@ -92,3 +92,26 @@ def test_a_drawn_physical_parameter_is_another_plant_in_every_draw():
         adrcsm.sweep(path, grid=["plant.parameters.K=0.4:0.6:2"], sets=["plant.parameters.L=1"])
     assert str(e.value) == ("sweep: --set plant.parameters.L=1: plant.parameters.L: not used by any "
                             "expression of the plant (used: B, J, K, load)")
+
+
+def test_jobs_outside_the_commands_range_are_refused(cli, tmp_path):
+    # adrcsm sweep --jobs and adrcsm tune --jobs take 1 to 1024: the same range, the same words.
+    path = SCENARIOS / "table2-sine.toml"
+    for command, extra in (("sweep", []), ("tune", ["--free", "controller.BRL.c1=3:300",
+                                                    "--objective", "itae"])):
+        for jobs in (0, 1025, 10**6):
+            p = run_cli(cli, command, path, *extra, "--jobs", jobs, check=False)
+            assert p.returncode == 2
+            message = p.stderr.splitlines()[0].replace("--jobs", "jobs")
+            with pytest.raises(ValueError) as e:
+                if command == "sweep":
+                    adrcsm.sweep(path, grid=GRID, sets=SETS, jobs=jobs, out_dir=tmp_path / "s")
+                else:
+                    adrcsm.tune(path, {"controller.BRL.c1": (3, 300)}, "itae", controller="BRL",
+                                sets=SETS, budget=2, jobs=jobs, out_dir=tmp_path / "t")
+            assert str(e.value) == f"{command}: {message}"
+            assert not (tmp_path / "s").exists() and not (tmp_path / "t").exists()
+    # Past what a C++ int holds: the same ValueError, not a TypeError of the binding.
+    with pytest.raises(ValueError, match=r"^sweep: jobs: Value 100000000000000000000 not in "
+                                         r"range 1 to 1024$"):
+        adrcsm.sweep(path, grid=GRID, sets=SETS, jobs=10**20)
