@@ -17,6 +17,7 @@
 #include "run/run.hpp"
 #include "run/tune.hpp"
 #include "scenario/error.hpp"
+#include "scenario/nesting.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/run_types.hpp"
 #include "sim/trace_columns.hpp"
@@ -27,15 +28,20 @@ namespace {
 
 // --- dict -> TOML ----------------------------------------------------------------------
 
-/// Deeper than this a dict or list is taken for one that contains itself.
-constexpr int kMaxDepth = 64;
-
-toml::table to_toml_table(const py::dict& dict, const std::string& where, int depth);
-toml::array to_toml_array(const py::handle& list, const std::string& where, int depth);
+toml::table to_toml_table(const py::dict& dict, const std::string& where, std::size_t depth);
+toml::array to_toml_array(const py::handle& list, const std::string& where, std::size_t depth);
 
 [[noreturn]] void not_a_value(const py::handle& v, const std::string& where, const char* why) {
   throw py::type_error("scenario dict: " + (where.empty() ? std::string("top level") : where) +
                        ": a " + std::string(py::str(v.get_type().attr("__name__"))) + " " + why);
+}
+
+/// A dict or list that would nest deeper than scenario::kMaxNesting, the depth every
+/// scenario reader allows (one that contains itself would never end): refused before the
+/// conversion recurses into it, with its key path.
+[[noreturn]] void too_deep(const std::string& where) {
+  throw py::value_error(scenario::nesting_message("scenario dict: " + where) +
+                        " (does it contain itself?)");
 }
 
 std::int64_t to_int64(const py::handle& v, const std::string& where) {
@@ -46,13 +52,15 @@ std::int64_t to_int64(const py::handle& v, const std::string& where) {
   }
 }
 
-/// Hands the TOML value of the Python value v (at key path `where`, for errors) to add:
-/// bool, int, float, str, dict, list or tuple, and numpy's scalars and 0-d arrays by their
-/// dtype (bool, integer or float).
+/// Hands the TOML value of the Python value v (at key path `where`, for errors, in tables
+/// and arrays `depth` levels deep) to add: bool, int, float, str, dict, list or tuple, and
+/// numpy's scalars and 0-d arrays by their dtype (bool, integer or float). A dict or list is
+/// one level more, as a table header's or a dotted key's part is in the text.
 template <class Add>
-void add_value(const py::handle& v, const std::string& where, int depth, Add&& add) {
-  if (depth > kMaxDepth)
-    not_a_value(v, where, "nested deeper than 64 levels (does it contain itself?)");
+void add_value(const py::handle& v, const std::string& where, std::size_t depth, Add&& add) {
+  const bool container =
+      py::isinstance<py::dict>(v) || py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v);
+  if (container && depth + 1 > scenario::kMaxNesting) too_deep(where);
   if (py::isinstance<py::bool_>(v)) {
     add(v.cast<bool>());
   } else if (py::isinstance<py::int_>(v)) {
@@ -69,7 +77,7 @@ void add_value(const py::handle& v, const std::string& where, int depth, Add&& a
     const std::string kind = py::str(v.attr("dtype").attr("kind"));
     const py::object item = v.attr("item")();  // the Python bool, int or float
     if (kind == "b" || kind == "i" || kind == "u" || kind == "f")
-      add_value(item, where, depth + 1, std::forward<Add>(add));
+      add_value(item, where, depth, std::forward<Add>(add));
     else
       not_a_value(v, where, "is not a TOML value (use bool, int, float, str, list or dict)");
   } else {
@@ -77,7 +85,7 @@ void add_value(const py::handle& v, const std::string& where, int depth, Add&& a
   }
 }
 
-toml::table to_toml_table(const py::dict& dict, const std::string& where, int depth) {
+toml::table to_toml_table(const py::dict& dict, const std::string& where, std::size_t depth) {
   toml::table t;
   for (const auto& item : dict) {
     if (!py::isinstance<py::str>(item.first))
@@ -90,7 +98,7 @@ toml::table to_toml_table(const py::dict& dict, const std::string& where, int de
   return t;
 }
 
-toml::array to_toml_array(const py::handle& list, const std::string& where, int depth) {
+toml::array to_toml_array(const py::handle& list, const std::string& where, std::size_t depth) {
   toml::array a;
   std::size_t i = 0;
   for (const auto& item : list)

@@ -1,6 +1,7 @@
 """simulate(): the same traces and metrics as the command's files, to the last bit; a dict
 scenario equal to its file; overrides, decimation, errors and concurrent calls."""
 
+import functools
 import json
 import threading
 import tomllib
@@ -176,15 +177,50 @@ def test_dict_values_keep_their_types():
     assert "flag = true\n" in adrcsm.to_toml({"flag": np.bool_(True)})
 
 
-def test_values_that_are_not_toml_raise_type_errors():
+def nested(depth, key="a"):
+    """{key: {key: ... {}}}, `depth` dicts below the top level, built without recursion."""
+    top = inner = {}
+    for _ in range(depth):
+        inner[key] = {}
+        inner = inner[key]
+    return top
+
+
+def test_a_dict_deeper_than_the_scenario_readers_limit_is_refused_with_its_key_path():
+    # scenario::kMaxNesting = 64 levels of tables and arrays, as the text reader counts them:
+    # 64 dicts below the top level are the header [a.a. ... .a] of 64 parts, which it takes.
+    text = adrcsm.to_toml(nested(64))
+    assert "[" + ".".join(["a"] * 64) + "]" in text
+    with pytest.raises(ValueError) as e:  # the reader's next word is the unknown key, not depth
+        adrcsm.simulate(nested(64))
+    assert "nested more than" not in str(e.value)
+    limit = ("nested more than 64 levels deep; allowed: at most 64 levels of tables and arrays "
+             "(each part of a dotted key or header is one) (does it contain itself?)")
+    for depth in (65, 100_000):
+        for call in (adrcsm.to_toml, adrcsm.simulate):
+            with pytest.raises(ValueError) as e:
+                call(nested(depth, "b"))
+            assert str(e.value) == "scenario dict: " + ".".join(["b"] * 65) + ": " + limit
+    # Lists count as the text's arrays do, and a path names their indices.
+    with pytest.raises(ValueError) as e:
+        adrcsm.to_toml({"plant": {"b": functools.reduce(lambda x, _: [x], range(64), 1.0)}})
+    assert str(e.value) == "scenario dict: plant.b" + "[0]" * 63 + ": " + limit
+    within = {"plant": {"b": functools.reduce(lambda x, _: [x], range(63), 1.0)}}
+    assert tomllib.loads(adrcsm.to_toml(within)) == within
+    with pytest.raises(ValueError) as e:  # plant.b is no such list, but not too deep
+        adrcsm.simulate(within)
+    assert "nested more than" not in str(e.value)
     d = {"name": "x"}
     d["self"] = d
-    with pytest.raises(TypeError, match="nested deeper than 64 levels"):
+    with pytest.raises(ValueError, match=r"^scenario dict: self\.self\..*: nested more than 64"):
         adrcsm.to_toml(d)
     loop = []
     loop.append(loop)
-    with pytest.raises(TypeError, match="nested deeper than 64 levels"):
+    with pytest.raises(ValueError, match=r"^scenario dict: plant\.b\[0\]\[0\].*contain itself"):
         adrcsm.simulate({"name": "x", "plant": {"b": loop}})
+
+
+def test_values_that_are_not_toml_raise_type_errors():
     with pytest.raises(TypeError, match="does not fit TOML's 64-bit integers"):
         adrcsm.to_toml({"a": 2**70})
     path = SCENARIOS / "table2-sine.toml"
