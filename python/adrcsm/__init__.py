@@ -30,6 +30,7 @@ __all__ = [c.__name__ for c in LAWS + OBSERVERS] + [
     "brl_constant",
     "numeric_reaching_time",
     "simulate",
+    "MAX_TRACE_BYTES",
     "sweep",
     "Sweep",
     "tune",
@@ -97,16 +98,24 @@ class Simulation:
         return all(c.completed for c in self.controllers.values())
 
 
-def simulate(scenario, overrides=None, decimate: int = 1) -> Simulation:
+MAX_TRACE_BYTES = 2**30
+"""simulate()'s default max_trace_bytes: 1 GiB of traces (about 10^7 rows of one controller)."""
+
+
+def simulate(scenario, overrides=None, decimate: int = 1,
+             max_trace_bytes: Optional[int] = MAX_TRACE_BYTES) -> Simulation:
     """Runs every controller of a closed-loop scenario, in memory.
 
     scenario: a path to a scenario file, or a dict with the file's structure (controllers
     as a list under "controller"). overrides: "key=value" strings as ``adrcsm run --set``
     takes them, or a dict {key: value}. decimate: keep every decimate-th trace row (the
-    metrics use every sample). Scenario errors raise ValueError with the FILE:LINE text of
-    ``adrcsm check``. The GIL is released while the simulation runs.
+    metrics use every sample). max_trace_bytes: traces that would take more (13 columns of
+    8 bytes a kept row, for every controller and channel) raise ValueError before the run,
+    naming the samples, the bytes and the decimate that fits; None: no limit. Scenario
+    errors raise ValueError with the FILE:LINE text of ``adrcsm check``. The GIL is
+    released while the simulation runs.
     """
-    raw = _core._simulate(scenario, overrides, decimate)
+    raw = _core._simulate(scenario, overrides, decimate, max_trace_bytes)
     controllers: Dict[str, ControllerRun] = {}
     for c in raw["controllers"]:
         run = ControllerRun(

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -184,14 +185,59 @@ py::dict metrics_dict(const sim::Metrics& m) {
   return d;
 }
 
-py::dict simulate(const py::object& scenario, const py::object& overrides, long decimate) {
+/// A count as its digits (no exponent), for bytes and samples.
+std::string count_text(double v) {
+  std::ostringstream os;
+  os.precision(0);
+  os << std::fixed << v;
+  return os.str();
+}
+
+/// Refuses, before anything is allocated, traces of sc's run, keeping every decimate-th of
+/// `samples` rows, that would take more than max_bytes: each controller's channels hold
+/// kTraceColumns doubles a row. The message names the samples, the bytes, and the decimate
+/// that fits.
+void check_trace_bytes(const scenario::Scenario& sc, long samples, long decimate,
+                       double max_bytes) {
+  const double channels =
+      static_cast<double>(sc.controllers.size()) * scenario::make_plant(sc)->channels();
+  const double row_bytes = channels * static_cast<double>(std::size(sim::kTraceColumns)) *
+                           static_cast<double>(sizeof(double));
+  auto rows = [&](double d) { return std::ceil(static_cast<double>(samples) / d); };
+  const double bytes = rows(static_cast<double>(decimate)) * row_bytes;
+  if (bytes <= max_bytes) return;
+  std::string message = "simulate: the traces would take " + count_text(bytes) + " bytes (" +
+                        count_text(rows(static_cast<double>(decimate))) + " rows of " +
+                        count_text(static_cast<double>(samples)) +
+                        " samples with decimate=" + std::to_string(decimate) + ", x " +
+                        std::to_string(std::size(sim::kTraceColumns)) + " columns x 8 bytes x " +
+                        count_text(channels) + " controller channel" + (channels == 1 ? "" : "s") +
+                        "), more than max_trace_bytes = " + count_text(max_bytes) + "; ";
+  const double fit_rows = std::floor(max_bytes / row_bytes);  // the rows that fit
+  if (fit_rows >= 1)
+    message += "decimate=" + count_text(std::ceil(static_cast<double>(samples) / fit_rows)) +
+               " keeps a trace that fits (every sample still goes into the metrics), or ";
+  throw py::value_error(message + "raise max_trace_bytes (None: no limit)");
+}
+
+py::dict simulate(const py::object& scenario, const py::object& overrides, long decimate,
+                  const py::object& max_trace_bytes) {
   if (decimate < 1) throw py::value_error("decimate must be >= 1");
+  double max_bytes = std::numeric_limits<double>::infinity();
+  if (!max_trace_bytes.is_none()) {
+    if (!py::isinstance<py::int_>(max_trace_bytes) || py::isinstance<py::bool_>(max_trace_bytes))
+      throw py::type_error("max_trace_bytes must be an int or None");
+    max_bytes = max_trace_bytes.cast<double>();
+    if (max_bytes < 0) throw py::value_error("max_trace_bytes must be >= 0 (None: no limit)");
+  }
   const scenario::Scenario sc = load(scenario, override_list(overrides));
   if (sc.reaching)
     throw py::value_error(sc.file.string() +
                           ": a [reaching] scenario; simulate() runs closed loops (use the laws' "
                           "reaching_time() and numeric_reaching_time())");
-  sim::ScenarioTraces traces(sc.controllers.size(), sim::sample_count(sc.simulation), decimate);
+  const long samples = sim::sample_count(sc.simulation);
+  check_trace_bytes(sc, samples, decimate, max_bytes);
+  sim::ScenarioTraces traces(sc.controllers.size(), samples, decimate);
   std::vector<report::ControllerResult> results;
   {
     py::gil_scoped_release release;
@@ -321,7 +367,7 @@ void bind_simulator(py::module_& m) {
       "to_toml", [](const py::dict& d) { return dict_to_toml(d); }, py::arg("scenario"),
       "The scenario dict as the TOML text simulate() reads; errors in a dict name lines of it");
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("overrides") = py::none(),
-        py::arg("decimate") = 1);
+        py::arg("decimate") = 1, py::arg("max_trace_bytes") = py::none());
   m.attr("_MAX_JOBS") = kMaxJobs;
   m.def("_sweep", &sweep, py::arg("scenario"), py::arg("sets"), py::arg("grids"), py::arg("varies"),
         py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("out_dir"),

@@ -244,3 +244,38 @@ def test_an_override_of_a_parameter_no_expression_uses_is_refused():
     lo = adrcsm.simulate(path, overrides={"plant.parameters.K": 0.35, "simulation.duration": 1})
     hi = adrcsm.simulate(path, overrides={"plant.parameters.K": 0.65, "simulation.duration": 1})
     assert lo.controllers["BRL"].metrics["iau"] > hi.controllers["BRL"].metrics["iau"]
+
+
+def test_traces_larger_than_max_trace_bytes_are_refused_before_the_run():
+    path = SCENARIOS / "table2-sine.toml"  # 5 controllers of one channel, T = 1 ms
+    # 10^7 samples: 5 x 10^7 rows of 13 doubles, 5.2 GB, over the default 1 GiB.
+    with pytest.raises(ValueError) as e:
+        adrcsm.simulate(path, {"simulation.duration": 1e4})
+    assert str(e.value) == (
+        "simulate: the traces would take 5200000000 bytes (10000000 rows of 10000000 samples "
+        "with decimate=1, x 13 columns x 8 bytes x 5 controller channels), more than "
+        "max_trace_bytes = 1073741824; decimate=5 keeps a trace that fits (every sample still "
+        "goes into the metrics), or raise max_trace_bytes (None: no limit)")
+    assert adrcsm.MAX_TRACE_BYTES == 2**30
+    # The decimate it names fits, one less does not; the bytes are what the arrays take.
+    quick = {"simulation.duration": 1.0, "metrics.steady_window": 0.5}  # 1000 samples
+    row = 5 * 13 * 8
+    with pytest.raises(ValueError, match=r"^simulate: the traces would take 520000 bytes .* "
+                                         r"more than max_trace_bytes = 100000; decimate=6 keeps"):
+        adrcsm.simulate(path, quick, max_trace_bytes=100_000)
+    with pytest.raises(ValueError, match=r"take 86840 bytes \(167 rows of 1000 samples "
+                                         r"with decimate=6.*= 86839; decimate=7 keeps"):
+        adrcsm.simulate(path, quick, decimate=6, max_trace_bytes=167 * row - 1)
+    sim = adrcsm.simulate(path, quick, decimate=6, max_trace_bytes=167 * row)
+    assert sum(a.nbytes for c in sim.controllers.values() for a in c.trace.values()) == 167 * row
+    assert adrcsm.simulate(path, quick, max_trace_bytes=None).completed
+    with pytest.raises(ValueError, match=r"max_trace_bytes = 0; raise max_trace_bytes"):
+        adrcsm.simulate(path, quick, max_trace_bytes=0)
+    # Each channel of a joint pair is a trace of its own.
+    with pytest.raises(ValueError, match=r"\(75398 rows of 75398 samples with decimate=1, x 13 "
+                                         r"columns x 8 bytes x 4 controller channels\)"):
+        adrcsm.simulate(SCENARIOS / "table4-joints-crl-brl.toml", max_trace_bytes=1000)
+    with pytest.raises(ValueError, match="max_trace_bytes must be >= 0"):
+        adrcsm.simulate(path, quick, max_trace_bytes=-1)
+    with pytest.raises(TypeError, match="max_trace_bytes must be an int or None"):
+        adrcsm.simulate(path, quick, max_trace_bytes=1e9)
