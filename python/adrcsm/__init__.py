@@ -113,7 +113,8 @@ def simulate(scenario, overrides=None, decimate: int = 1,
     8 bytes a kept row, for every controller and channel) raise ValueError before the run,
     naming the samples, the bytes and the decimate that fits; None: no limit. Scenario
     errors raise ValueError with the FILE:LINE text of ``adrcsm check``. The GIL is
-    released while the simulation runs.
+    released while the simulation runs; on the main thread Ctrl-C stops it with
+    KeyboardInterrupt (signals are checked every 16384 trace rows).
     """
     raw = _core._simulate(scenario, overrides, decimate, max_trace_bytes)
     controllers: Dict[str, ControllerRun] = {}

@@ -239,12 +239,27 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
   check_trace_bytes(sc, samples, decimate, max_bytes);
   sim::ScenarioTraces traces(sc.controllers.size(), samples, decimate);
   std::vector<report::ControllerResult> results;
-  {
+  // Ctrl-C: every kSignalRows rows the GIL is taken back for PyErr_CheckSignals(); a pending
+  // KeyboardInterrupt (or a signal handler's exception) ends the run by Interrupted, and is
+  // raised once the GIL is held again. Python runs its handlers on the main thread only, so
+  // runs on other threads never wait for the GIL.
+  struct Interrupted {};
+  constexpr long kSignalRows = 1 << 14;
+  const py::module_ threading = py::module_::import("threading");
+  const bool main_thread = threading.attr("current_thread")().is(threading.attr("main_thread")());
+  long rows_seen = 0;
+  try {
     py::gil_scoped_release release;
     results = run::simulate_scenario(sc, nullptr, 1, true,
                                      [&](std::size_t ctl, int channel, const sim::TraceRow& row) {
                                        traces.add(ctl, channel, row);
+                                       if (main_thread && ++rows_seen % kSignalRows == 0) {
+                                         py::gil_scoped_acquire gil;
+                                         if (PyErr_CheckSignals() != 0) throw Interrupted{};
+                                       }
                                      });
+  } catch (const Interrupted&) {
+    throw py::error_already_set();
   }
   py::list controllers;
   for (std::size_t i = 0; i < results.size(); ++i) {

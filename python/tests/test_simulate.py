@@ -3,7 +3,11 @@ scenario equal to its file; overrides, decimation, errors and concurrent calls."
 
 import functools
 import json
+import signal
+import subprocess
+import sys
 import threading
+import time
 import tomllib
 
 import numpy as np
@@ -279,3 +283,35 @@ def test_traces_larger_than_max_trace_bytes_are_refused_before_the_run():
         adrcsm.simulate(path, quick, max_trace_bytes=-1)
     with pytest.raises(TypeError, match="max_trace_bytes must be an int or None"):
         adrcsm.simulate(path, quick, max_trace_bytes=1e9)
+
+
+INTERRUPTED_CHILD = r"""
+import sys
+import adrcsm
+path, quick = sys.argv[1], {"simulation.duration": 1.0, "metrics.steady_window": 0.5}
+print("started", flush=True)
+try:
+    # 10^8 samples of five controllers (minutes), 100 rows kept of each.
+    adrcsm.simulate(path, {"simulation.duration": 1e5}, decimate=10**6)
+    print("returned", flush=True)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+    print("afterwards", adrcsm.simulate(path, quick).completed, flush=True)
+"""
+
+
+def test_ctrl_c_interrupts_a_long_simulation():
+    p = subprocess.Popen([sys.executable, "-c", INTERRUPTED_CHILD,
+                          str(SCENARIOS / "table2-sine.toml")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline() == "started\n"
+        time.sleep(1.0)  # inside simulate(), in its C++ loop
+        p.send_signal(signal.SIGINT)
+        # A generous bound: without the check, the run went on for minutes.
+        out, err = p.communicate(timeout=30)
+    finally:
+        p.kill()
+        p.wait()
+    assert out == "KeyboardInterrupt\nafterwards True\n", err
+    assert p.returncode == 0, err
