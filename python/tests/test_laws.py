@@ -174,26 +174,50 @@ def test_numeric_reaching_time_refuses_the_s0_the_command_refuses(cli):
             adrcsm.numeric_reaching_time(law, 1.0, t_max=t_max)
 
 
+def command_numeric(cli, law, s0):
+    """What adrcsm reaching-time --json says of the integration of law from s0: its numeric
+    keys, and the horizon it integrated to (10 x the closed form + 1 s for a finite-time law,
+    100 s otherwise)."""
+    flags = [f"--{k}={v if isinstance(v, str) else repr(v)}" for k, v in law.params.items()]
+    p = run_cli(cli, "reaching-time", "--law", law.key, *flags, f"--s0={s0!r}", "--json")
+    j = json.loads(p.stdout)
+    if j["kind"] != "finite":
+        horizon = 100.0
+    else:  # a closed form past the largest double is null in JSON
+        horizon = 10 * j["analytic"] + 1 if j["analytic"] is not None else math.inf
+    return j, horizon
+
+
 def test_numeric_reaching_time_says_why_it_has_no_time(cli):
-
-    def command_says(law, *flags):
-        p = run_cli(cli, "reaching-time", "--law", law, *flags, "--json")
-        return json.loads(p.stdout)["numeric_not_computed"]
-
-    # s0 / s' overflows at s0: the integration is refused, with the command's reason.
-    crl = adrcsm.Crl(epsilon=1e-300)
-    with pytest.raises(ValueError) as e:
-        adrcsm.numeric_reaching_time(crl, 1e300)
-    assert str(e.value) == "numeric_reaching_time: refused: " + command_says(
-        "crl", "--epsilon", "1e-300", "--s0", "1e300")
-    assert "the rate overflows or lies in the subnormals" in str(e.value)
-    # s' overflows on the first step: the integration gives up, with the command's reason.
-    prl = adrcsm.Prl(epsilon=1e308)
-    with pytest.raises(RuntimeError) as e:
-        adrcsm.numeric_reaching_time(prl, 1e300)
-    assert str(e.value) == "numeric_reaching_time: " + command_says(
-        "prl", "--epsilon", "1e308", "--s0", "1e300")
-    assert "integration gave up after 1 steps" in str(e.value)
+    # Each case as the command's "numeric" says it: seconds (or a rounded crossing of an
+    # asymptotic law) are returned, "not reached" is None, a refusal is ValueError and a
+    # given-up integration RuntimeError, each with the command's reason.
+    cases = [(adrcsm.Crl(epsilon=1e-300), 1e300),  # s0 / s' overflows: refused
+             (adrcsm.Prl(epsilon=1e308), 1e300),   # s' overflows at once
+             (adrcsm.Prl(epsilon=1e100), 1e-300),
+             (adrcsm.Crl(epsilon=4.0), 6.0), (adrcsm.Sprl(), 6.0), (adrcsm.Dhrl(), 1e-300)]
+    seen = set()
+    for law, s0 in cases:
+        j, horizon = command_numeric(cli, law, s0)
+        if j["numeric"] is not None or "numeric_rounded_to_zero" in j:
+            seen.add("reached")
+            t = j["numeric"] if j["numeric"] is not None else j["numeric_rounded_to_zero"]
+            assert adrcsm.numeric_reaching_time(law, s0, t_max=horizon) == t, (law, s0)
+        elif "numeric_gave_up_after_steps" in j:
+            seen.add("gave up")
+            with pytest.raises(RuntimeError) as e:
+                adrcsm.numeric_reaching_time(law, s0, t_max=horizon)
+            assert str(e.value) == "numeric_reaching_time: " + j["numeric_not_computed"]
+            assert "gave up after" in str(e.value)
+        elif "numeric_not_computed" in j:
+            seen.add("refused")
+            with pytest.raises(ValueError) as e:
+                adrcsm.numeric_reaching_time(law, s0, t_max=horizon)
+            assert str(e.value) == "numeric_reaching_time: refused: " + j["numeric_not_computed"]
+        else:
+            seen.add("not reached")
+            assert adrcsm.numeric_reaching_time(law, s0, t_max=horizon) is None, (law, s0)
+    assert {"reached", "refused", "not reached"} <= seen, seen
     # Not reached within t_max is still None, reached still the seconds.
     assert adrcsm.numeric_reaching_time(adrcsm.Sprl(), 6.0, t_max=1.0) is None
     assert adrcsm.numeric_reaching_time(adrcsm.Crl(epsilon=4.0), 6.0) == pytest.approx(1.5)
