@@ -65,7 +65,7 @@ enum {
   ADRCSM_FAULT_REFERENCE = 1u << 1,        /**< xd, xd' or xd'' not finite: held */
   ADRCSM_FAULT_SAMPLE_TIME = 1u << 2,      /**< dt < 0 or not finite: held */
   ADRCSM_FAULT_ESTIMATE = 1u << 3,         /**< e3_hat or the command not finite: held */
-  ADRCSM_FAULT_OBSERVER_RESTART = 1u << 4, /**< the observer restarts at the next sample */
+  ADRCSM_FAULT_OBSERVER_RESTART = 1u << 4, /**< the observer restarted (this sample or the next) */
   /** C API only: ctl is no controller (NULL, storage adrcsm_controller_init never filled or
    * failed on, or destroyed); every call on it is refused */
   ADRCSM_FAULT_NOT_INITIALIZED = 1u << 14

@@ -20,7 +20,7 @@ std::string fault_text(unsigned f) {
   add(kFaultReference, "non-finite reference");
   add(kFaultSampleTime, "bad sample time");
   add(kFaultEstimate, "non-finite disturbance estimate or command");
-  add(kFaultObserverRestart, "observer state not finite, restarted");
+  add(kFaultObserverRestart, "observer state out of range or its estimate not finite, restarted");
   return out;
 }
 
