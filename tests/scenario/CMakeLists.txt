@@ -11,3 +11,4 @@ adrcsm_src_test(sanity_test adrcsm_scenario adrcsm_test_cli)
 
 # The nesting limit, and --set keys read as TOML reads dotted keys.
 adrcsm_src_test(nesting_test adrcsm_scenario tomlplusplus::tomlplusplus)
+target_compile_definitions(nesting_test PRIVATE ADRCSM_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")

@@ -14,6 +14,7 @@
 
 #include "scenario/overrides.hpp"
 #include "scenario/scenario.hpp"
+#include "support/files.hpp"
 #include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
 
@@ -280,6 +281,41 @@ TEST(Nesting, ALongKeyIsShownShortened) {
   EXPECT_EQ(shortened("x" + accents),
             "x" + accents.substr(0, 238) + "...[2001 bytes]..." + accents.substr(0, 60));
   EXPECT_EQ(shortened(std::string(1024, 'x')), std::string(1024, 'x'));
+}
+
+// The fuzzers start from seeds of each deep shape, and the seeds reach the limit through the
+// harnesses' own calls (fuzz_scenario: load_text; fuzz_overrides: apply_override), within
+// scripts/fuzz.sh's -max_len of 8192 bytes: a mutation of them explores the limit's edge.
+TEST(Nesting, TheFuzzSeedsReachTheLimitThroughTheHarnessesCalls) {
+  const std::filesystem::path fuzz = ADRCSM_FUZZ_DIR;
+  const std::string message = "nested more than 64 levels deep";
+  for (const char* name :
+       {"nesting-deep-header.toml", "nesting-deep-arrays.toml", "nesting-deep-inline.toml"}) {
+    SCOPED_TRACE(name);
+    const std::string text = adrcsm_test::read_file(fuzz / "corpus" / "scenario" / name);
+    ASSERT_FALSE(text.empty());
+    EXPECT_LE(text.size(), 8192u);
+    try {
+      (void)load_text(text, "fuzz-scenario.toml");
+      ADD_FAILURE() << "loaded";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  const std::string pair = adrcsm_test::nominal_pair("fuzz", "the harness's two controllers");
+  for (const char* name : {"nesting-deep-set-key.txt", "nesting-deep-set-value.txt"}) {
+    SCOPED_TRACE(name);
+    const std::string text = adrcsm_test::read_file(fuzz / "corpus" / "overrides" / name);
+    EXPECT_LE(text.size(), 8192u);
+    const std::string first = text.substr(6, text.find('\n') - 6);  // after "--set "
+    const std::string e = override_error(pair, first);
+    EXPECT_TRUE(e.find(message) != std::string::npos ||
+                e.find("more than 64 dotted parts") != std::string::npos)
+        << e;
+  }
+  const std::string quoted =
+      adrcsm_test::read_file(fuzz / "corpus" / "overrides" / "quoted-key.txt");
+  EXPECT_EQ(override_error(pair, quoted.substr(6, quoted.find('\n') - 6)), "");
 }
 
 }  // namespace
