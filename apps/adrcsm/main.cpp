@@ -374,7 +374,7 @@ int main(int argc, char** argv) {
   swp->add_option("--seed", seed_text,
                   "seed of the Monte Carlo streams, an integer in [0, 18446744073709551615] "
                   "(default 1)");
-  swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, 1024));
+  swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, run::kMaxJobs));
   swp->add_option("--set", sw.sets, "override a scenario key in every run")->take_all();
   std::string sweep_out;
   swp->add_option("-o,--output", sweep_out, "output directory (default out/<scenario>-sweep)");
@@ -424,7 +424,7 @@ int main(int argc, char** argv) {
                   "seed of the Monte Carlo draws, an integer in [0, 18446744073709551615] "
                   "(default 1)");
   tun->add_option("--jobs", tn.jobs, "threads for the draws of an evaluation")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, run::kMaxJobs));
   tun->add_option("--set", tn.sets, "override a scenario key in every run")->take_all();
   std::string tune_out;
   tun->add_option("-o,--output", tune_out, "output directory (default out/<scenario>-tune)");

@@ -313,8 +313,8 @@ int run_command(Options& opt, const char* name, Command command) {
   return code;
 }
 
-/// The most threads `adrcsm sweep --jobs` and `adrcsm tune --jobs` take (apps/adrcsm/main.cpp).
-constexpr int kMaxJobs = 1024;
+/// The most threads `adrcsm sweep --jobs` and `adrcsm tune --jobs` take.
+constexpr int kMaxJobs = adrcsm::run::kMaxJobs;
 
 /// The command's refusal of a --jobs outside [1, kMaxJobs], for `jobs`.
 void check_jobs(const char* name, long long jobs) {

@@ -107,6 +107,8 @@ std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0
 
 /// The most runs one sweep may have: the product of the --grid COUNTs and --samples.
 inline constexpr long kMaxSweepRuns = 10000000;
+/// The most threads sweep and tune take (--jobs, and Python's jobs=).
+inline constexpr int kMaxJobs = 1024;
 
 struct SweepOptions {
   std::filesystem::path scenario;

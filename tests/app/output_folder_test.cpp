@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "support/cli.hpp"
@@ -41,6 +42,24 @@ std::uintmax_t staged_bytes(const fs::path& dir) {
   return most;
 }
 
+// Starts `adrcsm run s.toml -o out` in `dir` for 100000 s of simulated time and waits (60 s
+// at most) until its staging folder holds a 1 MB trace; returns its pid and whether it got
+// there.
+std::pair<pid_t, bool> start_a_long_run(const TempDir& dir) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir.path().c_str()) != 0) ::_exit(127);
+    ::execl(ADRCSM_CLI, ADRCSM_CLI, "-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
+            "simulation.duration=100000", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (pid > 0 && staged_bytes(dir.path()) < (1u << 20) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return {pid, pid > 0 && staged_bytes(dir.path()) >= (1u << 20)};
+}
+
 TEST(OutputFolder, ARunKilledMidWriteLeavesThePreviousRunWholeAndTheNextRunCleansUp) {
   TempDir dir;
   dir.write("s.toml", adrcsm_test::nominal_pair("kill", "two controllers"));
@@ -53,18 +72,8 @@ TEST(OutputFolder, ARunKilledMidWriteLeavesThePreviousRunWholeAndTheNextRunClean
   ASSERT_FALSE(metrics.empty());
 
   // A long second run, killed with SIGKILL once it has written 1 MB of a trace.
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    if (::chdir(dir.path().c_str()) != 0) ::_exit(127);
-    ::execl(ADRCSM_CLI, ADRCSM_CLI, "-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
-            "simulation.duration=100000", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (staged_bytes(dir.path()) < (1u << 20) && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const bool reached = staged_bytes(dir.path()) >= (1u << 20);
+  const auto [pid, reached] = start_a_long_run(dir);
+  ASSERT_GT(pid, 0);
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -108,18 +117,8 @@ TEST(OutputFolder, SigintAndSigtermRemoveTheStagingFolder) {
     SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
     TempDir dir;
     dir.write("s.toml", adrcsm_test::nominal_pair("signal", "two controllers"));
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      if (::chdir(dir.path().c_str()) != 0) ::_exit(127);
-      ::execl(ADRCSM_CLI, ADRCSM_CLI, "-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
-              "simulation.duration=100000", static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (staged_bytes(dir.path()) < (1u << 20) && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    const bool reached = staged_bytes(dir.path()) >= (1u << 20);
+    const auto [pid, reached] = start_a_long_run(dir);
+    ASSERT_GT(pid, 0);
     ::kill(pid, sig);
     int status = 0;
     ::waitpid(pid, &status, 0);

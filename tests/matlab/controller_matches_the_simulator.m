@@ -60,17 +60,3 @@ function x = rk4(x, u, h)
   k4 = f(x + h * k3);
   x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
 end
-
-function expect_error(f, message)
-  try
-    f();
-  catch e
-    % Octave puts the MEX function's name before its message, MATLAB does not.
-    got = regexprep(e.message, '^adrcsm_controller: ', '');
-    if !strcmp(got, message)
-      error('expected "%s", got "%s"', message, got);
-    end
-    return;
-  end
-  error('expected the error "%s"', message);
-end

@@ -83,17 +83,3 @@ function controller_refuses_bad_inputs()
                sprintf('the controller with handle %d was destroyed', h2));
   printf('handles %d and %d of one slot: the destroyed one refused\n', h, h2);
 end
-
-function expect_error(f, message)
-  try
-    f();
-  catch e
-    % Octave puts the MEX function's name before its message, MATLAB does not.
-    got = regexprep(e.message, '^adrcsm_controller: ', '');
-    if !strcmp(got, message)
-      error('expected "%s", got "%s"', message, got);
-    end
-    return;
-  end
-  error('expected the error "%s"', message);
-end

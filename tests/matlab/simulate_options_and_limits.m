@@ -130,14 +130,6 @@ function got = message_of(f)
   error('no error');
 end
 
-function expect_error(f, message)
-  got = message_of(f);
-  want = regexprep(message, '^adrcsm_simulate: ', '');
-  if !strcmp(got, want)
-    error('expected "%s", got "%s"', want, got);
-  end
-end
-
 % A path of more than 125 characters as the errors show it: 60 of each end around " ... ".
 function p = shortened(p)
   if numel(p) > 125
