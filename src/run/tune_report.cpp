@@ -119,16 +119,32 @@ report::FigureResult draw_convergence(const fs::path& dir, const TuneSpec& spec,
 std::string comment_text(const std::string& text) {
   const std::string line = scenario::one_line(text);
   std::string out;
+  auto byte = [&](std::size_t i) {
+    return i < line.size() ? static_cast<unsigned char>(line[i]) : 0u;
+  };
   for (std::size_t i = 0; i < line.size();) {
-    const auto c = static_cast<unsigned char>(line[i]);
-    const std::size_t n = c < 0x80         ? 1
-                          : (c >> 5) == 6  ? 2
-                          : (c >> 4) == 14 ? 3
-                          : (c >> 3) == 30 ? 4
-                                           : 0;
+    const unsigned c = byte(i);
+    // The well-formed UTF-8 sequences (Unicode's Table 3-7): the lead byte fixes the length
+    // and the range of the second byte (no overlong forms, no surrogates, nothing past
+    // U+10FFFF); later bytes are 80..BF.
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (c < 0x80) {
+      n = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    }
     bool valid = n > 0 && i + n <= line.size();
-    for (std::size_t k = 1; valid && k < n; ++k)
-      valid = (static_cast<unsigned char>(line[i + k]) & 0xC0) == 0x80;
+    if (valid && n > 1) valid = byte(i + 1) >= lo && byte(i + 1) <= hi;
+    for (std::size_t k = 2; valid && k < n; ++k) valid = (byte(i + k) & 0xC0) == 0x80;
     if (valid) {
       out.append(line, i, n);
       i += n;

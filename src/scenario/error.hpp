@@ -1,6 +1,7 @@
 // adrcsm scenario files: the one error type of reading and validating them.
 #pragma once
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,7 +24,13 @@ inline std::string shortened(const std::string& text) {
     if (end - i <= kLongRun) {
       out.append(text, i, end - i);
     } else {
-      const std::size_t head = boundary(i + kHead), tail = boundary(end - kTail);
+      // At a character's start inside the run; a run with none there (continuation bytes
+      // alone, no UTF-8) is cut at the bytes themselves.
+      const auto cut = [&](std::size_t at) {
+        const std::size_t b = boundary(at);
+        return b > i ? b : at;
+      };
+      const std::size_t head = cut(i + kHead), tail = std::max(cut(end - kTail), head);
       out.append(text, i, head - i);
       out += "...[";
       out += std::to_string(end - i);

@@ -54,6 +54,7 @@ std::optional<NestingProblem> nesting_problem(std::string_view s, std::size_t ba
     if (base + depth > kMaxNesting) return NestingProblem{line, kMaxNesting + 1};
     return std::nullopt;
   };
+  if (s.starts_with("\xEF\xBB\xBF")) i = 3;  // a byte order mark, which toml++ skips too
   const auto start_key = [&] {
     in_key = true;
     in_value = false;

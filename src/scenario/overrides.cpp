@@ -140,6 +140,12 @@ std::vector<KeyPart> key_parts(const std::string& key, const std::string& arg) {
     KeyPart part;
     const std::string text = key.substr(first, last - first);
     if (!text.empty() && (text[0] == '"' || text[0] == '\'')) {
+      // One string, ending where it ends: no multi-line string (TOML keys cannot be one), no
+      // text after it.
+      if (text.starts_with("\"\"\"") || text.starts_with("\'\'\'") || text.size() < 2 ||
+          text.back() != text[0])
+        throw ScenarioError(
+            one_line("--set " + arg + ": " + text + ": expected a key part or one quoted string"));
       try {
         part.text = toml::parse("k = " + text).get_as<std::string>("k")->get();
       } catch (const toml::parse_error&) {

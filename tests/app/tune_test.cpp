@@ -125,13 +125,17 @@ TEST_F(Tune, FindsTheKnownOptimumOfAQuadraticToOneThousandth) {
 // and a byte that is no UTF-8 stays one comment line, and tuned.toml loads as written (a
 // newline there started a key, or broke the file after the whole budget).
 TEST_F(Tune, TheHeaderOfTunedTomlStaysACommentWhateverTheFileName) {
-  const std::string name = "q\nname = \"injected\"\n\xff.toml";
+  // 0xff, an overlong "/" (C0 AF) and a surrogate (ED A0 80): none is UTF-8 toml++ reads.
+  const std::string name = "q\nname = \"injected\"\n\xff\xc0\xaf\xed\xa0\x80.toml";
   dir_.write(name, kQuadratic);
   const CliResult r = tune(name, {"--free", "plant.parameters.p=-3:5", "--objective", "e_max",
                                   "--budget", "5", "-q", "--no-figures", "-o", path("o")});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string tuned = read_file(dir_ / "o" / "tuned.toml");
-  EXPECT_EQ(tuned.rfind("# q\\nname = \"injected\"\\n\\xff.toml tuned by adrcsm tune", 0), 0u)
+  EXPECT_EQ(tuned.rfind("# q\\nname = \"injected\"\\n\\xff\\xc0\\xaf\\xed\\xa0\\x80.toml tuned by "
+                        "adrcsm tune",
+                        0),
+            0u)
       << tuned;
   const CliResult check = run_cli({"check", path("o/tuned.toml")});
   EXPECT_EQ(check.code, 0) << check.err;

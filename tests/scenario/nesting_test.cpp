@@ -174,6 +174,10 @@ TEST(Nesting, SixtyFourLevelsAreReadAndSixtyFiveRefusedAtTheirLine) {
                                deep_text + "\n'''\nz = \"\"\"\\\"\"\"" + deep_text + "\"\"\"\n[\"" +
                                deep_text + "\"]\n"));
   EXPECT_EQ(nesting_problem("x = \"\"\"\n\n\"\"\"\n" + header(65)).value().line, 4u);
+  // A byte order mark before a header is skipped, as toml++ skips it: the header is read.
+  EXPECT_EQ(nesting_problem("\xEF\xBB\xBF" + header(65)).value().line, 1u);
+  EXPECT_FALSE(nesting_problem("\xEF\xBB\xBF" + header(64)));
+  EXPECT_EQ(nesting_problem("\xEF\xBB\xBF" + header(63) + "a.b.c = 1\n").value().line, 2u);
   // The limit's own depth is reported: the scan stops there, however deep the text goes.
   EXPECT_EQ(nesting_problem(header(100000)).value().depth, kMaxNesting + 1);
 }
@@ -264,6 +268,11 @@ TEST(Nesting, QuotedKeysInASetAreUnquoted) {
   EXPECT_EQ(override_error(text, "controller.\"BR.L\".c1=5"),
             "--set controller.\"BR.L\".c1=5: no controller named \"BR.L\"; the scenario has: "
             "BRL, RESO");
+  // A key part is one quoted string: no multi-line string, nothing after it.
+  for (const std::string part : {"\'\'\'dur\'\'\'", "\"\"\"d\"\"\"", "\"dur\" # c"})
+    EXPECT_EQ(
+        override_error(text, "simulation." + part + "=5"),
+        "--set simulation." + part + "=5: " + part + ": expected a key part or one quoted string");
   EXPECT_EQ(override_error(text, "simulation.\"dur\"x.y=5"),
             "--set simulation.\"dur\"x.y=5: \"dur\"x: expected a key part or one quoted string");
 }
@@ -281,6 +290,11 @@ TEST(Nesting, ALongKeyIsShownShortened) {
   EXPECT_EQ(shortened("x" + accents),
             "x" + accents.substr(0, 238) + "...[2001 bytes]..." + accents.substr(0, 60));
   EXPECT_EQ(shortened(std::string(1024, 'x')), std::string(1024, 'x'));
+  // A run of continuation bytes alone has no character boundary: cut at its own bytes, never
+  // before the run (the message was doubled).
+  const std::string bytes(1100, '\x80');
+  EXPECT_EQ(shortened("ab " + bytes),
+            "ab " + bytes.substr(0, 240) + "...[1100 bytes]..." + bytes.substr(0, 60));
 }
 
 // The fuzzers start from seeds of each deep shape, and the seeds reach the limit through the
@@ -289,8 +303,8 @@ TEST(Nesting, ALongKeyIsShownShortened) {
 TEST(Nesting, TheFuzzSeedsReachTheLimitThroughTheHarnessesCalls) {
   const std::filesystem::path fuzz = ADRCSM_FUZZ_DIR;
   const std::string message = "nested more than 64 levels deep";
-  for (const char* name :
-       {"nesting-deep-header.toml", "nesting-deep-arrays.toml", "nesting-deep-inline.toml"}) {
+  for (const char* name : {"nesting-deep-header.toml", "nesting-bom-deep-header.toml",
+                           "nesting-deep-arrays.toml", "nesting-deep-inline.toml"}) {
     SCOPED_TRACE(name);
     const std::string text = adrcsm_test::read_file(fuzz / "corpus" / "scenario" / name);
     ASSERT_FALSE(text.empty());
