@@ -83,9 +83,10 @@ enum Fault : unsigned {
   /// The observer restarted, as on its first sample, for one of two reasons. Its step left a
   /// state not finite or out of range (observer_state_limit()) after a finite but extreme
   /// sample (e.g. xd'' = 1.7e308): that sample's command was applied, and the observer
-  /// restarts from the next good sample's measurement. Or its state alone made a sample's
-  /// estimate or command non-finite (restarted, the observer gives a finite one): the
-  /// observer restarts from that sample, whose command is the restarted observer's.
+  /// restarts from the next good sample's measurement. Or a sample's estimate or command
+  /// was not finite and the restarted observer's command is (whether the state or the
+  /// sample's extreme value, through the observer's gains, made it so): the observer
+  /// restarts from that sample, whose command is the restarted observer's.
   kFaultObserverRestart = 1u << 4,
 };
 
@@ -135,7 +136,8 @@ class SlidingModeController {
   /// or out of range, from the next sample; and when the sample's estimate or command is not
   /// finite but the restarted observer's is, from this sample, which then gets the
   /// restarted observer's command. So no state of the observer can hold the command for
-  /// ever: only a sample that is bad in itself is held over (kFaultEstimate).
+  /// ever: only a sample whose command is not finite even with the observer restarted is
+  /// held over (kFaultEstimate).
   T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
     if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
     if (dt_s == T(0)) return state_.u;

@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace adrcsm::report {
 namespace {
@@ -73,14 +74,21 @@ void remove_stale(const fs::path& parent, const std::string& name) {
 }
 
 // The staging folders of this process that are not published or removed yet: what a signal
-// removes (remove_staging_on_signals).
+// removes (remove_staging_on_signals). Never destroyed: a signal may come while static
+// objects are destroyed after main() returns, and the watching thread still uses them.
 std::mutex& staging_mutex() {
-  static std::mutex m;
-  return m;
+  static auto* m = new std::mutex;
+  return *m;
 }
 std::set<fs::path>& live_staging() {
-  static std::set<fs::path> folders;
-  return folders;
+  static auto* folders = new std::set<fs::path>;
+  return *folders;
+}
+// While publish() has moved the old run aside (no exchange on the file system) and not yet
+// put the new one in its place: {old, final}, which a signal renames back.
+std::pair<fs::path, fs::path>& moved_aside() {
+  static auto* pair = new std::pair<fs::path, fs::path>;
+  return *pair;
 }
 void forget_staging(const fs::path& p) {
   const std::lock_guard lock(staging_mutex());
@@ -158,9 +166,21 @@ void OutputDir::publish() {
       throw std::runtime_error("cannot replace '" + final_.string() + "': " + reason(err));
     // No exchange on this file system: move the old run aside first.
     const fs::path old = sibling(final_, "old");
+    {
+      const std::lock_guard lock(staging_mutex());
+      moved_aside() = {old, final_};
+    }
     fs::rename(final_, old, ec);
-    if (ec) throw std::runtime_error("cannot replace '" + final_.string() + "': " + ec.message());
+    if (ec) {
+      const std::lock_guard lock(staging_mutex());
+      moved_aside() = {};
+      throw std::runtime_error("cannot replace '" + final_.string() + "': " + ec.message());
+    }
     fs::rename(staging_, final_, ec);
+    {
+      const std::lock_guard lock(staging_mutex());
+      moved_aside() = {};
+    }
     if (ec) {
       std::error_code back;
       fs::rename(old, final_, back);
@@ -192,9 +212,16 @@ void remove_staging_on_signals() {
       }
       {
         const std::lock_guard lock(staging_mutex());  // no new staging folder from here on
+        // Best effort: a thread still writing into a folder may leave some of it, which the
+        // next run into the same place removes as stale.
         for (const auto& folder : live_staging()) {
           std::error_code ec;
           fs::remove_all(folder, ec);
+        }
+        // The old run moved aside by a publish() that had not put the new one in place.
+        if (const auto& [old, final_dir] = moved_aside(); !old.empty()) {
+          std::error_code ec;
+          if (!fs::exists(final_dir, ec)) fs::rename(old, final_dir, ec);
         }
         // The process ends as the signal would have ended it.
         ::signal(sig, SIG_DFL);

@@ -50,7 +50,9 @@ class OutputDir {
 };
 
 /// Makes SIGINT, SIGTERM and SIGHUP (those not ignored when it is called) remove every
-/// staging folder of this process before the process ends by the signal as it would have
+/// staging folder of this process (best effort: what a thread writes meanwhile may stay, and
+/// is stale for the next run) and put back an old run that publish() had moved aside,
+/// before the process ends by the signal as it would have
 /// (exit status 128 + N from a shell). The signals are blocked in the calling thread, and so
 /// in every thread it starts later, and taken by one watching thread: call it first in
 /// main(), before any thread. For the command, not for a library in a host process (Python,

@@ -278,7 +278,10 @@ NumericReaching numeric_reaching(const sim::LawConfig& law, double s0, double t_
   auto refuse = [](std::string reason) {
     return NumericReaching{Status::kRefused, 0.0, 0, std::move(reason)};
   };
-  auto reached = [](double t, long steps) {
+  // A crossing found past t_max (a last step, or the tail, that overshoots it) is no reach
+  // within t_max.
+  auto reached = [t_max](double t, long steps) {
+    if (t > t_max) return NumericReaching{Status::kNotReached, t_max, steps, {}};
     return NumericReaching{Status::kReached, t, steps, {}};
   };
   if (s0 == 0.0) return reached(0.0, 0);

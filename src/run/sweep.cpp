@@ -394,7 +394,7 @@ int sweep(const SweepOptions& opt) {
     } catch (const std::exception& e) {
       std::error_code ec;
       std::filesystem::remove(out_dir / "sweep.mat", ec);
-      std::fprintf(stderr, "sweep: sweep.mat not written: %s; sweep.csv and the rest are\n",
+      std::fprintf(stderr, "sweep: sweep.mat not written: %s; sweep.csv and the rest are written\n",
                    e.what());
       ok = false;
     }

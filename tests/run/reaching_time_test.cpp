@@ -185,6 +185,19 @@ TEST(ReachingRow, TheTinyS0RegimeIsComputedOrRefusedWithItsShare) {
   EXPECT_EQ(numeric_text(sprl), "not reached within 100 s");
 }
 
+// A reach found past t_max is none within t_max: CRL eps = 1 from s0 = 1 reaches 0 at 1 s,
+// and a first step of a thousandth of that overshoots a t_max just below it.
+TEST(NumericReaching, AReachPastTMaxIsNotReached) {
+  using Status = adrcsm::run::NumericReaching::Status;
+  const LawConfig crl = adrcsm::CrlParams<double>{.epsilon = 1};
+  const auto before = adrcsm::run::numeric_reaching(crl, 1.0, 0.9999);
+  EXPECT_EQ(before.status, Status::kNotReached);
+  EXPECT_EQ(before.seconds, 0.9999);
+  const auto after = adrcsm::run::numeric_reaching(crl, 1.0, 1.0001);
+  EXPECT_EQ(after.status, Status::kReached);
+  EXPECT_NEAR(after.seconds, 1.0, 1e-12);
+}
+
 // An integration that cannot go on says so, with its step count: PRL eps = 1e300 from 1e-5
 // reaches 0 at 6.3e-303 s, where the steps fall below t's last digit.
 TEST(ReachingRow, GivingUpIsSaidAsSuch) {
