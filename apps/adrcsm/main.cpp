@@ -17,6 +17,7 @@
 //                the scenario key tables of docs/scenarios.md, from the descriptors
 // Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -24,6 +25,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "report/mat.hpp"
 #include "report/output_dir.hpp"
@@ -284,13 +287,66 @@ bool trace_formats(const std::string& text, run::RunOptions& opt) {
 }
 }  // namespace
 
+// The command word before CLI11 parses: `adrcsm help [COMMAND]` prints the help of the
+// command or of them all (exit 0); a word that names no command is refused with the nearest
+// one suggested (exit 2), where CLI11 would say "A subcommand is required"; no word at all
+// lists the commands. nullopt: parse as usual.
+std::optional<int> command_word(CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  const std::string list = scenario::join(names);
+  int at = 1;
+  while (at < argc && argv[at][0] == '-') {
+    const std::string flag = argv[at];
+    if (flag == "-h" || flag == "--help" || flag == "--version") return std::nullopt;
+    ++at;
+  }
+  if (at == argc) {
+    std::fprintf(stderr,
+                 "adrcsm: a command is required: %s (adrcsm help COMMAND for its options)\n",
+                 list.c_str());
+    return 2;
+  }
+  const std::string word = argv[at];
+  if (word == "help") {
+    if (at + 1 == argc) {
+      std::cout << app.help();
+      return 0;
+    }
+    const std::string topic = argv[at + 1];
+    if (std::find(names.begin(), names.end(), topic) != names.end()) {
+      try {
+        app.parse(topic + " --help", false);  // as `adrcsm COMMAND --help` prints it
+      } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+      }
+      return 0;
+    }
+    const std::string near = scenario::Reader::suggest(topic, names);
+    std::fprintf(stderr, "adrcsm help: no command '%s'%s; commands: %s\n",
+                 scenario::one_line(topic).c_str(),
+                 near.empty() ? "" : (" (did you mean '" + near + "'?)").c_str(), list.c_str());
+    return 2;
+  }
+  if (std::find(names.begin(), names.end(), word) != names.end()) return std::nullopt;
+  const std::string near = scenario::Reader::suggest(word, names);
+  std::fprintf(stderr,
+               "adrcsm: no command '%s'%s; commands: %s (adrcsm help COMMAND for its "
+               "options)\n",
+               scenario::one_line(word).c_str(),
+               near.empty() ? "" : (" (did you mean '" + near + "'?)").c_str(), list.c_str());
+  return 2;
+}
+
 int main(int argc, char** argv) {
   // First, before any thread: Ctrl-C and SIGTERM take this process's staging folders along.
   report::remove_staging_on_signals();
   run::MpiSession mpi(&argc, &argv);
-  CLI::App app{"adrcsm: active disturbance rejection control with sliding modes"};
+  CLI::App app{"adrcsm: active disturbance rejection control with sliding modes", "adrcsm"};
   app.require_subcommand(1);
   app.fallthrough();  // --quiet works before or after the subcommand
+  app.set_version_flag("--version", std::string("adrcsm ") + ADRCSM_VERSION,
+                       "print the version and exit");
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
 
@@ -436,6 +492,7 @@ int main(int argc, char** argv) {
       "section", keys_section,
       "laws, observers, controller, reference, joint-pair, sensor or actuator (default: all)");
 
+  if (const auto early = command_word(app, argc, argv)) return *early;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

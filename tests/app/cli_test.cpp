@@ -106,6 +106,52 @@ TEST(CliCheck, MissingFileExitsTwo) {
   EXPECT_EQ(r.err.rfind("nope.toml: cannot read", 0), 0u) << r.err;
 }
 
+// --- the command word --------------------------------------------------------------------
+
+constexpr const char* kCommands = "run, check, reaching-time, band, reproduce, sweep, tune, keys";
+
+// --version prints the project's version (CMake's PROJECT_VERSION) and exits 0.
+TEST(CliCommand, VersionIsTheProjectsVersion) {
+  const CliResult r = run_cli({"--version"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, std::string("adrcsm ") + ADRCSM_PROJECT_VERSION + "\n");
+}
+
+// A mistyped command gets the nearest one and the list (CLI11 said "A subcommand is
+// required"); a word near none gets the list alone; no word lists them too. Exit 2.
+TEST(CliCommand, AMistypedCommandGetsTheNearestOne) {
+  const CliResult runn = run_cli({"runn", "s.toml"});
+  EXPECT_EQ(runn.code, 2);
+  EXPECT_EQ(runn.err, std::string("adrcsm: no command 'runn' (did you mean 'run'?); commands: ") +
+                          kCommands + " (adrcsm help COMMAND for its options)\n");
+  const CliResult far = run_cli({"-q", "frobnicate"});
+  EXPECT_EQ(far.code, 2);
+  EXPECT_EQ(far.err, std::string("adrcsm: no command 'frobnicate'; commands: ") + kCommands +
+                         " (adrcsm help COMMAND for its options)\n");
+  const CliResult none = run_cli({"-q"});
+  EXPECT_EQ(none.code, 2);
+  EXPECT_EQ(none.err, std::string("adrcsm: a command is required: ") + kCommands +
+                          " (adrcsm help COMMAND for its options)\n");
+}
+
+// `adrcsm help` prints what --help prints; `adrcsm help CMD` what `adrcsm CMD --help` prints.
+TEST(CliCommand, HelpCommandIsTheHelpOfTheCommand) {
+  const CliResult all = run_cli({"help"});
+  EXPECT_EQ(all.code, 0);
+  EXPECT_EQ(all.out, run_cli({"--help"}).out);
+  for (const char* cmd : {"run", "band", "sweep", "keys"}) {
+    const CliResult one = run_cli({"help", cmd});
+    EXPECT_EQ(one.code, 0) << cmd;
+    EXPECT_EQ(one.out, run_cli({cmd, "--help"}).out) << cmd;
+    EXPECT_NE(one.out.find(std::string("Usage: adrcsm ") + cmd), std::string::npos) << one.out;
+  }
+  const CliResult typo = run_cli({"help", "bnd"});
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_EQ(typo.err, std::string("adrcsm help: no command 'bnd' (did you mean 'band'?); "
+                                  "commands: ") +
+                          kCommands + "\n");
+}
+
 // --- reproduce ---------------------------------------------------------------------------
 
 // Two scenarios of one name would write one folder: refused before any run, naming both
