@@ -313,14 +313,11 @@ int run_command(Options& opt, const char* name, Command command) {
   return code;
 }
 
-/// The most threads `adrcsm sweep --jobs` and `adrcsm tune --jobs` take.
-constexpr int kMaxJobs = adrcsm::run::kMaxJobs;
-
-/// The command's refusal of a --jobs outside [1, kMaxJobs], for `jobs`.
+/// The command's refusal of a --jobs outside [1, run::kMaxJobs], for `jobs`.
 void check_jobs(const char* name, long long jobs) {
-  if (jobs < 1 || jobs > kMaxJobs)
+  if (jobs < 1 || jobs > run::kMaxJobs)
     throw py::value_error(std::string(name) + ": jobs: Value " + std::to_string(jobs) +
-                          " not in range 1 to " + std::to_string(kMaxJobs));
+                          " not in range 1 to " + std::to_string(run::kMaxJobs));
 }
 
 /// run::sweep on a scenario file into out_dir; raises ValueError with the sweep's message on
@@ -383,7 +380,7 @@ void bind_simulator(py::module_& m) {
       "The scenario dict as the TOML text simulate() reads; errors in a dict name lines of it");
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("overrides") = py::none(),
         py::arg("decimate") = 1, py::arg("max_trace_bytes") = py::none());
-  m.attr("_MAX_JOBS") = kMaxJobs;
+  m.attr("_MAX_JOBS") = run::kMaxJobs;
   m.def("_sweep", &sweep, py::arg("scenario"), py::arg("sets"), py::arg("grids"), py::arg("varies"),
         py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("out_dir"),
         py::arg("metrics"), py::arg("controllers"), py::arg("figures"), py::arg("log"));

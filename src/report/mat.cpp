@@ -16,7 +16,10 @@
 #endif
 
 namespace adrcsm::report {
+namespace {
 
+// The MATLAB variable name for a column name (see write_table_mat), before mat_names makes
+// it unique.
 std::string mat_name(const std::string& name) {
   std::string out = name;
   for (char& c : out)
@@ -26,6 +29,8 @@ std::string mat_name(const std::string& name) {
     out = "x" + out;
   return out.substr(0, 63);  // namelengthmax
 }
+
+}  // namespace
 
 std::vector<std::string> mat_names(const std::vector<std::string>& names,
                                    const std::vector<std::string>& taken) {

@@ -44,9 +44,6 @@ struct MatTable {
 void write_table_mat(const std::filesystem::path& path, const MatTable& table,
                      const std::string& scenario);
 
-/// The MATLAB variable name for a column name (see write_table_mat).
-std::string mat_name(const std::string& name);
-
 /// The MATLAB names of `names`, all different and none in `taken`: names that become one
 /// MATLAB name ("a-b.c1", "a_b.c1") get _2, _3, ... in order, within namelengthmax (63).
 std::vector<std::string> mat_names(const std::vector<std::string>& names,

@@ -310,10 +310,9 @@ NumericReaching numeric_reaching(const sim::LawConfig& law, double s0, double t_
   auto tail = [&](double s, double t, long steps, const std::string& where) {
     // ref: the least of 4 DBL_MIN 2^(16 k) where the rate has its digits.
     double ref = std::copysign(kRef, s);
-    const double precise = kPrecise;
-    for (int k = 0; k < 40 && std::abs(f(ref)) < precise; ++k) ref = std::ldexp(ref, 16);
+    for (int k = 0; k < 40 && std::abs(f(ref)) < kPrecise; ++k) ref = std::ldexp(ref, 16);
     const double r1 = std::abs(f(ref)), r2 = std::abs(f(2 * ref)), r4 = std::abs(f(4 * ref));
-    if (!(r1 >= precise) || !std::isfinite(r4))
+    if (!(r1 >= kPrecise) || !std::isfinite(r4))
       return refuse(fmt::format(
           "s' = {:.3g} at s = {:.3g}: the rate near 0 {}, so the last stretch of s to 0 cannot "
           "be taken",
