@@ -30,6 +30,7 @@
 
 #include "report/mat.hpp"
 #include "report/output_dir.hpp"
+#include "report/writers.hpp"
 #include "run/band.hpp"
 #include "run/law_options.hpp"
 #include "run/run.hpp"
@@ -79,18 +80,43 @@ struct LawFlags {
   }
 };
 
-// The sampled flags both commands take: --sample-time, --sampled-safe.
+// The sampled flags both commands take: --sample-time, --sampled-safe, --kappa,
+// --discretization.
 struct SampledFlags {
   double sample_time = 1e-3;
-  bool safe = false;
+  SampledParams<double> sampled;
   CLI::App* command = nullptr;
   void add_to(CLI::App* cmd, const char* time_help) {
     command = cmd;
     cmd->add_option("--sample-time", sample_time, time_help)->check(kDoubleRange);
-    cmd->add_flag("--sampled-safe", safe,
-                  "cap the law so that one sample cannot carry s across the surface");
+    cmd->add_flag("--sampled-safe", sampled.safe,
+                  "cap the law so that one sample cannot carry s across the surface (in the "
+                  "map's nominal model)");
+    cmd->add_option("--kappa", sampled.kappa,
+                    "the cap's slope limit [1/s], (0, inf]: |v| <= min(|law|, kappa |s|) near "
+                    "the surface, kappa T = 1 at most (default inf: the deadbeat cap)")
+        ->check(kDoubleRange);
+    const std::map<std::string, LawDiscretization> choices{
+        {"explicit", LawDiscretization::kExplicit}, {"implicit", LawDiscretization::kImplicit}};
+    cmd->add_option("--discretization", sampled.discretization,
+                    "explicit: law(s[k]); implicit: law(s[k+1]) on the map (backward Euler)")
+        ->transform(CLI::CheckedTransformer(choices, CLI::ignore_case));
   }
   bool time_given() const { return command->count("--sample-time") > 0; }
+  /// What is wrong with the combination of flags, or "".
+  std::string problem() const {
+    if (command->count("--kappa") > 0 && !sampled.safe)
+      return "--kappa is the sampled-safe cap's slope limit: give --sampled-safe with it";
+    if (sampled.safe && sampled.discretization == LawDiscretization::kImplicit)
+      return "choose one: --sampled-safe (the cap) or --discretization implicit, which never "
+             "crosses the surface by itself";
+    return "";
+  }
+  /// " (sampled-safe)", " (sampled-safe, kappa = 300)", " (implicit)" or "".
+  std::string words() const {
+    const std::string w = report::sampled_words(sampled);
+    return w.empty() ? w : " (" + w + ")";
+  }
 };
 
 void print_band(const run::BandRequest& req, const SampledBand<double>& b, double T,
@@ -107,15 +133,60 @@ void print_band(const run::BandRequest& req, const SampledBand<double>& b, doubl
     std::printf("note:             %s\n", note.c_str());
 }
 
-int band_command(const LawFlags& flags, const SampledFlags& sf, double disturbance, double s0,
-                 long max_samples, bool json) {
+// The map band analyses: --model euler|zoh, --c1 and --e2 (zoh).
+struct MapFlags {
+  std::string model;  ///< "" (zoh where --c1 is given, else euler), "euler" or "zoh"
+  double c1 = 0.0;
+  double e2 = 0.0;
+  CLI::App* command = nullptr;
+  void add_to(CLI::App* cmd) {
+    command = cmd;
+    cmd->add_option("--model", model,
+                    "euler: s[k+1] = s[k] + T (v + d); zoh: the loop's exact one-step map of s "
+                    "and e2 under zero-order hold (needs --c1; the default where --c1 is given)")
+        ->check(CLI::IsMember({"euler", "zoh"}));
+    cmd->add_option("--c1", c1, "surface slope c1 [1/s] of the zoh map, (0, inf)")
+        ->check(kDoubleRange);
+    cmd->add_option("--e2", e2, "e2 at the first sample (zoh map), finite (default 0)")
+        ->check(kDoubleRange);
+  }
+  /// The c1 the request uses (0: the Euler map), or the error.
+  std::variant<double, std::string> c1_used() const {
+    const bool given = command->count("--c1") > 0;
+    if (model == "zoh" && !given) return std::string("--model zoh needs --c1");
+    if (command->count("--e2") > 0 && (model == "euler" || !given))
+      return std::string("--e2 is the zoh map's e2(0): give --c1 (and not --model euler)");
+    if (given && !in_domain(c1, Domain::kPositive))
+      return "--c1 = " + scenario::number_text(c1) + " is outside the allowed range " +
+             domain_text(Domain::kPositive);
+    return model == "euler" || !given ? 0.0 : c1;
+  }
+};
+
+int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& mf,
+                 double disturbance, double s0, long max_samples, bool json) {
   auto made = run::law_from_values(flags.law, flags.given());
   if (auto* err = std::get_if<std::string>(&made)) {
     std::fprintf(stderr, "band: %s\n", err->c_str());
     return 2;
   }
-  const run::BandRequest req{
-      std::get<sim::LawConfig>(made), flags.law, sf.safe, sf.sample_time, disturbance, s0};
+  if (const std::string p = sf.problem(); !p.empty()) {
+    std::fprintf(stderr, "band: %s\n", p.c_str());
+    return 2;
+  }
+  const auto c1 = mf.c1_used();
+  if (auto* err = std::get_if<std::string>(&c1)) {
+    std::fprintf(stderr, "band: %s\n", err->c_str());
+    return 2;
+  }
+  const run::BandRequest req{std::get<sim::LawConfig>(made),
+                             flags.law,
+                             sf.sampled,
+                             sf.sample_time,
+                             disturbance,
+                             s0,
+                             std::get<double>(c1),
+                             mf.e2};
   const BandOptions options{.max_samples = max_samples};
   const auto result = run::analyse(req, options);
   if (auto* err = std::get_if<std::string>(&result)) {
@@ -127,8 +198,14 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, double disturban
     std::cout << run::band_json(req, b, options).dump() << '\n';
     return 0;
   }
-  std::printf("law %s%s, s[k+1] = s[k] + T (law(s[k]) + d), T = %g s, d = %g, s0 = %g\n",
-              flags.law.c_str(), sf.safe ? " (sampled-safe)" : "", sf.sample_time, disturbance, s0);
+  if (req.c1 > 0.0)
+    std::printf(
+        "law %s%s, zoh map s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) (v + d), c1 = %g, "
+        "T = %g s, d = %g, s0 = %g, e2(0) = %g\n",
+        flags.law.c_str(), sf.words().c_str(), req.c1, sf.sample_time, disturbance, s0, req.e2);
+  else
+    std::printf("law %s%s, euler map s[k+1] = s[k] + T (v + d), T = %g s, d = %g, s0 = %g\n",
+                flags.law.c_str(), sf.words().c_str(), sf.sample_time, disturbance, s0);
   print_band(req, b, sf.sample_time, options);
   return 0;
 }
@@ -145,13 +222,18 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
                  scenario::number_text(s0).c_str(), domain_text(Domain::kZeroOrNormal));
     return 2;
   }
-  if (sf.safe && !sf.time_given()) {
+  if (const std::string p = sf.problem(); !p.empty()) {
+    std::fprintf(stderr, "reaching-time: %s\n", p.c_str());
+    return 2;
+  }
+  if ((sf.sampled.safe || sf.sampled.discretization != LawDiscretization::kExplicit) &&
+      !sf.time_given()) {
     std::fprintf(stderr,
-                 "reaching-time: --sampled-safe caps the law over one sample: give "
+                 "reaching-time: --sampled-safe and --discretization act over one sample: give "
                  "--sample-time\n");
     return 2;
   }
-  const run::BandRequest band_request{law, flags.law, sf.safe, sf.sample_time, 0.0, s0};
+  const run::BandRequest band_request{law, flags.law, sf.sampled, sf.sample_time, 0.0, s0};
   std::optional<SampledBand<double>> sampled;
   if (sf.time_given()) {
     const auto result = run::analyse(band_request);
@@ -208,7 +290,7 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
                 100.0 * *row.disagreement);
   std::printf("Theorem 1 C = %.12f\n", brl_constant());
   if (sampled) {
-    std::printf("sampled every %g s%s:\n", sf.sample_time, sf.safe ? ", sampled-safe" : "");
+    std::printf("sampled every %g s%s, euler map:\n", sf.sample_time, sf.words().c_str());
     print_band(band_request, *sampled, sf.sample_time, BandOptions{});
   }
   return 0;
@@ -387,12 +469,16 @@ int main(int argc, char** argv) {
 
   LawFlags band_law;
   SampledFlags band_sampled;
+  MapFlags band_map;
   double disturbance = 0.0;
   double band_s0 = 6.0;
   auto* band = app.add_subcommand(
-      "band", "the band the sampled map s[k+1] = s[k] + T (law(s[k]) + d) settles into");
+      "band",
+      "the band the sampled map of s settles into (euler, or the loop's zoh map with --c1), in "
+      "its nominal model: noise, the observer's error and gain mismatch are outside it");
   band_law.add_to(band);
   band_sampled.add_to(band, "sample time T [s], (0, inf) (default 0.001)");
+  band_map.add_to(band);
   band->add_option("--disturbance", disturbance,
                    "constant matched disturbance d added to s', finite (default 0)")
       ->check(kDoubleRange);
@@ -503,7 +589,8 @@ int main(int argc, char** argv) {
   try {
     if (*keys) return keys_command(keys->count("section") > 0 ? &keys_section : nullptr);
     if (*rt) return reaching_time_command(lf, s0, rt_sampled, json);
-    if (*band) return band_command(band_law, band_sampled, disturbance, band_s0, band_budget, json);
+    if (*band) return band_command(band_law, band_sampled, band_map, disturbance, band_s0, band_budget,
+                                   json);
     if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
     if (*tun) {
       if (tun->count("--seed") > 0 && !parse_seed("tune", tune_seed, tn.seed)) return 2;

@@ -1,11 +1,16 @@
 // adrcsm: the band a sampled reaching law settles into.
 //
 // With the command held over samples of T seconds, e3 known and b0 = b, the surface follows
+// one of two maps (sampled.hpp, HeldSample):
 //
-//   s[k+1] = s[k] + T (law(s[k]) + d)                                          (the map)
+//   euler  s[k+1] = s[k] + T (law(s[k]) + d)
+//   zoh    s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) (law(s[k]) + d),
+//          e2[k+1] = e2[k] + T (law(s[k]) + d - c1 e2[k])
 //
 // where d is a matched disturbance left in s' (d = 0: the nominal map; a constant d = D is
-// the worst constant load, and -D mirrors it: the laws are odd). analyse_band() finds
+// the worst constant load, and -D mirrors it: the laws are odd). zoh is the loop's exact
+// one-step map for the double-integrator error system; euler is its c1 T -> 0 limit, the one
+// the closed forms below are derived for. analyse_band() finds
 //
 //   band             the largest |s| the map keeps visiting once it has settled
 //   cycle            the period in samples of the limit cycle it settles into (0: none)
@@ -85,7 +90,7 @@ struct BandOptions {
   double relative_tolerance = 1e-12;  ///< of |s0|: |s| below it is on the surface
 };
 
-/// The sampled map of a law: s -> s + dt (held_rate(law, s, dt) + d).
+/// The sampled map of a law: s -> s + dt (held_rate(law, s, dt) + d) (the Euler map).
 template <ReachingLaw L>
 struct SampledMap {
   using T = typename L::Scalar;
@@ -95,15 +100,64 @@ struct SampledMap {
   T operator()(T s) const noexcept { return s + dt * (held_rate(law, s, dt) + d); }
 };
 
+/// A point of the loop's one-step map: s and e2 at a sample.
+template <std::floating_point T>
+struct MapState {
+  T s{};
+  T e2{};
+  bool operator==(const MapState&) const = default;
+};
+
+/// The loop's one-step map under zero-order hold (sampled.hpp, HeldSample): with s' = v + d
+/// held over the sample, s -> s - h e2 + G (v + d) and e2 -> e2 + dt (v + d - c1 e2).
+template <ReachingLaw L>
+struct ZohMap {
+  using T = typename L::Scalar;
+  const L& law;
+  T dt;
+  T c1;
+  T d = T(0);
+  MapState<T> operator()(const MapState<T>& x) const noexcept {
+    const HeldSample<T> h{dt, c1, x.e2};
+    const T v = held_rate(law, x.s, h) + d;
+    return {h.next_s(x.s, v), h.next_e2(v)};
+  }
+};
+
 namespace detail {
 
+template <std::floating_point T>
+T s_of(T s) noexcept {
+  return s;
+}
+template <std::floating_point T>
+T s_of(const MapState<T>& x) noexcept {
+  return x.s;
+}
+template <std::floating_point T>
+T scale_of(T s) noexcept {
+  return std::abs(s);
+}
+template <std::floating_point T>
+T scale_of(const MapState<T>& x) noexcept {
+  return std::max(std::abs(x.s), std::abs(x.e2));
+}
+template <std::floating_point T>
+bool finite_state(T s) noexcept {
+  return std::isfinite(s);
+}
+template <std::floating_point T>
+bool finite_state(const MapState<T>& x) noexcept {
+  return std::isfinite(x.s) && std::isfinite(x.e2);
+}
+
 /// The first k <= max with |s[k]| <= limit, or -1.
-template <class F, std::floating_point T>
-long first_within(const F& map, T s0, T limit, long max) noexcept {
-  T s = s0;
+template <class F, class X, std::floating_point T>
+long first_within(const F& map, X x0, T limit, long max) noexcept {
+  X x = x0;
   for (long k = 0; k <= max; ++k) {
-    if (std::abs(s) <= limit) return k;
-    s = map(s);
+    if (std::abs(s_of(x)) <= limit) return k;
+    x = map(x);
   }
   return -1;
 }
@@ -118,28 +172,33 @@ T within_band(T band, T tol) noexcept {
 
 }  // namespace detail
 
-/// The band of any map s -> map(s) from s0, by iteration.
-template <class F, std::floating_point T>
-SampledBand<T> iterate_band(const F& map, T s0, const BandOptions& opt = {}) noexcept {
+/// The band of any map x -> map(x) from x0, by iteration: x is s (a map of s alone) or a
+/// MapState (the loop's one-step map, whose band is that of its s; the tolerance is then
+/// relative to the larger of |s0| and |e2(0)|).
+template <class F, class X>
+auto iterate_band(const F& map, X x0, const BandOptions& opt = {}) noexcept
+    -> SampledBand<decltype(detail::s_of(x0))> {
+  using T = decltype(detail::s_of(x0));
+  using detail::s_of;
   SampledBand<T> out;
   const T nan = std::numeric_limits<T>::quiet_NaN();
-  if (!std::isfinite(s0)) {
+  if (!detail::finite_state(x0)) {
     out.band = nan;
     out.settling = Settling::kDiverged;
     return out;
   }
-  out.tolerance = T(opt.relative_tolerance) * std::abs(s0);
-  if (s0 == T(0) && map(s0) == T(0)) {
+  out.tolerance = T(opt.relative_tolerance) * detail::scale_of(x0);
+  if (x0 == X{} && map(x0) == X{}) {
     out.samples_to_band = 0;
     out.samples = 1;
     return out;
   }
   // Brent: the hare runs ahead; the tortoise jumps to it at powers of two.
   long power = 1, lam = 1, evals = 1;
-  T tortoise = s0, hare = map(s0);
+  X tortoise = x0, hare = map(x0);
   bool cycle = true;
   while (tortoise != hare) {
-    if (!std::isfinite(hare)) {
+    if (!detail::finite_state(hare)) {
       out.band = nan;
       out.settling = Settling::kDiverged;
       out.samples = evals;
@@ -160,7 +219,7 @@ SampledBand<T> iterate_band(const F& map, T s0, const BandOptions& opt = {}) noe
   }
   if (cycle) {
     // mu: the first index of the cycle.
-    T t = s0, h = s0;
+    X t = x0, h = x0;
     for (long i = 0; i < lam; ++i) h = map(h);
     long mu = 0;
     while (t != h) {
@@ -170,7 +229,7 @@ SampledBand<T> iterate_band(const F& map, T s0, const BandOptions& opt = {}) noe
     }
     T band = T(0);
     for (long i = 0; i < lam; ++i) {
-      band = std::max(band, std::abs(t));
+      band = std::max(band, std::abs(s_of(t)));
       t = map(t);
     }
     out.samples = evals + 2 * (lam + mu);
@@ -183,7 +242,7 @@ SampledBand<T> iterate_band(const F& map, T s0, const BandOptions& opt = {}) noe
       out.cycle = lam == 1 ? 0 : lam;
     }
     out.samples_to_band =
-        detail::first_within(map, s0, detail::within_band(out.band, out.tolerance), mu + lam);
+        detail::first_within(map, x0, detail::within_band(out.band, out.tolerance), mu + lam);
     out.samples += out.samples_to_band;
     return out;
   }
@@ -193,19 +252,34 @@ SampledBand<T> iterate_band(const F& map, T s0, const BandOptions& opt = {}) noe
   // that still converges keeps shrinking). Its band is then the largest |s| of the last
   // quarter. An orbit that ends within the tolerance has come to the surface.
   const long third = opt.max_samples / 2, last = opt.max_samples - opt.max_samples / 4;
-  T s = s0, before = T(0), band = T(0);
+  X x = x0;
+  T before = T(0), band = T(0), low = std::numeric_limits<T>::infinity();
   long crossings = 0;
   for (long k = 1; k <= opt.max_samples; ++k) {
-    const T next = map(s);
-    if (k >= third && k < last) before = std::max(before, std::abs(next));
+    const X next = map(x);
+    if (k >= third && k < last) before = std::max(before, std::abs(s_of(next)));
     if (k >= last) {
-      band = std::max(band, std::abs(next));
-      if (std::signbit(next) != std::signbit(s)) ++crossings;
+      band = std::max(band, std::abs(s_of(next)));
+      low = std::min(low, std::abs(s_of(next)));
+      if (std::signbit(s_of(next)) != std::signbit(s_of(x))) ++crossings;
     }
-    s = next;
+    x = next;
   }
+  const T s = s_of(x);
   out.samples = evals + opt.max_samples;
   const bool steady = std::abs(band - before) <= T(0.01) * before;
+  // s at rest to 1e-9 over the last quarter, without crossing, while the rest of the state
+  // still converges (the zoh map's e2 decays geometrically and reaches 0 only by underflow):
+  // a point.
+  if (std::abs(s) > out.tolerance && crossings == 0 &&
+      band - low <= detail::within_band(band, T(0)) - band) {
+    out.band = band;
+    out.settling = Settling::kPoint;
+    out.samples_to_band = detail::first_within(
+        map, x0, detail::within_band(out.band, out.tolerance), opt.max_samples);
+    out.samples += out.samples_to_band >= 0 ? out.samples_to_band : opt.max_samples;
+    return out;
+  }
   if (std::abs(s) > out.tolerance && (crossings == 0 || !steady)) {
     out.band = nan;
     out.settling = Settling::kNotSettled;
@@ -215,7 +289,7 @@ SampledBand<T> iterate_band(const F& map, T s0, const BandOptions& opt = {}) noe
   out.band = band <= out.tolerance ? T(0) : band;
   out.settling = band <= out.tolerance ? Settling::kSurface : Settling::kBounded;
   out.samples_to_band =
-      detail::first_within(map, s0, detail::within_band(out.band, out.tolerance), opt.max_samples);
+      detail::first_within(map, x0, detail::within_band(out.band, out.tolerance), opt.max_samples);
   out.samples += out.samples_to_band >= 0 ? out.samples_to_band : opt.max_samples;
   return out;
 }
@@ -315,6 +389,34 @@ SampledBand<typename L::Scalar> analyse_band(const L& law, typename L::Scalar dt
     out.samples_to_band = detail::first_within(
         map, s0, detail::within_band(out.band, out.tolerance), opt.max_samples);
     out.samples += out.samples_to_band >= 0 ? out.samples_to_band : opt.max_samples;
+  }
+  return out;
+}
+
+/// The band of law's one-step map over the held sample h from s0 and e2(0) = h.e2, with the
+/// constant disturbance d. c1 = 0 is the Euler map: analyse_band(law, h.dt, d, s0, opt),
+/// closed forms included. c1 > 0 iterates the zero-order-hold map (ZohMap) of s and e2, for
+/// which no closed form is derived; a fixed point is a balance (law(s) + d = 0, e2 = 0) or
+/// kStalled as above.
+template <ReachingLaw L>
+SampledBand<typename L::Scalar> analyse_band(const L& law,
+                                             const HeldSample<typename L::Scalar>& h,
+                                             typename L::Scalar d, typename L::Scalar s0,
+                                             const BandOptions& opt = {}) noexcept {
+  using T = typename L::Scalar;
+  if (h.c1 == T(0)) return analyse_band(law, h.dt, d, s0, opt);
+  const ZohMap<L> map{law, h.dt, h.c1, d};
+  const MapState<T> x0{s0, h.e2};
+  SampledBand<T> out = iterate_band(map, x0, opt);
+  if (out.settling == Settling::kPoint) {
+    MapState<T> x = x0;
+    for (long k = 0; k < out.samples && !(map(x) == x); ++k) x = map(x);
+    const T v = held_rate(law, x.s, HeldSample<T>{h.dt, h.c1, x.e2});
+    if (std::abs(v + d) > T(1e-6) * (std::abs(v) + std::abs(d))) {
+      out.band = std::numeric_limits<T>::quiet_NaN();
+      out.settling = Settling::kStalled;
+      out.samples_to_band = -1;
+    }
   }
   return out;
 }

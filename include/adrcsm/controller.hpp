@@ -18,7 +18,7 @@
 //   }
 //
 // update() allocates nothing and throws nothing. Wrap the law in SampledSafe (sampled.hpp)
-// to keep one sample from carrying s across the surface.
+// to keep one sample from carrying s across the surface (in the loop's nominal model).
 #pragma once
 
 #include <algorithm>
@@ -121,8 +121,9 @@ class SlidingModeController {
 
   /// The command for this instant, to be held for dt_s seconds (0: continuous time); changes
   /// nothing. Continuous-time simulation calls it with the observer state set by
-  /// set_state(); sampled use goes through update(). dt_s matters only to a law that caps
-  /// its step over a sample (SampledSafe).
+  /// set_state(); sampled use goes through update(). dt_s matters only to a law with a
+  /// sampled form (SampledSafe: the cap or the implicit step), which reads the one-step map
+  /// of this controller's c1 and the sample's e2 (sampled.hpp).
   Evaluation evaluate(const Reference<T>& r, const Measurement<T>& m,
                       T dt_s = T(0)) const noexcept {
     return evaluate_with(obs_, r, m, dt_s);
@@ -196,7 +197,8 @@ class SlidingModeController {
     const T e1 = r.xd - m.y;
     const T s = SlidingSurface<T>{p_.c1}(e1, sig.e2);
     const T e3_hat = obs.estimate(sig);
-    const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - held_rate(law_, s, dt_s)) / p_.b0;
+    const T v = held_rate(law_, s, HeldSample<T>{dt_s, p_.c1, sig.e2});
+    const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - v) / p_.b0;
     if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
     return {
         sig, {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};

@@ -1,49 +1,232 @@
-// adrcsm: reaching laws held over a sample, and the sampled-safe cap every law accepts.
+// adrcsm: reaching laws held over a sample: the loop's one-step map, the sampled-safe cap
+// (with its slope limit kappa) and the implicit discretisation, for every law.
 //
-// A controller sampled every T seconds holds its command over the sample, so the surface
-// follows the map s[k+1] = s[k] + T law(s[k]) (perfect e3, b0 = b). Where T |law(s)| > |s|
-// one sample carries s across s = 0: that is the chattering of the BRL and PRL at 1 kHz,
-// whose slope is unbounded at s = 0 (docs/maths.md, "Sampled reaching laws").
+// A controller sampled every T seconds holds its command over the sample. With e3 known,
+// b0 = b and xd'' + e3 constant over the sample (the double-integrator error system), the
+// surface s = c1 e1 + e2 follows exactly (docs/maths.md, "The loop's one-step map")
 //
-// The sampled-safe cap replaces such a step by the one that lands on the surface:
+//   s[k+1] = s[k] - h e2[k] + G v[k],   G = T (1 + c1 T / 2),   h = (c1 T)^2 / 2,
+//   e2[k+1] = (1 - c1 T) e2[k] + T v[k],
 //
-//   safe(s, T) = law(s)    where T |law(s)| <= |s|     (one sample cannot cross: unchanged)
-//              = -s / T    where T |law(s)| >  |s|     (the sample lands on s = 0)
+// where v is the s' the controller asks for. c1 = 0 is the Euler map s[k+1] = s[k] + T v.
+// Where the law's step G |law(s)| exceeds the distance |p| to the surface, p = s - h e2, one
+// sample carries s across s = 0: that is the chattering of the BRL and PRL at 1 kHz, whose
+// slope is unbounded at s = 0 (docs/maths.md, "Sampled reaching laws").
 //
-// It is odd, continuous, sign-correct, never asks for more than the law (|safe| <= |law|),
-// and tends to the law as T -> 0. Use it around any law:
+// The sampled-safe cap, with kappa in (0, inf] and k = min(kappa T, 1):
+//
+//   safe(s) = law(s)       where law(s) moves p toward 0 and G |law(s)| <= k |p|
+//           = -k p / G     otherwise (the sample takes p to (1 - k) p; k = 1 lands on s = 0)
+//
+// kappa = inf (k = 1, the default) is the deadbeat cap; a smaller kappa limits the slope
+// |v| <= kappa |p| near the surface, which is the gain measurement noise reaches u with.
+// The implicit (backward-Euler) discretisation of Acary, Brogliato and Huber asks instead
+// for v = law(s[k+1]) on the same map: s[k+1] = z solves z = p + G law(z), a monotone scalar
+// equation solved in closed form for CRL and Gao and by a bracketed root search otherwise.
+// Both are odd, sign-correct, never carry s across the surface in the model, and tend to the
+// law as T -> 0. Use them around any law:
 //
 //   adrcsm::SampledSafe law(adrcsm::Brl<double>({.epsilon = 100, .a = 0.5}));
 //   adrcsm::SlidingModeController ctl({.c1 = 30}, law, adrcsm::Reso<double>({.omega0 = 10}));
 //
-// The controller passes the dt of update() as T. Nothing here allocates or throws.
+// The controller passes the dt of update(), its c1 and the sample's e2. What holds is a
+// statement about the model: noise, the observer's error and a gain mismatch are outside it.
+// Nothing here allocates or throws.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <limits>
+#include <optional>
 
 #include "reaching_laws.hpp"
 
 namespace adrcsm {
 
-/// The law's s' capped for a command held over dt seconds (see above). dt = 0 (or not
-/// positive) is continuous time and gives law(s). The result satisfies |dt * result| <= |s|
-/// as computed in floating point, so s + dt * result never has the opposite sign of s.
+/// The sample over which a command is held, and the one-step map of s it sets (see above).
+template <std::floating_point T>
+struct HeldSample {
+  T dt{};  ///< hold period [s]; 0 (or not positive) is continuous time
+  T c1{};  ///< surface slope [1/s] of the map's zero-order-hold terms; 0: the Euler map
+  T e2{};  ///< e2 at the sample
+
+  /// G = T (1 + c1 T / 2): how far one unit of s' held over the sample moves s.
+  T gain() const noexcept { return dt * (T(1) + c1 * dt / T(2)); }
+  /// h e2 = (c1 T)^2 / 2 e2: how far s moves with v = 0 (the equivalent part's residue).
+  T drift() const noexcept {
+    const T x = c1 * dt;
+    return x * x / T(2) * e2;
+  }
+  /// s[k+1] for s' = v held over the sample (with a constant d left in s': v + d).
+  T next_s(T s, T v) const noexcept { return (s - drift()) + gain() * v; }
+  /// e2[k+1] for s' = v held over the sample.
+  T next_e2(T v) const noexcept { return e2 + dt * (v - c1 * e2); }
+};
+
+/// How a law is turned into a sampled command.
+enum class LawDiscretization {
+  kExplicit,  ///< law(s[k]) (with the cap where safe is set)
+  kImplicit,  ///< law(s[k+1]) on the one-step map (backward Euler)
+};
+
+/// A law's sampled form: the cap (safe, kappa) or the implicit discretisation.
+template <std::floating_point T>
+struct SampledParams {
+  bool safe = false;  ///< the sampled-safe cap (explicit discretisation only)
+  T kappa{std::numeric_limits<T>::infinity()};  ///< the cap's slope limit [1/s], (0, inf]
+  LawDiscretization discretization{LawDiscretization::kExplicit};
+  ParamError validate() const noexcept;
+};
+
+template <std::floating_point T>
+struct Describe<SampledParams<T>> {
+  using P = SampledParams<T>;
+  static constexpr const char* kKey = "";
+  static constexpr const char* kOwner = "sampled law";
+  static constexpr const char* kDoc = "the law held over a sample: cap or implicit step";
+  static constexpr auto kFields = std::tuple{
+      number_field("kappa", &P::kappa, Domain::kPositiveOrInf, "1/s",
+                   "the cap's slope limit |v| <= kappa |s| near the surface (inf: 1/T, deadbeat)"),
+      choice_field("discretization", &P::discretization,
+                   {{"explicit", LawDiscretization::kExplicit},
+                    {"implicit", LawDiscretization::kImplicit}},
+                   "explicit: law(s[k]); implicit: law(s[k+1]) on the one-step map")};
+};
+
+template <std::floating_point T>
+ParamError SampledParams<T>::validate() const noexcept {
+  if (const ParamError e = validate_fields(*this)) return e;
+  if (safe && discretization == LawDiscretization::kImplicit)
+    return {"sampled law", "sampled_safe", 1.0,
+            "false with discretization = implicit (the implicit step never crosses the surface "
+            "by itself)"};
+  return {};
+}
+
+namespace detail {
+
+// -k p / G, moved toward 0 until |G w| <= k |p| holds as computed (one or two ulps).
+template <std::floating_point T>
+T toward(T p, T G, T k) noexcept {
+  T w = -(k * p) / G;
+  for (int i = 0; i < 4 && std::abs(G * w) > k * std::abs(p); ++i) w = std::nextafter(w, T(0));
+  return w;
+}
+
+}  // namespace detail
+
+/// The law's s' capped over the held sample h with slope limit kappa (see above). dt = 0 (or
+/// not positive) is continuous time and gives law(s). With c1 = 0 and kappa = inf it is the
+/// Euler cap: |dt * result| <= |s| as computed, so s + dt * result never has the sign
+/// opposite to s.
+template <ReachingLaw L>
+typename L::Scalar capped_rate(const L& law, typename L::Scalar s,
+                               const HeldSample<typename L::Scalar>& h,
+                               typename L::Scalar kappa) noexcept {
+  using T = typename L::Scalar;
+  const T v = law(s);
+  if (!(h.dt > T(0))) return v;
+  const T G = h.gain();
+  const T p = s - h.drift();
+  const T k = std::min(kappa * h.dt, T(1));
+  if (v * p < T(0) && std::abs(G * v) <= k * std::abs(p)) return v;
+  return detail::toward(p, G, k);
+}
+
+/// The Euler cap with kappa = inf: capped_rate(law, s, {dt}, inf).
 template <ReachingLaw L>
 typename L::Scalar sampled_safe_rate(const L& law, typename L::Scalar s,
                                      typename L::Scalar dt) noexcept {
   using T = typename L::Scalar;
-  const T v = law(s);
-  if (!(dt > T(0)) || std::abs(dt * v) <= std::abs(s)) return v;
-  T w = -s / dt;
-  // -s / dt rounds; move toward 0 until the product no longer overshoots (one or two ulps).
-  for (int i = 0; i < 4 && std::abs(dt * w) > std::abs(s); ++i) w = std::nextafter(w, T(0));
-  return w;
+  return capped_rate(law, s, HeldSample<T>{dt, T(0), T(0)}, std::numeric_limits<T>::infinity());
 }
 
-/// A law with the sampled-safe cap, switchable at run time (enabled = false is the law
-/// itself, bit for bit). operator() is the continuous law; sampled(s, dt) is what a
-/// controller holding its command over dt seconds asks for.
+// ---------------------------------------------------------------------------------------
+// The implicit step: z = p + G law(z). For p > 0, phi(z) = z - G law(z) - p increases
+// strictly on (0, p] (every law is odd and non-increasing), from G law(0+) - p to
+// -G law(p) > 0. A law that jumps at 0 (CRL, ERL, Gao: |law(0+)| = J > 0) has z = 0 for
+// |p| <= G J: the sample lands on the surface, v = -p / G.
+
+/// Closed forms of the implicit rate for |p| > G J (nothing for a law without one).
+template <class L, std::floating_point T>
+std::optional<T> implicit_closed_form(const L&, T, T) noexcept {
+  return std::nullopt;
+}
+/// CRL: z = p - G eps sgn(p), so v = -eps sgn(p).
+template <std::floating_point T>
+std::optional<T> implicit_closed_form(const Crl<T>& law, T p, T) noexcept {
+  return -law.params().epsilon * sgn(p);
+}
+/// Gao: z (1 + G q) = p - G eps sgn(p), v = -(q |z| + eps) sgn(p).
+template <std::floating_point T>
+std::optional<T> implicit_closed_form(const Gao<T>& law, T p, T G) noexcept {
+  const auto& c = law.params();
+  const T z = (std::abs(p) - G * c.epsilon) / (T(1) + G * c.q);
+  return -(c.q * z + c.epsilon) * sgn(p);
+}
+
+/// Iterations of the bracketed root search: Illinois regula falsi, a bisection every third
+/// step, so the bracket halves at least every three and the search ends after at most this
+/// many law evaluations with the bracket at the resolution of T (or sooner).
+inline constexpr int kImplicitMaxIterations = 3 * std::numeric_limits<double>::digits + 30;
+
+/// The law's s' in the implicit discretisation over the held sample h (see above): the v
+/// with s[k+1] = p + G v and v = law(s[k+1]). dt = 0 is continuous time and gives law(s).
+template <ReachingLaw L>
+typename L::Scalar implicit_rate(const L& law, typename L::Scalar s,
+                                 const HeldSample<typename L::Scalar>& h) noexcept {
+  using T = typename L::Scalar;
+  if (!(h.dt > T(0))) return law(s);
+  const T G = h.gain();
+  const T p = s - h.drift();
+  const T m = std::abs(p);
+  const T jump = std::abs(law(std::numeric_limits<T>::min()));  // |law(0+)|
+  if (!(m > G * jump)) return m == T(0) ? T(0) : detail::toward(p, G, T(1));
+  if (const auto v = implicit_closed_form(law, p, G)) return *v;
+  if (!std::isfinite(m)) return law(s);
+  // Root of phi(z) = z - G law(z) - m on (lo, hi] = (0, m], phi(lo) < 0 < phi(hi).
+  T lo = T(0), hi = m;
+  T f_lo = G * jump - m, f_hi = -G * law(m);
+  int side = 0;
+  for (int i = 0; i < kImplicitMaxIterations; ++i) {
+    T z = (i % 3 == 2) ? lo + (hi - lo) / T(2) : lo - f_lo * (hi - lo) / (f_hi - f_lo);
+    if (!(z > lo && z < hi)) z = lo + (hi - lo) / T(2);
+    if (!(z > lo && z < hi) || hi - lo <= std::numeric_limits<T>::epsilon() * m) break;
+    const T f = z - G * law(z) - m;
+    if (f == T(0)) {
+      lo = hi = z;
+      break;
+    }
+    if (f < T(0)) {
+      lo = z;
+      f_lo = f;
+      if (side == -1) f_hi /= T(2);
+      side = -1;
+    } else {
+      hi = z;
+      f_hi = f;
+      if (side == 1) f_lo /= T(2);
+      side = 1;
+    }
+  }
+  // phi(hi) >= 0: the step to s[k+1] = hi (on p's side, never across the surface) asks no
+  // more than law(hi); hi is within the bracket's width of the root. v = (hi - m) / G.
+  return sgn(p) * ((hi - m) / G);
+}
+
+/// What `law` asks for over the held sample h, as `p` sets it.
+template <ReachingLaw L>
+typename L::Scalar sampled_rate(const L& law, typename L::Scalar s,
+                                const HeldSample<typename L::Scalar>& h,
+                                const SampledParams<typename L::Scalar>& p) noexcept {
+  if (p.discretization == LawDiscretization::kImplicit) return implicit_rate(law, s, h);
+  return p.safe ? capped_rate(law, s, h, p.kappa) : law(s);
+}
+
+/// A law with its sampled form, chosen at run time (SampledParams{} is the law itself, bit
+/// for bit). operator() is the continuous law; sampled(s, h) is what a controller holding
+/// its command over the sample h asks for.
 template <ReachingLaw L>
 class SampledSafe {
  public:
@@ -52,39 +235,57 @@ class SampledSafe {
   using Params = typename L::Params;
   static constexpr const char* kName = L::kName;
 
+  /// The law with the deadbeat cap (enabled) or as it is.
   explicit SampledSafe(const L& law = L(), bool enabled = true) noexcept
-      : law_(law), enabled_(enabled) {}
+      : law_(law), sampled_{.safe = enabled} {}
+  /// The law in the sampled form `sampled`; enforce()s sampled.validate().
+  SampledSafe(const L& law, const SampledParams<T>& sampled) : law_(law), sampled_(sampled) {
+    enforce(sampled_.validate());
+  }
 
   const Params& params() const noexcept { return law_.params(); }
   const L& law() const noexcept { return law_; }
-  bool enabled() const noexcept { return enabled_; }
+  const SampledParams<T>& sampled_params() const noexcept { return sampled_; }
+  bool enabled() const noexcept { return sampled_.safe; }
 
   T operator()(T s) const noexcept { return law_(s); }
-  T sampled(T s, T dt) const noexcept {
-    return enabled_ ? sampled_safe_rate(law_, s, dt) : law_(s);
+  T sampled(T s, const HeldSample<T>& h) const noexcept {
+    return sampled_rate(law_, s, h, sampled_);
   }
-  /// The continuous law's reaching time: the cap changes nothing as T -> 0.
+  /// The Euler map's form (c1 = 0).
+  T sampled(T s, T dt) const noexcept { return sampled(s, HeldSample<T>{dt, T(0), T(0)}); }
+  /// The continuous law's reaching time: the sampled forms change nothing as T -> 0.
   ReachingTime<T> reaching_time(T s0) const noexcept { return law_.reaching_time(s0); }
 
  private:
   L law_;
-  bool enabled_;
+  SampledParams<T> sampled_;
 };
 
 /// A law that knows what it asks for when held over a sample.
 template <class L>
-concept SampledReachingLaw = ReachingLaw<L> && requires(const L& law, typename L::Scalar s) {
-  { law.sampled(s, s) } -> std::same_as<typename L::Scalar>;
+concept SampledReachingLaw =
+    ReachingLaw<L> && requires(const L& law, typename L::Scalar s,
+                               const HeldSample<typename L::Scalar>& h) {
+  { law.sampled(s, h) } -> std::same_as<typename L::Scalar>;
 };
 
-/// s' that `law` asks for with the command held over dt seconds (dt = 0: continuous time).
+/// s' that `law` asks for with the command held over the sample h (dt = 0: continuous time).
 template <ReachingLaw L>
-typename L::Scalar held_rate(const L& law, typename L::Scalar s, typename L::Scalar dt) noexcept {
+typename L::Scalar held_rate(const L& law, typename L::Scalar s,
+                             const HeldSample<typename L::Scalar>& h) noexcept {
   if constexpr (SampledReachingLaw<L>) {
-    return law.sampled(s, dt);
+    return law.sampled(s, h);
   } else {
     return law(s);
   }
+}
+
+/// The Euler map's form: held_rate(law, s, {dt}).
+template <ReachingLaw L>
+typename L::Scalar held_rate(const L& law, typename L::Scalar s, typename L::Scalar dt) noexcept {
+  using T = typename L::Scalar;
+  return held_rate(law, s, HeldSample<T>{dt, T(0), T(0)});
 }
 
 }  // namespace adrcsm

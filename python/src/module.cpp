@@ -183,7 +183,7 @@ class Controller {
     law_object_ = law;
     observer_object_ = observer;
     try {
-      ctl_ = sim::make_controller(params_, law_, observer_, sampled_safe_);
+      ctl_ = sim::make_controller(params_, law_, observer_, {.safe = sampled_safe_});
     } catch (const std::invalid_argument& e) {
       throw py::value_error(e.what());
     }

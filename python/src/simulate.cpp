@@ -268,7 +268,10 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
     ctl["name"] = r.name;
     ctl["law"] = r.law;
     ctl["observer"] = r.observer;
-    ctl["sampled_safe"] = r.sampled_safe;
+    ctl["sampled_safe"] = r.sampled.safe;
+    ctl["kappa"] = r.sampled.kappa;
+    ctl["discretization"] =
+        r.sampled.discretization == LawDiscretization::kImplicit ? "implicit" : "explicit";
     ctl["completed"] = r.status.ok();
     ctl["stopped"] = r.status.ok() ? py::object(py::none()) : py::object(py::str(r.status.message));
     ctl["reason"] = sim::reason_key(r.status.reason);

@@ -54,6 +54,15 @@ double metric_value(const sim::Metrics& m, const std::string& name) {
   throw std::invalid_argument("unknown metric " + name);
 }
 
+std::string sampled_words(const SampledParams<double>& sampled) {
+  if (sampled.discretization == LawDiscretization::kImplicit) return "implicit";
+  if (!sampled.safe) return "";
+  if (!std::isfinite(sampled.kappa)) return "sampled-safe";
+  std::string out = "sampled-safe, kappa = ";
+  append_number(out, sampled.kappa);
+  return out;
+}
+
 namespace {
 
 nlohmann::json metrics_json(const sim::Metrics& m) {
@@ -79,7 +88,9 @@ void write_metrics_json(const std::filesystem::path& path, const std::string& sc
     nlohmann::json c;
     c["name"] = r.name;
     c["law"] = r.law;
-    if (r.sampled_safe) c["sampled_safe"] = true;
+    if (r.sampled.safe) c["sampled_safe"] = true;
+    if (r.sampled.safe && std::isfinite(r.sampled.kappa)) c["kappa"] = r.sampled.kappa;
+    if (r.sampled.discretization == LawDiscretization::kImplicit) c["discretization"] = "implicit";
     c["observer"] = r.observer;
     c["completed"] = r.status.ok();
     if (!r.status.ok()) c["stopped"] = r.status.message;
@@ -110,7 +121,10 @@ void write_summary(const std::filesystem::path& path, const std::string& scenari
   for (const auto& r : results) {
     for (const auto& ch : r.channels) {
       o << "| " << r.name << (ch.channel.empty() ? "" : " (" + ch.channel + ")") << " | " << r.law
-        << (r.sampled_safe ? ", sampled-safe" : "") << " | " << r.observer << " |";
+        << (r.sampled.safe || r.sampled.discretization != LawDiscretization::kExplicit
+                ? ", " + sampled_words(r.sampled)
+                : std::string())
+        << " | " << r.observer << " |";
       for (const auto& n : metric_names()) {
         const double v = metric_value(ch.metrics, n);
         o << ' ' << (std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-")) << " |";

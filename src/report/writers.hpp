@@ -43,10 +43,14 @@ struct ControllerResult {
   std::string law, observer;
   std::vector<ChannelMetrics> channels;
   sim::SimStatus status;      ///< how the run ended
-  bool sampled_safe = false;  ///< the law ran with the sampled-safe cap
+  SampledParams<double> sampled;  ///< the law's sampled form (cap, kappa, implicit)
   /// The band of settling_time and first_entry_time [output units] (sim::metrics_band).
   double band = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// How a law's sampled form reads in a table: "" (the law as it is), "sampled-safe",
+/// "sampled-safe, kappa = 300", "implicit".
+std::string sampled_words(const SampledParams<double>& sampled);
 
 /// metrics.json: {"scenario": ..., "band": ..., "controllers": [{"name": ..., "metrics":
 /// {...}}]}, band that of the first result (every controller of a scenario has the same); a

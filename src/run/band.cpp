@@ -12,7 +12,14 @@ std::string outside(const char* flag, double v, Domain d) {
          domain_text(d);
 }
 
+// The law as published: no cap, no implicit step.
+bool as_published(const BandRequest& r) {
+  return !r.sampled.safe && r.sampled.discretization == LawDiscretization::kExplicit;
+}
+
 }  // namespace
+
+const char* band_model_key(const BandRequest& r) { return r.c1 > 0.0 ? "zoh" : "euler"; }
 
 std::variant<SampledBand<double>, std::string> analyse(const BandRequest& r,
                                                        const BandOptions& options) {
@@ -21,6 +28,12 @@ std::variant<SampledBand<double>, std::string> analyse(const BandRequest& r,
   if (!in_domain(r.disturbance, Domain::kFinite))
     return outside("--disturbance", r.disturbance, Domain::kFinite);
   if (!in_domain(r.s0, Domain::kZeroOrNormal)) return outside("--s0", r.s0, Domain::kZeroOrNormal);
+  if (!(r.c1 == 0.0 || in_domain(r.c1, Domain::kPositive)))
+    return outside("--c1", r.c1, Domain::kPositive);
+  if (!in_domain(r.e2, Domain::kFinite)) return outside("--e2", r.e2, Domain::kFinite);
+  if (const ParamError e = r.sampled.validate())
+    return "--" + std::string(e.name) + " = " + scenario::number_text(e.value) +
+           " is outside the allowed range " + e.allowed;
   if (const auto* gao = std::get_if<GaoParams<double>>(&r.law)) {
     const double qT = gao->q * r.sample_time;
     if (!(qT < 1.0))
@@ -28,7 +41,8 @@ std::variant<SampledBand<double>, std::string> analyse(const BandRequest& r,
              ": Gao's law needs 1 - q T > 0, and q T = " + scenario::number_text(qT) +
              " at --sample-time = " + scenario::number_text(r.sample_time);
   }
-  return sim::sampled_band(r.law, r.sampled_safe, r.sample_time, r.disturbance, r.s0, options);
+  return sim::sampled_band(r.law, r.sampled, {r.sample_time, r.c1, r.e2}, r.disturbance, r.s0,
+                           options);
 }
 
 std::string band_note(const BandRequest& r, const SampledBand<double>& b, const BandOptions& o) {
@@ -51,14 +65,14 @@ std::string band_note(const BandRequest& r, const SampledBand<double>& b, const 
       break;
   }
   if (const auto* crl = std::get_if<CrlParams<double>>(&r.law);
-      crl && !r.sampled_safe && r.disturbance == 0.0 && b.settling == Settling::kCycle) {
+      crl && as_published(r) && r.c1 == 0.0 && r.disturbance == 0.0 && b.settling == Settling::kCycle) {
     const double step = crl->epsilon * r.sample_time;
     return "CRL's 2-cycle depends on the phase at which s arrives: its band lies between eps T / 2 "
            "= " +
            scenario::number_text(step / 2) + " and eps T = " + scenario::number_text(step) +
            "; this s0 gives the value above";
   }
-  if (std::holds_alternative<GaoParams<double>>(r.law) && !r.sampled_safe &&
+  if (std::holds_alternative<GaoParams<double>>(r.law) && as_published(r) && r.c1 == 0.0 &&
       b.settling == Settling::kCycle)
     return "samples_to_band is the first sample inside the band; the orbit approaches the cycle "
            "by a factor (1 - q T)^2 every two samples";
@@ -68,10 +82,17 @@ std::string band_note(const BandRequest& r, const SampledBand<double>& b, const 
 nlohmann::json band_json(const BandRequest& r, const SampledBand<double>& b, const BandOptions& o) {
   auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
   nlohmann::json j{{"law", r.law_key},
-                   {"sampled_safe", r.sampled_safe},
+                   {"sampled_safe", r.sampled.safe},
+                   {"model", band_model_key(r)},
                    {"sample_time", r.sample_time},
                    {"disturbance", r.disturbance},
                    {"s0", r.s0}};
+  if (r.sampled.safe && std::isfinite(r.sampled.kappa)) j["kappa"] = r.sampled.kappa;
+  if (r.sampled.discretization == LawDiscretization::kImplicit) j["discretization"] = "implicit";
+  if (r.c1 > 0.0) {
+    j["c1"] = r.c1;
+    j["e2"] = r.e2;
+  }
   j["band"] = number_or_null(b.band);
   j["cycle"] = b.cycle > 0 ? nlohmann::json(b.cycle) : nullptr;
   j["samples_to_band"] = b.samples_to_band >= 0 ? nlohmann::json(b.samples_to_band) : nullptr;

@@ -12,11 +12,15 @@ namespace adrcsm::run {
 
 struct BandRequest {
   sim::LawConfig law;
-  std::string law_key;        ///< as given: "brl"
-  bool sampled_safe = false;  ///< analyse the law with the sampled-safe cap
-  double sample_time = 1e-3;  ///< T [s], (0, inf)
-  double disturbance = 0.0;   ///< constant d added to s' [unit of s per s], finite
-  double s0 = 6.0;            ///< initial sliding variable, 0 or normal
+  std::string law_key;            ///< as given: "brl"
+  SampledParams<double> sampled;  ///< the law's sampled form: cap (and kappa) or implicit
+  double sample_time = 1e-3;      ///< T [s], (0, inf)
+  double disturbance = 0.0;       ///< constant d added to s' [unit of s per s], finite
+  double s0 = 6.0;                ///< initial sliding variable, 0 or normal
+  /// The map: 0 is the Euler map s[k+1] = s[k] + T (v + d); c1 > 0 the loop's zero-order-hold
+  /// map of s and e2 with this surface slope [1/s] (adrcsm/sampled.hpp, HeldSample).
+  double c1 = 0.0;
+  double e2 = 0.0;  ///< e2 at the first sample (the zoh map), finite
 };
 
 /// The analysis of a valid request, or the error naming the flag and its allowed range
@@ -29,7 +33,11 @@ std::variant<SampledBand<double>, std::string> analyse(const BandRequest& reques
 std::string band_note(const BandRequest& request, const SampledBand<double>& band,
                       const BandOptions& options = {});
 
-/// One JSON object: "law", "sampled_safe", "sample_time", "disturbance", "s0", "band",
+/// "euler" (c1 = 0) or "zoh".
+const char* band_model_key(const BandRequest& request);
+
+/// One JSON object: "law", "sampled_safe" (and "kappa", "discretization" where set),
+/// "model", "c1" and "e2" (zoh), "sample_time", "disturbance", "s0", "band",
 /// "cycle" (samples, or null), "samples_to_band" (or null), "method", "settling",
 /// "tolerance", "evaluations", and "note" (band_note) where there is one.
 nlohmann::json band_json(const BandRequest& request, const SampledBand<double>& band,

@@ -41,18 +41,25 @@ std::vector<BandStudyRow> band_study(const scenario::Scenario& sc) {
       std::vector<sim::AnyController*> controllers;
       for (const auto& c : owned) controllers.push_back(c.get());
       const auto nc = static_cast<std::size_t>(plant->channels());
-      std::vector<double> s0(nc, kNan), seen(nc, 0.0);
+      std::vector<double> s0(nc, kNan), e20(nc, kNan), seen(nc, 0.0);
       const sim::SimStatus st = sim::simulate(
           *plant, *reference, controllers, config,
           [&](int c, const sim::TraceRow& r) {
             const auto i = static_cast<std::size_t>(c);
-            if (std::isnan(s0[i])) s0[i] = r.s;
+            if (std::isnan(s0[i])) {
+              s0[i] = r.s;
+              e20[i] = r.e2;
+            }
             if (r.t >= from) seen[i] = std::max(seen[i], std::abs(r.s));
           },
           {}, io.get());
       for (std::size_t c = 0; c < nc; ++c) {
-        const auto band = sim::sampled_band(spec.law, spec.sampled_safe, T, 0.0,
-                                            std::isfinite(s0[c]) ? s0[c] : 0.0);
+        // The loop's one-step map (zero-order hold, this controller's c1) from the first
+        // sample's s and e2.
+        const bool started = std::isfinite(s0[c]) && std::isfinite(e20[c]);
+        const auto band =
+            sim::sampled_band(spec.law, spec.sampled, {T, spec.params.c1, started ? e20[c] : 0.0},
+                              0.0, started ? s0[c] : 0.0);
         rows.push_back({spec.name, plant->channel_name(static_cast<int>(c)), T, band.band,
                         settling_key(band.settling), st.ok() ? seen[c] : kNan, st.ok()});
       }
@@ -104,7 +111,7 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
   for (const bool safe : {false, true}) {
     report::LinePlot plot;
     plot.name = sc.name + (safe ? "-band-safe" : "-band");
-    plot.title = safe ? "Band of s vs T, sampled-safe laws (simulated; computed band 0)"
+    plot.title = safe ? "Band of s vs T, sampled-safe and implicit laws (simulated; computed 0)"
                       : "Band of s vs T, laws as published (lines computed, points simulated)";
     plot.x_label = "sample time T [s]";
     plot.y_label = "band: max |s| once settled";
@@ -117,7 +124,9 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
     int colour = 0;
     for (std::size_t i = 0; i < sc.controllers.size(); ++i) {
       const auto& spec = sc.controllers[i];
-      if (spec.sampled_safe != safe ||
+      const bool sampled_form =
+          spec.sampled.safe || spec.sampled.discretization != LawDiscretization::kExplicit;
+      if (sampled_form != safe ||
           std::find(names.begin(), names.end(), spec.name) == names.end())
         continue;
       ++colour;

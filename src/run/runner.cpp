@@ -105,7 +105,7 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
                                     sim::config_key(spec.observer),
                                     {},
                                     status,
-                                    spec.sampled_safe,
+                                    spec.sampled,
                                     band};
     for (int c = 0; c < nc; ++c) {
       if (trace_dir) traces[c]->commit();  // also after an early stop: what was computed is kept

@@ -51,7 +51,7 @@ std::vector<std::unique_ptr<sim::AnyController>> make_controllers(const Controll
     ControllerParams<double> p = spec.params;
     if (!spec.b0_per_channel.empty()) p.b0 = spec.b0_per_channel[static_cast<std::size_t>(c)];
     if (spec.b0_from_plant) p.b0 = plant.nominal_b(c);
-    out.push_back(sim::make_controller(p, spec.law, spec.observer, spec.sampled_safe));
+    out.push_back(sim::make_controller(p, spec.law, spec.observer, spec.sampled));
   }
   return out;
 }

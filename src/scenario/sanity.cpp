@@ -12,10 +12,11 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
   if (sc.reaching) return out;
   if (sc.simulation.mode != sim::Mode::kSampled) {
     for (const auto& c : sc.controllers)
-      if (c.sampled_safe)
-        out.push_back({"controller." + c.name + ".law.sampled_safe",
-                       "has no effect with simulation.mode = \"continuous\": the cap acts over a "
-                       "held sample, and a continuous-time law is the law itself"});
+      if (c.sampled.safe || c.sampled.discretization != LawDiscretization::kExplicit)
+        out.push_back({"controller." + c.name + ".law." +
+                           (c.sampled.safe ? "sampled_safe" : "discretization"),
+                       "has no effect with simulation.mode = \"continuous\": the sampled form "
+                       "acts over a held sample, and a continuous-time law is the law itself"});
     return out;
   }
   const double T = sc.simulation.sample_time;
@@ -53,16 +54,19 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
     if (const auto* gao = std::get_if<GaoParams<double>>(&c.law); gao && gao->q * T >= 1.0)
       out.push_back({key + ".law.q", "q * sample_time = " + sim::six_digits(gao->q * T) +
                                          " is not below 1: Gao's law needs 1 - q T > 0"});
-    // The nominal sampled map from the first sample's s (docs/maths.md, "Sampled reaching laws").
+    // The loop's nominal one-step map from the first sample's s and e2 (docs/maths.md, "The
+    // loop's one-step map").
     for (const sim::ChannelSample& m : first) {
-      const double s0 = c.params.c1 * (r0.xd - m.x1) + (r0.xd_dot - m.x1_dot);
+      const double e2 = r0.xd_dot - m.x1_dot;
+      const double s0 = c.params.c1 * (r0.xd - m.x1) + e2;
       if (!std::isfinite(s0)) continue;
-      const auto band =
-          sim::sampled_band(c.law, c.sampled_safe, T, 0.0, s0, {.max_samples = 1000000});
+      const auto band = sim::sampled_band(c.law, c.sampled, {T, c.params.c1, e2}, 0.0, s0,
+                                          {.max_samples = 1000000});
       if (band.settling == Settling::kDiverged)
         out.push_back(
             {key + ".law",
-             "the sampled map s[k+1] = s[k] + T law(s[k]) from s0 = " + sim::six_digits(s0) +
+             "the loop's sampled map of s (zero-order hold, c1 = " + sim::six_digits(c.params.c1) +
+                 ") from s0 = " + sim::six_digits(s0) +
                  " diverges at sample_time = " + sim::six_digits(T) +
                  " s (each sample overshoots the surface by more than it started); set "
                  "sampled_safe = true in the law or shorten the sample time (`adrcsm band`)"});

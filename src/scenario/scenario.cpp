@@ -232,7 +232,17 @@ ControllerSpec read_controller(Reader& r, int channels) {
   r.attempt([&] {
     const toml::table* law = r.table("law", true);
     Reader lr = r.sub(*law, "law");
-    lr.attempt([&] { c.sampled_safe = lr.boolean("sampled_safe", false); });
+    lr.attempt([&] { c.sampled.safe = lr.boolean("sampled_safe", false); });
+    read_fields(lr, c.sampled);
+    lr.attempt([&] {
+      if (lr.has("kappa") && !c.sampled.safe)
+        lr.fail(lr.find("kappa"), "kappa",
+                "is the sampled-safe cap's slope limit: set sampled_safe = true with it");
+      if (c.sampled.safe && c.sampled.discretization == LawDiscretization::kImplicit)
+        lr.fail(lr.find("sampled_safe"), "sampled_safe",
+                "choose one: the cap (sampled_safe = true, with discretization = \"explicit\") or "
+                "discretization = \"implicit\", which never crosses the surface by itself");
+    });
     c.law = read_law(lr);
   });
   r.attempt([&] {
@@ -281,12 +291,13 @@ void read_reaching(Reader& r, Scenario& sc) {
             lr.fail(t->get("name"), "name",
                     "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
         });
-        if (lr.has("sampled_safe"))
-          lr.attempt([&] {
-            lr.fail(lr.find("sampled_safe"), "sampled_safe",
-                    "applies to a controller's law: [reaching] integrates s' = law(s) in "
-                    "continuous time (the sampled map is `adrcsm band --sampled-safe`)");
-          });
+        for (const char* sampled_key : {"sampled_safe", "kappa", "discretization"})
+          if (lr.has(sampled_key))
+            lr.attempt([&] {
+              lr.fail(lr.find(sampled_key), sampled_key,
+                      "applies to a controller's law: [reaching] integrates s' = law(s) in "
+                      "continuous time (the sampled map is `adrcsm band`)");
+            });
         // read_law calls done(); "name" is then among the used keys.
         nl.law = read_law(lr);
         spec.laws.push_back(std::move(nl));

@@ -45,7 +45,8 @@ struct ControllerSpec {
   std::vector<double> b0_per_channel;  ///< empty: params.b0 on every channel
   bool b0_from_plant = false;          ///< joint-pair without b0: each joint's nominal b
   sim::LawConfig law;
-  bool sampled_safe = false;  ///< law.sampled_safe: the law capped over a sample (sampled.hpp)
+  /// law.sampled_safe, law.kappa, law.discretization: the law's sampled form (sampled.hpp)
+  SampledParams<double> sampled;
   sim::ObserverConfig observer;
 };
 

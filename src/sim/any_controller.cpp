@@ -9,8 +9,9 @@ namespace {
 template <class Law, class Obs>
 class Model final : public AnyController {
  public:
-  Model(const ControllerParams<double>& p, const Law& law, const Obs& obs, bool sampled_safe)
-      : ctl_(p, SampledSafe<Law>(law, sampled_safe), obs) {}
+  Model(const ControllerParams<double>& p, const Law& law, const Obs& obs,
+        const SampledParams<double>& sampled)
+      : ctl_(p, SampledSafe<Law>(law, sampled), obs) {}
   double update(const Reference<double>& r, const Measurement<double>& m, double dt) override {
     return ctl_.update(r, m, dt);
   }
@@ -126,25 +127,27 @@ ReachingTime<double> reaching_time(const LawConfig& law, double s0) {
   return std::visit([s0](const auto& p) { return LawFor<decltype(p)>(p).reaching_time(s0); }, law);
 }
 
-SampledBand<double> sampled_band(const LawConfig& law, bool sampled_safe, double dt, double d,
-                                 double s0, const BandOptions& options) {
+SampledBand<double> sampled_band(const LawConfig& law, const SampledParams<double>& sampled,
+                                 const HeldSample<double>& held, double d, double s0,
+                                 const BandOptions& options) {
   return std::visit(
       [&](const auto& p) {
         using Law = LawFor<decltype(p)>;
-        if (sampled_safe) return analyse_band(SampledSafe<Law>(Law(p)), dt, d, s0, options);
-        return analyse_band(Law(p), dt, d, s0, options);
+        if (sampled.safe || sampled.discretization != LawDiscretization::kExplicit)
+          return analyse_band(SampledSafe<Law>(Law(p), sampled), held, d, s0, options);
+        return analyse_band(Law(p), held, d, s0, options);
       },
       law);
 }
 
 std::unique_ptr<AnyController> make_controller(const ControllerParams<double>& params,
                                                const LawConfig& law, const ObserverConfig& observer,
-                                               bool sampled_safe) {
+                                               const SampledParams<double>& sampled) {
   return std::visit(
       [&](const auto& lp, const auto& oc) -> std::unique_ptr<AnyController> {
         using Law = LawFor<decltype(lp)>;
         using Obs = ObserverFor<decltype(oc)>;
-        return std::make_unique<Model<Law, Obs>>(params, Law(lp), Obs(oc), sampled_safe);
+        return std::make_unique<Model<Law, Obs>>(params, Law(lp), Obs(oc), sampled);
       },
       law, observer);
 }

@@ -110,16 +110,19 @@ class AnyController {
                                    const Progress& progress, Instruments* io);
 };
 
-/// The band of the law's sampled map from s0 with the constant disturbance d
-/// (adrcsm/band.hpp), with the sampled-safe cap when sampled_safe is set.
-SampledBand<double> sampled_band(const LawConfig& law, bool sampled_safe, double dt, double d,
-                                 double s0, const BandOptions& options = {});
+/// The band of the law's one-step map over the held sample `held` (its dt, c1 and e2(0);
+/// c1 = 0: the Euler map) from s0 with the constant disturbance d (adrcsm/band.hpp), in the
+/// sampled form `sampled` (the cap, its kappa, or the implicit step).
+SampledBand<double> sampled_band(const LawConfig& law, const SampledParams<double>& sampled,
+                                 const HeldSample<double>& held, double d, double s0,
+                                 const BandOptions& options = {});
 
-/// sampled_safe wraps the law in SampledSafe (adrcsm/sampled.hpp): the controller caps the
-/// law so that one sample cannot carry s across the surface. Off, the law runs as it is.
-/// Throws std::invalid_argument (with the core's message) on a bad parameter.
+/// `sampled` wraps the law in SampledSafe (adrcsm/sampled.hpp): the cap (safe, kappa) or the
+/// implicit step keeps one sample from carrying s across the surface in the loop's model;
+/// SampledParams{} runs the law as it is. Throws std::invalid_argument (with the core's
+/// message) on a bad parameter.
 std::unique_ptr<AnyController> make_controller(const ControllerParams<double>& params,
                                                const LawConfig& law, const ObserverConfig& observer,
-                                               bool sampled_safe = false);
+                                               const SampledParams<double>& sampled = {});
 
 }  // namespace adrcsm::sim

@@ -544,7 +544,8 @@ TEST(CliReachingTime, SampledSafeNeedsASampleTime) {
   const CliResult r = run_cli({"reaching-time", "--law", "brl", "--sampled-safe"}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err,
-            "reaching-time: --sampled-safe caps the law over one sample: give --sample-time\n");
+            "reaching-time: --sampled-safe and --discretization act over one sample: give "
+            "--sample-time\n");
 }
 
 }  // namespace

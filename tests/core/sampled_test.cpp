@@ -373,8 +373,9 @@ TEST(Band, ANonFiniteStartDiverges) {
 // --- In the controller ----------------------------------------------------------------------
 
 TEST(SampledSafeController, TakesTheSampleTimeFromUpdate) {
-  // With e3 known and b0 = b the command asks for s' = safe(s, dt): at s far inside the cap's
-  // region the unsaturated command is (c1 e2 + xd'' + e3 + s / dt) / b0.
+  // With e3 known and b0 = b the command asks for s' = safe(s): at s far inside the cap's
+  // region, with e2 = 0, the step lands on the surface of the zoh map, v = -s / G with
+  // G = dt (1 + c1 dt / 2), so the unsaturated command is (c1 e2 + xd'' + e3 + s / G) / b0.
   const Brl<double> brl({.epsilon = 100, .a = 0.5});
   SlidingModeController ctl({.c1 = 30}, SampledSafe(brl), ModelObserver<double>{});
   const Reference<double> r{1e-6, 0.0, 0.0};
@@ -383,8 +384,27 @@ TEST(SampledSafeController, TakesTheSampleTimeFromUpdate) {
     const double s = 30 * 1e-6;
     ASSERT_GT(dt * std::abs(brl(s)), s);
     ctl.reset();
-    EXPECT_DOUBLE_EQ(ctl.update(r, m, dt), s / dt);
+    EXPECT_DOUBLE_EQ(ctl.update(r, m, dt), s / (dt * (1 + 30 * dt / 2)));
     EXPECT_DOUBLE_EQ(ctl.evaluate(r, m).state.u, -brl(s)) << "no dt: the continuous law";
+  }
+}
+
+TEST(SampledSafeController, LandsTheDoubleIntegratorOnTheSurfaceInOneSample) {
+  // The error system of x1'' = u with e3 = 0: under the command held over dt, e1 and e2 move
+  // exactly as e1 + e2 dt - a dt^2 / 2 and e2 - a dt (a = x1'' = u). Inside the cap (here
+  // far inside: s tiny against dt |law(s)|) the controller's step takes s to 0 in one sample,
+  // e2 != 0 included, to rounding.
+  const Brl<double> brl({.epsilon = 100, .a = 0.5});
+  for (const double c1 : {1.0, 30.0, 150.0}) {
+    for (const double dt : {1e-4, 1e-3, 1e-2}) {
+      SlidingModeController ctl({.c1 = c1}, SampledSafe(brl), ModelObserver<double>{});
+      const double e1 = 2e-6, e2 = -1e-5;  // s = c1 e1 + e2
+      const double u = ctl.update({e1, e2, 0.0}, {0.0, 0.0, 0.0}, dt);
+      const double e1n = e1 + e2 * dt - u * dt * dt / 2, e2n = e2 - u * dt;
+      const double s = c1 * e1 + e2;
+      ASSERT_GT(dt * std::abs(brl(s)), std::abs(s));
+      EXPECT_NEAR(c1 * e1n + e2n, 0.0, 1e-15) << "c1 = " << c1 << ", dt = " << dt;
+    }
   }
 }
 

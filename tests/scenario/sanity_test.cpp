@@ -79,10 +79,12 @@ TEST(SamplingWarnings, ALawWhoseSampledMapDivergesWarnsUnlessSampledSafe) {
   const auto at = warnings_of("c1 = 10\n" + dhrl + " }\n");
   ASSERT_EQ(keys(at), Keys{"controller.C.law"});
   EXPECT_EQ(at[0].text,
-            "the sampled map s[k+1] = s[k] + T law(s[k]) from s0 = 1 diverges at sample_time = "
-            "0.001 s (each sample overshoots the surface by more than it started); set "
+            "the loop's sampled map of s (zero-order hold, c1 = 10) from s0 = 1 diverges at "
+            "sample_time = 0.001 s (each sample overshoots the surface by more than it started); set "
             "sampled_safe = true in the law or shorten the sample time (`adrcsm band`)");
   EXPECT_EQ(keys(warnings_of("c1 = 10\n" + dhrl + ", sampled_safe = true }\n")), Keys{});
+  EXPECT_EQ(keys(warnings_of("c1 = 10\n" + dhrl + ", discretization = \"implicit\" }\n")),
+            Keys{});
   EXPECT_EQ(keys(warnings_of("c1 = 10\n" + dhrl + " }\n", {"simulation.sample_time=1e-5"})),
             Keys{});
 }
@@ -93,8 +95,8 @@ TEST(SamplingWarnings, SampledSafeHasNoEffectInContinuousTime) {
   const auto at = warnings_of("c1 = 10\n" + safe, {"simulation.mode=continuous"});
   ASSERT_EQ(keys(at), Keys{"controller.C.law.sampled_safe"});
   EXPECT_EQ(at[0].text,
-            "has no effect with simulation.mode = \"continuous\": the cap acts over a held "
-            "sample, and a continuous-time law is the law itself");
+            "has no effect with simulation.mode = \"continuous\": the sampled form acts over a "
+            "held sample, and a continuous-time law is the law itself");
 }
 
 TEST(SamplingWarnings, C1TimesTheSampleTimeWarnsFromOne) {

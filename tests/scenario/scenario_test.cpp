@@ -239,7 +239,7 @@ std::vector<PartialError> partial_errors() {
        replace_line(kGood, "epsilon = 100", "law = { type = \"brl\", epsilno = 100, a = 0.5 }"),
        "epsilno",
        "controller[0].law.epsilno",
-       {"did you mean \"epsilon\"", "a, epsilon, sampled_safe, type"}},
+       {"did you mean \"epsilon\"", "a, discretization, epsilon, kappa, sampled_safe, type"}},
       // Laws and observers
       {"Observer_UnknownDiscretisationListsBoth",
        replace_line(kGood, "omega0 = 10",
@@ -874,10 +874,10 @@ TEST(ScenarioOverride, SampledSafeIsReadPerControllerAndOffByDefault) {
   TempDir dir;
   const Outcome o = load_error(dir, kGood);
   ASSERT_FALSE(o.error);
-  EXPECT_FALSE(load(o.file).controllers[1].sampled_safe);
+  EXPECT_FALSE(load(o.file).controllers[1].sampled.safe);
   const Scenario sc = load(o.file, {"controller.RESO.law.sampled_safe=true"});
-  EXPECT_FALSE(sc.controllers[0].sampled_safe);
-  EXPECT_TRUE(sc.controllers[1].sampled_safe);
+  EXPECT_FALSE(sc.controllers[0].sampled.safe);
+  EXPECT_TRUE(sc.controllers[1].sampled.safe);
 }
 
 TEST(ScenarioOverride, ArrayTablesAreNamedByIndexAsErrorsNameThem) {

@@ -339,7 +339,7 @@ TEST(Instruments, EveryPartOffIsTheBareLoopBitForBit) {
     PaperPlant plant(PaperPlantKind::kUnmatched, 1.0, {0.1, 0.0});
     const SineReference ref(1.0, 1.0, 0.0, 0.0);
     auto ctl = make_controller({.c1 = 10.0, .b0 = 1.0}, BrlParams<double>{.epsilon = 30.0},
-                               ResoParams<double>{.omega0 = 10.0}, false);
+                               ResoParams<double>{.omega0 = 10.0});
     std::vector<TraceRow> rows;
     SimConfig config{.duration = 2.0};
     const SimStatus st = simulate(

@@ -1,10 +1,12 @@
 // The band analysis of adrcsm/band.hpp against the simulated sampled-data closed loop.
 //
 // Plant (section 3's nominal form): x1' = x2, x2' = h + u with a constant h, so that
-// e3 = -h; with no observer (e3_hat = 0) and b0 = b = 1 the surface follows
-//   s[k+1] = s[k] + T (law(s[k]) + d),  d = e3 - e3_hat = -h,
-// up to the change of c1 e2 within a sample (a relative O(c1 T) effect; c1 = 1 here). The
-// band seen in the trace after the transient must agree with the computed one to 10 %.
+// e3 = -h; with no observer (e3_hat = 0) and b0 = b = 1 the loop's error system is the double
+// integrator, and s and e2 follow the zoh map of adrcsm/sampled.hpp exactly (d = e3 - e3_hat
+// = -h). The band seen in the trace after the transient must agree with the zoh map's to 1 %
+// (the trace sees the orbit at its samples, as the map does), and with the Euler map's, which
+// leaves out the change of c1 e2 within a sample (a relative O(c1 T) effect; c1 = 1 here), to
+// 10 %.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -68,22 +70,30 @@ TEST_P(SampledBandAgainstTheLoop, TheBandSeenAfterTheTransientIsTheComputedOne) 
     ExpressionPlant plant({.g = "0", .h = "h", .g_dot = "", .parameters = {{"h", c.h}}}, 1.0,
                           {0.2, 0.0});
     StepReference ref(0.0, 0.0);
-    auto ctl = make_controller({.c1 = 1.0}, c.law, NoObserverParams{}, c.safe);
+    auto ctl = make_controller({.c1 = 1.0}, c.law, NoObserverParams{}, {.safe = c.safe});
     SimConfig cfg;
     cfg.duration = 1.0;
     cfg.sample_time = T;
     cfg.record_e3 = false;
-    double s0 = std::nan(""), seen = 0.0;
+    double s0 = std::nan(""), e20 = 0.0, seen = 0.0;
     const SimStatus st = simulate(plant, ref, {ctl.get()}, cfg, [&](int, const TraceRow& r) {
-      if (std::isnan(s0)) s0 = r.s;
+      if (std::isnan(s0)) {
+        s0 = r.s;
+        e20 = r.e2;
+      }
       if (r.t >= 0.8) seen = std::max(seen, std::abs(r.s));
     });
     ASSERT_TRUE(st.ok()) << st.message;
-    const auto computed = sampled_band(c.law, c.safe, T, -c.h, s0, {.max_samples = 1000000});
-    ASSERT_TRUE(std::isfinite(computed.band)) << settling_key(computed.settling);
-    ASSERT_GT(computed.band, 0.0);
-    EXPECT_NEAR(seen, computed.band, 0.1 * computed.band)
-        << settling_key(computed.settling) << " (" << band_method_key(computed.method) << ")";
+    const SampledParams<double> form{.safe = c.safe};
+    for (const double c1 : {1.0, 0.0}) {
+      const auto computed =
+          sampled_band(c.law, form, {T, c1, e20}, -c.h, s0, {.max_samples = 1000000});
+      ASSERT_TRUE(std::isfinite(computed.band)) << settling_key(computed.settling);
+      ASSERT_GT(computed.band, 0.0);
+      EXPECT_NEAR(seen, computed.band, (c1 > 0 ? 0.01 : 0.1) * computed.band)
+          << (c1 > 0 ? "zoh: " : "euler: ") << settling_key(computed.settling) << " ("
+          << band_method_key(computed.method) << ")";
+    }
   }
 }
 
