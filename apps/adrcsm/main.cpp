@@ -179,14 +179,9 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
     std::fprintf(stderr, "band: %s\n", err->c_str());
     return 2;
   }
-  const run::BandRequest req{std::get<sim::LawConfig>(made),
-                             flags.law,
-                             sf.sampled,
-                             sf.sample_time,
-                             disturbance,
-                             s0,
-                             std::get<double>(c1),
-                             mf.e2};
+  const run::BandRequest req{
+      std::get<sim::LawConfig>(made), flags.law, sf.sampled, sf.sample_time, disturbance, s0,
+      std::get<double>(c1),           mf.e2};
   const BandOptions options{.max_samples = max_samples};
   const auto result = run::analyse(req, options);
   if (auto* err = std::get_if<std::string>(&result)) {
@@ -589,8 +584,9 @@ int main(int argc, char** argv) {
   try {
     if (*keys) return keys_command(keys->count("section") > 0 ? &keys_section : nullptr);
     if (*rt) return reaching_time_command(lf, s0, rt_sampled, json);
-    if (*band) return band_command(band_law, band_sampled, band_map, disturbance, band_s0, band_budget,
-                                   json);
+    if (*band)
+      return band_command(band_law, band_sampled, band_map, disturbance, band_s0, band_budget,
+                          json);
     if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
     if (*tun) {
       if (tun->count("--seed") > 0 && !parse_seed("tune", tune_seed, tn.seed)) return 2;

@@ -399,8 +399,7 @@ SampledBand<typename L::Scalar> analyse_band(const L& law, typename L::Scalar dt
 /// which no closed form is derived; a fixed point is a balance (law(s) + d = 0, e2 = 0) or
 /// kStalled as above.
 template <ReachingLaw L>
-SampledBand<typename L::Scalar> analyse_band(const L& law,
-                                             const HeldSample<typename L::Scalar>& h,
+SampledBand<typename L::Scalar> analyse_band(const L& law, const HeldSample<typename L::Scalar>& h,
                                              typename L::Scalar d, typename L::Scalar s0,
                                              const BandOptions& opt = {}) noexcept {
   using T = typename L::Scalar;

@@ -88,10 +88,10 @@ struct Describe<SampledParams<T>> {
   static constexpr auto kFields = std::tuple{
       number_field("kappa", &P::kappa, Domain::kPositiveOrInf, "1/s",
                    "the cap's slope limit |v| <= kappa |s| near the surface (inf: 1/T, deadbeat)"),
-      choice_field("discretization", &P::discretization,
-                   {{"explicit", LawDiscretization::kExplicit},
-                    {"implicit", LawDiscretization::kImplicit}},
-                   "explicit: law(s[k]); implicit: law(s[k+1]) on the one-step map")};
+      choice_field(
+          "discretization", &P::discretization,
+          {{"explicit", LawDiscretization::kExplicit}, {"implicit", LawDiscretization::kImplicit}},
+          "explicit: law(s[k]); implicit: law(s[k+1]) on the one-step map")};
 };
 
 template <std::floating_point T>
@@ -264,9 +264,8 @@ class SampledSafe {
 
 /// A law that knows what it asks for when held over a sample.
 template <class L>
-concept SampledReachingLaw =
-    ReachingLaw<L> && requires(const L& law, typename L::Scalar s,
-                               const HeldSample<typename L::Scalar>& h) {
+concept SampledReachingLaw = ReachingLaw<L> &&
+    requires(const L& law, typename L::Scalar s, const HeldSample<typename L::Scalar>& h) {
   { law.sampled(s, h) } -> std::same_as<typename L::Scalar>;
 };
 

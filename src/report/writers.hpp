@@ -42,7 +42,7 @@ struct ControllerResult {
   std::string name;
   std::string law, observer;
   std::vector<ChannelMetrics> channels;
-  sim::SimStatus status;      ///< how the run ended
+  sim::SimStatus status;          ///< how the run ended
   SampledParams<double> sampled;  ///< the law's sampled form (cap, kappa, implicit)
   /// The band of settling_time and first_entry_time [output units] (sim::metrics_band).
   double band = std::numeric_limits<double>::quiet_NaN();

@@ -65,7 +65,8 @@ std::string band_note(const BandRequest& r, const SampledBand<double>& b, const 
       break;
   }
   if (const auto* crl = std::get_if<CrlParams<double>>(&r.law);
-      crl && as_published(r) && r.c1 == 0.0 && r.disturbance == 0.0 && b.settling == Settling::kCycle) {
+      crl && as_published(r) && r.c1 == 0.0 && r.disturbance == 0.0 &&
+      b.settling == Settling::kCycle) {
     const double step = crl->epsilon * r.sample_time;
     return "CRL's 2-cycle depends on the phase at which s arrives: its band lies between eps T / 2 "
            "= " +

@@ -126,8 +126,7 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
       const auto& spec = sc.controllers[i];
       const bool sampled_form =
           spec.sampled.safe || spec.sampled.discretization != LawDiscretization::kExplicit;
-      if (sampled_form != safe ||
-          std::find(names.begin(), names.end(), spec.name) == names.end())
+      if (sampled_form != safe || std::find(names.begin(), names.end(), spec.name) == names.end())
         continue;
       ++colour;
       const auto csv = out_dir / "band-vs-T.csv";

@@ -78,13 +78,13 @@ TEST(SamplingWarnings, ALawWhoseSampledMapDivergesWarnsUnlessSampledSafe) {
   const std::string dhrl = "law = { type = \"dhrl\", k1 = 1, k2 = 500, a = 1, b = 5";
   const auto at = warnings_of("c1 = 10\n" + dhrl + " }\n");
   ASSERT_EQ(keys(at), Keys{"controller.C.law"});
-  EXPECT_EQ(at[0].text,
-            "the loop's sampled map of s (zero-order hold, c1 = 10) from s0 = 1 diverges at "
-            "sample_time = 0.001 s (each sample overshoots the surface by more than it started); set "
-            "sampled_safe = true in the law or shorten the sample time (`adrcsm band`)");
+  EXPECT_EQ(
+      at[0].text,
+      "the loop's sampled map of s (zero-order hold, c1 = 10) from s0 = 1 diverges at "
+      "sample_time = 0.001 s (each sample overshoots the surface by more than it started); set "
+      "sampled_safe = true in the law or shorten the sample time (`adrcsm band`)");
   EXPECT_EQ(keys(warnings_of("c1 = 10\n" + dhrl + ", sampled_safe = true }\n")), Keys{});
-  EXPECT_EQ(keys(warnings_of("c1 = 10\n" + dhrl + ", discretization = \"implicit\" }\n")),
-            Keys{});
+  EXPECT_EQ(keys(warnings_of("c1 = 10\n" + dhrl + ", discretization = \"implicit\" }\n")), Keys{});
   EXPECT_EQ(keys(warnings_of("c1 = 10\n" + dhrl + " }\n", {"simulation.sample_time=1e-5"})),
             Keys{});
 }
