@@ -38,6 +38,7 @@ adrcsm_test(observers_test core/observers_test.cpp)
 adrcsm_test(controller_test core/controller_test.cpp)
 adrcsm_test(params_test core/params_test.cpp)
 adrcsm_test(sampled_test core/sampled_test.cpp)
+adrcsm_test(sampled_forms_test core/sampled_forms_test.cpp)
 
 # The core compiles as firmware would: float, no exceptions, no RTTI, warnings as errors.
 add_executable(embedded_check core/embedded_check.cpp)

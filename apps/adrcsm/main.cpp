@@ -85,6 +85,7 @@ struct LawFlags {
 struct SampledFlags {
   double sample_time = 1e-3;
   SampledParams<double> sampled;
+  std::string discretization = "explicit";
   CLI::App* command = nullptr;
   void add_to(CLI::App* cmd, const char* time_help) {
     command = cmd;
@@ -93,31 +94,54 @@ struct SampledFlags {
                   "cap the law so that one sample cannot carry s across the surface (in the "
                   "map's nominal model)");
     cmd->add_option("--kappa", sampled.kappa,
-                    "the cap's slope limit [1/s], (0, inf]: |v| <= min(|law|, kappa |s|) near "
-                    "the surface, kappa T = 1 at most (default inf: the deadbeat cap)")
+                    "the cap's slope limit [1/s], (0, inf]: |v| <= min(|law|, kappa |s|) within "
+                    "the layer, kappa T = 1 at most (default: 5 c1 with --c1, else inf, the "
+                    "deadbeat cap)")
         ->check(kDoubleRange);
-    const std::map<std::string, LawDiscretization> choices{
-        {"explicit", LawDiscretization::kExplicit}, {"implicit", LawDiscretization::kImplicit}};
-    cmd->add_option("--discretization", sampled.discretization,
+    cmd->add_option("--layer", sampled.layer,
+                    "half-width [unit of s], [0, inf], of the layer the slope limit acts in; "
+                    "outside it a sample may carry s to its edge (default: inf with --kappa, "
+                    "else the reach of --noise in s, 3 sd; 0 is the deadbeat cap)")
+        ->check(kDoubleRange);
+    cmd->add_option("--discretization", discretization,
                     "explicit: law(s[k]); implicit: law(s[k+1]) on the map (backward Euler)")
-        ->transform(CLI::CheckedTransformer(choices, CLI::ignore_case));
+        ->check(CLI::IsMember({"explicit", "implicit"}))
+        ->each([this](const std::string& text) {
+          sampled.discretization =
+              text == "implicit" ? LawDiscretization::kImplicit : LawDiscretization::kExplicit;
+        });
   }
   bool time_given() const { return command->count("--sample-time") > 0; }
+  /// The sampled form with the rule of scenario::resolve_sampled where --kappa or --layer is
+  /// not given: kappa 5 c1 (c1 > 0; else inf), the layer inf with --kappa, else 3 noise.
+  SampledParams<double> resolved(double c1, double noise) const {
+    SampledParams<double> out = sampled;
+    if (!out.safe) return out;
+    const bool kappa_given = command->count("--kappa") > 0;
+    if (!kappa_given && c1 > 0.0) out.kappa = recommended_kappa(c1);
+    if (command->count("--layer") == 0)
+      out.layer = kappa_given || c1 == 0.0
+                      ? std::numeric_limits<double>::infinity()
+                      : noise_layer(c1, SensorNoise<double>{.y_dot_sd = noise});
+    return out;
+  }
   /// What is wrong with the combination of flags, or "".
   std::string problem() const {
-    if (command->count("--kappa") > 0 && !sampled.safe)
-      return "--kappa is the sampled-safe cap's slope limit: give --sampled-safe with it";
+    for (const char* flag : {"--kappa", "--layer"})
+      if (command->count(flag) > 0 && !sampled.safe)
+        return std::string(flag) + " belongs to the sampled-safe cap: give --sampled-safe with it";
     if (sampled.safe && sampled.discretization == LawDiscretization::kImplicit)
       return "choose one: --sampled-safe (the cap) or --discretization implicit, which never "
              "crosses the surface by itself";
     return "";
   }
-  /// " (sampled-safe)", " (sampled-safe, kappa = 300)", " (implicit)" or "".
-  std::string words() const {
-    const std::string w = report::sampled_words(sampled);
-    return w.empty() ? w : " (" + w + ")";
-  }
 };
+
+// " (sampled-safe)", " (sampled-safe, kappa = 300)", " (implicit)" or "".
+std::string sampled_words(const SampledParams<double>& sampled) {
+  const std::string w = report::sampled_words(sampled);
+  return w.empty() ? w : " (" + w + ")";
+}
 
 void print_band(const run::BandRequest& req, const SampledBand<double>& b, double T,
                 const BandOptions& options) {
@@ -138,6 +162,8 @@ struct MapFlags {
   std::string model;  ///< "" (zoh where --c1 is given, else euler), "euler" or "zoh"
   double c1 = 0.0;
   double e2 = 0.0;
+  double noise = 0.0;
+  std::uint64_t seed = 1;
   CLI::App* command = nullptr;
   void add_to(CLI::App* cmd) {
     command = cmd;
@@ -149,6 +175,12 @@ struct MapFlags {
         ->check(kDoubleRange);
     cmd->add_option("--e2", e2, "e2 at the first sample (zoh map), finite (default 0)")
         ->check(kDoubleRange);
+    cmd->add_option("--noise", noise,
+                    "also iterate the map with Gaussian noise of this sd on the measured y' "
+                    "[unit of s], [0, inf): p50 and p95 of |s| once settled, and the command's "
+                    "mean change per sample")
+        ->check(kDoubleRange);
+    cmd->add_option("--seed", seed, "seed of --noise (default 1)");
   }
   /// The c1 the request uses (0: the Euler map), or the error.
   std::variant<double, std::string> c1_used() const {
@@ -179,9 +211,17 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
     std::fprintf(stderr, "band: %s\n", err->c_str());
     return 2;
   }
-  const run::BandRequest req{
-      std::get<sim::LawConfig>(made), flags.law, sf.sampled, sf.sample_time, disturbance, s0,
-      std::get<double>(c1),           mf.e2};
+  const double c1_used = std::get<double>(c1);
+  const run::BandRequest req{std::get<sim::LawConfig>(made),
+                             flags.law,
+                             sf.resolved(c1_used, mf.noise),
+                             sf.sample_time,
+                             disturbance,
+                             s0,
+                             c1_used,
+                             mf.e2,
+                             mf.noise,
+                             mf.seed};
   const BandOptions options{.max_samples = max_samples};
   const auto result = run::analyse(req, options);
   if (auto* err = std::get_if<std::string>(&result)) {
@@ -189,19 +229,30 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
     return 2;
   }
   const auto& b = std::get<SampledBand<double>>(result);
+  std::optional<run::NoisyBand> noisy;
+  if (req.noise > 0.0) noisy = run::noisy_band(req, b);
   if (json) {
-    std::cout << run::band_json(req, b, options).dump() << '\n';
+    nlohmann::json j = run::band_json(req, b, options);
+    if (noisy) j["noise"] = run::noisy_json(req, *noisy);
+    std::cout << j.dump() << '\n';
     return 0;
   }
+  const std::string words = sampled_words(req.sampled);
   if (req.c1 > 0.0)
     std::printf(
         "law %s%s, zoh map s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) (v + d), c1 = %g, "
         "T = %g s, d = %g, s0 = %g, e2(0) = %g\n",
-        flags.law.c_str(), sf.words().c_str(), req.c1, sf.sample_time, disturbance, s0, req.e2);
+        flags.law.c_str(), words.c_str(), req.c1, sf.sample_time, disturbance, s0, req.e2);
   else
     std::printf("law %s%s, euler map s[k+1] = s[k] + T (v + d), T = %g s, d = %g, s0 = %g\n",
-                flags.law.c_str(), sf.words().c_str(), sf.sample_time, disturbance, s0);
+                flags.law.c_str(), words.c_str(), sf.sample_time, disturbance, s0);
   print_band(req, b, sf.sample_time, options);
+  if (noisy)
+    std::printf(
+        "with noise:       sd %g on y' (seed %llu): |s| p50 %.4g, p95 %.4g; mean |du| %.4g a "
+        "sample (%ld samples after %ld)\n",
+        req.noise, static_cast<unsigned long long>(req.seed), noisy->p50, noisy->p95,
+        noisy->mean_du, noisy->samples, noisy->warmup);
   return 0;
 }
 
@@ -285,7 +336,8 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
                 100.0 * *row.disagreement);
   std::printf("Theorem 1 C = %.12f\n", brl_constant());
   if (sampled) {
-    std::printf("sampled every %g s%s, euler map:\n", sf.sample_time, sf.words().c_str());
+    std::printf("sampled every %g s%s, euler map:\n", sf.sample_time,
+                sampled_words(sf.sampled).c_str());
     print_band(band_request, *sampled, sf.sample_time, BandOptions{});
   }
   return 0;

@@ -34,6 +34,7 @@ enum class Domain {
   kPositive,
   kPositiveOrInf,
   kNonNegative,
+  kNonNegativeOrInf,
   kOpenUnit,
   kNonZero,
   kWholeNumber,   ///< an integer in [0, 2^53], each of which a double holds exactly
@@ -53,6 +54,8 @@ constexpr const char* domain_text(Domain d) noexcept {
       return "(0, inf]";
     case Domain::kNonNegative:
       return "[0, inf)";
+    case Domain::kNonNegativeOrInf:
+      return "[0, inf]";
     case Domain::kOpenUnit:
       return "(0, 1)";
     case Domain::kNonZero:
@@ -80,6 +83,8 @@ bool in_domain(T v, Domain d) noexcept {
       return !std::isnan(v) && v > T(0);
     case Domain::kNonNegative:
       return std::isfinite(v) && v >= T(0);
+    case Domain::kNonNegativeOrInf:
+      return !std::isnan(v) && v >= T(0);
     case Domain::kOpenUnit:
       return std::isfinite(v) && v > T(0) && v < T(1);
     case Domain::kNonZero:

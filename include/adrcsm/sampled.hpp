@@ -13,13 +13,18 @@
 // sample carries s across s = 0: that is the chattering of the BRL and PRL at 1 kHz, whose
 // slope is unbounded at s = 0 (docs/maths.md, "Sampled reaching laws").
 //
-// The sampled-safe cap, with kappa in (0, inf] and k = min(kappa T, 1):
+// The sampled-safe cap, with k = min(kappa T, 1), kappa in (0, inf], and a layer w in [0, inf]:
 //
-//   safe(s) = law(s)       where law(s) moves p toward 0 and G |law(s)| <= k |p|
-//           = -k p / G     otherwise (the sample takes p to (1 - k) p; k = 1 lands on s = 0)
+//   safe(s) = law(s)             where law(s) moves p toward 0 and G |law(s)| <= L(|p|)
+//           = -sgn(p) L(|p|) / G otherwise,        L(m) = max(k m, m - w)
 //
-// kappa = inf (k = 1, the default) is the deadbeat cap; a smaller kappa limits the slope
-// |v| <= kappa |p| near the surface, which is the gain measurement noise reaches u with.
+// Outside the layer (|p| > w) a sample may carry s to the layer's edge; within it the step is
+// at most k |p|, so |v| <= kappa |p| (about kappa |s|): the slope measurement noise reaches
+// the command with. kappa = inf (k = 1; the default) is the deadbeat cap, which lands on
+// s = 0; so is w = 0 whatever kappa. w = inf (the default) limits the slope everywhere,
+// |v| <= min(|law|, kappa |s|). recommended_kappa() and noise_layer() give the rule that the
+// scenario reader applies where a scenario gives neither (docs/maths.md, "The slope limit
+// and the layer").
 // The implicit (backward-Euler) discretisation of Acary, Brogliato and Huber asks instead
 // for v = law(s[k+1]) on the same map: s[k+1] = z solves z = p + G law(z), a monotone scalar
 // equation solved in closed form for CRL and Gao and by a bracketed root search otherwise.
@@ -75,6 +80,7 @@ template <std::floating_point T>
 struct SampledParams {
   bool safe = false;  ///< the sampled-safe cap (explicit discretisation only)
   T kappa{std::numeric_limits<T>::infinity()};  ///< the cap's slope limit [1/s], (0, inf]
+  T layer{std::numeric_limits<T>::infinity()};  ///< where the slope limit acts, |s| <= layer
   LawDiscretization discretization{LawDiscretization::kExplicit};
   ParamError validate() const noexcept;
 };
@@ -87,7 +93,10 @@ struct Describe<SampledParams<T>> {
   static constexpr const char* kDoc = "the law held over a sample: cap or implicit step";
   static constexpr auto kFields = std::tuple{
       number_field("kappa", &P::kappa, Domain::kPositiveOrInf, "1/s",
-                   "the cap's slope limit |v| <= kappa |s| near the surface (inf: 1/T, deadbeat)"),
+                   "the cap's slope limit |v| <= kappa |s| within the layer (inf: 1/T, deadbeat)"),
+      number_field("layer", &P::layer, Domain::kNonNegativeOrInf, "unit of s",
+                   "half-width of the layer |s| <= layer the slope limit acts in; outside it a "
+                   "sample may carry s to its edge (inf: everywhere; 0: deadbeat)"),
       choice_field(
           "discretization", &P::discretization,
           {{"explicit", LawDiscretization::kExplicit}, {"implicit", LawDiscretization::kImplicit}},
@@ -106,32 +115,61 @@ ParamError SampledParams<T>::validate() const noexcept {
 
 namespace detail {
 
-// -k p / G, moved toward 0 until |G w| <= k |p| holds as computed (one or two ulps).
+// -sgn(p) step / G, moved toward 0 until |G w| <= step holds as computed (one or two ulps), so
+// that with step <= |p| the sample never carries p across 0.
 template <std::floating_point T>
-T toward(T p, T G, T k) noexcept {
-  T w = -(k * p) / G;
-  for (int i = 0; i < 4 && std::abs(G * w) > k * std::abs(p); ++i) w = std::nextafter(w, T(0));
+T step_toward(T p, T G, T step) noexcept {
+  T w = -sgn(p) * (step / G);
+  for (int i = 0; i < 4 && std::abs(G * w) > step; ++i) w = std::nextafter(w, T(0));
   return w;
 }
 
 }  // namespace detail
 
-/// The law's s' capped over the held sample h with slope limit kappa (see above). dt = 0 (or
-/// not positive) is continuous time and gives law(s). With c1 = 0 and kappa = inf it is the
-/// Euler cap: |dt * result| <= |s| as computed, so s + dt * result never has the sign
-/// opposite to s.
+/// The law's s' capped over the held sample h with slope limit kappa within the layer (see
+/// above). dt = 0 (or not positive) is continuous time and gives law(s). With c1 = 0 and
+/// kappa = inf it is the Euler cap: |dt * result| <= |s| as computed, so s + dt * result
+/// never has the sign opposite to s.
 template <ReachingLaw L>
-typename L::Scalar capped_rate(const L& law, typename L::Scalar s,
-                               const HeldSample<typename L::Scalar>& h,
-                               typename L::Scalar kappa) noexcept {
+typename L::Scalar capped_rate(
+    const L& law, typename L::Scalar s, const HeldSample<typename L::Scalar>& h,
+    typename L::Scalar kappa = std::numeric_limits<typename L::Scalar>::infinity(),
+    typename L::Scalar layer = std::numeric_limits<typename L::Scalar>::infinity()) noexcept {
   using T = typename L::Scalar;
   const T v = law(s);
   if (!(h.dt > T(0))) return v;
   const T G = h.gain();
   const T p = s - h.drift();
-  const T k = std::min(kappa * h.dt, T(1));
-  if (v * p < T(0) && std::abs(G * v) <= k * std::abs(p)) return v;
-  return detail::toward(p, G, k);
+  const T m = std::abs(p);
+  const T step = std::max(std::min(kappa * h.dt, T(1)) * m, m - layer);
+  if (v * p < T(0) && std::abs(G * v) <= step) return v;
+  return detail::step_toward(p, G, step);
+}
+
+/// kappa = 5 c1: within the layer the reaching mode s' = -kappa s is five times faster than
+/// the sliding mode e1' = -c1 e1, so the tracking error follows the surface's dynamics
+/// (docs/maths.md, "The slope limit and the layer").
+template <std::floating_point T>
+constexpr T recommended_kappa(T c1) noexcept {
+  return T(5) * c1;
+}
+
+/// What a sensor adds to the measured y and y': quantisation steps and noise sds.
+template <std::floating_point T>
+struct SensorNoise {
+  T y_step{};      ///< quantisation step of y [output units]
+  T y_sd{};        ///< sd of y's Gaussian noise [output units]
+  T y_dot_step{};  ///< quantisation step of y' [output units / s]
+  T y_dot_sd{};    ///< sd of y''s Gaussian noise [output units / s]
+};
+
+/// The reach of the measurement noise in s = c1 e1 + e2: half of each quantisation step
+/// (the largest rounding) and three standard deviations of the Gaussian part,
+///   w = (c1 y_step + y_dot_step) / 2 + 3 sqrt((c1 y_sd)^2 + y_dot_sd^2);
+/// 0 for a noise-free sensor (the deadbeat cap).
+template <std::floating_point T>
+T noise_layer(T c1, const SensorNoise<T>& n) noexcept {
+  return (c1 * n.y_step + n.y_dot_step) / T(2) + T(3) * std::hypot(c1 * n.y_sd, n.y_dot_sd);
 }
 
 /// The Euler cap with kappa = inf: capped_rate(law, s, {dt}, inf).
@@ -182,7 +220,7 @@ typename L::Scalar implicit_rate(const L& law, typename L::Scalar s,
   const T p = s - h.drift();
   const T m = std::abs(p);
   const T jump = std::abs(law(std::numeric_limits<T>::min()));  // |law(0+)|
-  if (!(m > G * jump)) return m == T(0) ? T(0) : detail::toward(p, G, T(1));
+  if (!(m > G * jump)) return m == T(0) ? T(0) : detail::step_toward(p, G, m);
   if (const auto v = implicit_closed_form(law, p, G)) return *v;
   if (!std::isfinite(m)) return law(s);
   // Root of phi(z) = z - G law(z) - m on (lo, hi] = (0, m], phi(lo) < 0 < phi(hi).
@@ -211,8 +249,9 @@ typename L::Scalar implicit_rate(const L& law, typename L::Scalar s,
     }
   }
   // phi(hi) >= 0: the step to s[k+1] = hi (on p's side, never across the surface) asks no
-  // more than law(hi); hi is within the bracket's width of the root. v = (hi - m) / G.
-  return sgn(p) * ((hi - m) / G);
+  // more than law(hi); hi is within the bracket's width of the root. v = -sgn(p) (m - hi) / G,
+  // moved toward 0 so that the computed s[k+1] keeps p's side.
+  return detail::step_toward(p, G, m - hi);
 }
 
 /// What `law` asks for over the held sample h, as `p` sets it.
@@ -221,7 +260,7 @@ typename L::Scalar sampled_rate(const L& law, typename L::Scalar s,
                                 const HeldSample<typename L::Scalar>& h,
                                 const SampledParams<typename L::Scalar>& p) noexcept {
   if (p.discretization == LawDiscretization::kImplicit) return implicit_rate(law, s, h);
-  return p.safe ? capped_rate(law, s, h, p.kappa) : law(s);
+  return p.safe ? capped_rate(law, s, h, p.kappa, p.layer) : law(s);
 }
 
 /// A law with its sampled form, chosen at run time (SampledParams{} is the law itself, bit

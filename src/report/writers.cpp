@@ -57,9 +57,13 @@ double metric_value(const sim::Metrics& m, const std::string& name) {
 std::string sampled_words(const SampledParams<double>& sampled) {
   if (sampled.discretization == LawDiscretization::kImplicit) return "implicit";
   if (!sampled.safe) return "";
-  if (!std::isfinite(sampled.kappa)) return "sampled-safe";
+  if (!std::isfinite(sampled.kappa) || sampled.layer == 0.0) return "sampled-safe";
   std::string out = "sampled-safe, kappa = ";
   append_number(out, sampled.kappa);
+  if (std::isfinite(sampled.layer)) {
+    out += ", layer = ";
+    append_number(out, sampled.layer);
+  }
   return out;
 }
 
@@ -90,6 +94,7 @@ void write_metrics_json(const std::filesystem::path& path, const std::string& sc
     c["law"] = r.law;
     if (r.sampled.safe) c["sampled_safe"] = true;
     if (r.sampled.safe && std::isfinite(r.sampled.kappa)) c["kappa"] = r.sampled.kappa;
+    if (r.sampled.safe && std::isfinite(r.sampled.layer)) c["layer"] = r.sampled.layer;
     if (r.sampled.discretization == LawDiscretization::kImplicit) c["discretization"] = "implicit";
     c["observer"] = r.observer;
     c["completed"] = r.status.ok();

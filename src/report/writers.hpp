@@ -48,8 +48,9 @@ struct ControllerResult {
   double band = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// How a law's sampled form reads in a table: "" (the law as it is), "sampled-safe",
-/// "sampled-safe, kappa = 300", "implicit".
+/// How a law's sampled form reads in a table: "" (the law as it is), "sampled-safe" (the
+/// deadbeat cap: kappa = inf or layer = 0), "sampled-safe, kappa = 150, layer = 0.001"
+/// (", layer" left out where it is inf), "implicit".
 std::string sampled_words(const SampledParams<double>& sampled);
 
 /// metrics.json: {"scenario": ..., "band": ..., "controllers": [{"name": ..., "metrics":

@@ -1,8 +1,11 @@
 #include "band.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "scenario/reader.hpp"
+#include "sim/random.hpp"
 
 namespace adrcsm::run {
 namespace {
@@ -31,6 +34,8 @@ std::variant<SampledBand<double>, std::string> analyse(const BandRequest& r,
   if (!(r.c1 == 0.0 || in_domain(r.c1, Domain::kPositive)))
     return outside("--c1", r.c1, Domain::kPositive);
   if (!in_domain(r.e2, Domain::kFinite)) return outside("--e2", r.e2, Domain::kFinite);
+  if (!in_domain(r.noise, Domain::kNonNegative))
+    return outside("--noise", r.noise, Domain::kNonNegative);
   if (const ParamError e = r.sampled.validate())
     return "--" + std::string(e.name) + " = " + scenario::number_text(e.value) +
            " is outside the allowed range " + e.allowed;
@@ -89,6 +94,7 @@ nlohmann::json band_json(const BandRequest& r, const SampledBand<double>& b, con
                    {"disturbance", r.disturbance},
                    {"s0", r.s0}};
   if (r.sampled.safe && std::isfinite(r.sampled.kappa)) j["kappa"] = r.sampled.kappa;
+  if (r.sampled.safe && std::isfinite(r.sampled.layer)) j["layer"] = r.sampled.layer;
   if (r.sampled.discretization == LawDiscretization::kImplicit) j["discretization"] = "implicit";
   if (r.c1 > 0.0) {
     j["c1"] = r.c1;
@@ -103,6 +109,63 @@ nlohmann::json band_json(const BandRequest& r, const SampledBand<double>& b, con
   j["evaluations"] = b.samples;
   if (const std::string note = band_note(r, b, o); !note.empty()) j["note"] = note;
   return j;
+}
+
+NoisyBand noisy_band(const BandRequest& r, const SampledBand<double>& deterministic) {
+  NoisyBand out;
+  const double T = r.sample_time, c1 = r.c1, d = r.disturbance;
+  out.warmup = std::max(deterministic.samples_to_band, 0L) +
+               (c1 > 0.0 ? static_cast<long>(std::ceil(10.0 / (c1 * T))) : 0L);
+  out.samples = kNoisySamples;
+  sim::SplitMix64 rng = sim::stream_for(r.seed, 0);
+  std::vector<double> seen;
+  seen.reserve(static_cast<std::size_t>(out.samples));
+  double sum_du = 0.0, last_u = 0.0;
+  std::visit(
+      [&](const auto& p) {
+        using Law = sim::LawFor<decltype(p)>;
+        const SampledSafe<Law> law(Law(p), r.sampled);
+        // True s and e2; the controller sees both with the same noise n (s = c1 e1 + e2, and
+        // the noise is on y'). Over the sample e2' = v + d - c1 e2_m, so
+        //   s[k+1] = s + c1 T e2 + G (v + d - c1 e2_m),  e2[k+1] = e2 + T (v + d - c1 e2_m).
+        double s = r.s0, e2 = r.e2;
+        const double G = T * (1.0 + c1 * T / 2.0);
+        for (long k = 0; k < out.warmup + out.samples; ++k) {
+          const double n = r.noise * rng.normal();
+          const double e2m = e2 + n, sm = s + n;
+          const double v = law.sampled(sm, HeldSample<double>{T, c1, e2m});
+          const double a = v + d - c1 * e2m;
+          const double u = c1 * e2m - v;
+          s = s + c1 * T * e2 + G * a;
+          e2 = e2 + T * a;
+          if (k >= out.warmup) {
+            seen.push_back(std::abs(s));
+            if (k > out.warmup) sum_du += std::abs(u - last_u);
+          }
+          last_u = u;
+        }
+      },
+      r.law);
+  auto quantile = [&](double q) {
+    const auto i = static_cast<std::size_t>(q * static_cast<double>(seen.size() - 1));
+    std::nth_element(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(i), seen.end());
+    return seen[i];
+  };
+  out.p50 = quantile(0.5);
+  out.p95 = quantile(0.95);
+  out.mean_du = sum_du / static_cast<double>(out.samples - 1);
+  return out;
+}
+
+nlohmann::json noisy_json(const BandRequest& r, const NoisyBand& n) {
+  auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
+  return {{"sd", r.noise},
+          {"seed", r.seed},
+          {"p50", number_or_null(n.p50)},
+          {"p95", number_or_null(n.p95)},
+          {"mean_du", number_or_null(n.mean_du)},
+          {"warmup", n.warmup},
+          {"samples", n.samples}};
 }
 
 }  // namespace adrcsm::run

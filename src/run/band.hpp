@@ -2,6 +2,7 @@
 // part of adrcsm reaching-time), checked and as JSON.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <variant>
@@ -20,8 +21,26 @@ struct BandRequest {
   /// The map: 0 is the Euler map s[k+1] = s[k] + T (v + d); c1 > 0 the loop's zero-order-hold
   /// map of s and e2 with this surface slope [1/s] (adrcsm/sampled.hpp, HeldSample).
   double c1 = 0.0;
-  double e2 = 0.0;  ///< e2 at the first sample (the zoh map), finite
+  double e2 = 0.0;         ///< e2 at the first sample (the zoh map), finite
+  double noise = 0.0;      ///< sd of Gaussian noise on the measured y' [unit of s], [0, inf)
+  std::uint64_t seed = 1;  ///< of that noise
 };
+
+/// |s| once settled with Gaussian noise of sd `noise` on the measured y' (so on the measured
+/// s and e2 alike, and on the command's c1 e2 part): quantiles of |s| and the command's
+/// mean change per sample, u = (c1 e2_m + xd'' + e3 - v) / b0 with b0 = b = 1.
+struct NoisyBand {
+  double p50 = 0.0, p95 = 0.0;  ///< of |s| over the measured samples
+  double mean_du = 0.0;         ///< mean |u[k+1] - u[k]| [unit of s per s]
+  long warmup = 0;              ///< samples run before measuring
+  long samples = 0;             ///< samples measured
+};
+
+/// Iterates the request's map with measurement noise (request.noise > 0, seeded): warm-up
+/// of the deterministic samples_to_band (when found) plus 10 / (c1 T) samples (the e2 mode's
+/// decay; none for the Euler map), then kNoisySamples samples measured.
+inline constexpr long kNoisySamples = 100000;
+NoisyBand noisy_band(const BandRequest& request, const SampledBand<double>& deterministic);
 
 /// The analysis of a valid request, or the error naming the flag and its allowed range
 /// ("--sample-time = 0 is outside the allowed range (0, inf)"; Gao's law asks q T < 1).
@@ -36,11 +55,13 @@ std::string band_note(const BandRequest& request, const SampledBand<double>& ban
 /// "euler" (c1 = 0) or "zoh".
 const char* band_model_key(const BandRequest& request);
 
-/// One JSON object: "law", "sampled_safe" (and "kappa", "discretization" where set),
-/// "model", "c1" and "e2" (zoh), "sample_time", "disturbance", "s0", "band",
+/// One JSON object: "law", "sampled_safe" (and "kappa", "layer", "discretization" where
+/// set), "model", "c1" and "e2" (zoh), "sample_time", "disturbance", "s0", "band",
 /// "cycle" (samples, or null), "samples_to_band" (or null), "method", "settling",
 /// "tolerance", "evaluations", and "note" (band_note) where there is one.
 nlohmann::json band_json(const BandRequest& request, const SampledBand<double>& band,
                          const BandOptions& options = {});
+/// "noise": {"sd", "seed", "p50", "p95", "mean_du", "warmup", "samples"}.
+nlohmann::json noisy_json(const BandRequest& request, const NoisyBand& noisy);
 
 }  // namespace adrcsm::run

@@ -234,10 +234,13 @@ ControllerSpec read_controller(Reader& r, int channels) {
     Reader lr = r.sub(*law, "law");
     lr.attempt([&] { c.sampled.safe = lr.boolean("sampled_safe", false); });
     read_fields(lr, c.sampled);
+    c.kappa_given = lr.has("kappa");
+    c.layer_given = lr.has("layer");
     lr.attempt([&] {
-      if (lr.has("kappa") && !c.sampled.safe)
-        lr.fail(lr.find("kappa"), "kappa",
-                "is the sampled-safe cap's slope limit: set sampled_safe = true with it");
+      for (const char* key : {"kappa", "layer"})
+        if (lr.has(key) && !c.sampled.safe)
+          lr.fail(lr.find(key), key,
+                  "belongs to the sampled-safe cap: set sampled_safe = true with it");
       if (c.sampled.safe && c.sampled.discretization == LawDiscretization::kImplicit)
         lr.fail(lr.find("sampled_safe"), "sampled_safe",
                 "choose one: the cap (sampled_safe = true, with discretization = \"explicit\") or "
@@ -684,10 +687,20 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
   r.attempt([&] { read_targets(r, sc); });
   r.done();
   diag.raise(path);
+  for (auto& c : sc.controllers) resolve_sampled(c, sc.instruments, sc.simulation.sample_time);
   return sc;
 }
 
 }  // namespace
+
+void resolve_sampled(ControllerSpec& c, const sim::InstrumentsSpec& instruments, double T) {
+  if (!c.sampled.safe) return;
+  const double c1 = c.params.c1;
+  if (!c.kappa_given) c.sampled.kappa = recommended_kappa(c1);
+  if (!c.layer_given)
+    c.sampled.layer = c.kappa_given ? std::numeric_limits<double>::infinity()
+                                    : noise_layer(c1, instruments.noise(T));
+}
 
 Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   return from_table(parse(file.string()), file, overrides);

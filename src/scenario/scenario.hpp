@@ -45,10 +45,21 @@ struct ControllerSpec {
   std::vector<double> b0_per_channel;  ///< empty: params.b0 on every channel
   bool b0_from_plant = false;          ///< joint-pair without b0: each joint's nominal b
   sim::LawConfig law;
-  /// law.sampled_safe, law.kappa, law.discretization: the law's sampled form (sampled.hpp)
+  /// law.sampled_safe, law.kappa, law.layer, law.discretization: the law's sampled form
+  /// (sampled.hpp), with kappa and the layer resolved by resolve_sampled() where not given.
   SampledParams<double> sampled;
+  bool kappa_given = false;  ///< law.kappa was given
+  bool layer_given = false;  ///< law.layer was given
   sim::ObserverConfig observer;
 };
+
+/// The cap's kappa and layer where the law's table gives neither or one (docs/maths.md, "The
+/// slope limit and the layer"): kappa absent is recommended_kappa(c1) = 5 c1; the layer absent
+/// is inf (the slope limit everywhere) when kappa is given, and otherwise the reach of the
+/// sensors' noise in s, noise_layer(c1, instruments.noise(T)), 0 (the deadbeat cap) without
+/// noise. Nothing changes for a law without the cap.
+void resolve_sampled(ControllerSpec& controller, const sim::InstrumentsSpec& instruments,
+                     double sample_time);
 
 struct NamedLaw {
   std::string name;

@@ -63,19 +63,6 @@ class Model final : public AnyController {
   SlidingModeController<SampledSafe<Law>, Obs> ctl_;
 };
 
-// The type of List whose Params is P.
-template <class P, class List>
-struct WithParams;
-template <class P, class First, class... Rest>
-struct WithParams<P, TypeList<First, Rest...>>
-    : std::conditional_t<std::is_same_v<P, typename First::Params>, std::type_identity<First>,
-                         WithParams<P, TypeList<Rest...>>> {};
-
-template <class Config>
-using LawFor = typename WithParams<std::decay_t<Config>, AllLaws<double>>::type;
-template <class Config>
-using ObserverFor = typename WithParams<std::decay_t<Config>, AllObservers<double>>::type;
-
 }  // namespace
 
 SimStatus AnyController::simulate_alone(Plant& plant, const ReferenceSignal& reference,

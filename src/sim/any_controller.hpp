@@ -25,6 +25,21 @@ struct ParamsVariant<TypeList<Ts...>> {
   using type = std::variant<typename Ts::Params...>;
 };
 
+/// The type of List whose Params is P.
+template <class P, class List>
+struct WithParams;
+template <class P, class First, class... Rest>
+struct WithParams<P, TypeList<First, Rest...>>
+    : std::conditional_t<std::is_same_v<P, typename First::Params>, std::type_identity<First>,
+                         WithParams<P, TypeList<Rest...>>> {};
+
+/// The law (observer) whose Params a config's alternative is: LawFor<BrlParams<double>> is
+/// Brl<double>.
+template <class Config>
+using LawFor = typename WithParams<std::decay_t<Config>, AllLaws<double>>::type;
+template <class Config>
+using ObserverFor = typename WithParams<std::decay_t<Config>, AllObservers<double>>::type;
+
 /// A law's or an observer's parameters; the alternative says which one.
 using LawConfig = ParamsVariant<AllLaws<double>>::type;
 using ObserverConfig = ParamsVariant<AllObservers<double>>::type;

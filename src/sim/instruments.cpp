@@ -17,6 +17,27 @@ bool InstrumentsSpec::senses_y() const {
   return y.noise > 0 || y.quantization > 0 || y.counts_per_rev > 0 || y.bias != 0 || y.delay > 0;
 }
 
+SensorNoise<double> InstrumentsSpec::noise(double T) const {
+  SensorNoise<double> n;
+  n.y_step = y.quantization > 0     ? y.quantization
+             : y.counts_per_rev > 0 ? 2.0 * std::numbers::pi / y.counts_per_rev
+                                    : 0.0;
+  n.y_sd = y.noise;
+  if (y_dot.source == RateSource::kDifference) {
+    n.y_dot_step = n.y_step / T;
+    n.y_dot_sd = std::sqrt(2.0) * n.y_sd / T;
+  } else {
+    n.y_dot_step = y_dot.quantization;
+    n.y_dot_sd = y_dot.noise;
+  }
+  if (y_dot.filter_time_constant > 0) {
+    const double a = -std::expm1(-T / y_dot.filter_time_constant);
+    n.y_dot_step *= a;
+    n.y_dot_sd *= std::sqrt(a / (2.0 - a));
+  }
+  return n;
+}
+
 bool InstrumentsSpec::samples_anything() const {
   const bool y_on = senses_y();
   const bool rate_on = y_dot.source == RateSource::kDifference || y_dot.noise > 0 ||

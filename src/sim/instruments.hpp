@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "adrcsm/describe.hpp"
+#include "adrcsm/sampled.hpp"
 #include "parameters.hpp"
 #include "plant.hpp"
 
@@ -94,6 +95,11 @@ struct InstrumentsSpec {
   bool actuates() const;
   /// Whether the measured y differs from the output (noise, quantisation, bias or delay).
   bool senses_y() const;
+  /// The quantisation steps and noise sds the sensors add to y and y' at sample time T (for
+  /// adrcsm::noise_layer): a differenced rate's are y's over T (step q / T, sd sqrt(2) sd_y /
+  /// T); the rate filter, with a = 1 - exp(-T / tau), passes a step's a and an sd's
+  /// sqrt(a / (2 - a)) (white noise through f[k] = f[k-1] + a (v[k] - f[k-1])).
+  SensorNoise<double> noise(double sample_time) const;
 };
 
 /// The layer's sample-time parts for every channel of one run. Allocates only when built.

@@ -528,6 +528,106 @@ TEST(CliBand, TheSampledSafeLawUnderALoadRestsAtTD) {
   EXPECT_NEAR(j.at("band").get<double>(), 0.005, 1e-15);
 }
 
+TEST(CliBand, TheZohMapTendsToTheEulerMapAsC1GoesToZero) {
+  TempDir dir;
+  const std::vector<std::string> brl{"band", "--law", "brl",    "--epsilon", "100", "--a", "0.5",
+                                     "--s0", "1",     "--json", "--e2",      "0.5", "--c1"};
+  auto band = [&](const std::string& c1) {
+    std::vector<std::string> args = brl;
+    args.push_back(c1);
+    const CliResult r = run_cli(args, dir.path());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return json::parse(r.out);
+  };
+  const CliResult euler =
+      run_cli({"band", "--law", "brl", "--epsilon", "100", "--a", "0.5", "--s0", "1", "--json"},
+              dir.path());
+  ASSERT_EQ(euler.code, 0) << euler.err;
+  const double e = json::parse(euler.out).at("band").get<double>();
+  const json tiny = band("1e-9");
+  EXPECT_EQ(tiny.at("model"), "zoh");
+  EXPECT_NEAR(tiny.at("band").get<double>(), e, 1e-8 * e);
+  // At c1 = 30 the e2 term widens BRL's 2-cycle (0.0103 against 0.00997 at 1 ms).
+  EXPECT_GT(band("30").at("band").get<double>(), 1.02 * e);
+}
+
+TEST(CliBand, UnderALoadTheCapRestsAtGDAndTheSlopeLimitAtGDOverKappaT) {
+  // Fixed points of the zoh map with e2 = 0 and s' = v + D: the deadbeat cap lands p on 0,
+  // so s rests at G D (G = T (1 + c1 T / 2)); the slope limit takes p to (1 - kappa T) p, so
+  // s = (1 - kappa T) s + G D, s = G D / (kappa T): the band grows as D / kappa.
+  TempDir dir;
+  const std::vector<std::string> base{
+      "band", "--law",         "brl", "--epsilon",      "100",   "--a", "0.5", "--c1",
+      "30",   "--disturbance", "5",   "--sampled-safe", "--json"};
+  const double G = 1e-3 * (1 + 30 * 1e-3 / 2);
+  const CliResult deadbeat = run_cli(base, dir.path());
+  ASSERT_EQ(deadbeat.code, 0) << deadbeat.err;
+  const json d = json::parse(deadbeat.out);
+  EXPECT_EQ(d.at("settling"), "point");
+  EXPECT_EQ(d.at("kappa"), 150.0) << "the rule: 5 c1";
+  EXPECT_EQ(d.at("layer"), 0.0) << "no noise: the deadbeat cap";
+  EXPECT_NEAR(d.at("band").get<double>(), G * 5, 1e-12);
+  std::vector<std::string> limited = base;
+  limited.insert(limited.end(), {"--kappa", "200"});
+  const CliResult k = run_cli(limited, dir.path());
+  ASSERT_EQ(k.code, 0) << k.err;
+  const json kj = json::parse(k.out);
+  EXPECT_FALSE(kj.contains("layer")) << "inf: the slope limit everywhere";
+  EXPECT_NEAR(kj.at("band").get<double>(), G * 5 / (200 * 1e-3), 1e-9);
+}
+
+TEST(CliBand, NoiseShowsTheSlopeLimitsGainOnTheCommand) {
+  // With sd 1e-4 on y': the deadbeat cap passes the noise to the command with gain 1/T, the
+  // rule's cap (kappa 5 c1 within a layer of 3 sd) with gain kappa, about 1/7 of it.
+  TempDir dir;
+  auto noisy = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"band", "--law",   "brl",  "--epsilon",      "100",   "--a",
+                                  "0.5",  "--s0",    "1",    "--c1",           "30",    "--e2",
+                                  "1",    "--noise", "1e-4", "--sampled-safe", "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = run_cli(args, dir.path());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return json::parse(r.out);
+  };
+  const json rule = noisy({}), deadbeat = noisy({"--layer", "0"});
+  EXPECT_NEAR(rule.at("layer").get<double>(), 3e-4, 1e-15);
+  const json& n = rule.at("noise");
+  EXPECT_GT(n.at("p50").get<double>(), 0.0);
+  EXPECT_GE(n.at("p95").get<double>(), n.at("p50").get<double>());
+  EXPECT_EQ(n.at("samples"), 100000);
+  const double ratio =
+      deadbeat.at("noise").at("mean_du").get<double>() / n.at("mean_du").get<double>();
+  EXPECT_GT(ratio, 5.0);
+  EXPECT_LT(ratio, 10.0);
+  EXPECT_EQ(noisy({}).dump(), rule.dump()) << "seeded: the same numbers again";
+  EXPECT_NE(noisy({"--seed", "2"}).at("noise").at("p50"), n.at("p50"));
+}
+
+TEST(CliBand, TheMapFlagsAreCheckedTogether) {
+  TempDir dir;
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"--model", "zoh"}, "band: --model zoh needs --c1\n"},
+      {{"--e2", "1"}, "band: --e2 is the zoh map's e2(0): give --c1 (and not --model euler)\n"},
+      {{"--c1", "-1"}, "band: --c1 = -1 is outside the allowed range (0, inf)\n"},
+      {{"--kappa", "100"},
+       "band: --kappa belongs to the sampled-safe cap: give --sampled-safe "
+       "with it\n"},
+      {{"--sampled-safe", "--discretization", "implicit"},
+       "band: choose one: --sampled-safe (the cap) or --discretization implicit, which never "
+       "crosses the surface by itself\n"},
+      {{"--c1", "30", "--noise", "-1"},
+       "band: --noise = -1 is outside the allowed range [0, inf)\n"},
+      {{"--sampled-safe", "--layer", "-1"},
+       "band: --layer = -1 is outside the allowed range [0, inf]\n"}};
+  for (const auto& [extra, err] : cases) {
+    std::vector<std::string> args{"band", "--law", "brl"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = run_cli(args, dir.path());
+    EXPECT_EQ(r.code, 2) << extra.front();
+    EXPECT_EQ(r.err, err);
+  }
+}
+
 TEST(CliBand, GaoNeedsQTBelowOne) {
   TempDir dir;
   const CliResult r =

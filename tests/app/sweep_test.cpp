@@ -282,7 +282,8 @@ TEST_F(Sweep, KeysNoRunReadsAreRefusedBeforeAnyRun) {
       {{"--samples", "2", "--vary", "controller.BRL.law.epsilno=normal(-1,2)"},
        "sweep: --vary controller.BRL.law.epsilno=normal(-1,2): --set "
        "controller.BRL.law.epsilno=-1: controller[0].law.epsilno: unknown key (did you mean "
-       "\"epsilon\"?); allowed here: a, discretization, epsilon, kappa, sampled_safe, type\n"},
+       "\"epsilon\"?); allowed here: a, discretization, epsilon, kappa, layer, sampled_safe, "
+       "type\n"},
       {{"--grid", "controller.BRL.c1=1:2:2", "--samples", "2", "--vary",
         "controller.BRL.c1=uniform(1,2)"},
        "sweep: --vary controller.BRL.c1=uniform(1,2): controller.BRL.c1 is swept already by --grid "

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "support/alloc_counter.hpp"
+#include "support/table1_laws.hpp"
 #include "support/type_lists.hpp"
 
 using adrcsm_test::g_allocations;
@@ -96,18 +97,7 @@ class EveryLawClosedLoop : public ::testing::Test {};
 using Laws = adrcsm_test::TypesOf<AllLaws<double>>;
 TYPED_TEST_SUITE(EveryLawClosedLoop, Laws);
 
-// Table 1's gains; a law without an entry here does not compile.
-template <class Law>
-Law table1_law() {
-  const std::tuple laws{Crl<double>({.epsilon = 100}),
-                        Prl<double>({.epsilon = 100, .alpha = 0.5}),
-                        Erl<double>({.epsilon = 100, .alpha = 0.5, .beta = 2, .p = 1}),
-                        Sprl<double>({.epsilon = 100, .alpha = 0.5, .delta = 0.5}),
-                        Dhrl<double>({.k1 = 100, .k2 = 10, .a = 1, .b = 0.1}),
-                        Brl<double>({.epsilon = 100, .a = 0.5}),
-                        Gao<double>({.epsilon = 100, .q = 10})};
-  return std::get<Law>(laws);
-}
+using adrcsm_test::table1_law;
 
 TYPED_TEST(EveryLawClosedLoop, DrivesTheNominalPlantToTheSurface) {
   const Plant plant{Plant::kNominal};

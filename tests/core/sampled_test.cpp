@@ -10,24 +10,13 @@
 
 #include "adrcsm/band.hpp"
 #include "adrcsm/controller.hpp"
+#include "support/table1_laws.hpp"
 #include "support/type_lists.hpp"
 
 namespace adrcsm {
 namespace {
 
-// Table 1's gains (the paper's 1 kHz comparison); a law without an entry does not compile.
-template <class Law>
-Law table1_law() {
-  using T = typename Law::Scalar;
-  const std::tuple laws{Crl<T>({.epsilon = T(100)}),
-                        Prl<T>({.epsilon = T(100), .alpha = T(0.5)}),
-                        Erl<T>({.epsilon = T(100), .alpha = T(0.5), .beta = T(2), .p = T(1)}),
-                        Sprl<T>({.epsilon = T(100), .alpha = T(0.5), .delta = T(0.5)}),
-                        Dhrl<T>({.k1 = T(100), .k2 = T(10), .a = T(1), .b = T(0.1)}),
-                        Brl<T>({.epsilon = T(100), .a = T(0.5)}),
-                        Gao<T>({.epsilon = T(100), .q = T(10)})};
-  return std::get<Law>(laws);
-}
+using adrcsm_test::table1_law;
 
 // |s| from 1e-9 to 1e3 on a geometric grid, both signs.
 template <class T>

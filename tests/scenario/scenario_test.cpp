@@ -239,7 +239,8 @@ std::vector<PartialError> partial_errors() {
        replace_line(kGood, "epsilon = 100", "law = { type = \"brl\", epsilno = 100, a = 0.5 }"),
        "epsilno",
        "controller[0].law.epsilno",
-       {"did you mean \"epsilon\"", "a, discretization, epsilon, kappa, sampled_safe, type"}},
+       {"did you mean \"epsilon\"",
+        "a, discretization, epsilon, kappa, layer, sampled_safe, type"}},
       // Laws and observers
       {"Observer_UnknownDiscretisationListsBoth",
        replace_line(kGood, "omega0 = 10",
@@ -878,6 +879,63 @@ TEST(ScenarioOverride, SampledSafeIsReadPerControllerAndOffByDefault) {
   const Scenario sc = load(o.file, {"controller.RESO.law.sampled_safe=true"});
   EXPECT_FALSE(sc.controllers[0].sampled.safe);
   EXPECT_TRUE(sc.controllers[1].sampled.safe);
+}
+
+TEST(ScenarioOverride, TheCapsKappaAndLayerFollowTheRuleWhereNotGiven) {
+  // Neither: kappa = 5 c1 and the layer the reach of the sensors' noise in s (0 without).
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood);
+  ASSERT_FALSE(o.error);
+  const std::string safe = "controller.BRL.law.sampled_safe=true";
+  const Scenario bare = load(o.file, {safe});
+  EXPECT_EQ(bare.controllers[0].sampled.kappa, 150.0);
+  EXPECT_EQ(bare.controllers[0].sampled.layer, 0.0);
+  // y quantised to 1e-4 and y' with noise sd 1e-4: (30 * 1e-4) / 2 + 3 * 1e-4 = 1.8e-3.
+  const Scenario noisy =
+      load(o.file, {safe, "sensor.y.quantization=1e-4", "sensor.y_dot.noise=1e-4"});
+  EXPECT_DOUBLE_EQ(noisy.controllers[0].sampled.layer, 1.8e-3);
+  EXPECT_FALSE(noisy.controllers[1].sampled.safe);
+  // A differenced rate: y's step over T, (30 + 1 / 1e-3) * 1e-4 / 2.
+  const Scenario differenced =
+      load(o.file, {safe, "sensor.y.quantization=1e-4", "sensor.y_dot.source=\"difference\""});
+  EXPECT_DOUBLE_EQ(differenced.controllers[0].sampled.layer, (30 + 1000) * 1e-4 / 2);
+  // kappa given: the slope limit everywhere; the layer given: kappa from the rule.
+  const Scenario kappa = load(o.file, {safe, "controller.BRL.law.kappa=300"});
+  EXPECT_EQ(kappa.controllers[0].sampled.kappa, 300.0);
+  EXPECT_TRUE(std::isinf(kappa.controllers[0].sampled.layer));
+  const Scenario layer = load(o.file, {safe, "controller.BRL.law.layer=0.01"});
+  EXPECT_EQ(layer.controllers[0].sampled.kappa, 150.0);
+  EXPECT_EQ(layer.controllers[0].sampled.layer, 0.01);
+}
+
+TEST(ScenarioOverride, TheImplicitStepIsALawOptionAndExcludesTheCap) {
+  TempDir dir;
+  const Outcome o = load_error(dir, kGood);
+  ASSERT_FALSE(o.error);
+  const Scenario sc = load(o.file, {"controller.BRL.law.discretization=\"implicit\""});
+  EXPECT_EQ(sc.controllers[0].sampled.discretization, LawDiscretization::kImplicit);
+  EXPECT_FALSE(sc.controllers[0].sampled.safe);
+  const Outcome both = load_error(
+      dir, kGood,
+      {"controller.BRL.law.discretization=\"implicit\"", "controller.BRL.law.sampled_safe=true"});
+  ASSERT_TRUE(both.error);
+  EXPECT_NE(both.error->find("controller[0].law.sampled_safe: choose one: the cap"),
+            std::string::npos)
+      << *both.error;
+  for (const char* key : {"kappa", "layer"}) {
+    const Outcome alone = load_error(dir, kGood, {std::string("controller.BRL.law.") + key + "=1"});
+    ASSERT_TRUE(alone.error) << key;
+    EXPECT_NE(
+        alone.error->find(std::string("controller[0].law.") + key +
+                          ": belongs to the sampled-safe cap: set sampled_safe = true with it"),
+        std::string::npos)
+        << *alone.error;
+  }
+  const Outcome bad = load_error(dir, kGood, {"controller.BRL.law.discretization=\"tustin\""});
+  ASSERT_TRUE(bad.error);
+  EXPECT_NE(bad.error->find("\"tustin\" is not one of \"explicit\", \"implicit\""),
+            std::string::npos)
+      << *bad.error;
 }
 
 TEST(ScenarioOverride, ArrayTablesAreNamedByIndexAsErrorsNameThem) {

@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adrcsm/adrcsm.hpp"
@@ -95,6 +97,51 @@ TEST_P(SampledBandAgainstTheLoop, TheBandSeenAfterTheTransientIsTheComputedOne) 
           << band_method_key(computed.method) << ")";
     }
   }
+}
+
+// On the double integrator x1'' = u with xd = 0 (e3 = 0, no observer needed) the zoh map is the
+// loop itself (RK4 integrates a held u exactly), so every sampled form must keep s on its side
+// of the surface in the simulated loop as it does in the model: no sample changes the sign of
+// s (both sides beyond 1e-12 |s0|, so that rounding at the surface does not count), every law,
+// at 10 kHz, 1 kHz and 100 Hz. The published BRL, for contrast, crosses at every sample.
+TEST(SampledFormsInTheLoop, NeverCarrySAcrossTheSurfaceOfTheDoubleIntegrator) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<std::string, SampledParams<double>>> forms{
+      {"deadbeat cap", {.safe = true}},
+      {"kappa 150", {.safe = true, .kappa = 150, .layer = inf}},
+      {"kappa 150, layer 1e-3", {.safe = true, .kappa = 150, .layer = 1e-3}},
+      {"implicit", {.discretization = LawDiscretization::kImplicit}}};
+  auto crossings = [](const LawConfig& law, const SampledParams<double>& form, double T) {
+    ExpressionPlant plant({.g = "0", .h = "0", .g_dot = "", .parameters = {}}, 1.0, {0.2, 0.0});
+    StepReference ref(0.0, 0.0);
+    auto ctl = make_controller({.c1 = 30.0}, law, NoObserverParams{}, form);
+    SimConfig cfg;
+    cfg.duration = 1.0;
+    cfg.sample_time = T;
+    cfg.record_e3 = false;
+    std::vector<double> s;
+    const SimStatus st =
+        simulate(plant, ref, {ctl.get()}, cfg, [&](int, const TraceRow& r) { s.push_back(r.s); });
+    EXPECT_TRUE(st.ok()) << st.message;
+    const double tol = 1e-12 * std::abs(s.front());
+    int n = 0;
+    for (std::size_t k = 1; k < s.size(); ++k)
+      if (std::abs(s[k - 1]) > tol && std::abs(s[k]) > tol && (s[k - 1] > 0) != (s[k] > 0)) ++n;
+    return n;
+  };
+  const std::vector<std::pair<std::string, LawConfig>> laws{
+      {"CRL", CrlParams<double>{.epsilon = 100}},
+      {"PRL", PrlParams<double>{.epsilon = 100, .alpha = 0.5}},
+      {"ERL", ErlParams<double>{.epsilon = 100, .alpha = 0.5, .beta = 2, .p = 1}},
+      {"SPRL", SprlParams<double>{.epsilon = 100, .alpha = 0.5, .delta = 0.5}},
+      {"DHRL", DhrlParams<double>{.k1 = 100, .k2 = 10, .a = 1, .b = 0.1}},
+      {"BRL", BrlParams<double>{.epsilon = 100, .a = 0.5}},
+      {"Gao", GaoParams<double>{.epsilon = 100, .q = 10}}};
+  for (const double T : {1e-4, 1e-3, 1e-2})
+    for (const auto& [law_name, law] : laws)
+      for (const auto& [form_name, form] : forms)
+        EXPECT_EQ(crossings(law, form, T), 0) << law_name << ", " << form_name << ", T = " << T;
+  EXPECT_GT(crossings(laws[5].second, {}, 1e-3), 900) << "the published BRL";
 }
 
 INSTANTIATE_TEST_SUITE_P(OneAndTenKilohertz, SampledBandAgainstTheLoop,
