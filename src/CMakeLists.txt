@@ -27,7 +27,7 @@ add_subdirectory(report)
 
 # The runner: scenarios to outputs, reaching laws, sweeps (threads and MPI ranks) and the
 # reproduction report, as a library that the command and the tests call in-process.
-add_library(adrcsm_run STATIC run/band.cpp run/band_study.cpp run/law_options.cpp run/reproduce.cpp run/runner.cpp run/sweep.cpp
+add_library(adrcsm_run STATIC run/band.cpp run/band_study.cpp run/law_options.cpp run/noise_study.cpp run/reproduce.cpp run/runner.cpp run/sweep.cpp
             run/sweep_parallel.cpp run/sweep_report.cpp run/sweep_figures.cpp run/sweep_mat.cpp run/sweep_spec.cpp
             run/sweep_stats.cpp run/swept_keys.cpp)
 target_link_libraries(adrcsm_run PUBLIC adrcsm_scenario adrcsm_writers adrcsm_report

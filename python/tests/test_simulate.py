@@ -275,9 +275,9 @@ def test_traces_larger_than_max_trace_bytes_are_refused_before_the_run():
     assert adrcsm.simulate(path, quick, max_trace_bytes=None).completed
     with pytest.raises(ValueError, match=r"max_trace_bytes = 0; raise max_trace_bytes"):
         adrcsm.simulate(path, quick, max_trace_bytes=0)
-    # Each channel of a joint pair is a trace of its own.
+    # Each channel of a joint pair is a trace of its own (3 controllers x 2 joints).
     with pytest.raises(ValueError, match=r"\(75398 rows of 75398 samples with decimate=1, x 13 "
-                                         r"columns x 8 bytes x 4 controller channels\)"):
+                                         r"columns x 8 bytes x 6 controller channels\)"):
         adrcsm.simulate(SCENARIOS / "table4-joints-crl-brl.toml", max_trace_bytes=1000)
     with pytest.raises(ValueError, match="max_trace_bytes must be >= 0"):
         adrcsm.simulate(path, quick, max_trace_bytes=-1)

@@ -89,6 +89,29 @@ void write_sampling(std::ostream& o, const scenario::Scenario& sc, const RunOutc
     }
     o << '\n';
   }
+  if (!run.noise_study.empty()) {
+    o << "Noise study: every controller again with Gaussian noise of sd sigma on the measured "
+         "y' (sensor.y_dot.noise; the rest of [sensor] as in the scenario), the sampled-safe "
+         "rule's kappa and layer resolved for each sigma. Data: ["
+      << sc.name << "/noise-study.csv](" << sc.name << "/noise-study.csv).\n\n";
+    const std::string first = run.noise_study.front().channel;
+    for (const char* metric : kNoiseStudyMetrics) {
+      o << "| " << metric << " |";
+      for (const double sd : sc.noise_study) o << " sigma = " << num(sd) << " |";
+      o << "\n|---|";
+      for (std::size_t i = 0; i < sc.noise_study.size(); ++i) o << "---|";
+      o << '\n';
+      for (const auto& spec : sc.controllers) {
+        o << "| " << spec.name << " |";
+        for (const double sd : sc.noise_study)
+          for (const auto& r : run.noise_study)
+            if (r.controller == spec.name && r.y_dot_noise == sd && r.channel == first)
+              o << ' ' << num(report::metric_value(r.metrics, metric)) << " |";
+        o << '\n';
+      }
+      o << '\n';
+    }
+  }
   if (sc.targets.empty()) return;
   auto value = [&](const std::string& name, const std::string& metric) {
     for (const auto& r : run.results)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "band_study.hpp"
+#include "noise_study.hpp"
 #include "report/writers.hpp"
 #include "scenario/factories.hpp"
 
@@ -64,7 +65,8 @@ struct RunOutcome {
   bool ok = true;  ///< every run completed and every output was written
   std::vector<report::ControllerResult> results;
   std::vector<ReachingRow> reaching;     ///< [reaching] scenarios
-  std::vector<BandStudyRow> band_study;  ///< [band_study] scenarios
+  std::vector<BandStudyRow> band_study;    ///< [band_study] scenarios
+  std::vector<NoiseStudyRow> noise_study;  ///< [noise_study] scenarios
   std::vector<std::string> figures;      ///< figure files, relative to out_dir
   std::string figure_message;            ///< why figures are missing, if they are
 };

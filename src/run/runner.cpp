@@ -187,6 +187,13 @@ RunOutcome run_closed_loop(const scenario::Scenario& sc, const RunOptions& opt) 
     write_band_study(opt.out_dir, sc, out.band_study, opt.figures, files, message);
     add_figures(sc, {message.empty(), message, files}, out);
   }
+  out.noise_study = noise_study(sc);
+  {
+    std::vector<std::filesystem::path> files;
+    std::string message;
+    write_noise_study(opt.out_dir, sc, out.noise_study, opt.figures, files, message);
+    add_figures(sc, {message.empty(), message, files}, out);
+  }
   report::write_metrics_json(opt.out_dir / "metrics.json", sc.name, out.results);
   report::write_summary(opt.out_dir / "summary.md", sc.name, sc.description, out.results);
 

@@ -63,6 +63,35 @@ void read_band_study(Reader& r, Scenario& sc) {
   br.done();
 }
 
+// [noise_study] y_dot_noise = [sd1, sd2, ...]: the runner also runs every controller with
+// sensor.y_dot.noise at each sd (the sampled-safe rule resolved again for it) and writes its
+// metrics at each.
+void read_noise_study(Reader& r, Scenario& sc) {
+  const toml::table* t = r.table("noise_study", false);
+  if (!t) return;
+  Reader nr = r.sub(*t, "noise_study");
+  if (r.has("reaching"))
+    nr.fail(nullptr, "y_dot_noise", "applies to closed-loop scenarios, not to [reaching]");
+  nr.attempt([&] {
+    const toml::node* n = nr.find("y_dot_noise");
+    const toml::array* a = n ? n->as_array() : nullptr;
+    const char* allowed = "an array of 1 to 16 standard deviations in [0, inf) [output units/s]";
+    if (!n) nr.missing("y_dot_noise", allowed);
+    if (!a || a->empty() || a->size() > 16)
+      nr.fail(n, "y_dot_noise", std::string("expected ") + allowed);
+    if (sc.instruments.y_dot.source != sim::RateSource::kMeasured)
+      nr.fail(n, "y_dot_noise",
+              "varies the noise of a measured rate: sensor.y_dot.source is \"difference\"");
+    for (const auto& e : *a) {
+      const auto v = e.value<double>();
+      if (!e.is_number() || !v || !in_domain(*v, Domain::kNonNegative))
+        nr.fail(&e, "y_dot_noise", std::string("expected ") + allowed);
+      sc.noise_study.push_back(*v);
+    }
+  });
+  nr.done();
+}
+
 // [[target]] metric = "tv_u", controller = "BRL-safe", reference = "SPRL", at_most = 2.0:
 // a ratio the reproduction report checks and prints.
 void read_targets(Reader& r, Scenario& sc) {

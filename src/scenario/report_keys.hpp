@@ -10,6 +10,7 @@ namespace adrcsm::scenario {
 
 void read_paper(Reader& r, Scenario& sc);
 void read_band_study(Reader& r, Scenario& sc);
+void read_noise_study(Reader& r, Scenario& sc);
 /// After the controllers: a target names two of them.
 void read_targets(Reader& r, Scenario& sc);
 

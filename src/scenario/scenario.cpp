@@ -684,6 +684,7 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     mr.done();
   });
   r.attempt([&] { read_band_study(r, sc); });
+  r.attempt([&] { read_noise_study(r, sc); });
   r.attempt([&] { read_targets(r, sc); });
   r.done();
   diag.raise(path);

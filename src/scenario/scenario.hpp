@@ -105,6 +105,9 @@ struct Scenario {
   /// [band_study] sample_times: each controller also runs at each of these sample times and
   /// band-study.csv records the band of s it settles into, simulated and computed.
   std::vector<double> band_study;
+  /// [noise_study] y_dot_noise: each controller also runs with sensor.y_dot.noise at each of
+  /// these standard deviations [output units/s] (the sampled-safe rule resolved for each).
+  std::vector<double> noise_study;
   /// [[target]] tables: ratios of metrics between controllers that the report checks.
   std::vector<Target> targets;
   /// The [paper] table, kept as data for the side-by-side report: paper.<controller>.<metric>.

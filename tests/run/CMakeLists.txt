@@ -18,5 +18,7 @@ if(ADRCSM_WITH_MPI)
       "rank 1: run 1 failed: std::bad_alloc; stopping every rank.*exit status [1-9]")
 endif()
 adrcsm_src_test(band_study_test adrcsm_run)
+target_compile_definitions(band_study_test PRIVATE
+  ADRCSM_TEST_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/paper")
 adrcsm_src_test(reaching_time_test adrcsm_run)
 adrcsm_src_test(tune_spec_test adrcsm_tune)

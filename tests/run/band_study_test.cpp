@@ -129,3 +129,34 @@ TEST(BandStudy, DrawsBothFiguresWithEverySeriesInTheirStyle) {
 }
 
 }  // namespace
+
+namespace {
+
+// The reproduction's band study (table2-sine-sampled-safe: every law of Table 1 as published
+// and capped, seven sample times from 0.1 to 10 ms): the loop's zoh map predicts the band
+// the run settles into to 2 % wherever it computes one, and 0 (the surface) for every
+// sampled-safe law, whose runs keep only the residue of the nonlinear plant (below 2e-4).
+TEST(BandStudy, TheZohMapPredictsTheReproductionsSimulatedBandsToTwoPercent) {
+  const auto sc = adrcsm::scenario::load(std::filesystem::path(ADRCSM_TEST_SCENARIOS) /
+                                         "table2-sine-sampled-safe.toml");
+  const auto rows = adrcsm::run::band_study(sc);
+  ASSERT_EQ(rows.size(), sc.controllers.size() * sc.band_study.size());
+  int compared = 0;
+  for (const auto& r : rows) {
+    SCOPED_TRACE(r.controller + " at T = " + std::to_string(r.sample_time));
+    ASSERT_TRUE(r.completed);
+    ASSERT_TRUE(std::isfinite(r.computed)) << r.settling;
+    const bool safe = r.controller.size() > 5 && r.controller.ends_with("-safe");
+    if (r.computed > 0) {
+      EXPECT_FALSE(safe);
+      EXPECT_NEAR(r.simulated, r.computed, 0.02 * r.computed);
+      ++compared;
+    } else {
+      EXPECT_EQ(r.settling, "surface");
+      EXPECT_LT(r.simulated, 2e-4);
+    }
+  }
+  EXPECT_EQ(compared, 5 * 7) << "CRL, PRL, ERL, BRL and Gao at every T";
+}
+
+}  // namespace
