@@ -2,11 +2,12 @@
 // `adrcsm band`.
 //
 // The input is lines KEY=VALUE: law (a law's key; "brl" by default), safe (1: the sampled-
-// safe cap), sample_time, disturbance, s0 (numbers read by strtod), and any other key a
-// field of the law, given as text as the command's flags give it. The request is checked as
-// the command checks it; a valid one is analysed with a budget of 1e4 samples and must keep
-// the analysis' promises: a settled result has a finite band >= 0, the evaluation count is
-// not negative, and a sampled-safe nominal map never carries s across the surface in one
+// safe cap), implicit (1: the implicit step), kappa, layer, c1 (> 0: the zoh map), e2,
+// sample_time, disturbance, s0 (numbers read by strtod), and any other key a field of the
+// law, given as text as the command's flags give it. The request is checked as the command
+// checks it; a valid one is analysed with a budget of 1e4 samples and must keep the analysis'
+// promises: a settled result has a finite band >= 0, the evaluation count is not negative,
+// and a sampled-safe or implicit nominal Euler map never carries s across the surface in one
 // sample (so it cannot cycle, wander or diverge). A broken promise aborts; so does a crash, a
 // hang or a sanitizer report: each is a finding.
 #include <cmath>
@@ -47,7 +48,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (key == "law") {
       law = value;
     } else if (key == "safe") {
-      req.sampled_safe = value == "1";
+      req.sampled.safe = value == "1";
+    } else if (key == "implicit") {
+      if (value == "1") req.sampled.discretization = adrcsm::LawDiscretization::kImplicit;
+    } else if (key == "kappa") {
+      req.sampled.kappa = number(value);
+    } else if (key == "layer") {
+      req.sampled.layer = number(value);
+    } else if (key == "c1") {
+      req.c1 = number(value);
+    } else if (key == "e2") {
+      req.e2 = number(value);
     } else if (key == "sample_time") {
       req.sample_time = number(value);
     } else if (key == "disturbance") {
@@ -73,9 +84,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     broken("a settled band is finite, >= 0");
   if (b.samples < 0) broken("the evaluation count is not negative");
   if (b.settling == Settling::kCycle && b.cycle < 2) broken("a cycle has two samples or more");
-  // The safe nominal map never changes the sign of s and never grows |s|: it cannot cycle,
-  // wander or diverge.
-  if (req.sampled_safe && req.disturbance == 0.0 &&
+  // The safe and the implicit nominal Euler maps never change the sign of s and never grow
+  // |s|: they cannot cycle, wander or diverge. (On the zoh map the drift of e2 may carry s
+  // across while e2 decays.)
+  const bool sampled_form = req.sampled.safe ||
+                            req.sampled.discretization == adrcsm::LawDiscretization::kImplicit;
+  if (sampled_form && req.c1 == 0.0 && req.disturbance == 0.0 &&
       (b.settling == Settling::kCycle || b.settling == Settling::kBounded ||
        b.settling == Settling::kDiverged))
     broken("the sampled-safe nominal map never crosses the surface");

@@ -50,7 +50,9 @@ typedef struct adrcsm_config {
   double c1;        /**< sliding-surface slope [1/s], (0, inf); required (no default) */
   double b0;        /**< nominal input gain, finite and nonzero (default 1) */
   double u_max;     /**< saturation |u| <= u_max, (0, inf] (default inf: none) */
-  int sampled_safe; /**< nonzero: cap the law so one sample cannot cross the surface */
+  int sampled_safe; /**< nonzero: the deadbeat cap (kappa = inf), so that one sample cannot
+                         carry s across the surface of the loop's nominal zoh map; the slope
+                         limit, its layer and the implicit step are C++ only (sampled.hpp) */
   const char* law;  /**< the law's key, e.g. "brl" */
   const adrcsm_param* law_params;
   size_t law_param_count;

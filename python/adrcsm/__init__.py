@@ -70,6 +70,9 @@ class ControllerRun:
     law: str
     observer: str
     sampled_safe: bool
+    kappa: float  # the cap's slope limit [1/s] (inf: deadbeat), as the scenario resolved it
+    layer: float  # the layer the slope limit acts in [unit of s] (0: deadbeat; inf: everywhere)
+    discretization: str  # "explicit" or "implicit"
     completed: bool
     stopped: Optional[str]
     reason: str
@@ -124,6 +127,9 @@ def simulate(scenario, overrides=None, decimate: int = 1,
             law=c["law"],
             observer=c["observer"],
             sampled_safe=c["sampled_safe"],
+            kappa=c["kappa"],
+            layer=c["layer"],
+            discretization=c["discretization"],
             completed=c["completed"],
             stopped=c["stopped"],
             reason=c["reason"],

@@ -270,6 +270,7 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
     ctl["observer"] = r.observer;
     ctl["sampled_safe"] = r.sampled.safe;
     ctl["kappa"] = r.sampled.kappa;
+    ctl["layer"] = r.sampled.layer;
     ctl["discretization"] =
         r.sampled.discretization == LawDiscretization::kImplicit ? "implicit" : "explicit";
     ctl["completed"] = r.status.ok();

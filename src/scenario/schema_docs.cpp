@@ -108,9 +108,14 @@ std::vector<std::string> schema_sections() {
 std::string schema_markdown(const std::string& section) {
   if (section == "laws")
     return types_table("type", AllLaws<double>{}) +
-           "\nEvery law of a controller also takes `sampled_safe` (true or false, default false): "
-           "the law capped so that one sample cannot carry s across the surface "
-           "(`adrcsm/sampled.hpp`, docs/maths.md).\n";
+           "\nEvery law of a controller also takes its sampled form (`adrcsm/sampled.hpp`, "
+           "docs/maths.md, \"Sampled reaching laws\"): `sampled_safe` (true or false, default "
+           "false), the cap that keeps one sample from carrying s across the surface of the "
+           "loop's nominal one-step map, with `kappa` and `layer` (absent: kappa = 5 c1 and the "
+           "layer the reach of the sensors' noise in s, 0 without noise; kappa alone: layer = "
+           "inf); or `discretization = \"implicit\"`, the backward-Euler step, instead of the "
+           "cap.\n\n" +
+           fields_table<SampledParams<double>>();
   if (section == "observers") return types_table("type", AllObservers<double>{});
   if (section == "controller") return fields_table<ControllerParams<double>>();
   if (section == "reference") return types_table("signal", sim::AllReferences{});
