@@ -125,8 +125,12 @@ struct SampledFlags {
                       : noise_layer(c1, SensorNoise<double>{.y_dot_sd = noise});
     return out;
   }
-  /// What is wrong with the combination of flags, or "".
-  std::string problem() const {
+  /// What is wrong with the combination of flags, or "" (c1: the map's, 0 for Euler).
+  std::string problem(double c1) const {
+    if (sampled.safe && command->count("--layer") > 0 && command->count("--kappa") == 0 &&
+        c1 == 0.0)
+      return "--layer bounds where a finite kappa acts: give --kappa, or --c1 for the rule's "
+             "kappa = 5 c1";
     for (const char* flag : {"--kappa", "--layer"})
       if (command->count(flag) > 0 && !sampled.safe)
         return std::string(flag) + " belongs to the sampled-safe cap: give --sampled-safe with it";
@@ -163,7 +167,7 @@ struct MapFlags {
   double c1 = 0.0;
   double e2 = 0.0;
   double noise = 0.0;
-  std::uint64_t seed = 1;
+  double seed = 1;  ///< a whole number in [0, 2^53], as simulation.seed
   CLI::App* command = nullptr;
   void add_to(CLI::App* cmd) {
     command = cmd;
@@ -180,12 +184,20 @@ struct MapFlags {
                     "[unit of s], [0, inf): p50 and p95 of |s| once settled, and the command's "
                     "mean change per sample")
         ->check(kDoubleRange);
-    cmd->add_option("--seed", seed, "seed of --noise (default 1)");
+    cmd->add_option("--seed", seed, "seed of --noise, an integer in [0, 2^53] (default 1)")
+        ->check(kDoubleRange);
   }
   /// The c1 the request uses (0: the Euler map), or the error.
   std::variant<double, std::string> c1_used() const {
     const bool given = command->count("--c1") > 0;
     if (model == "zoh" && !given) return std::string("--model zoh needs --c1");
+    if (model == "euler" && given)
+      return std::string("--c1 is the zoh map's surface slope: not with --model euler");
+    if (command->count("--seed") > 0 && command->count("--noise") == 0)
+      return std::string("--seed is the seed of --noise: give --noise with it");
+    if (!in_domain(seed, Domain::kWholeNumber))
+      return "--seed = " + scenario::number_text(seed) + " is outside the allowed range " +
+             domain_text(Domain::kWholeNumber);
     if (command->count("--e2") > 0 && (model == "euler" || !given))
       return std::string("--e2 is the zoh map's e2(0): give --c1 (and not --model euler)");
     if (given && !in_domain(c1, Domain::kPositive))
@@ -202,13 +214,13 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
     std::fprintf(stderr, "band: %s\n", err->c_str());
     return 2;
   }
-  if (const std::string p = sf.problem(); !p.empty()) {
-    std::fprintf(stderr, "band: %s\n", p.c_str());
-    return 2;
-  }
   const auto c1 = mf.c1_used();
   if (auto* err = std::get_if<std::string>(&c1)) {
     std::fprintf(stderr, "band: %s\n", err->c_str());
+    return 2;
+  }
+  if (const std::string p = sf.problem(std::get<double>(c1)); !p.empty()) {
+    std::fprintf(stderr, "band: %s\n", p.c_str());
     return 2;
   }
   const double c1_used = std::get<double>(c1);
@@ -221,7 +233,7 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
                              c1_used,
                              mf.e2,
                              mf.noise,
-                             mf.seed};
+                             static_cast<std::uint64_t>(mf.seed)};
   const BandOptions options{.max_samples = max_samples};
   const auto result = run::analyse(req, options);
   if (auto* err = std::get_if<std::string>(&result)) {
@@ -229,6 +241,8 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
     return 2;
   }
   const auto& b = std::get<SampledBand<double>>(result);
+  for (const std::string& w : run::band_warnings(req))
+    std::fprintf(stderr, "band: warning: %s\n", w.c_str());
   std::optional<run::NoisyBand> noisy;
   if (req.noise > 0.0) noisy = run::noisy_band(req, b);
   if (json) {
@@ -268,7 +282,7 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
                  scenario::number_text(s0).c_str(), domain_text(Domain::kZeroOrNormal));
     return 2;
   }
-  if (const std::string p = sf.problem(); !p.empty()) {
+  if (const std::string p = sf.problem(0.0); !p.empty()) {
     std::fprintf(stderr, "reaching-time: %s\n", p.c_str());
     return 2;
   }
@@ -288,6 +302,8 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
       return 2;
     }
     sampled = std::get<SampledBand<double>>(result);
+    for (const std::string& w : run::band_warnings(band_request))
+      std::fprintf(stderr, "reaching-time: warning: %s\n", w.c_str());
   }
   // The closed form and the integration; a rounded crossing of an asymptotic law is not a
   // reaching time (run::reaching_row).

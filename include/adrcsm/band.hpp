@@ -28,6 +28,7 @@
 #include <concepts>
 #include <limits>
 #include <optional>
+#include <type_traits>
 
 #include "sampled.hpp"
 
@@ -83,7 +84,14 @@ struct SampledBand {
   BandMethod method = BandMethod::kIterated;
   long samples = 0;    ///< map evaluations the analysis used
   T tolerance = T(0);  ///< |s| <= tolerance counts as on the surface
+  /// From exactly s0 the map lands on the surface, but from s0 (1 +- kKnifeEdge) it does not:
+  /// band, cycle, settling and samples_to_band are then those of the nudged (generic) orbit.
+  bool knife_edge = false;
 };
+
+/// The relative nudge of s0 that tells a knife edge from a surface the map really reaches.
+template <std::floating_point T>
+constexpr T kKnifeEdge = std::max(T(1e-7), T(16) * std::numeric_limits<T>::epsilon());
 
 struct BandOptions {
   long max_samples = 10000000;        ///< budget of map evaluations for each pass
@@ -254,10 +262,14 @@ auto iterate_band(const F& map, X x0, const BandOptions& opt = {}) noexcept
   const long third = opt.max_samples / 2, last = opt.max_samples - opt.max_samples / 4;
   X x = x0;
   T before = T(0), band = T(0), low = std::numeric_limits<T>::infinity();
+  T before_low = std::numeric_limits<T>::infinity();
   long crossings = 0;
   for (long k = 1; k <= opt.max_samples; ++k) {
     const X next = map(x);
-    if (k >= third && k < last) before = std::max(before, std::abs(s_of(next)));
+    if (k >= third && k < last) {
+      before = std::max(before, std::abs(s_of(next)));
+      before_low = std::min(before_low, std::abs(s_of(next)));
+    }
     if (k >= last) {
       band = std::max(band, std::abs(s_of(next)));
       low = std::min(low, std::abs(s_of(next)));
@@ -268,11 +280,14 @@ auto iterate_band(const F& map, X x0, const BandOptions& opt = {}) noexcept
   const T s = s_of(x);
   out.samples = evals + opt.max_samples;
   const bool steady = std::abs(band - before) <= T(0.01) * before;
-  // s at rest to 1e-9 over the last quarter, without crossing, while the rest of the state
-  // still converges (the zoh map's e2 decays geometrically and reaches 0 only by underflow):
-  // a point.
-  if (std::abs(s) > out.tolerance && crossings == 0 &&
-      band - low <= detail::within_band(band, T(0)) - band) {
+  // The zoh map only: s at rest to 1e-9 over the last quarter, without crossing, and its range
+  // there at most half that of the quarter before, while e2 still converges (its mode decays
+  // geometrically and reaches 0 only by underflow): a point. (A map of s alone that has not
+  // repeated a value has not come to rest.)
+  constexpr bool kPair = !std::is_floating_point_v<X>;
+  if (kPair && std::abs(s) > out.tolerance && crossings == 0 && opt.max_samples >= 64 &&
+      band - low <= detail::within_band(band, T(0)) - band &&
+      band - low <= T(0.5) * (before - before_low)) {
     out.band = band;
     out.settling = Settling::kPoint;
     out.samples_to_band = detail::first_within(
@@ -347,18 +362,13 @@ std::optional<BandForm<T>> band_closed_form(const Gao<T>& law, T dt, T d, T s0) 
   return BandForm<T>{shift + w, 2, Settling::kCycle};
 }
 
-/// The band of law's sampled map from s0 with the constant disturbance d. The map is always
-/// iterated (it is what samples_to_band is counted on); where a closed form exists and the
-/// iteration settles into the cycle it describes (or has not settled within the budget, as a
-/// slow Gao orbit may not), the closed form's band is reported (method kClosedForm). Where the
-/// map does something else from this s0 (a knife edge: PRL from 2^(1/(1-alpha)) times its band
-/// lands on s = 0), the iterated result stands. A point where the map stops because its step is
-/// below the resolution of s (T |law(s) + d| < ulp(s) / 2, not a balance of law and load) is
-/// reported as kStalled.
+namespace detail {
+
+// analyse_band() of the Euler map from exactly s0.
 template <ReachingLaw L>
-SampledBand<typename L::Scalar> analyse_band(const L& law, typename L::Scalar dt,
-                                             typename L::Scalar d, typename L::Scalar s0,
-                                             const BandOptions& opt = {}) noexcept {
+SampledBand<typename L::Scalar> analyse_euler(const L& law, typename L::Scalar dt,
+                                              typename L::Scalar d, typename L::Scalar s0,
+                                              const BandOptions& opt) noexcept {
   using T = typename L::Scalar;
   const SampledMap<L> map{law, dt, d};
   SampledBand<T> out = iterate_band(map, s0, opt);
@@ -393,11 +403,61 @@ SampledBand<typename L::Scalar> analyse_band(const L& law, typename L::Scalar dt
   return out;
 }
 
+// `out` from s0, or, where it lands on the surface but s0 nudged by kKnifeEdge either way
+// does not, the nudged orbit's analysis flagged as a knife edge. from(s) analyses from s.
+// Whether the law is a sampled form that lands on the surface by design (the cap, the
+// implicit step): its surface is no knife edge, and nudging s0 would only triple the cost.
+template <class L>
+bool lands_by_design(const L& law) noexcept {
+  if constexpr (SampledReachingLaw<L>) {
+    const auto& p = law.sampled_params();
+    return p.safe || p.discretization == LawDiscretization::kImplicit;
+  } else {
+    return false;
+  }
+}
+
+template <std::floating_point T, class From>
+SampledBand<T> generic_orbit(SampledBand<T> out, T s0, bool by_design, const From& from) noexcept {
+  if (by_design || out.settling != Settling::kSurface || s0 == T(0)) return out;
+  for (const T f : {T(1) + kKnifeEdge<T>, T(1) - kKnifeEdge<T>}) {
+    SampledBand<T> nudged = from(s0 * f);
+    if (nudged.settling != Settling::kSurface && std::isfinite(nudged.band) && nudged.band > T(0)) {
+      nudged.knife_edge = true;
+      nudged.samples += out.samples;
+      return nudged;
+    }
+    out.samples += nudged.samples;
+  }
+  return out;
+}
+
+}  // namespace detail
+
+/// The band of law's sampled map from s0 with the constant disturbance d. The map is always
+/// iterated (it is what samples_to_band is counted on); where a closed form exists and the
+/// iteration settles into the cycle it describes (or has not settled within the budget, as a
+/// slow Gao orbit may not), the closed form's band is reported (method kClosedForm). Where the
+/// map does something else from this s0 (a knife edge: PRL from 2^(1/(1-alpha)) times its band
+/// lands on s = 0), the iterated result stands. A point where the map stops because its step is
+/// below the resolution of s (T |law(s) + d| < ulp(s) / 2, not a balance of law and load) is
+/// reported as kStalled. Where the orbit from exactly s0 lands on the surface but the orbits
+/// from s0 (1 +- kKnifeEdge) do not, the nudged orbit is reported with knife_edge set.
+template <ReachingLaw L>
+SampledBand<typename L::Scalar> analyse_band(const L& law, typename L::Scalar dt,
+                                             typename L::Scalar d, typename L::Scalar s0,
+                                             const BandOptions& opt = {}) noexcept {
+  using T = typename L::Scalar;
+  return detail::generic_orbit(detail::analyse_euler(law, dt, d, s0, opt), s0,
+                               detail::lands_by_design(law),
+                               [&](T s) { return detail::analyse_euler(law, dt, d, s, opt); });
+}
+
 /// The band of law's one-step map over the held sample h from s0 and e2(0) = h.e2, with the
 /// constant disturbance d. c1 = 0 is the Euler map: analyse_band(law, h.dt, d, s0, opt),
 /// closed forms included. c1 > 0 iterates the zero-order-hold map (ZohMap) of s and e2, for
 /// which no closed form is derived; a fixed point is a balance (law(s) + d = 0, e2 = 0) or
-/// kStalled as above.
+/// kStalled as above, and a knife edge is flagged as above.
 template <ReachingLaw L>
 SampledBand<typename L::Scalar> analyse_band(const L& law, const HeldSample<typename L::Scalar>& h,
                                              typename L::Scalar d, typename L::Scalar s0,
@@ -405,19 +465,25 @@ SampledBand<typename L::Scalar> analyse_band(const L& law, const HeldSample<type
   using T = typename L::Scalar;
   if (h.c1 == T(0)) return analyse_band(law, h.dt, d, s0, opt);
   const ZohMap<L> map{law, h.dt, h.c1, d};
-  const MapState<T> x0{s0, h.e2};
-  SampledBand<T> out = iterate_band(map, x0, opt);
-  if (out.settling == Settling::kPoint) {
-    MapState<T> x = x0;
-    for (long k = 0; k < out.samples && !(map(x) == x); ++k) x = map(x);
-    const T v = held_rate(law, x.s, HeldSample<T>{h.dt, h.c1, x.e2});
-    if (std::abs(v + d) > T(1e-6) * (std::abs(v) + std::abs(d))) {
-      out.band = std::numeric_limits<T>::quiet_NaN();
-      out.settling = Settling::kStalled;
-      out.samples_to_band = -1;
+  auto from = [&](T s) {
+    const MapState<T> x0{s, h.e2};
+    SampledBand<T> out = iterate_band(map, x0, opt);
+    if (out.settling == Settling::kPoint) {
+      MapState<T> x = x0;
+      long k = 0;
+      for (; k < out.samples && !(map(x) == x); ++k) x = map(x);
+      out.samples += k;
+      const T v = held_rate(law, x.s, HeldSample<T>{h.dt, h.c1, x.e2});
+      if (std::abs(v + d) > T(1e-6) * (std::abs(v) + std::abs(d))) {
+        // An exact fixed point the step is lost at, or an orbit that only seemed at rest.
+        out.band = std::numeric_limits<T>::quiet_NaN();
+        out.settling = map(x) == x ? Settling::kStalled : Settling::kNotSettled;
+        out.samples_to_band = -1;
+      }
     }
-  }
-  return out;
+    return out;
+  };
+  return detail::generic_orbit(from(s0), s0, detail::lands_by_design(law), from);
 }
 
 }  // namespace adrcsm

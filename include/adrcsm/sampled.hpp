@@ -18,6 +18,8 @@
 //   safe(s) = law(s)             where law(s) moves p toward 0 and G |law(s)| <= L(|p|)
 //           = -sgn(p) L(|p|) / G otherwise,        L(m) = max(k m, m - w)
 //
+// and L(m) = m (land p on 0) where p and s differ in sign (the drift alone would cross).
+//
 // Outside the layer (|p| > w) a sample may carry s to the layer's edge; within it the step is
 // at most k |p|, so |v| <= kappa |p| (about kappa |s|): the slope measurement noise reaches
 // the command with. kappa = inf (k = 1; the default) is the deadbeat cap, which lands on
@@ -28,8 +30,10 @@
 // The implicit (backward-Euler) discretisation of Acary, Brogliato and Huber asks instead
 // for v = law(s[k+1]) on the same map: s[k+1] = z solves z = p + G law(z), a monotone scalar
 // equation solved in closed form for CRL and Gao and by a bracketed root search otherwise.
-// Both are odd, sign-correct, never carry s across the surface in the model, and tend to the
-// law as T -> 0. Use them around any law:
+// Both are odd, never carry p = s - h e2 (where the sample takes s with v = 0) across the
+// surface in the model, and tend to the law as T -> 0; the cap also never carries s across
+// (it lands where the drift would), the implicit step only where p keeps the side of s. Use them
+// around any law:
 //
 //   adrcsm::SampledSafe law(adrcsm::Brl<double>({.epsilon = 100, .a = 0.5}));
 //   adrcsm::SlidingModeController ctl({.c1 = 30}, law, adrcsm::Reso<double>({.omega0 = 10}));
@@ -141,7 +145,10 @@ typename L::Scalar capped_rate(
   const T G = h.gain();
   const T p = s - h.drift();
   const T m = std::abs(p);
-  const T step = std::max(std::min(kappa * h.dt, T(1)) * m, m - layer);
+  // Where the drift alone carries s across (p and s of opposite signs), land p on 0.
+  const T step = std::signbit(p) != std::signbit(s)
+                     ? m
+                     : std::max(std::min(kappa * h.dt, T(1)) * m, m - layer);
   if (v * p < T(0) && std::abs(G * v) <= step) return v;
   return detail::step_toward(p, G, step);
 }

@@ -70,8 +70,8 @@ class ControllerRun:
     law: str
     observer: str
     sampled_safe: bool
-    kappa: float  # the cap's slope limit [1/s] (inf: deadbeat), as the scenario resolved it
-    layer: float  # the layer the slope limit acts in [unit of s] (0: deadbeat; inf: everywhere)
+    kappa: float  # the cap's slope limit [1/s] as resolved (inf for a law without the cap)
+    layer: float  # where it acts, |s| <= layer [unit of s]; 0 or kappa = inf: the deadbeat cap
     discretization: str  # "explicit" or "implicit"
     completed: bool
     stopped: Optional[str]

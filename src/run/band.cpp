@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "scenario/reader.hpp"
+#include "scenario/sanity.hpp"
 #include "sim/random.hpp"
 
 namespace adrcsm::run {
@@ -39,18 +40,22 @@ std::variant<SampledBand<double>, std::string> analyse(const BandRequest& r,
   if (const ParamError e = r.sampled.validate())
     return "--" + std::string(e.name) + " = " + scenario::number_text(e.value) +
            " is outside the allowed range " + e.allowed;
-  if (const auto* gao = std::get_if<GaoParams<double>>(&r.law)) {
-    const double qT = gao->q * r.sample_time;
-    if (!(qT < 1.0))
-      return "--q = " + scenario::number_text(gao->q) +
-             ": Gao's law needs 1 - q T > 0, and q T = " + scenario::number_text(qT) +
-             " at --sample-time = " + scenario::number_text(r.sample_time);
-  }
   return sim::sampled_band(r.law, r.sampled, {r.sample_time, r.c1, r.e2}, r.disturbance, r.s0,
                            options);
 }
 
+std::vector<std::string> band_warnings(const BandRequest& r) {
+  std::vector<std::string> out;
+  if (std::string gao = scenario::gao_sample_time_problem(r.law, r.sample_time); !gao.empty())
+    out.push_back(std::move(gao));
+  return out;
+}
+
 std::string band_note(const BandRequest& r, const SampledBand<double>& b, const BandOptions& o) {
+  if (b.knife_edge)
+    return "a knife edge: from exactly this s0 the map lands on s = 0, from s0 (1 +- " +
+           scenario::number_text(kKnifeEdge<double>) +
+           ") it does not; the band, cycle and samples to band are those of the nudged orbit";
   switch (b.settling) {
     case Settling::kNotSettled:
       return "no value repeated within " +
@@ -107,6 +112,8 @@ nlohmann::json band_json(const BandRequest& r, const SampledBand<double>& b, con
   j["settling"] = settling_key(b.settling);
   j["tolerance"] = b.tolerance;
   j["evaluations"] = b.samples;
+  j["knife_edge"] = b.knife_edge;
+  if (const auto w = band_warnings(r); !w.empty()) j["warnings"] = w;
   if (const std::string note = band_note(r, b, o); !note.empty()) j["note"] = note;
   return j;
 }
@@ -114,9 +121,18 @@ nlohmann::json band_json(const BandRequest& r, const SampledBand<double>& b, con
 NoisyBand noisy_band(const BandRequest& r, const SampledBand<double>& deterministic) {
   NoisyBand out;
   const double T = r.sample_time, c1 = r.c1, d = r.disturbance;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // e2's mode decays as (1 - c1 T)^k: 10 / (c1 T) samples, at most kMaxNoisyWarmup.
+  const double decay = c1 > 0.0 ? std::ceil(10.0 / (c1 * T)) : 0.0;
   out.warmup = std::max(deterministic.samples_to_band, 0L) +
-               (c1 > 0.0 ? static_cast<long>(std::ceil(10.0 / (c1 * T))) : 0L);
+               static_cast<long>(std::min(decay, static_cast<double>(kMaxNoisyWarmup)));
+  out.warmup = std::min(out.warmup, kMaxNoisyWarmup);
   out.samples = kNoisySamples;
+  if (deterministic.settling == Settling::kDiverged) {
+    out.p50 = out.p95 = out.mean_du = nan;
+    out.samples = 0;
+    return out;
+  }
   sim::SplitMix64 rng = sim::stream_for(r.seed, 0);
   std::vector<double> seen;
   seen.reserve(static_cast<std::size_t>(out.samples));
@@ -138,6 +154,7 @@ NoisyBand noisy_band(const BandRequest& r, const SampledBand<double>& determinis
           const double u = c1 * e2m - v;
           s = s + c1 * T * e2 + G * a;
           e2 = e2 + T * a;
+          if (!std::isfinite(s) || !std::isfinite(e2)) break;  // diverged under the noise
           if (k >= out.warmup) {
             seen.push_back(std::abs(s));
             if (k > out.warmup) sum_du += std::abs(u - last_u);
@@ -146,6 +163,11 @@ NoisyBand noisy_band(const BandRequest& r, const SampledBand<double>& determinis
         }
       },
       r.law);
+  if (seen.size() < static_cast<std::size_t>(out.samples)) {
+    out.p50 = out.p95 = out.mean_du = nan;  // the noisy orbit diverged
+    out.samples = static_cast<long>(seen.size());
+    return out;
+  }
   auto quantile = [&](double q) {
     const auto i = static_cast<std::size_t>(q * static_cast<double>(seen.size() - 1));
     std::nth_element(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(i), seen.end());

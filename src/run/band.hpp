@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "sim/any_controller.hpp"
 
@@ -38,14 +39,21 @@ struct NoisyBand {
 
 /// Iterates the request's map with measurement noise (request.noise > 0, seeded): warm-up
 /// of the deterministic samples_to_band (when found) plus 10 / (c1 T) samples (the e2 mode's
-/// decay; none for the Euler map), then kNoisySamples samples measured.
+/// decay; none for the Euler map), at most kMaxNoisyWarmup in all, then kNoisySamples samples
+/// measured. Where the deterministic map diverged, or the noisy orbit does, the quantiles and
+/// mean_du are NaN and samples counts what was measured.
 inline constexpr long kNoisySamples = 100000;
+inline constexpr long kMaxNoisyWarmup = 10000000;
 NoisyBand noisy_band(const BandRequest& request, const SampledBand<double>& deterministic);
 
 /// The analysis of a valid request, or the error naming the flag and its allowed range
-/// ("--sample-time = 0 is outside the allowed range (0, inf)"; Gao's law asks q T < 1).
+/// ("--sample-time = 0 is outside the allowed range (0, inf)").
 std::variant<SampledBand<double>, std::string> analyse(const BandRequest& request,
                                                        const BandOptions& options = {});
+
+/// What `check` would warn about in the request (Gao's law with q T >= 1), one sentence each;
+/// the map is analysed as it is.
+std::vector<std::string> band_warnings(const BandRequest& request);
 
 /// What the result means where a number alone would mislead ("" otherwise): why it did not
 /// settle, CRL's phase-dependent band, how Gao's orbit approaches its cycle.
@@ -58,7 +66,8 @@ const char* band_model_key(const BandRequest& request);
 /// One JSON object: "law", "sampled_safe" (and "kappa", "layer", "discretization" where
 /// set), "model", "c1" and "e2" (zoh), "sample_time", "disturbance", "s0", "band",
 /// "cycle" (samples, or null), "samples_to_band" (or null), "method", "settling",
-/// "tolerance", "evaluations", and "note" (band_note) where there is one.
+/// "tolerance", "evaluations", "knife_edge", "warnings" (band_warnings) where there are any,
+/// and "note" (band_note) where there is one.
 nlohmann::json band_json(const BandRequest& request, const SampledBand<double>& band,
                          const BandOptions& options = {});
 /// "noise": {"sd", "seed", "p50", "p95", "mean_du", "warmup", "samples"}.

@@ -34,7 +34,9 @@ std::vector<BandStudyRow> band_study(const scenario::Scenario& sc) {
     const long n = sim::sample_count(config);
     const double end = static_cast<double>(n - 1) * T;
     const double from = end - sc.metrics.steady_window;
-    for (const auto& spec : sc.controllers) {
+    for (scenario::ControllerSpec spec : sc.controllers) {
+      // The sampled-safe rule's layer depends on T (a differenced or filtered rate).
+      scenario::resolve_sampled(spec, sc.instruments, T);
       auto plant = scenario::make_plant(sc);
       const auto io = scenario::make_instruments(sc, *plant);
       const auto owned = scenario::make_controllers(spec, *plant);

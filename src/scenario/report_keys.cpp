@@ -1,5 +1,7 @@
 #include "report_keys.hpp"
 
+#include <algorithm>
+
 namespace adrcsm::scenario {
 
 void read_paper(Reader& r, Scenario& sc) {
@@ -82,10 +84,15 @@ void read_noise_study(Reader& r, Scenario& sc) {
     if (sc.instruments.y_dot.source != sim::RateSource::kMeasured)
       nr.fail(n, "y_dot_noise",
               "varies the noise of a measured rate: sensor.y_dot.source is \"difference\"");
+    if (sc.simulation.mode != sim::Mode::kSampled)
+      nr.fail(n, "y_dot_noise",
+              "the sensors act at samples: simulation.mode = \"continuous\" has none");
     for (const auto& e : *a) {
       const auto v = e.value<double>();
       if (!e.is_number() || !v || !in_domain(*v, Domain::kNonNegative))
         nr.fail(&e, "y_dot_noise", std::string("expected ") + allowed);
+      if (std::find(sc.noise_study.begin(), sc.noise_study.end(), *v) != sc.noise_study.end())
+        nr.fail(&e, "y_dot_noise", number_text(*v) + " is given twice");
       sc.noise_study.push_back(*v);
     }
   });

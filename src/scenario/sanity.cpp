@@ -7,6 +7,13 @@
 
 namespace adrcsm::scenario {
 
+std::string gao_sample_time_problem(const sim::LawConfig& law, double T) {
+  const auto* gao = std::get_if<GaoParams<double>>(&law);
+  if (!gao || !(gao->q * T >= 1.0)) return "";
+  return "q * sample_time = " + sim::six_digits(gao->q * T) +
+         " is not below 1: Gao's law needs 1 - q T > 0";
+}
+
 std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
   std::vector<SamplingWarning> out;
   if (sc.reaching) return out;
@@ -51,9 +58,8 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
   }
   for (const auto& c : sc.controllers) {
     const std::string key = "controller." + c.name;
-    if (const auto* gao = std::get_if<GaoParams<double>>(&c.law); gao && gao->q * T >= 1.0)
-      out.push_back({key + ".law.q", "q * sample_time = " + sim::six_digits(gao->q * T) +
-                                         " is not below 1: Gao's law needs 1 - q T > 0"});
+    if (const std::string gao = gao_sample_time_problem(c.law, T); !gao.empty())
+      out.push_back({key + ".law.q", gao});
     // The loop's nominal one-step map from the first sample's s and e2 (docs/maths.md, "The
     // loop's one-step map").
     for (const sim::ChannelSample& m : first) {

@@ -28,4 +28,9 @@ struct SamplingWarning {
 /// [reaching] scenario.
 std::vector<SamplingWarning> sampling_warnings(const Scenario& sc);
 
+/// "q * sample_time = 1 is not below 1: Gao's law needs 1 - q T > 0" for Gao's law with
+/// q T >= 1 at sample time T, "" for any other law or sample time: the one sentence that
+/// `check`, `run` and `band` warn with (the map is still analysed and run as it is).
+std::string gao_sample_time_problem(const sim::LawConfig& law, double sample_time);
+
 }  // namespace adrcsm::scenario

@@ -294,7 +294,7 @@ void read_reaching(Reader& r, Scenario& sc) {
             lr.fail(t->get("name"), "name",
                     "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
         });
-        for (const char* sampled_key : {"sampled_safe", "kappa", "discretization"})
+        for (const char* sampled_key : {"sampled_safe", "kappa", "layer", "discretization"})
           if (lr.has(sampled_key))
             lr.attempt([&] {
               lr.fail(lr.find(sampled_key), sampled_key,
@@ -698,9 +698,12 @@ void resolve_sampled(ControllerSpec& c, const sim::InstrumentsSpec& instruments,
   if (!c.sampled.safe) return;
   const double c1 = c.params.c1;
   if (!c.kappa_given) c.sampled.kappa = recommended_kappa(c1);
-  if (!c.layer_given)
-    c.sampled.layer = c.kappa_given ? std::numeric_limits<double>::infinity()
-                                    : noise_layer(c1, instruments.noise(T));
+  if (!c.layer_given) {
+    SensorNoise<double> noise = instruments.noise(T);
+    if (sim::observer_estimates_rate(c.observer)) noise.y_dot_step = noise.y_dot_sd = 0.0;
+    c.sampled.layer =
+        c.kappa_given ? std::numeric_limits<double>::infinity() : noise_layer(c1, noise);
+  }
 }
 
 Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides) {

@@ -57,7 +57,9 @@ struct ControllerSpec {
 /// slope limit and the layer"): kappa absent is recommended_kappa(c1) = 5 c1; the layer absent
 /// is inf (the slope limit everywhere) when kappa is given, and otherwise the reach of the
 /// sensors' noise in s, noise_layer(c1, instruments.noise(T)), 0 (the deadbeat cap) without
-/// noise. Nothing changes for a law without the cap.
+/// noise; an observer that estimates the rate (LESO) never reads y', whose noise is then left
+/// out (its estimate's own noise, y's through the observer, is not modelled). Nothing changes
+/// for a law without the cap.
 void resolve_sampled(ControllerSpec& controller, const sim::InstrumentsSpec& instruments,
                      double sample_time);
 

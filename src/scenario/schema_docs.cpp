@@ -113,8 +113,8 @@ std::string schema_markdown(const std::string& section) {
            "false), the cap that keeps one sample from carrying s across the surface of the "
            "loop's nominal one-step map, with `kappa` and `layer` (absent: kappa = 5 c1 and the "
            "layer the reach of the sensors' noise in s, 0 without noise; kappa alone: layer = "
-           "inf); or `discretization = \"implicit\"`, the backward-Euler step, instead of the "
-           "cap.\n\n" +
+           "inf; the defaults below are the core's, which a scenario's rule replaces); or "
+           "`discretization = \"implicit\"`, the backward-Euler step, instead of the cap.\n\n" +
            fields_table<SampledParams<double>>();
   if (section == "observers") return types_table("type", AllObservers<double>{});
   if (section == "controller") return fields_table<ControllerParams<double>>();

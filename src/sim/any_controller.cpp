@@ -105,6 +105,11 @@ bool observer_reads_model_e3(const ObserverConfig& observer) {
                     observer);
 }
 
+bool observer_estimates_rate(const ObserverConfig& observer) {
+  return std::visit([](const auto& p) { return ObserverFor<decltype(p)>::kEstimatesRate; },
+                    observer);
+}
+
 double observer_max_stable_step(const ObserverConfig& observer) {
   return std::visit([](const auto& p) { return ObserverFor<decltype(p)>(p).max_stable_step(); },
                     observer);

@@ -64,6 +64,10 @@ EstimateWords estimate_words(const ObserverConfig& observer);
 /// plant must know it (Plant::knows_e3()).
 bool observer_reads_model_e3(const ObserverConfig& observer);
 
+/// Whether the observer estimates the rate from y (kEstimatesRate: LESO) and so never reads
+/// the measured y'.
+bool observer_estimates_rate(const ObserverConfig& observer);
+
 /// The observer's max_stable_step(): the largest sample period its step is stable at
 /// (+inf for the exact ZOH steps and stateless observers).
 double observer_max_stable_step(const ObserverConfig& observer);

@@ -24,7 +24,8 @@ SensorNoise<double> InstrumentsSpec::noise(double T) const {
                                     : 0.0;
   n.y_sd = y.noise;
   if (y_dot.source == RateSource::kDifference) {
-    n.y_dot_step = n.y_step / T;
+    // Two roundings of y, each within q / 2: the difference is within q, its "step" 2 q / T.
+    n.y_dot_step = 2.0 * n.y_step / T;
     n.y_dot_sd = std::sqrt(2.0) * n.y_sd / T;
   } else {
     n.y_dot_step = y_dot.quantization;

@@ -96,9 +96,10 @@ struct InstrumentsSpec {
   /// Whether the measured y differs from the output (noise, quantisation, bias or delay).
   bool senses_y() const;
   /// The quantisation steps and noise sds the sensors add to y and y' at sample time T (for
-  /// adrcsm::noise_layer): a differenced rate's are y's over T (step q / T, sd sqrt(2) sd_y /
-  /// T); the rate filter, with a = 1 - exp(-T / tau), passes a step's a and an sd's
-  /// sqrt(a / (2 - a)) (white noise through f[k] = f[k-1] + a (v[k] - f[k-1])).
+  /// adrcsm::noise_layer): a differenced rate's are y's over T (two roundings: step 2 q / T,
+  /// whose half is the largest error q / T; sd sqrt(2) sd_y / T); the rate filter, with a = 1 -
+  /// exp(-T / tau), passes a step's a and an sd's sqrt(a / (2 - a)) (white noise through f[k] =
+  /// f[k-1] + a (v[k] - f[k-1])).
   SensorNoise<double> noise(double sample_time) const;
 };
 

@@ -617,8 +617,16 @@ TEST(CliBand, TheMapFlagsAreCheckedTogether) {
        "crosses the surface by itself\n"},
       {{"--c1", "30", "--noise", "-1"},
        "band: --noise = -1 is outside the allowed range [0, inf)\n"},
-      {{"--sampled-safe", "--layer", "-1"},
-       "band: --layer = -1 is outside the allowed range [0, inf]\n"}};
+      {{"--sampled-safe", "--c1", "30", "--layer", "-1"},
+       "band: --layer = -1 is outside the allowed range [0, inf]\n"},
+      {{"--sampled-safe", "--layer", "1"},
+       "band: --layer bounds where a finite kappa acts: give --kappa, or --c1 for the rule's "
+       "kappa = 5 c1\n"},
+      {{"--c1", "30", "--model", "euler"},
+       "band: --c1 is the zoh map's surface slope: not with --model euler\n"},
+      {{"--seed", "2"}, "band: --seed is the seed of --noise: give --noise with it\n"},
+      {{"--noise", "1e-4", "--seed", "-1"},
+       "band: --seed = -1 is outside the allowed range integer in [0, 9007199254740992]\n"}};
   for (const auto& [extra, err] : cases) {
     std::vector<std::string> args{"band", "--law", "brl"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -628,15 +636,33 @@ TEST(CliBand, TheMapFlagsAreCheckedTogether) {
   }
 }
 
-TEST(CliBand, GaoNeedsQTBelowOne) {
+TEST(CliBand, GaoWithQTNotBelowOneIsAnalysedWithTheWarningCheckGives) {
+  // The same sentence as `check` on a scenario (SamplingWarnings), and the map analysed.
   TempDir dir;
-  const CliResult r =
-      run_cli({"band", "--law", "gao", "--epsilon", "100", "--q", "1000", "--sample-time", "0.001"},
-              dir.path());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(
-      r.err,
-      "band: --q = 1000: Gao's law needs 1 - q T > 0, and q T = 1 at --sample-time = 0.001\n");
+  const CliResult r = run_cli({"band", "--law", "gao", "--epsilon", "100", "--q", "1000",
+                               "--sample-time", "0.001", "--json"},
+                              dir.path());
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.err,
+            "band: warning: q * sample_time = 1 is not below 1: Gao's law needs 1 - q T > 0\n");
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("warnings"),
+            json::array({"q * sample_time = 1 is not below 1: Gao's law needs 1 - q T > 0"}));
+  // q T = 1: s[k+1] = -eps T sgn(s[k]), a 2-cycle of band eps T from the first sample on.
+  EXPECT_EQ(j.at("settling"), "cycle");
+  EXPECT_NEAR(j.at("band").get<double>(), 0.1, 1e-15);
+}
+
+TEST(CliBand, AKnifeEdgeIsFlaggedWithTheGenericOrbitsBand) {
+  TempDir dir;
+  const CliResult r = run_cli({"band", "--law", "prl", "--epsilon", "100", "--alpha", "0.5",
+                               "--sample-time", "0.01", "--s0", "1", "--json"},
+                              dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("knife_edge"), true);
+  EXPECT_EQ(j.at("band"), 0.25);
+  EXPECT_NE(j.at("note").get<std::string>().find("a knife edge"), std::string::npos);
 }
 
 TEST(CliReachingTime, SampledSafeNeedsASampleTime) {

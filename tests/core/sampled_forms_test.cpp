@@ -70,6 +70,22 @@ TYPED_TEST(EverySampledForm, NeverCarriesSAcrossTheSurfaceOfItsMap) {
       }
 }
 
+TYPED_TEST(EverySampledForm, TheCapNeverCarriesSItselfAcrossEvenWhereTheDriftWould) {
+  // p = s - h e2 may lie across the surface from s (|e2| > |s| / h); the cap then lands.
+  using T = typename TypeParam::Scalar;
+  const auto law = table1_law<TypeParam>();
+  for (const auto& form : forms<T>()) {
+    if (!form.safe) continue;
+    for (const auto& h : samples<T>())
+      for (const T s : points<T>()) {
+        const T next = h.next_s(s, sampled_rate(law, s, h, form));
+        const T tiny = T(16) * std::numeric_limits<T>::epsilon() * std::abs(s - h.drift());
+        EXPECT_TRUE(std::abs(next) <= tiny || std::signbit(next) == std::signbit(s))
+            << "s = " << s << ", e2 = " << h.e2 << " -> " << next << ", dt = " << h.dt;
+      }
+  }
+}
+
 TYPED_TEST(EverySampledForm, IsOddInSAndE2) {
   using T = typename TypeParam::Scalar;
   const auto law = table1_law<TypeParam>();
@@ -145,7 +161,13 @@ TYPED_TEST(EverySampledForm, TheCapWithinItsLayerStepsAtMostKappaTimesTheDistanc
       const T v = capped_rate(law, s, h, kappa, layer);
       const T k = std::min(kappa * h.dt, T(1));
       const T slack = T(1) + 8 * std::numeric_limits<T>::epsilon();
-      if (m <= layer) {
+      if (std::signbit(p) != std::signbit(s)) {
+        // The drift alone would carry s across: the cap lands p (and so s) on the surface.
+        if (v != law(s)) {
+          EXPECT_LE(std::abs(h.next_s(s, v)), T(16) * std::numeric_limits<T>::epsilon() * m)
+              << "s = " << s;
+        }
+      } else if (m <= layer) {
         EXPECT_LE(std::abs(h.gain() * v), k * m * slack) << "s = " << s;
       } else if (v != law(s)) {
         // Outside the layer a capped step lands on its edge, or on (1 - k) p if that is nearer

@@ -307,19 +307,32 @@ TEST(Band, AnOrbitStillConvergingAtTheEndOfTheBudgetIsNotBounded) {
   EXPECT_NEAR(q.band, 1e-3 * (100 + 10 * std::sqrt(3.0)), 1e-3 * q.band);
 }
 
-TEST(Band, AClosedFormGivesWayToTheMapAtItsKnifeEdge) {
-  // PRL from s0 = 4 (eps T / 2)^2 = 0.01: one sample lands exactly on s = 0.
+TEST(Band, AKnifeEdgeIsFlaggedAndTheGenericOrbitsBandReported) {
+  // PRL from s0 = 4 (eps T / 2)^2 = 0.01: one sample lands exactly on s = 0; from s0 nudged
+  // by 1e-7 the orbit settles into the closed form's 2-cycle, which is reported, flagged.
   const Prl<double> prl({.epsilon = 100, .alpha = 0.5});
   const auto p = analyse_band(prl, 1e-3, 0.0, 0.01);
-  EXPECT_EQ(p.settling, Settling::kSurface);
-  EXPECT_EQ(p.method, BandMethod::kIterated);
-  EXPECT_EQ(p.band, 0.0);
+  EXPECT_TRUE(p.knife_edge);
+  EXPECT_EQ(p.settling, Settling::kCycle);
+  EXPECT_EQ(p.method, BandMethod::kClosedForm);
+  EXPECT_DOUBLE_EQ(p.band, 0.0025);
+  // The case: eps 100, alpha 0.5, T = 0.01 from s0 = 1 (band 0.25 from 1.0000001).
+  const auto q = analyse_band(prl, 1e-2, 0.0, 1.0);
+  EXPECT_TRUE(q.knife_edge);
+  EXPECT_DOUBLE_EQ(q.band, 0.25);
   // Gao from s0 = eps T / (1 - q T) lands on s = 0 too (exact in binary: T = 2^-10).
   const Gao<double> gao({.epsilon = 128, .q = 64});
   const auto g = analyse_band(gao, 1.0 / 1024, 0.0, 0.125 / (1 - 0.0625));
-  EXPECT_EQ(g.settling, Settling::kSurface) << g.band;
-  // Away from the edge the closed form stands.
-  EXPECT_EQ(analyse_band(prl, 1e-3, 0.0, 0.0123).method, BandMethod::kClosedForm);
+  EXPECT_TRUE(g.knife_edge);
+  EXPECT_EQ(g.settling, Settling::kCycle) << g.band;
+  EXPECT_DOUBLE_EQ(g.band, 0.125 / (2 - 0.0625));
+  // Away from the edge nothing is flagged; a surface every nearby orbit reaches is no edge.
+  EXPECT_FALSE(analyse_band(prl, 1e-3, 0.0, 0.0123).knife_edge);
+  const auto safe = analyse_band(SampledSafe(prl), 1e-3, 0.0, 0.01);
+  EXPECT_EQ(safe.settling, Settling::kSurface);
+  EXPECT_FALSE(safe.knife_edge);
+  const auto zoh = analyse_band(prl, HeldSample<double>{1e-2, 30.0, 0.0}, 0.0, 1.0);
+  EXPECT_FALSE(zoh.settling == Settling::kSurface && !zoh.knife_edge) << "the zoh map too";
 }
 
 TEST(Band, FloatClosedFormsAreReachedOnTheFloatMap) {

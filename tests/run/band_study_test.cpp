@@ -160,3 +160,83 @@ TEST(BandStudy, TheZohMapPredictsTheReproductionsSimulatedBandsToTwoPercent) {
 }
 
 }  // namespace
+
+namespace {
+
+// The noise study: every controller again at each sd of the rate noise, the rule resolved
+// for each; its sd = 0 row is the scenario run without the rate noise, metric for metric.
+constexpr const char* kNoiseStudy = R"(name = "ns"
+[simulation]
+duration = 0.5
+sample_time = 0.001
+[plant]
+model = "paper-nominal"
+[sensor.y]
+counts_per_rev = 131072
+[sensor.y_dot]
+noise = 1e-3
+[reference]
+signal = "sine"
+[metrics]
+steady_window = 0.2
+[noise_study]
+y_dot_noise = [0.0, 1e-4]
+[[controller]]
+name = "SPRL"
+c1 = 30.0
+law = { type = "sprl", epsilon = 100.0, alpha = 0.5, delta = 0.5 }
+observer = { type = "model" }
+[[controller]]
+name = "BRL-safe"
+c1 = 30.0
+law = { type = "brl", epsilon = 100.0, a = 0.5, sampled_safe = true }
+observer = { type = "model" }
+)";
+
+TEST(NoiseStudy, RunsEveryControllerAtEveryLevelWithTheRuleResolvedForIt) {
+  TempDir dir;
+  const auto file = dir.write("ns.toml", kNoiseStudy);
+  const auto sc = adrcsm::scenario::load(file);
+  const auto rows = adrcsm::run::noise_study(sc);
+  ASSERT_EQ(rows.size(), 4u);
+  const auto quiet = adrcsm::scenario::load(file, {"sensor.y_dot.noise=0"});
+  const auto runs = adrcsm::run::simulate_scenario(quiet, nullptr, 1, true);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& r = rows[i];
+    ASSERT_EQ(r.y_dot_noise, 0.0);
+    EXPECT_EQ(r.controller, runs[i].name);
+    for (const char* m : adrcsm::run::kNoiseStudyMetrics) {
+      const double a = adrcsm::report::metric_value(r.metrics, m),
+                   b = adrcsm::report::metric_value(runs[i].channels[0].metrics, m);
+      EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << m << ": " << a << " vs " << b;
+    }
+  }
+  // The layer follows the noise: half the encoder's step in s, then 3 sd more.
+  const double half_step = 30 * 2 * std::acos(-1.0) / 131072 / 2;
+  EXPECT_EQ(
+      rows[1].sampled, "sampled-safe, kappa = 150, layer = " + [&] {
+        std::string s;
+        adrcsm::report::append_number(s, half_step);
+        return s;
+      }());
+  EXPECT_NE(rows[3].sampled, rows[1].sampled);
+  EXPECT_GT(rows[3].metrics.tv_u, rows[1].metrics.tv_u) << "noise adds variation";
+}
+
+TEST(NoiseStudy, IsRefusedInContinuousTimeAndWithARepeatedLevel) {
+  TempDir dir;
+  const auto file = dir.write("ns.toml", kNoiseStudy);
+  for (const auto& [set, message] : std::vector<std::pair<std::string, std::string>>{
+           {"noise_study.y_dot_noise=[0.0, 0.0]", "noise_study.y_dot_noise: 0 is given twice"},
+           {"sensor.y_dot.source=\"difference\"",
+            "varies the noise of a measured rate: sensor.y_dot.source is \"difference\""}}) {
+    try {
+      (void)adrcsm::scenario::load(file, {set});
+      ADD_FAILURE() << set;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace

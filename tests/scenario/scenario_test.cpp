@@ -895,10 +895,14 @@ TEST(ScenarioOverride, TheCapsKappaAndLayerFollowTheRuleWhereNotGiven) {
       load(o.file, {safe, "sensor.y.quantization=1e-4", "sensor.y_dot.noise=1e-4"});
   EXPECT_DOUBLE_EQ(noisy.controllers[0].sampled.layer, 1.8e-3);
   EXPECT_FALSE(noisy.controllers[1].sampled.safe);
-  // A differenced rate: y's step over T, (30 + 1 / 1e-3) * 1e-4 / 2.
+  // A differenced rate: two roundings of y over T, within q / T: (30 * 1e-4) / 2 + 1e-4 / 1e-3.
   const Scenario differenced =
       load(o.file, {safe, "sensor.y.quantization=1e-4", "sensor.y_dot.source=\"difference\""});
-  EXPECT_DOUBLE_EQ(differenced.controllers[0].sampled.layer, (30 + 1000) * 1e-4 / 2);
+  EXPECT_DOUBLE_EQ(differenced.controllers[0].sampled.layer, 30 * 1e-4 / 2 + 1e-4 / 1e-3);
+  // LESO estimates the rate: the y' noise is not what it reads.
+  const Scenario leso = load(o.file, {safe, "sensor.y_dot.noise=1e-4",
+                                      "controller.BRL.observer={type=\"leso\", omega0=50}"});
+  EXPECT_EQ(leso.controllers[0].sampled.layer, 0.0);
   // kappa given: the slope limit everywhere; the layer given: kappa from the rule.
   const Scenario kappa = load(o.file, {safe, "controller.BRL.law.kappa=300"});
   EXPECT_EQ(kappa.controllers[0].sampled.kappa, 300.0);
