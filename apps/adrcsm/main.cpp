@@ -207,8 +207,137 @@ struct MapFlags {
   }
 };
 
+// band SCENARIO [--controller NAME] [--channel NAME]: the request from a scenario.
+struct ScenarioBand {
+  std::string file, controller, channel;
+};
+
+// The request a scenario's controller makes: its law and sampled form (the rule resolved),
+// c1, the sample time, s and e2 at the first sample of the channel, the rate sensor's noise
+// sd where --noise is not given (0 for an observer that estimates the rate). Errors name the
+// flag that the scenario gives, or the controller or channel that is not there.
+std::variant<run::BandRequest, std::string> scenario_band_request(const ScenarioBand& from,
+                                                                  const LawFlags& flags,
+                                                                  const MapFlags& mf,
+                                                                  double disturbance,
+                                                                  double* s0_out) {
+  for (const char* flag : {"--law", "--sample-time", "--sampled-safe", "--kappa", "--layer",
+                           "--discretization", "--model", "--c1", "--e2", "--s0"})
+    if (flags.command->count(flag) > 0)
+      return std::string(flag) + " is given by the scenario (" + from.file + ")";
+  if (const auto given = flags.given(); !given.empty())
+    return "--" + given.begin()->first + " is given by the scenario (" + from.file + ")";
+  const scenario::Scenario sc = scenario::load(from.file);
+  if (sc.reaching || sc.controllers.empty())
+    return from.file + " is a [reaching] scenario: it has no controller";
+  const scenario::ControllerSpec* spec = &sc.controllers.front();
+  if (!from.controller.empty()) {
+    spec = nullptr;
+    std::string names;
+    for (const auto& c : sc.controllers) {
+      if (c.name == from.controller) spec = &c;
+      names += (names.empty() ? "" : ", ") + c.name;
+    }
+    if (!spec)
+      return "--controller " + from.controller + ": not in " + from.file + " (" + names + ")";
+  }
+  auto plant = scenario::make_plant(sc);
+  int channel = 0;
+  if (!from.channel.empty()) {
+    channel = -1;
+    std::string names;
+    for (int c = 0; c < plant->channels(); ++c) {
+      if (plant->channel_name(c) == from.channel) channel = c;
+      names += (names.empty() ? "" : ", ") + plant->channel_name(c);
+    }
+    if (channel < 0)
+      return "--channel " + from.channel + ": the plant's channels are " +
+             (names.empty() ? std::string("one, unnamed") : names);
+  }
+  const Reference<double> r0 = scenario::make_reference(sc.reference)->at(0.0);
+  const sim::ChannelSample m = scenario::first_samples(sc).at(static_cast<std::size_t>(channel));
+  const double e2 = r0.xd_dot - m.x1_dot;
+  const double T = sc.simulation.sample_time;
+  double noise = mf.noise;
+  if (mf.command->count("--noise") == 0)
+    noise = sim::observer_estimates_rate(spec->observer) ? 0.0 : sc.instruments.noise(T).y_dot_sd;
+  *s0_out = spec->params.c1 * (r0.xd - m.x1) + e2;
+  return run::BandRequest{spec->law,       sim::config_key(spec->law),
+                          spec->sampled,   T,
+                          disturbance,     *s0_out,
+                          spec->params.c1, e2,
+                          noise,           static_cast<std::uint64_t>(mf.seed)};
+}
+
+// Analyses a checked request and prints it (source: a first line naming where it came from).
+int run_band(const run::BandRequest& req, long max_samples, bool json, const std::string& source) {
+  const BandOptions options{.max_samples = max_samples};
+  const auto result = run::analyse(req, options);
+  if (auto* err = std::get_if<std::string>(&result)) {
+    std::fprintf(stderr, "band: %s\n", err->c_str());
+    return 2;
+  }
+  const auto& b = std::get<SampledBand<double>>(result);
+  for (const std::string& w : run::band_warnings(req))
+    std::fprintf(stderr, "band: warning: %s\n", w.c_str());
+  std::optional<run::NoisyBand> noisy;
+  if (req.noise > 0.0) noisy = run::noisy_band(req, b);
+  if (json) {
+    nlohmann::json j = run::band_json(req, b, options);
+    if (noisy) j["noise"] = run::noisy_json(req, *noisy);
+    std::cout << j.dump() << '\n';
+    return 0;
+  }
+  if (!source.empty()) std::printf("%s\n", source.c_str());
+  const std::string words = sampled_words(req.sampled);
+  if (req.c1 > 0.0)
+    std::printf(
+        "law %s%s, zoh map s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) (v + d), c1 = %g, "
+        "T = %g s, d = %g, s0 = %g, e2(0) = %g\n",
+        req.law_key.c_str(), words.c_str(), req.c1, req.sample_time, req.disturbance, req.s0,
+        req.e2);
+  else
+    std::printf("law %s%s, euler map s[k+1] = s[k] + T (v + d), T = %g s, d = %g, s0 = %g\n",
+                req.law_key.c_str(), words.c_str(), req.sample_time, req.disturbance, req.s0);
+  print_band(req, b, req.sample_time, options);
+  if (noisy)
+    std::printf(
+        "with noise:       sd %g on y' (seed %llu): |s| p50 %.4g, p95 %.4g; mean |du| %.4g a "
+        "sample (%ld samples after %ld)\n",
+        req.noise, static_cast<unsigned long long>(req.seed), noisy->p50, noisy->p95,
+        noisy->mean_du, noisy->samples, noisy->warmup);
+  return 0;
+}
+
+int band_of_scenario(const LawFlags& flags, const MapFlags& mf, const ScenarioBand& from,
+                     double disturbance, long max_samples, bool json) {
+  double s0 = 0.0;
+  std::variant<run::BandRequest, std::string> made = std::string();
+  try {
+    made = scenario_band_request(from, flags, mf, disturbance, &s0);
+  } catch (const scenario::ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  if (auto* err = std::get_if<std::string>(&made)) {
+    std::fprintf(stderr, "band: %s\n", err->c_str());
+    return 2;
+  }
+  const auto& req = std::get<run::BandRequest>(made);
+  return run_band(req, max_samples, json,
+                  "scenario " + from.file + ", controller " +
+                      (from.controller.empty() ? std::string("(the first)") : from.controller) +
+                      (from.channel.empty() ? "" : ", channel " + from.channel));
+}
+
 int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& mf,
-                 double disturbance, double s0, long max_samples, bool json) {
+                 const ScenarioBand& from, double disturbance, double s0, long max_samples,
+                 bool json) {
+  if (!from.file.empty()) return band_of_scenario(flags, mf, from, disturbance, max_samples, json);
+  if (!from.controller.empty() || !from.channel.empty()) {
+    std::fprintf(stderr, "band: --controller and --channel name a scenario's: give the scenario\n");
+    return 2;
+  }
   auto made = run::law_from_values(flags.law, flags.given());
   if (auto* err = std::get_if<std::string>(&made)) {
     std::fprintf(stderr, "band: %s\n", err->c_str());
@@ -234,40 +363,7 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
                              mf.e2,
                              mf.noise,
                              static_cast<std::uint64_t>(mf.seed)};
-  const BandOptions options{.max_samples = max_samples};
-  const auto result = run::analyse(req, options);
-  if (auto* err = std::get_if<std::string>(&result)) {
-    std::fprintf(stderr, "band: %s\n", err->c_str());
-    return 2;
-  }
-  const auto& b = std::get<SampledBand<double>>(result);
-  for (const std::string& w : run::band_warnings(req))
-    std::fprintf(stderr, "band: warning: %s\n", w.c_str());
-  std::optional<run::NoisyBand> noisy;
-  if (req.noise > 0.0) noisy = run::noisy_band(req, b);
-  if (json) {
-    nlohmann::json j = run::band_json(req, b, options);
-    if (noisy) j["noise"] = run::noisy_json(req, *noisy);
-    std::cout << j.dump() << '\n';
-    return 0;
-  }
-  const std::string words = sampled_words(req.sampled);
-  if (req.c1 > 0.0)
-    std::printf(
-        "law %s%s, zoh map s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) (v + d), c1 = %g, "
-        "T = %g s, d = %g, s0 = %g, e2(0) = %g\n",
-        flags.law.c_str(), words.c_str(), req.c1, sf.sample_time, disturbance, s0, req.e2);
-  else
-    std::printf("law %s%s, euler map s[k+1] = s[k] + T (v + d), T = %g s, d = %g, s0 = %g\n",
-                flags.law.c_str(), words.c_str(), sf.sample_time, disturbance, s0);
-  print_band(req, b, sf.sample_time, options);
-  if (noisy)
-    std::printf(
-        "with noise:       sd %g on y' (seed %llu): |s| p50 %.4g, p95 %.4g; mean |du| %.4g a "
-        "sample (%ld samples after %ld)\n",
-        req.noise, static_cast<unsigned long long>(req.seed), noisy->p50, noisy->p95,
-        noisy->mean_du, noisy->samples, noisy->warmup);
-  return 0;
+  return run_band(req, max_samples, json, "");
 }
 
 int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& sf, bool json) {
@@ -553,6 +649,14 @@ int main(int argc, char** argv) {
                    "budget of map evaluations for each pass of the iteration (default 1e7)")
       ->check(CLI::Range(1L, 1000000000L));
   band->add_flag("--json", json, "print one JSON object");
+  ScenarioBand band_from;
+  band->add_option("scenario", band_from.file,
+                   "a scenario: its controller --controller (law, sampled form, c1), sample time, "
+                   "first sample's s and e2, and rate noise (--noise); the zoh map");
+  band->add_option("--controller", band_from.controller,
+                   "the scenario's controller (default: the first)");
+  band->add_option("--channel", band_from.channel,
+                   "the plant's channel whose first sample starts the map (default: the first)");
 
   std::string scenario_dir = ADRCSM_SCENARIO_DIR;
   std::string reproduce_out = "out/reproduction";
@@ -653,8 +757,8 @@ int main(int argc, char** argv) {
     if (*keys) return keys_command(keys->count("section") > 0 ? &keys_section : nullptr);
     if (*rt) return reaching_time_command(lf, s0, rt_sampled, json);
     if (*band)
-      return band_command(band_law, band_sampled, band_map, disturbance, band_s0, band_budget,
-                          json);
+      return band_command(band_law, band_sampled, band_map, band_from, disturbance, band_s0,
+                          band_budget, json);
     if (*rep) return run::reproduce(scenario_dir, reproduce_out, quiet);
     if (*tun) {
       if (tun->count("--seed") > 0 && !parse_seed("tune", tune_seed, tn.seed)) return 2;

@@ -7,6 +7,20 @@
 
 namespace adrcsm::scenario {
 
+std::vector<sim::ChannelSample> first_samples(const Scenario& sc) {
+  std::vector<sim::ChannelSample> first;
+  // The plant a run integrates, and the true output with the output disturbance.
+  auto plant = make_plant(sc);
+  const auto io = make_instruments(sc, *plant);
+  const std::vector<double> x = plant->initial_state();
+  const std::vector<double> u0(static_cast<std::size_t>(plant->channels()), 0.0);
+  for (int ch = 0; ch < plant->channels(); ++ch) {
+    first.push_back(plant->sample(ch, 0.0, x, u0));
+    if (io) io->measure(ch, 0.0, first.back());
+  }
+  return first;
+}
+
 std::string gao_sample_time_problem(const sim::LawConfig& law, double T) {
   const auto* gao = std::get_if<GaoParams<double>>(&law);
   if (!gao || !(gao->q * T >= 1.0)) return "";
@@ -41,21 +55,8 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
                        " s is shorter than simulation.sample_time = " + sim::six_digits(T) +
                        " s: the lag settles within one sample, so it hardly shapes the held "
                        "command; is this the time constant meant?"});
-  // The first sample of every channel, the same for every controller: x1 and x1' at t = 0
-  // (the true output's, as the trace's s is).
   const Reference<double> r0 = make_reference(sc.reference)->at(0.0);
-  std::vector<sim::ChannelSample> first;
-  {
-    // The plant a run integrates, and the true output with the output disturbance.
-    auto plant = make_plant(sc);
-    const auto io = make_instruments(sc, *plant);
-    const std::vector<double> x = plant->initial_state();
-    const std::vector<double> u0(static_cast<std::size_t>(plant->channels()), 0.0);
-    for (int ch = 0; ch < plant->channels(); ++ch) {
-      first.push_back(plant->sample(ch, 0.0, x, u0));
-      if (io) io->measure(ch, 0.0, first.back());
-    }
-  }
+  const std::vector<sim::ChannelSample> first = first_samples(sc);
   for (const auto& c : sc.controllers) {
     const std::string key = "controller." + c.name;
     if (const std::string gao = gao_sample_time_problem(c.law, T); !gao.empty())

@@ -28,6 +28,10 @@ struct SamplingWarning {
 /// [reaching] scenario.
 std::vector<SamplingWarning> sampling_warnings(const Scenario& sc);
 
+/// The first sample of every channel of a closed-loop scenario's plant, the same for every
+/// controller: x1 and x1' at t = 0 (the true output's, as the trace's s is).
+std::vector<sim::ChannelSample> first_samples(const Scenario& sc);
+
 /// "q * sample_time = 1 is not below 1: Gao's law needs 1 - q T > 0" for Gao's law with
 /// q T >= 1 at sample time T, "" for any other law or sample time: the one sentence that
 /// `check`, `run` and `band` warn with (the map is still analysed and run as it is).

@@ -636,6 +636,70 @@ TEST(CliBand, TheMapFlagsAreCheckedTogether) {
   }
 }
 
+// A scenario through an encoder and a noisy rate sensor: the rule resolves kappa and layer.
+constexpr const char* kNoisyBand = R"(name = "nb"
+[simulation]
+duration = 1.0
+sample_time = 0.001
+[plant]
+model = "paper-nominal"
+[sensor.y]
+counts_per_rev = 131072
+[sensor.y_dot]
+noise = 1e-4
+[reference]
+signal = "sine"
+[[controller]]
+name = "SPRL"
+c1 = 30.0
+law = { type = "sprl", epsilon = 100.0, alpha = 0.5, delta = 0.5 }
+observer = { type = "model" }
+[[controller]]
+name = "BRL-safe"
+c1 = 30.0
+law = { type = "brl", epsilon = 100.0, a = 0.5, sampled_safe = true }
+observer = { type = "model" }
+)";
+
+TEST(CliBand, AScenariosControllerIsTheSameRequestAsItsFlags) {
+  // From the scenario: the law, the rule's kappa and layer, c1, T, s0 = e2(0) = 1 on the sine
+  // from rest, and the rate noise; the same request spelt in flags gives the same JSON.
+  TempDir dir;
+  dir.write("nb.toml", kNoisyBand);
+  const CliResult from =
+      run_cli({"band", "nb.toml", "--controller", "BRL-safe", "--json"}, dir.path());
+  ASSERT_EQ(from.code, 0) << from.err;
+  const json f = json::parse(from.out);
+  EXPECT_EQ(f.at("kappa"), 150.0);
+  EXPECT_EQ(f.at("s0"), 1.0);
+  EXPECT_EQ(f.at("e2"), 1.0);
+  EXPECT_EQ(f.at("noise").at("sd"), 1e-4);
+  const std::string layer = f.at("layer").dump();
+  const CliResult flags =
+      run_cli({"band",    "--law", "brl",     "--epsilon", "100",     "--a",  "0.5",
+               "--c1",    "30",    "--e2",    "1",         "--s0",    "1",    "--sampled-safe",
+               "--kappa", "150",   "--layer", layer,       "--noise", "1e-4", "--json"},
+              dir.path());
+  ASSERT_EQ(flags.code, 0) << flags.err;
+  EXPECT_EQ(json::parse(flags.out), f);
+  // The first controller by default; what the scenario gives is not a flag too.
+  const CliResult first = run_cli({"band", "nb.toml", "--json"}, dir.path());
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_EQ(json::parse(first.out).at("law"), "sprl");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refused{
+      {{"--controller", "BRL"}, "band: --controller BRL: not in nb.toml (SPRL, BRL-safe)\n"},
+      {{"--epsilon", "5"}, "band: --epsilon is given by the scenario (nb.toml)\n"},
+      {{"--c1", "5"}, "band: --c1 is given by the scenario (nb.toml)\n"},
+      {{"--channel", "joint5"}, "band: --channel joint5: the plant's channels are one, unnamed\n"}};
+  for (const auto& [extra, err] : refused) {
+    std::vector<std::string> args{"band", "nb.toml"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = run_cli(args, dir.path());
+    EXPECT_EQ(r.code, 2) << extra.front();
+    EXPECT_EQ(r.err, err);
+  }
+}
+
 TEST(CliBand, GaoWithQTNotBelowOneIsAnalysedWithTheWarningCheckGives) {
   // The same sentence as `check` on a scenario (SamplingWarnings), and the map analysed.
   TempDir dir;
