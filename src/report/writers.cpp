@@ -54,6 +54,19 @@ double metric_value(const sim::Metrics& m, const std::string& name) {
   throw std::invalid_argument("unknown metric " + name);
 }
 
+std::string metric_heading(const std::string& metric, double band, double reaching_tolerance) {
+  std::string out = metric;
+  auto with = [&](const char* what, double v) {
+    if (!std::isfinite(v)) return;
+    out += std::string(" (\\|") + what + "\\| <= ";
+    append_number(out, v);
+    out += ')';
+  };
+  if (metric == "settling_time" || metric == "first_entry_time") with("e1", band);
+  if (metric == "reaching_time") with("s", reaching_tolerance);
+  return out;
+}
+
 std::string sampled_words(const SampledParams<double>& sampled) {
   if (sampled.discretization == LawDiscretization::kImplicit) return "implicit";
   if (!sampled.safe) return "";
@@ -119,7 +132,9 @@ void write_summary(const std::filesystem::path& path, const std::string& scenari
   o << "# " << scenario << "\n\n";
   if (!description.empty()) o << description << "\n\n";
   o << "| controller | law | observer |";
-  for (const auto& n : metric_names()) o << ' ' << n << " |";
+  const double band = results.empty() ? std::nan("") : results.front().band;
+  const double tol = results.empty() ? std::nan("") : results.front().reaching_tolerance;
+  for (const auto& n : metric_names()) o << ' ' << metric_heading(n, band, tol) << " |";
   o << "\n|---|---|---|";
   for (std::size_t i = 0; i < metric_names().size(); ++i) o << "---|";
   o << '\n';

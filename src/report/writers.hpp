@@ -46,7 +46,14 @@ struct ControllerResult {
   SampledParams<double> sampled;  ///< the law's sampled form (cap, kappa, implicit)
   /// The band of settling_time and first_entry_time [output units] (sim::metrics_band).
   double band = std::numeric_limits<double>::quiet_NaN();
+  /// The |s| of reaching_time (metrics.reaching_tolerance).
+  double reaching_tolerance = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// A metric's column heading in a Markdown table, with the threshold it is measured against
+/// where it has one: "settling_time (\|e1\| <= 1e-05)", "first_entry_time (...)",
+/// "reaching_time (\|s\| <= 0.001)"; the name alone otherwise (or where the threshold is NaN).
+std::string metric_heading(const std::string& metric, double band, double reaching_tolerance);
 
 /// How a law's sampled form reads in a table: "" (the law as it is), "sampled-safe" (the
 /// deadbeat cap: kappa = inf or layer = 0), "sampled-safe, kappa = 150, layer = 0.001"

@@ -52,7 +52,9 @@ void write_closed_loop(std::ostream& o, const scenario::Scenario& sc, const RunO
                                        "e_ave",        "e_max",         "reaching_time"};
   o << "adrcsm, every controller" << (scale != 1.0 ? " (errors in rad)" : "") << ":\n\n"
     << "| controller |";
-  for (const auto& m : shown) o << ' ' << m << " |";
+  const double band = run.results.empty() ? std::nan("") : run.results.front().band;
+  for (const auto& m : shown)
+    o << ' ' << report::metric_heading(m, band, sc.metrics.reaching_tolerance) << " |";
   o << "\n|---|";
   for (std::size_t i = 0; i < shown.size(); ++i) o << "---|";
   o << '\n';
@@ -96,7 +98,8 @@ void write_sampling(std::ostream& o, const scenario::Scenario& sc, const RunOutc
       << sc.name << "/noise-study.csv](" << sc.name << "/noise-study.csv).\n\n";
     const std::string first = run.noise_study.front().channel;
     for (const char* metric : kNoiseStudyMetrics) {
-      o << "| " << metric << " |";
+      o << "| " << report::metric_heading(metric, std::nan(""), sc.metrics.reaching_tolerance)
+        << " |";
       for (const double sd : sc.noise_study) o << " sigma = " << num(sd) << " |";
       o << "\n|---|";
       for (std::size_t i = 0; i < sc.noise_study.size(); ++i) o << "---|";

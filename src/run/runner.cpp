@@ -106,7 +106,8 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
                                     {},
                                     status,
                                     spec.sampled,
-                                    band};
+                                    band,
+                                    sc.metrics.reaching_tolerance};
     for (int c = 0; c < nc; ++c) {
       if (trace_dir) traces[c]->commit();  // also after an early stop: what was computed is kept
       sim::Metrics m = metrics[c].finish();
