@@ -54,6 +54,12 @@ double metric_value(const sim::Metrics& m, const std::string& name) {
   throw std::invalid_argument("unknown metric " + name);
 }
 
+std::string number_text(double v) {
+  std::string s;
+  append_number(s, v);
+  return s;
+}
+
 std::string metric_heading(const std::string& metric, double band, double reaching_tolerance) {
   std::string out = metric;
   auto with = [&](const char* what, double v) {

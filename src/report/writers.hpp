@@ -15,6 +15,8 @@ namespace adrcsm::report {
 /// Appends v in the shortest form that reads back to the same double; every NaN as "nan"
 /// (never "-nan"), infinities as "inf" and "-inf".
 void append_number(std::string& out, double v);
+/// append_number() into a new string.
+std::string number_text(double v);
 
 /// Header of every trace file: the names of sim::kTraceColumns, comma-separated.
 std::string trace_header();

@@ -14,11 +14,7 @@
 namespace adrcsm::run {
 namespace {
 
-std::string num(double v) {
-  std::string s;
-  report::append_number(s, v);
-  return s;
-}
+std::string num(double v) { return report::number_text(v); }
 
 }  // namespace
 
