@@ -18,8 +18,8 @@
 //   BRL   K = B(s), the brachistochrone (cycloid) function
 //   Gao   s' = -q s - eps sgn(s), Gao's discrete-time law (the classical sampled baseline)
 //
-// sampled.hpp adds the sampled-safe cap that every law accepts, band.hpp the analysis of
-// the sampled map s[k+1] = s[k] + T law(s[k]).
+// sampled.hpp adds the sampled forms every law accepts (the cap, the implicit step) on the
+// loop's one-step map of s, band.hpp the analysis of that map.
 #pragma once
 
 #include <cmath>

@@ -110,7 +110,7 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
     report::LinePlot plot;
     plot.name = sc.name + (safe ? "-band-safe" : "-band");
     plot.title = safe ? "Band of s vs T, sampled-safe and implicit laws (simulated; computed 0)"
-                      : "Band of s vs T, laws as published (lines computed, points simulated)";
+                      : "Band of s vs T, laws as published (lines: the zoh map; points: the runs)";
     plot.x_label = "sample time T [s]";
     plot.y_label = "band: max |s| once settled";
     const auto [lo, hi] = std::minmax_element(sc.band_study.begin(), sc.band_study.end());

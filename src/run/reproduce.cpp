@@ -72,9 +72,10 @@ void write_closed_loop(std::ostream& o, const scenario::Scenario& sc, const RunO
 // The band study's table (computed / simulated band of s) and the scenario's targets.
 void write_sampling(std::ostream& o, const scenario::Scenario& sc, const RunOutcome& run) {
   if (!run.band_study.empty()) {
-    o << "Band of s once settled at each sample time T: computed for the nominal sampled map "
-         "s[k+1] = s[k] + T law(s[k]) (`adrcsm band`; 0: it lands on the surface) / seen in the "
-         "run (max |s| over the steady window). Data: ["
+    o << "Band of s once settled at each sample time T: computed for the loop's nominal "
+         "one-step map under zero-order hold, s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) "
+         "law(s[k]), from the run's first s and e2 (`adrcsm band --c1`; 0: it lands on the "
+         "surface) / seen in the run (max |s| over the steady window). Data: ["
       << sc.name << "/band-study.csv](" << sc.name << "/band-study.csv).\n\n| controller |";
     for (const double T : sc.band_study) o << " T = " << num(T) << " s |";
     o << "\n|---|";
