@@ -87,9 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The safe and the implicit nominal Euler maps never change the sign of s and never grow
   // |s|: they cannot cycle, wander or diverge. (On the zoh map the drift of e2 may carry s
   // across while e2 decays.)
-  const bool sampled_form = req.sampled.safe ||
-                            req.sampled.discretization == adrcsm::LawDiscretization::kImplicit;
-  if (sampled_form && req.c1 == 0.0 && req.disturbance == 0.0 &&
+  if (req.sampled.active() && req.c1 == 0.0 && req.disturbance == 0.0 &&
       (b.settling == Settling::kCycle || b.settling == Settling::kBounded ||
        b.settling == Settling::kDiverged))
     broken("the sampled-safe nominal map never crosses the surface");

@@ -115,15 +115,9 @@ struct SampledFlags {
   /// The sampled form with the rule of scenario::resolve_sampled where --kappa or --layer is
   /// not given: kappa 5 c1 (c1 > 0; else inf), the layer inf with --kappa, else 3 noise.
   SampledParams<double> resolved(double c1, double noise) const {
-    SampledParams<double> out = sampled;
-    if (!out.safe) return out;
-    const bool kappa_given = command->count("--kappa") > 0;
-    if (!kappa_given && c1 > 0.0) out.kappa = recommended_kappa(c1);
-    if (command->count("--layer") == 0)
-      out.layer = kappa_given || c1 == 0.0
-                      ? std::numeric_limits<double>::infinity()
-                      : noise_layer(c1, SensorNoise<double>{.y_dot_sd = noise});
-    return out;
+    return with_recommended_cap(sampled, command->count("--kappa") > 0,
+                                command->count("--layer") > 0, c1,
+                                SensorNoise<double>{.y_dot_sd = noise});
   }
   /// What is wrong with the combination of flags, or "" (c1: the map's, 0 for Euler).
   std::string problem(double c1) const {
@@ -382,8 +376,7 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
     std::fprintf(stderr, "reaching-time: %s\n", p.c_str());
     return 2;
   }
-  if ((sf.sampled.safe || sf.sampled.discretization != LawDiscretization::kExplicit) &&
-      !sf.time_given()) {
+  if (sf.sampled.active() && !sf.time_given()) {
     std::fprintf(stderr,
                  "reaching-time: --sampled-safe and --discretization act over one sample: give "
                  "--sample-time\n");

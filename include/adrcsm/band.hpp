@@ -410,8 +410,7 @@ SampledBand<typename L::Scalar> analyse_euler(const L& law, typename L::Scalar d
 template <class L>
 bool lands_by_design(const L& law) noexcept {
   if constexpr (SampledReachingLaw<L>) {
-    const auto& p = law.sampled_params();
-    return p.safe || p.discretization == LawDiscretization::kImplicit;
+    return law.sampled_params().active();
   } else {
     return false;
   }

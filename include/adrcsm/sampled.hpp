@@ -87,6 +87,9 @@ struct SampledParams {
   T layer{std::numeric_limits<T>::infinity()};  ///< where the slope limit acts, |s| <= layer
   LawDiscretization discretization{LawDiscretization::kExplicit};
   ParamError validate() const noexcept;
+  /// Whether the law has a sampled form at all (the cap or the implicit step): false is the
+  /// law as published.
+  bool active() const noexcept { return safe || discretization == LawDiscretization::kImplicit; }
 };
 
 template <std::floating_point T>
@@ -177,6 +180,21 @@ struct SensorNoise {
 template <std::floating_point T>
 T noise_layer(T c1, const SensorNoise<T>& n) noexcept {
   return (c1 * n.y_step + n.y_dot_step) / T(2) + T(3) * std::hypot(c1 * n.y_sd, n.y_dot_sd);
+}
+
+/// The cap's kappa and layer where they were not given (docs/maths.md, "The slope limit and
+/// the layer"): kappa absent is recommended_kappa(c1) (inf without a surface slope, c1 = 0:
+/// the deadbeat cap); the layer absent is inf when kappa is given (or c1 = 0) and otherwise
+/// noise_layer(c1, noise), 0 without noise. A law without the cap is returned as it is.
+template <std::floating_point T>
+SampledParams<T> with_recommended_cap(SampledParams<T> p, bool kappa_given, bool layer_given, T c1,
+                                      const SensorNoise<T>& noise) noexcept {
+  if (!p.safe) return p;
+  if (!kappa_given && c1 > T(0)) p.kappa = recommended_kappa(c1);
+  if (!layer_given)
+    p.layer =
+        kappa_given || !(c1 > T(0)) ? std::numeric_limits<T>::infinity() : noise_layer(c1, noise);
+  return p;
 }
 
 /// The Euler cap with kappa = inf: capped_rate(law, s, {dt}, inf).

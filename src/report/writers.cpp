@@ -147,10 +147,8 @@ void write_summary(const std::filesystem::path& path, const std::string& scenari
   for (const auto& r : results) {
     for (const auto& ch : r.channels) {
       o << "| " << r.name << (ch.channel.empty() ? "" : " (" + ch.channel + ")") << " | " << r.law
-        << (r.sampled.safe || r.sampled.discretization != LawDiscretization::kExplicit
-                ? ", " + sampled_words(r.sampled)
-                : std::string())
-        << " | " << r.observer << " |";
+        << (r.sampled.active() ? ", " + sampled_words(r.sampled) : std::string()) << " | "
+        << r.observer << " |";
       for (const auto& n : metric_names()) {
         const double v = metric_value(ch.metrics, n);
         o << ' ' << (std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-")) << " |";

@@ -16,11 +16,6 @@ std::string outside(const char* flag, double v, Domain d) {
          domain_text(d);
 }
 
-// The law as published: no cap, no implicit step.
-bool as_published(const BandRequest& r) {
-  return !r.sampled.safe && r.sampled.discretization == LawDiscretization::kExplicit;
-}
-
 }  // namespace
 
 const char* band_model_key(const BandRequest& r) { return r.c1 > 0.0 ? "zoh" : "euler"; }
@@ -75,7 +70,7 @@ std::string band_note(const BandRequest& r, const SampledBand<double>& b, const 
       break;
   }
   if (const auto* crl = std::get_if<CrlParams<double>>(&r.law);
-      crl && as_published(r) && r.c1 == 0.0 && r.disturbance == 0.0 &&
+      crl && !r.sampled.active() && r.c1 == 0.0 && r.disturbance == 0.0 &&
       b.settling == Settling::kCycle) {
     const double step = crl->epsilon * r.sample_time;
     return "CRL's 2-cycle depends on the phase at which s arrives: its band lies between eps T / 2 "
@@ -83,7 +78,7 @@ std::string band_note(const BandRequest& r, const SampledBand<double>& b, const 
            scenario::number_text(step / 2) + " and eps T = " + scenario::number_text(step) +
            "; this s0 gives the value above";
   }
-  if (std::holds_alternative<GaoParams<double>>(r.law) && as_published(r) && r.c1 == 0.0 &&
+  if (std::holds_alternative<GaoParams<double>>(r.law) && !r.sampled.active() && r.c1 == 0.0 &&
       b.settling == Settling::kCycle)
     return "samples_to_band is the first sample inside the band; the orbit approaches the cycle "
            "by a factor (1 - q T)^2 every two samples";
@@ -142,18 +137,18 @@ NoisyBand noisy_band(const BandRequest& r, const SampledBand<double>& determinis
         using Law = sim::LawFor<decltype(p)>;
         const SampledSafe<Law> law(Law(p), r.sampled);
         // True s and e2; the controller sees both with the same noise n (s = c1 e1 + e2, and
-        // the noise is on y'). Over the sample e2' = v + d - c1 e2_m, so
-        //   s[k+1] = s + c1 T e2 + G (v + d - c1 e2_m),  e2[k+1] = e2 + T (v + d - c1 e2_m).
+        // the noise is on y'). Over the sample e2' = v + d - c1 (e2 + n), which is the held
+        // map's with s' = v + d - c1 n.
         double s = r.s0, e2 = r.e2;
-        const double G = T * (1.0 + c1 * T / 2.0);
         for (long k = 0; k < out.warmup + out.samples; ++k) {
           const double n = r.noise * rng.normal();
-          const double e2m = e2 + n, sm = s + n;
-          const double v = law.sampled(sm, HeldSample<double>{T, c1, e2m});
-          const double a = v + d - c1 * e2m;
-          const double u = c1 * e2m - v;
-          s = s + c1 * T * e2 + G * a;
-          e2 = e2 + T * a;
+          const double v = law.sampled(s + n, HeldSample<double>{T, c1, e2 + n});
+          const double u = c1 * (e2 + n) - v;
+          // The true map, with the held command's c1 e2 part off by c1 n: s' = v + d - c1 n.
+          const HeldSample<double> h{T, c1, e2};
+          const double w = v + d - c1 * n;
+          s = h.next_s(s, w);
+          e2 = h.next_e2(w);
           if (!std::isfinite(s) || !std::isfinite(e2)) break;  // diverged under the noise
           if (k >= out.warmup) {
             seen.push_back(std::abs(s));

@@ -122,9 +122,8 @@ void write_band_study(const std::filesystem::path& out_dir, const scenario::Scen
     int colour = 0;
     for (std::size_t i = 0; i < sc.controllers.size(); ++i) {
       const auto& spec = sc.controllers[i];
-      const bool sampled_form =
-          spec.sampled.safe || spec.sampled.discretization != LawDiscretization::kExplicit;
-      if (sampled_form != safe || std::find(names.begin(), names.end(), spec.name) == names.end())
+      if (spec.sampled.active() != safe ||
+          std::find(names.begin(), names.end(), spec.name) == names.end())
         continue;
       ++colour;
       const auto csv = out_dir / "band-vs-T.csv";

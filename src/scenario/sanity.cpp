@@ -33,7 +33,7 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
   if (sc.reaching) return out;
   if (sc.simulation.mode != sim::Mode::kSampled) {
     for (const auto& c : sc.controllers)
-      if (c.sampled.safe || c.sampled.discretization != LawDiscretization::kExplicit)
+      if (c.sampled.active())
         out.push_back({"controller." + c.name + ".law." +
                            (c.sampled.safe ? "sampled_safe" : "discretization"),
                        "has no effect with simulation.mode = \"continuous\": the sampled form "

@@ -695,15 +695,9 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
 }  // namespace
 
 void resolve_sampled(ControllerSpec& c, const sim::InstrumentsSpec& instruments, double T) {
-  if (!c.sampled.safe) return;
-  const double c1 = c.params.c1;
-  if (!c.kappa_given) c.sampled.kappa = recommended_kappa(c1);
-  if (!c.layer_given) {
-    SensorNoise<double> noise = instruments.noise(T);
-    if (sim::observer_estimates_rate(c.observer)) noise.y_dot_step = noise.y_dot_sd = 0.0;
-    c.sampled.layer =
-        c.kappa_given ? std::numeric_limits<double>::infinity() : noise_layer(c1, noise);
-  }
+  SensorNoise<double> noise = instruments.noise(T);
+  if (sim::observer_estimates_rate(c.observer)) noise.y_dot_step = noise.y_dot_sd = 0.0;
+  c.sampled = with_recommended_cap(c.sampled, c.kappa_given, c.layer_given, c.params.c1, noise);
 }
 
 Scenario load(const std::filesystem::path& file, const std::vector<std::string>& overrides) {

@@ -125,7 +125,7 @@ SampledBand<double> sampled_band(const LawConfig& law, const SampledParams<doubl
   return std::visit(
       [&](const auto& p) {
         using Law = LawFor<decltype(p)>;
-        if (sampled.safe || sampled.discretization != LawDiscretization::kExplicit)
+        if (sampled.active())
           return analyse_band(SampledSafe<Law>(Law(p), sampled), held, d, s0, options);
         return analyse_band(Law(p), held, d, s0, options);
       },
