@@ -54,12 +54,12 @@ struct ControllerSpec {
 };
 
 /// The cap's kappa and layer where the law's table gives neither or one (docs/maths.md, "The
-/// slope limit and the layer"; the rule is adrcsm::with_recommended_cap): kappa absent is recommended_kappa(c1) = 5 c1; the layer absent
-/// is inf (the slope limit everywhere) when kappa is given, and otherwise the reach of the
-/// sensors' noise in s, noise_layer(c1, instruments.noise(T)), 0 (the deadbeat cap) without
-/// noise; an observer that estimates the rate (LESO) never reads y', whose noise is then left
-/// out (its estimate's own noise, y's through the observer, is not modelled). Nothing changes
-/// for a law without the cap.
+/// slope limit and the layer"; the rule is adrcsm::with_recommended_cap): kappa absent is
+/// recommended_kappa(c1) = 5 c1; the layer absent is inf (the slope limit everywhere) when kappa is
+/// given, and otherwise the reach of the sensors' noise in s, noise_layer(c1,
+/// instruments.noise(T)), 0 (the deadbeat cap) without noise; an observer that estimates the rate
+/// (LESO) never reads y', whose noise is then left out (its estimate's own noise, y's through the
+/// observer, is not modelled). Nothing changes for a law without the cap.
 void resolve_sampled(ControllerSpec& controller, const sim::InstrumentsSpec& instruments,
                      double sample_time);
 
