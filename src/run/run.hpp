@@ -64,11 +64,11 @@ std::string closed_form_text(const ReachingRow& row);
 struct RunOutcome {
   bool ok = true;  ///< every run completed and every output was written
   std::vector<report::ControllerResult> results;
-  std::vector<ReachingRow> reaching;     ///< [reaching] scenarios
+  std::vector<ReachingRow> reaching;       ///< [reaching] scenarios
   std::vector<BandStudyRow> band_study;    ///< [band_study] scenarios
   std::vector<NoiseStudyRow> noise_study;  ///< [noise_study] scenarios
-  std::vector<std::string> figures;      ///< figure files, relative to out_dir
-  std::string figure_message;            ///< why figures are missing, if they are
+  std::vector<std::string> figures;        ///< figure files, relative to out_dir
+  std::string figure_message;              ///< why figures are missing, if they are
 };
 
 /// Receives every row of a scenario's runs: the controller's index in sc.controllers, the
