@@ -69,7 +69,11 @@ std::string metric_heading(const std::string& metric, double band, double reachi
     out += ')';
   };
   if (metric == "settling_time" || metric == "first_entry_time") with("e1", band);
-  if (metric == "reaching_time") with("s", reaching_tolerance);
+  if (metric == "reaching_time" && std::isfinite(reaching_tolerance)) {
+    out += " (\\|s\\| <= max(";
+    append_number(out, reaching_tolerance);
+    out += ", 2 x steady max \\|s\\|))";
+  }
   return out;
 }
 

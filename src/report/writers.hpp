@@ -54,7 +54,8 @@ struct ControllerResult {
 
 /// A metric's column heading in a Markdown table, with the threshold it is measured against
 /// where it has one: "settling_time (\|e1\| <= 1e-05)", "first_entry_time (...)",
-/// "reaching_time (\|s\| <= 0.001)"; the name alone otherwise (or where the threshold is NaN).
+/// "reaching_time (\|s\| <= max(0.001, 2 x steady max \|s\|))" (reaching_level); the name
+/// alone otherwise (or where the threshold is NaN).
 std::string metric_heading(const std::string& metric, double band, double reaching_tolerance);
 
 /// How a law's sampled form reads in a table: "" (the law as it is), "sampled-safe" (the

@@ -48,8 +48,9 @@ void write_closed_loop(std::ostream& o, const scenario::Scenario& sc, const RunO
     }
     o << '\n';
   }
-  const std::vector<std::string> shown{"steady_error", "settling_time", "iau",          "tv_u",
-                                       "e_ave",        "e_max",         "reaching_time"};
+  const std::vector<std::string> shown{"steady_error",  "settling_time", "iau",
+                                       "tv_u",          "e_ave",         "e_max",
+                                       "reaching_time", "reaching_level"};
   o << "adrcsm, every controller" << (scale != 1.0 ? " (errors in rad)" : "") << ":\n\n"
     << "| controller |";
   const double band = run.results.empty() ? std::nan("") : run.results.front().band;
@@ -133,6 +134,12 @@ void write_sampling(std::ostream& o, const scenario::Scenario& sc, const RunOutc
       << " |\n";
   }
   o << '\n';
+  // Each reaching time is measured at its own controller's level: say both.
+  for (const auto& t : sc.targets)
+    if (t.metric == "reaching_time")
+      o << "reaching_time(" << t.controller << ") is at reaching_level "
+        << num(value(t.controller, "reaching_level")) << ", reaching_time(" << t.reference
+        << ") at " << num(value(t.reference, "reaching_level")) << ".\n\n";
 }
 
 void write_reaching(std::ostream& o, const RunOutcome& run) {

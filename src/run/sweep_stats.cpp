@@ -84,6 +84,7 @@ std::string metric_unit(const std::string& metric, const scenario::PlotSpec& plo
   if (metric == "iau") return in + " " + t;
   if (metric == "tv_u" || metric == "u_max_abs") return in;
   if (metric == "chattering_index") return in + " / " + t;
+  if (metric == "reaching_level") return out + " / " + t;  // s = c1 e1 + e1'
   if (metric == "ise") return power(out, "^2") + " " + t;
   if (metric == "itae") return out + " " + power(t, "^2");
   throw std::invalid_argument("no unit for metric " + metric);

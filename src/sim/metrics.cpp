@@ -52,7 +52,7 @@ void MetricsAccumulator::add(double t, double e1, double s, double u) {
   if (any_) m_.tv_u += std::abs(u - last_u_);
   m_.ise += e1 * e1 * T_;
   m_.itae += t * a * T_;
-  if (std::isnan(m_.reaching_time) && std::abs(s) <= c_.reaching_tolerance) m_.reaching_time = t;
+  add_reaching(t, std::isfinite(s) ? std::abs(s) : std::numeric_limits<double>::infinity());
   if (t >= steady_from_) steady_max_ = std::max(steady_max_, a);
   const bool inside = a <= band_;
   if (inside) {
@@ -83,7 +83,48 @@ Metrics MetricsAccumulator::finish() const {
   if (!entered_) m.first_entry_time = nan;
   m.settling_time = outside_ ? nan : ever_outside_ ? settled_at_ : first_t_;
   m.chattering_index = last_t_ > first_t_ ? m.tv_u / (last_t_ - first_t_) : nan;
+  m.reaching_level = std::max(c_.reaching_tolerance, kReachingBandFactor * steady_max_s_);
+  m.reaching_time = reaching_time(m.reaching_level);
   return m;
+}
+
+void MetricsAccumulator::add_reaching(double t, double abs_s) {
+  if (t >= steady_from_) steady_max_s_ = std::max(steady_max_s_, abs_s);
+  const double a0 = prev_abs_s_;
+  prev_abs_s_ = abs_s;
+  if (!any_) return;
+  // The segment from the previous sample to this one. A record sample at or below the
+  // previous sample's |s| is never the last above any level: the previous one is later.
+  while (n_records_ > 0 && records_[n_records_ - 1].a0 <= a0) --n_records_;
+  if (a0 <= c_.reaching_tolerance) return;
+  if (n_records_ == kMaxReachingRecords) {
+    // Keep every other record, the newest included, and mark where samples were left out.
+    std::size_t kept = 0;
+    for (std::size_t i = (n_records_ - 1) % 2; i < n_records_; i += 2) {
+      records_[kept] = records_[i];
+      if (i + 1 < n_records_) records_[kept].thinned_after = true;
+      ++kept;
+    }
+    n_records_ = kept;
+  }
+  records_[n_records_++] = {prev_t_, a0, t, abs_s, false};
+}
+
+double MetricsAccumulator::reaching_time(double level) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!std::isfinite(level) || prev_abs_s_ > level) return nan;
+  // The records with |s| above the level come first (|s| falls along the record).
+  const auto begin = records_.begin(), end = begin + static_cast<std::ptrdiff_t>(n_records_);
+  const auto above =
+      std::partition_point(begin, end, [level](const Record& r) { return r.a0 > level; });
+  if (above == begin) return first_t_;
+  const Record& r = *(above - 1);
+  double t1 = r.t1, a1 = r.a1;
+  // Past a thinned stretch the last sample above the level is between this record and the
+  // next one kept (which is at or below it: the last sample is, so one is).
+  if (r.thinned_after && above != end) t1 = above->t0, a1 = above->a0;
+  const double f = r.a0 > a1 ? std::clamp((r.a0 - level) / (r.a0 - a1), 0.0, 1.0) : 1.0;
+  return r.t0 + (t1 - r.t0) * f;
 }
 
 }  // namespace adrcsm::sim

@@ -17,10 +17,24 @@
 //   u_max_abs         max |u_k|
 //   e_ave             mean of e1 (signed)         e_max   max |e1|
 //   ise               sum e1^2 T                  itae    sum t_k |e1| T
-//   reaching_time     first t_k with |s| <= reaching_tolerance (NaN if never)
-// The accumulator keeps O(1) state: nothing it holds grows with the number of samples.
+//   reaching_level    L = max(reaching_tolerance, 2 A), A the max |s| over the steady window:
+//                     the tolerance, or twice the band |s| settles into where that is larger
+//   reaching_time     the last time |s| is above L: where |s| crosses L between the last
+//                     sample with |s| > L and the next one (linear interpolation of |s|); the
+//                     window's first sample if |s| <= L throughout; NaN if the last sample
+//                     is above L (a run stopped before its steady window) or L is not finite
+// reaching_time is continuous in the run's parameters (a gain's small change moves it a
+// little) where the first entry into a fixed tolerance is not: a law whose band is about
+// the tolerance enters it, or not, by the luck of one sample.
+// The accumulator's state is bounded: reaching_time keeps the samples where |s| is above
+// the tolerance and above every later sample (a record that falls as the run reaches), at
+// most kMaxReachingRecords of them; past that it keeps every other one, and the crossing
+// is interpolated between the kept samples on either side of L.
+// Nothing else it holds grows with the number of samples.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <limits>
 
 #include "reference.hpp"
@@ -31,7 +45,7 @@ struct MetricsConfig {
   double steady_window = 2.0;                                   ///< [s], (0, inf)
   double window_start = 0.0;                                    ///< [s]
   double window_end = std::numeric_limits<double>::infinity();  ///< [s]
-  double reaching_tolerance = 1e-2;  ///< |s| threshold for reaching_time, (0, inf)
+  double reaching_tolerance = 1e-2;  ///< the least reaching_level [|s| units], (0, inf)
   /// The band of settling_time and first_entry_time [output units], (0, inf); NaN: use
   /// band_relative.
   double band = std::numeric_limits<double>::quiet_NaN();
@@ -54,6 +68,7 @@ struct Metrics {
   double steady_error = 0, settling_time = 0, first_entry_time = 0, iau = 0, tv_u = 0,
          chattering_index = 0, u_max_abs = 0, e_ave = 0, e_max = 0, ise = 0, itae = 0;
   double reaching_time = std::numeric_limits<double>::quiet_NaN();
+  double reaching_level = std::numeric_limits<double>::quiet_NaN();
   long samples = 0;  ///< samples inside the window
 };
 
@@ -73,10 +88,16 @@ inline constexpr MetricColumn kMetricColumns[] = {{"steady_error", &Metrics::ste
                                                   {"e_max", &Metrics::e_max},
                                                   {"ise", &Metrics::ise},
                                                   {"itae", &Metrics::itae},
-                                                  {"reaching_time", &Metrics::reaching_time}};
+                                                  {"reaching_time", &Metrics::reaching_time},
+                                                  {"reaching_level", &Metrics::reaching_level}};
 static_assert(sizeof(kMetricColumns) / sizeof(kMetricColumns[0]) * sizeof(double) + sizeof(long) ==
                   sizeof(Metrics),
               "every double member of Metrics is a metric column");
+
+/// The factor of reaching_level over the steady band of |s|.
+inline constexpr double kReachingBandFactor = 2.0;
+/// The most samples reaching_time's record keeps (40 bytes each, inside the accumulator).
+inline constexpr std::size_t kMaxReachingRecords = 1024;
 
 class MetricsAccumulator {
  public:
@@ -103,6 +124,18 @@ class MetricsAccumulator {
   bool outside_ = false;                     ///< the previous sample was outside the band
   bool ever_outside_ = false;
   double settled_at_ = 0.0;  ///< the crossing after the last sample outside, once inside
+  // reaching_time: the segments from a sample k to k + 1 whose |s_k| is above the tolerance
+  // and above every later sample's, oldest first (|s_k| falls along the record).
+  struct Record {
+    double t0, a0, t1, a1;
+    bool thinned_after;  ///< samples of the record after this one were left out
+  };
+  void add_reaching(double t, double abs_s);
+  double reaching_time(double level) const;
+  std::array<Record, kMaxReachingRecords> records_{};
+  std::size_t n_records_ = 0;
+  double prev_abs_s_ = 0.0;
+  double steady_max_s_ = 0.0;
 };
 
 }  // namespace adrcsm::sim

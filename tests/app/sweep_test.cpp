@@ -622,7 +622,7 @@ TEST_F(Sweep, MetricPicksWhatIsShownAndAnUnknownOneIsAnError) {
     EXPECT_EQ(r.err,
               "sweep: --metric steady_eror: unknown metric; the metrics are steady_error, "
               "settling_time, first_entry_time, iau, tv_u, chattering_index, u_max_abs, e_ave, "
-              "e_max, ise, itae, reaching_time, or all\n");
+              "e_max, ise, itae, reaching_time, reaching_level, or all\n");
   }
   EXPECT_FALSE(fs::exists(dir_ / "m"));
   ASSERT_EQ(sweep(mc, {"--metric", "tv_u", "--metric", "iau,tv_u", "-o", path("m")}).code, 0);

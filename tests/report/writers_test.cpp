@@ -34,6 +34,17 @@ TEST(AppendNumber, EveryNanIsNanAndNumbersReadBackExactly) {
   }
 }
 
+TEST(MetricHeading, NamesTheThresholdEachTimeIsMeasuredAgainst) {
+  EXPECT_EQ(metric_heading("settling_time", 1e-5, 1e-3), "settling_time (\\|e1\\| <= 1e-05)");
+  EXPECT_EQ(metric_heading("first_entry_time", 0.02, 1e-3), "first_entry_time (\\|e1\\| <= 0.02)");
+  EXPECT_EQ(metric_heading("reaching_time", 1e-5, 1e-3),
+            "reaching_time (\\|s\\| <= max(0.001, 2 x steady max \\|s\\|))");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(metric_heading("settling_time", nan, 1e-3), "settling_time");
+  EXPECT_EQ(metric_heading("reaching_time", 1e-5, nan), "reaching_time");
+  EXPECT_EQ(metric_heading("tv_u", 1e-5, 1e-3), "tv_u");
+}
+
 TEST(TraceWriter, WritesTheHeaderAndANegativeNanAsNan) {
   adrcsm_test::TempDir tmp;
   {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -98,7 +99,7 @@ TEST(SweepMetrics, ListsRepeatsAllAndDefaults) {
   EXPECT_EQ(sweep_metrics({}), (V{"steady_error", "settling_time", "chattering_index"}));
   // Given in any order and several times: once each, in the order of metrics.json.
   EXPECT_EQ(sweep_metrics({"tv_u,iau", "iau"}), (V{"iau", "tv_u"}));
-  EXPECT_EQ(sweep_metrics({"all"}).size(), 12u);
+  EXPECT_EQ(sweep_metrics({"all"}).size(), std::size(sim::kMetricColumns));
 }
 
 TEST(SweepMetrics, AnUnknownMetricNamesTheAllowedOnes) {
@@ -109,7 +110,7 @@ TEST(SweepMetrics, AnUnknownMetricNamesTheAllowedOnes) {
     EXPECT_EQ(std::string(e.what()),
               "--metric steady_eror: unknown metric; the metrics are steady_error, settling_time, "
               "first_entry_time, iau, tv_u, chattering_index, u_max_abs, e_ave, e_max, ise, itae, "
-              "reaching_time, or all");
+              "reaching_time, reaching_level, or all");
   }
   EXPECT_THROW(sweep_metrics({""}), std::invalid_argument);
 }

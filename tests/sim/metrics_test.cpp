@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <random>
 #include <type_traits>
 #include <vector>
@@ -62,8 +63,10 @@ TEST(Metrics, DecayingExponentialHasClosedFormSums) {
   EXPECT_NEAR(m.settling_time, std::log(1.0 / band), T * T);
   EXPECT_NEAR(m.first_entry_time, std::log(1.0 / band), T * T);
   EXPECT_EQ(m.u_max_abs, 3.0);
-  // 5 exp(-t) <= 1e-2 from t = ln(500) on: the first sample at or after it.
-  EXPECT_NEAR(m.reaching_time, std::ceil(std::log(500.0) / T) * T, 1e-12);
+  // |s| = 5 exp(-t) is 5 exp(-7.99) < 1e-2 / 2 over the steady window, so the level is the
+  // tolerance 1e-2, which s crosses once, at t = ln(500) (interpolated as above).
+  EXPECT_EQ(m.reaching_level, 1e-2);
+  EXPECT_NEAR(m.reaching_time, std::log(500.0), T * T);
 }
 
 TEST(Metrics, ConstantErrorClosedForms) {
@@ -195,18 +198,44 @@ TEST(Metrics, SettlingTimeIsTheCrossingAfterTheLastExceedance) {
   EXPECT_DOUBLE_EQ(m.e_max, 2.0);
 }
 
-TEST(Metrics, ReachingTimeIsTheFirstSampleWithinTheTolerance) {
+// Feeds s_k at t_k = k T (e1 = u = 0) over a run ending at end_time.
+Metrics reaching(const MetricsConfig& c, double T, const std::vector<double>& s, double end_time) {
+  MetricsAccumulator acc(c, T, end_time, kNoBand);
+  for (std::size_t k = 0; k < s.size(); ++k) acc.add(static_cast<double>(k) * T, 0.0, s[k], 0.0);
+  return acc.finish();
+}
+
+TEST(Metrics, ReachingTimeIsTheLastCrossingOfTheToleranceOrOfTwiceTheSteadyBand) {
   const double T = 0.1;
-  const std::vector<double> s{5.0, -3.0, 1.0, 0.02, -0.01, 0.5, 0.001};
   MetricsConfig c;
   c.reaching_tolerance = 0.01;
-  MetricsAccumulator acc(c, T, static_cast<double>(s.size() - 1) * T, kNoBand);
-  for (std::size_t k = 0; k < s.size(); ++k) acc.add(static_cast<double>(k) * T, 0.0, s[k], 0.0);
-  EXPECT_DOUBLE_EQ(acc.finish().reaching_time, 4.0 * T);  // |-0.01| <= 0.01
-
-  MetricsAccumulator never(c, T, 1.0, kNoBand);
-  for (int k = 0; k <= 10; ++k) never.add(k * T, 0.0, 0.5 + k, 0.0);
-  EXPECT_TRUE(std::isnan(never.finish().reaching_time));
+  c.steady_window = 0.25;  // samples 7, 8 and 9
+  auto end = [&](const std::vector<double>& s) { return static_cast<double>(s.size() - 1) * T; };
+  // Inside the tolerance at t = 0.4 (|-0.01| <= 0.01) but out again at 0.5: the last
+  // crossing, between 0.5 (0.5) and 0.6 (0.001), counts. The steady band 0.002 is less than
+  // half the tolerance, so the level is the tolerance.
+  const std::vector<double> tol{5.0, -3.0, 1.0, 0.02, -0.01, 0.5, 0.001, 0.002, -0.001, 0.001};
+  const Metrics a = reaching(c, T, tol, end(tol));
+  EXPECT_EQ(a.reaching_level, 0.01);
+  EXPECT_NEAR(a.reaching_time, 0.5 + T * (0.5 - 0.01) / (0.5 - 0.001), 1e-15);
+  // Halving from 4, then chattering at +-0.1: the level is twice the band, 0.2, crossed
+  // between 0.4 (0.25) and 0.5 (0.125).
+  const std::vector<double> band{4.0, 2.0, 1.0, 0.5, 0.25, 0.125, 0.1, -0.1, 0.1, -0.1};
+  const Metrics b = reaching(c, T, band, end(band));
+  EXPECT_EQ(b.reaching_level, 0.2);
+  EXPECT_NEAR(b.reaching_time, 0.4 + T * (0.25 - 0.2) / (0.25 - 0.125), 1e-15);
+  // |s| at the level is inside it; never above it: the first sample.
+  const std::vector<double> inside{0.2, -0.1, 0.1, -0.1, 0.1, -0.1, 0.1, -0.1, 0.1, -0.1};
+  EXPECT_EQ(reaching(c, T, inside, end(inside)).reaching_time, 0.0);
+  // A run stopped before its steady window (it was to end at 10 s): the level is the
+  // tolerance, and the last sample is above it, so it has not reached.
+  const Metrics stopped = reaching(c, T, band, 10.0);
+  EXPECT_EQ(stopped.reaching_level, 0.01);
+  EXPECT_TRUE(std::isnan(stopped.reaching_time));
+  // A non-finite s is above every level.
+  std::vector<double> blown = band;
+  blown.back() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(reaching(c, T, blown, end(blown)).reaching_time));
 }
 
 TEST(Metrics, WindowRestrictsTheSamples) {
@@ -241,8 +270,11 @@ TEST(Metrics, WindowRestrictsTheSamples) {
   EXPECT_NEAR(m.settling_time, 2.0, 1e-12);
   EXPECT_NEAR(m.first_entry_time, 2.0, 1e-12);
   EXPECT_NEAR(m.chattering_index, (25.0 - 4.0) / 3.0, 1e-9);
-  // s = t never reaches 1e-3 inside the window (it does at t = 0, outside it).
-  EXPECT_TRUE(std::isnan(m.reaching_time));
+  // s = t grows: its steady band is 5 (the max over [4.5, 5]), the level 10, which s never
+  // exceeds inside the window, so it is inside from the window's first sample; the level
+  // says that it is no settled band.
+  EXPECT_NEAR(m.reaching_level, 10.0, 1e-12);
+  EXPECT_NEAR(m.reaching_time, 2.0, 1e-12);
 }
 
 TEST(Metrics, EmptyWindowGivesNoSamples) {
@@ -285,6 +317,74 @@ Brute brute_force(const std::vector<double>& e1, double T, std::size_t window_sa
     break;
   }
   return b;
+}
+
+// Brute force for reaching_time: the level from the last `window` samples, then the last
+// sample above it, searched backwards.
+struct BruteReaching {
+  double level, time;
+};
+BruteReaching brute_reaching(const std::vector<double>& s, double T, std::size_t window,
+                             double tol) {
+  const std::size_t n = s.size();
+  double band = 0.0;
+  for (std::size_t k = n - window; k < n; ++k) band = std::max(band, std::abs(s[k]));
+  const double level = std::max(tol, 2.0 * band);
+  for (std::size_t k = n; k-- > 0;) {
+    const double a0 = std::abs(s[k]);
+    if (a0 <= level) continue;
+    if (k + 1 == n) return {level, NAN};
+    const double a1 = std::abs(s[k + 1]);
+    return {level, (static_cast<double>(k) + (a0 - level) / (a0 - a1)) * T};
+  }
+  return {level, 0.0};
+}
+
+TEST(Metrics, ReachingTimeAgreesWithBruteForceOnRandomSeries) {
+  // Decays at random rates to a floor of random chattering, sometimes below half the
+  // tolerance (the level is the tolerance), sometimes above it (twice the band), with
+  // bursts that leave and re-enter the level.
+  std::mt19937 rng(20261220);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double T = 0.01, tol = 0.01;
+  int at_tolerance = 0, at_band = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t n = 100 + static_cast<std::size_t>(trial) * 3;
+    const double rate = 1.0 + 2.0 * (1.0 + unit(rng)), floor = 0.01 * (1.0 + unit(rng));
+    std::vector<double> s(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) * T;
+      s[k] = 3.0 * std::exp(-rate * t) * (1.0 + 0.3 * unit(rng)) + floor * unit(rng);
+      if (unit(rng) > 0.97) s[k] *= 5.0;  // a burst
+    }
+    MetricsConfig c;
+    c.reaching_tolerance = tol;
+    c.steady_window = 0.3;  // the last 31 samples (half a sample of slack)
+    const Metrics m = reaching(c, T, s, static_cast<double>(n - 1) * T);
+    const BruteReaching b = brute_reaching(s, T, 31, tol);
+    ASSERT_EQ(m.reaching_level, b.level) << "trial " << trial;
+    ASSERT_EQ(std::isnan(m.reaching_time), std::isnan(b.time)) << "trial " << trial;
+    if (!std::isnan(b.time)) ASSERT_NEAR(m.reaching_time, b.time, 1e-12) << "trial " << trial;
+    (b.level == tol ? at_tolerance : at_band)++;
+  }
+  EXPECT_GT(at_tolerance, 30);
+  EXPECT_GT(at_band, 30);
+}
+
+TEST(Metrics, ReachingTimePastTheRecordsCapacityIsInterpolatedBetweenTheKeptSamples) {
+  // |s| = 10 exp(-t) falls for 6.9 s above the tolerance 1e-2: about 6900 record samples at
+  // T = 1 ms, so the record is halved three times and keeps every 8th. Interpolating the
+  // exponential linearly over 8 samples misplaces its crossing by less than (8 T)^2.
+  const double T = 1e-3;
+  const long n = 10000;
+  std::vector<double> s(static_cast<std::size_t>(n));
+  for (long k = 0; k < n; ++k) s[static_cast<std::size_t>(k)] = 10.0 * std::exp(-k * T);
+  MetricsConfig c;
+  c.reaching_tolerance = 1e-2;
+  const Metrics m = reaching(c, T, s, static_cast<double>(n - 1) * T);
+  ASSERT_GT(std::log(1e3) / T, 4.0 * kMaxReachingRecords);
+  EXPECT_EQ(m.reaching_level, 1e-2);
+  EXPECT_NEAR(m.reaching_time, std::log(1e3), 64.0 * T * T);
 }
 
 TEST(Metrics, SettlingAndFirstEntryAgreeWithBruteForceOnRandomSeries) {
