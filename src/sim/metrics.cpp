@@ -52,7 +52,7 @@ void MetricsAccumulator::add(double t, double e1, double s, double u) {
   if (any_) m_.tv_u += std::abs(u - last_u_);
   m_.ise += e1 * e1 * T_;
   m_.itae += t * a * T_;
-  add_reaching(t, std::isfinite(s) ? std::abs(s) : std::numeric_limits<double>::infinity());
+  add_reaching(t, std::isfinite(s) ? s : std::numeric_limits<double>::infinity());
   if (t >= steady_from_) steady_max_ = std::max(steady_max_, a);
   const bool inside = a <= band_;
   if (inside) {
@@ -88,43 +88,53 @@ Metrics MetricsAccumulator::finish() const {
   return m;
 }
 
-void MetricsAccumulator::add_reaching(double t, double abs_s) {
-  if (t >= steady_from_) steady_max_s_ = std::max(steady_max_s_, abs_s);
-  const double a0 = prev_abs_s_;
-  prev_abs_s_ = abs_s;
-  if (!any_) return;
-  // The segment from the previous sample to this one. A record sample at or below the
-  // previous sample's |s| is never the last above any level: the previous one is later.
-  while (n_records_ > 0 && records_[n_records_ - 1].a0 <= a0) --n_records_;
-  if (a0 <= c_.reaching_tolerance) return;
+void MetricsAccumulator::add_reaching(double t, double s) {
+  const double a = std::abs(s);
+  if (t >= steady_from_) steady_max_s_ = std::max(steady_max_s_, a);
+  last_abs_s_ = a;
+  const double s0 = prev_s_;
+  prev_s_ = s;
+  if (nearest_ <= c_.reaching_tolerance) return;  // within every level already
+  // The first sample is a segment of no length; then the one from the previous sample.
+  const double nearest = !any_ ? a : (s0 < 0.0) != (s < 0.0) ? 0.0 : std::min(std::abs(s0), a);
+  if (!(nearest < nearest_)) return;
+  nearest_ = nearest;
   if (n_records_ == kMaxReachingRecords) {
-    // Keep every other record, the newest included, and mark where samples were left out.
+    // Keep the first record and every other one after it; mark where some were left out.
     std::size_t kept = 0;
-    for (std::size_t i = (n_records_ - 1) % 2; i < n_records_; i += 2) {
+    for (std::size_t i = 0; i < n_records_; i += 2) {
       records_[kept] = records_[i];
-      if (i + 1 < n_records_) records_[kept].thinned_after = true;
+      records_[kept].thinned_after = i + 1 < n_records_;
       ++kept;
     }
     n_records_ = kept;
   }
-  records_[n_records_++] = {prev_t_, a0, t, abs_s, false};
+  records_[n_records_++] =
+      any_ ? Record{prev_t_, s0, t, s, nearest, false} : Record{t, s, t, s, nearest, false};
 }
 
 double MetricsAccumulator::reaching_time(double level) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!std::isfinite(level) || prev_abs_s_ > level) return nan;
-  // The records with |s| above the level come first (|s| falls along the record).
+  if (!std::isfinite(level) || last_abs_s_ > level) return nan;
+  // The records' least |s| falls from the oldest to the newest: the first within the level.
   const auto begin = records_.begin(), end = begin + static_cast<std::ptrdiff_t>(n_records_);
-  const auto above =
-      std::partition_point(begin, end, [level](const Record& r) { return r.a0 > level; });
-  if (above == begin) return first_t_;
-  const Record& r = *(above - 1);
-  double t1 = r.t1, a1 = r.a1;
-  // Past a thinned stretch the last sample above the level is between this record and the
-  // next one kept (which is at or below it: the last sample is, so one is).
-  if (r.thinned_after && above != end) t1 = above->t0, a1 = above->a0;
-  const double f = r.a0 > a1 ? std::clamp((r.a0 - level) / (r.a0 - a1), 0.0, 1.0) : 1.0;
-  return r.t0 + (t1 - r.t0) * f;
+  const auto within =
+      std::partition_point(begin, end, [level](const Record& r) { return r.nearest > level; });
+  if (within == end) return nan;  // not reached: the last sample is above the level
+  const Record& r = *within;
+  const double a0 = std::abs(r.s0);
+  if (a0 <= level) {
+    // At its start: the first sample, or a segment after a stretch left out, which was
+    // within the level somewhere between the kept segments on either side of it.
+    if (within == begin || !(within - 1)->thinned_after) return r.t0;
+    const Record& p = *(within - 1);
+    const double a1 = std::abs(p.s1);
+    return a1 > a0 ? p.t1 + (r.t0 - p.t1) * std::clamp((a1 - level) / (a1 - a0), 0.0, 1.0) : p.t1;
+  }
+  // On the segment: where the straight line from s0 to s1 reaches |s| = level (at its end
+  // if it starts from an infinite s).
+  if (!std::isfinite(a0)) return r.t1;
+  return r.t0 + (r.t1 - r.t0) * std::clamp((a0 - level) / std::abs(r.s0 - r.s1), 0.0, 1.0);
 }
 
 }  // namespace adrcsm::sim

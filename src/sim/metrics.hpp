@@ -18,18 +18,20 @@
 //   e_ave             mean of e1 (signed)         e_max   max |e1|
 //   ise               sum e1^2 T                  itae    sum t_k |e1| T
 //   reaching_level    L = max(reaching_tolerance, 2 A), A the max |s| over the steady window:
-//                     the tolerance, or twice the band |s| settles into where that is larger
-//   reaching_time     the last time |s| is above L: where |s| crosses L between the last
-//                     sample with |s| > L and the next one (linear interpolation of |s|); the
-//                     window's first sample if |s| <= L throughout; NaN if the last sample
-//                     is above L (a run stopped before its steady window) or L is not finite
+//                     the tolerance, or twice the band s settles into where that is larger
+//   reaching_time     the first time s, its samples joined by straight lines, is within L
+//                     (a change of sign crosses 0, so it counts); the window's first sample
+//                     if it is within L; NaN if the last sample is above L (a run stopped
+//                     before its steady window) or L is not finite
 // reaching_time is continuous in the run's parameters (a gain's small change moves it a
-// little) where the first entry into a fixed tolerance is not: a law whose band is about
-// the tolerance enters it, or not, by the luck of one sample.
-// The accumulator's state is bounded: reaching_time keeps the samples where |s| is above
-// the tolerance and above every later sample (a record that falls as the run reaches), at
-// most kMaxReachingRecords of them; past that it keeps every other one, and the crossing
-// is interpolated between the kept samples on either side of L.
+// little) where the first sample within a fixed tolerance is not: a law whose band is about
+// the tolerance has a sample in it, or not, by the luck of one sample, and a band offset
+// from 0 that grows past the tolerance took the time away.
+// The accumulator's state is bounded: reaching_time keeps the segments between samples
+// that came nearer to 0 than every earlier one, until one is within the tolerance (the
+// approach: one a sample while |s| falls towards the tolerance), at most
+// kMaxReachingRecords of them; past that it keeps every other one, and a crossing in a
+// stretch left out is interpolated between the kept segments on either side of it.
 // Nothing else it holds grows with the number of samples.
 #pragma once
 
@@ -96,7 +98,7 @@ static_assert(sizeof(kMetricColumns) / sizeof(kMetricColumns[0]) * sizeof(double
 
 /// The factor of reaching_level over the steady band of |s|.
 inline constexpr double kReachingBandFactor = 2.0;
-/// The most samples reaching_time's record keeps (40 bytes each, inside the accumulator).
+/// The most segments reaching_time's record keeps (48 bytes each, inside the accumulator).
 inline constexpr std::size_t kMaxReachingRecords = 1024;
 
 class MetricsAccumulator {
@@ -124,17 +126,21 @@ class MetricsAccumulator {
   bool outside_ = false;                     ///< the previous sample was outside the band
   bool ever_outside_ = false;
   double settled_at_ = 0.0;  ///< the crossing after the last sample outside, once inside
-  // reaching_time: the segments from a sample k to k + 1 whose |s_k| is above the tolerance
-  // and above every later sample's, oldest first (|s_k| falls along the record).
+  // reaching_time: the first sample, then each segment from sample k to k + 1 that came
+  // nearer to 0 than every earlier one (its least |s|, 0 where s changes sign), oldest
+  // first, until one is within the tolerance.
   struct Record {
-    double t0, a0, t1, a1;
-    bool thinned_after;  ///< samples of the record after this one were left out
+    double t0, s0, t1, s1;
+    double nearest;      ///< the least |s| on the segment
+    bool thinned_after;  ///< records after this one were left out
   };
-  void add_reaching(double t, double abs_s);
+  void add_reaching(double t, double s);
   double reaching_time(double level) const;
   std::array<Record, kMaxReachingRecords> records_{};
   std::size_t n_records_ = 0;
-  double prev_abs_s_ = 0.0;
+  double nearest_ = std::numeric_limits<double>::infinity();  ///< of the newest record
+  double prev_s_ = 0.0;
+  double last_abs_s_ = 0.0;
   double steady_max_s_ = 0.0;
 };
 

@@ -205,26 +205,32 @@ Metrics reaching(const MetricsConfig& c, double T, const std::vector<double>& s,
   return acc.finish();
 }
 
-TEST(Metrics, ReachingTimeIsTheLastCrossingOfTheToleranceOrOfTwiceTheSteadyBand) {
+TEST(Metrics, ReachingTimeIsTheFirstTimeTheJoinedSamplesAreWithinTheLevel) {
   const double T = 0.1;
   MetricsConfig c;
   c.reaching_tolerance = 0.01;
   c.steady_window = 0.25;  // samples 7, 8 and 9
   auto end = [&](const std::vector<double>& s) { return static_cast<double>(s.size() - 1) * T; };
-  // Inside the tolerance at t = 0.4 (|-0.01| <= 0.01) but out again at 0.5: the last
-  // crossing, between 0.5 (0.5) and 0.6 (0.001), counts. The steady band 0.002 is less than
-  // half the tolerance, so the level is the tolerance.
-  const std::vector<double> tol{5.0, -3.0, 1.0, 0.02, -0.01, 0.5, 0.001, 0.002, -0.001, 0.001};
+  // s changes sign between 0.3 (0.03) and 0.4 (-0.02): the line between them is within the
+  // tolerance from 0.3 + T (0.03 - 0.01) / 0.05 on, though the first sample within it is at
+  // 0.6. The steady band 0.002 is less than half the tolerance: the level is the tolerance.
+  const std::vector<double> tol{5.0, 3.0, 1.0, 0.03, -0.02, 0.5, 0.001, 0.002, -0.001, 0.001};
   const Metrics a = reaching(c, T, tol, end(tol));
   EXPECT_EQ(a.reaching_level, 0.01);
-  EXPECT_NEAR(a.reaching_time, 0.5 + T * (0.5 - 0.01) / (0.5 - 0.001), 1e-15);
-  // Halving from 4, then chattering at +-0.1: the level is twice the band, 0.2, crossed
+  EXPECT_NEAR(a.reaching_time, 0.3 + T * (0.03 - 0.01) / 0.05, 1e-15);
+  // Halving from 4, then chattering at +-0.1: the level is twice the band, 0.2, reached
   // between 0.4 (0.25) and 0.5 (0.125).
   const std::vector<double> band{4.0, 2.0, 1.0, 0.5, 0.25, 0.125, 0.1, -0.1, 0.1, -0.1};
   const Metrics b = reaching(c, T, band, end(band));
   EXPECT_EQ(b.reaching_level, 0.2);
   EXPECT_NEAR(b.reaching_time, 0.4 + T * (0.25 - 0.2) / (0.25 - 0.125), 1e-15);
-  // |s| at the level is inside it; never above it: the first sample.
+  // A band offset from 0 (a constant disturbance's): never within the tolerance, within
+  // twice its band 0.5 from between 0.1 (1.5) and 0.2 (0.8) on.
+  const std::vector<double> offset{3.0, 1.5, 0.8, 0.5, 0.45, 0.5, 0.45, 0.5, 0.45, 0.5};
+  const Metrics o = reaching(c, T, offset, end(offset));
+  EXPECT_EQ(o.reaching_level, 1.0);
+  EXPECT_NEAR(o.reaching_time, 0.1 + T * (1.5 - 1.0) / (1.5 - 0.8), 1e-15);
+  // |s| at the level is within it: the first sample.
   const std::vector<double> inside{0.2, -0.1, 0.1, -0.1, 0.1, -0.1, 0.1, -0.1, 0.1, -0.1};
   EXPECT_EQ(reaching(c, T, inside, end(inside)).reaching_time, 0.0);
   // A run stopped before its steady window (it was to end at 10 s): the level is the
@@ -232,7 +238,7 @@ TEST(Metrics, ReachingTimeIsTheLastCrossingOfTheToleranceOrOfTwiceTheSteadyBand)
   const Metrics stopped = reaching(c, T, band, 10.0);
   EXPECT_EQ(stopped.reaching_level, 0.01);
   EXPECT_TRUE(std::isnan(stopped.reaching_time));
-  // A non-finite s is above every level.
+  // A non-finite last s is above every level.
   std::vector<double> blown = band;
   blown.back() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(std::isnan(reaching(c, T, blown, end(blown)).reaching_time));
@@ -319,8 +325,9 @@ Brute brute_force(const std::vector<double>& e1, double T, std::size_t window_sa
   return b;
 }
 
-// Brute force for reaching_time: the level from the last `window` samples, then the last
-// sample above it, searched backwards.
+// Brute force for reaching_time: the level from the last `window` samples, then the first
+// sample or segment on which the line s_k + tau (s_k+1 - s_k), tau in [0, 1], is within it,
+// solved on the signed line.
 struct BruteReaching {
   double level, time;
 };
@@ -330,20 +337,23 @@ BruteReaching brute_reaching(const std::vector<double>& s, double T, std::size_t
   double band = 0.0;
   for (std::size_t k = n - window; k < n; ++k) band = std::max(band, std::abs(s[k]));
   const double level = std::max(tol, 2.0 * band);
-  for (std::size_t k = n; k-- > 0;) {
-    const double a0 = std::abs(s[k]);
-    if (a0 <= level) continue;
-    if (k + 1 == n) return {level, NAN};
-    const double a1 = std::abs(s[k + 1]);
-    return {level, (static_cast<double>(k) + (a0 - level) / (a0 - a1)) * T};
+  if (std::abs(s[n - 1]) > level) return {level, NAN};
+  if (std::abs(s[0]) <= level) return {level, 0.0};
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double a = s[k], b = s[k + 1];
+    double tau = NAN;
+    if (a > level && b <= level) tau = (a - level) / (a - b);     // down through +level
+    if (a < -level && b >= -level) tau = (-level - a) / (b - a);  // up through -level
+    if (!std::isnan(tau)) return {level, (static_cast<double>(k) + tau) * T};
   }
-  return {level, 0.0};
+  return {level, NAN};
 }
 
 TEST(Metrics, ReachingTimeAgreesWithBruteForceOnRandomSeries) {
   // Decays at random rates to a floor of random chattering, sometimes below half the
   // tolerance (the level is the tolerance), sometimes above it (twice the band), with
-  // bursts that leave and re-enter the level.
+  // bursts; a third of them change sign every sample from a random time on, a third settle
+  // off 0.
   std::mt19937 rng(20261220);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double T = 0.01, tol = 0.01;
@@ -351,11 +361,14 @@ TEST(Metrics, ReachingTimeAgreesWithBruteForceOnRandomSeries) {
   for (int trial = 0; trial < 300; ++trial) {
     const std::size_t n = 100 + static_cast<std::size_t>(trial) * 3;
     const double rate = 1.0 + 2.0 * (1.0 + unit(rng)), floor = 0.01 * (1.0 + unit(rng));
+    const double chatter_from = 1.0 + unit(rng), offset = 0.01 * (1.0 + unit(rng));
     std::vector<double> s(n);
     for (std::size_t k = 0; k < n; ++k) {
       const double t = static_cast<double>(k) * T;
       s[k] = 3.0 * std::exp(-rate * t) * (1.0 + 0.3 * unit(rng)) + floor * unit(rng);
-      if (unit(rng) > 0.97) s[k] *= 5.0;  // a burst
+      if (unit(rng) > 0.97) s[k] *= 5.0;                              // a burst
+      if (trial % 3 == 1 && t > chatter_from && k % 2) s[k] = -s[k];  // a sign-changing cycle
+      if (trial % 3 == 2) s[k] += offset;                             // a band off 0
     }
     MetricsConfig c;
     c.reaching_tolerance = tol;
@@ -364,7 +377,9 @@ TEST(Metrics, ReachingTimeAgreesWithBruteForceOnRandomSeries) {
     const BruteReaching b = brute_reaching(s, T, 31, tol);
     ASSERT_EQ(m.reaching_level, b.level) << "trial " << trial;
     ASSERT_EQ(std::isnan(m.reaching_time), std::isnan(b.time)) << "trial " << trial;
-    if (!std::isnan(b.time)) ASSERT_NEAR(m.reaching_time, b.time, 1e-12) << "trial " << trial;
+    if (!std::isnan(b.time)) {
+      ASSERT_NEAR(m.reaching_time, b.time, 1e-12) << "trial " << trial;
+    }
     (b.level == tol ? at_tolerance : at_band)++;
   }
   EXPECT_GT(at_tolerance, 30);
@@ -378,7 +393,8 @@ TEST(Metrics, ReachingTimePastTheRecordsCapacityIsInterpolatedBetweenTheKeptSamp
   const double T = 1e-3;
   const long n = 10000;
   std::vector<double> s(static_cast<std::size_t>(n));
-  for (long k = 0; k < n; ++k) s[static_cast<std::size_t>(k)] = 10.0 * std::exp(-k * T);
+  for (long k = 0; k < n; ++k)
+    s[static_cast<std::size_t>(k)] = 10.0 * std::exp(-static_cast<double>(k) * T);
   MetricsConfig c;
   c.reaching_tolerance = 1e-2;
   const Metrics m = reaching(c, T, s, static_cast<double>(n - 1) * T);
