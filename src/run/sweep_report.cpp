@@ -283,6 +283,9 @@ struct SweepReport::Impl {
         << " | " << rate_text(totals[g]) << " | " << reasons_text(totals[g]) << " |\n";
     for (std::size_t m = 0; m < nm; ++m) {
       o << "\n## " << d.metrics[m] << " [" << metric_unit(d.metrics[m], d.plot) << "]\n\n";
+      if (d.metrics[m] == "reaching_time")
+        o << "The first time s is within reaching_level = max(metrics.reaching_tolerance, 2 x "
+             "the steady window's max \\|s\\|) (docs/simulation.md, Metrics).\n\n";
       std::string head = "|", rule = "|";
       for (const auto& k : d.axis_keys) head += fmt::format(" {} |", k), rule += "---|";
       if (d.samples > 0) {

@@ -637,6 +637,12 @@ TEST_F(Sweep, MetricPicksWhatIsShownAndAnUnknownOneIsAnError) {
   EXPECT_NE(summary.find("## iau ["), std::string::npos);
   EXPECT_NE(summary.find("## tv_u ["), std::string::npos);
   EXPECT_EQ(summary.find("## steady_error"), std::string::npos);
+  // reaching_time's section says what it is measured against.
+  ASSERT_EQ(sweep(mc, {"--metric", "reaching_time", "-o", path("r")}).code, 0);
+  EXPECT_NE(read_file(dir_ / "r" / "summary.md")
+                .find("## reaching_time [s]\n\nThe first time s is within reaching_level = "
+                      "max(metrics.reaching_tolerance, 2 x the steady window's max \\|s\\|)"),
+            std::string::npos);
 }
 
 // The controllers of sweep.csv, in row order, each once.
