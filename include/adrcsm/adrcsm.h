@@ -50,9 +50,11 @@ typedef struct adrcsm_config {
   double c1;        /**< sliding-surface slope [1/s], (0, inf); required (no default) */
   double b0;        /**< nominal input gain, finite and nonzero (default 1) */
   double u_max;     /**< saturation |u| <= u_max, (0, inf] (default inf: none) */
-  int sampled_safe; /**< nonzero: the deadbeat cap (kappa = inf), so that one sample cannot
-                         carry s across the surface of the loop's nominal zoh map; the slope
-                         limit, its layer and the implicit step are C++ only (sampled.hpp) */
+  int sampled_safe; /**< nonzero: the cap, so that one sample cannot carry s across the
+                         surface of the loop's nominal zoh map; law_params may add "kappa" and
+                         "layer" (the slope limit and its layer; the one not given by the rule:
+                         kappa = 5 c1, the layer inf beside kappa, else 0, deadbeat) and, with
+                         the cap off, "discretization" = "implicit" (docs/c_api.md) */
   const char* law;  /**< the law's key, e.g. "brl" */
   const adrcsm_param* law_params;
   size_t law_param_count;

@@ -158,7 +158,7 @@ sim::ObserverConfig observer_config(const py::handle& h, TypeList<O...>) {
 class Controller {
  public:
   Controller(const py::kwargs& kwargs) {
-    py::kwargs rest;
+    py::kwargs rest, sampled_kwargs;
     py::object law = py::none(), observer = py::none();
     for (const auto& item : kwargs) {
       const std::string key = py::str(item.first);
@@ -169,7 +169,9 @@ class Controller {
       else if (key == "sampled_safe") {
         if (!py::isinstance<py::bool_>(item.second))
           throw py::type_error("SlidingModeController: sampled_safe must be True or False");
-        sampled_safe_ = item.second.cast<bool>();
+        sampled_.safe = item.second.cast<bool>();
+      } else if (key == "kappa" || key == "layer" || key == "discretization") {
+        if (!item.second.is_none()) sampled_kwargs[item.first] = item.second;  // None: not given
       } else
         rest[item.first] = item.second;
     }
@@ -178,12 +180,25 @@ class Controller {
     if (observer.is_none())
       throw py::type_error("SlidingModeController() missing required keyword argument 'observer'");
     params_ = params_from_kwargs<ControllerParams<double>>(rest, "SlidingModeController");
+    // The law's sampled form as a scenario's law table gives it: kappa and layer belong to
+    // the cap, and where the cap is on, the rule fills what is not given (kappa = 5 c1; the
+    // layer inf beside kappa, else 0: no sensor is known here, give the layer for yours).
+    const bool safe = sampled_.safe;
+    sampled_ = params_from_kwargs<SampledParams<double>>(sampled_kwargs, "SlidingModeController");
+    sampled_.safe = safe;
+    const bool kappa = sampled_kwargs.contains("kappa"), layer = sampled_kwargs.contains("layer");
+    if ((kappa || layer) && !safe)
+      throw py::value_error(std::string("SlidingModeController: ") + (kappa ? "kappa" : "layer") +
+                            " belongs to the sampled-safe cap: pass sampled_safe=True with it");
+    if (const ParamError e = sampled_.validate())
+      throw py::value_error("SlidingModeController: " + to_string(e));
+    sampled_ = with_recommended_cap(sampled_, kappa, layer, params_.c1, SensorNoise<double>{});
     law_ = law_config(law, AllLaws<double>{});
     observer_ = observer_config(observer, AllObservers<double>{});
     law_object_ = law;
     observer_object_ = observer;
     try {
-      ctl_ = sim::make_controller(params_, law_, observer_, {.safe = sampled_safe_});
+      ctl_ = sim::make_controller(params_, law_, observer_, sampled_);
     } catch (const std::invalid_argument& e) {
       throw py::value_error(e.what());
     }
@@ -209,7 +224,8 @@ class Controller {
   const ControllerParams<double>& params() const { return params_; }
   const py::object& law() const { return law_object_; }
   const py::object& observer() const { return observer_object_; }
-  bool sampled_safe() const { return sampled_safe_; }
+  bool sampled_safe() const { return sampled_.safe; }
+  const SampledParams<double>& sampled() const { return sampled_; }
   bool needs_rate() const { return ctl_->needs_rate(); }
 
  private:
@@ -217,19 +233,34 @@ class Controller {
   sim::LawConfig law_;
   sim::ObserverConfig observer_;
   py::object law_object_, observer_object_;
-  bool sampled_safe_ = false;
+  SampledParams<double> sampled_;
   std::unique_ptr<sim::AnyController> ctl_;
 };
+
+// ", kappa=50.0, layer=0.01" where the cap has a slope limit, ", discretization='implicit'".
+std::string sampled_repr(const SampledParams<double>& s) {
+  std::string out;
+  if (s.discretization == LawDiscretization::kImplicit) out += ", discretization='implicit'";
+  if (s.safe && std::isfinite(s.kappa) && s.layer > 0.0) {
+    out += ", kappa=" + std::string(py::repr(py::float_(s.kappa)));
+    out += ", layer=" + std::string(py::repr(py::float_(s.layer)));
+  }
+  return out;
+}
 
 void bind_controller(py::module_& m) {
   using P = ControllerParams<double>;
   py::class_<Controller> cls(
       m, "SlidingModeController",
-      ("SlidingModeController(c1, b0=1.0, u_max=inf, law=..., observer=..., sampled_safe=False)"
-       ": the modified ADRC-SM controller, " +
+      ("SlidingModeController(c1, b0=1.0, u_max=inf, law=..., observer=..., sampled_safe=False, "
+       "kappa=None, layer=None, discretization='explicit'): the modified ADRC-SM controller, " +
        std::string(Describe<P>::kDoc) +
        ".\n\nlaw: one of adrcsm.LAWS; observer: one of adrcsm.OBSERVERS; sampled_safe: cap the "
-       "law so that one sample cannot carry s across the surface.\n\n" +
+       "law so that one sample cannot carry s across the surface; kappa [1/s]: the cap's slope "
+       "limit within the layer (default 5 c1 where layer is given); layer [unit of s]: its "
+       "half-width (default inf where kappa is given, else 0, the deadbeat cap; no sensor is "
+       "known here: give the layer of yours, docs/maths.md); discretization: 'explicit' or "
+       "'implicit' (the backward-Euler step, without sampled_safe).\n\n" +
        params_doc<P>("SlidingModeController"))
           .c_str());
   cls.def(py::init<const py::kwargs&>())
@@ -248,6 +279,20 @@ void bind_controller(py::module_& m) {
       .def_property_readonly("law", &Controller::law)
       .def_property_readonly("observer", &Controller::observer)
       .def_property_readonly("sampled_safe", &Controller::sampled_safe)
+      .def_property_readonly(
+          "kappa", [](const Controller& c) { return c.sampled().kappa; },
+          "The cap's slope limit [1/s] (inf: deadbeat)")
+      .def_property_readonly(
+          "layer", [](const Controller& c) { return c.sampled().layer; },
+          "The half-width of the layer the slope limit acts in (0: deadbeat, inf: everywhere)")
+      .def_property_readonly(
+          "discretization",
+          [](const Controller& c) {
+            return std::string(c.sampled().discretization == LawDiscretization::kImplicit
+                                   ? "implicit"
+                                   : "explicit");
+          },
+          "'explicit' (law(s[k])) or 'implicit' (the backward-Euler step)")
       .def_property_readonly("needs_rate", &Controller::needs_rate,
                              "Whether update() reads y_dot (False for output-only observers)")
       .def("__repr__", [](const Controller& c) {
@@ -256,7 +301,7 @@ void bind_controller(py::module_& m) {
                ", u_max=" + std::string(py::repr(py::float_(c.params().u_max))) +
                ", law=" + std::string(py::repr(c.law())) +
                ", observer=" + std::string(py::repr(c.observer())) +
-               (c.sampled_safe() ? ", sampled_safe=True)" : ")");
+               (c.sampled_safe() ? ", sampled_safe=True" : "") + sampled_repr(c.sampled()) + ")";
       });
   add_field_properties<P>(cls, [](const Controller& c) -> const P& { return c.params(); });
   m.attr("FAULT_MEASUREMENT") = static_cast<unsigned>(kFaultMeasurement);

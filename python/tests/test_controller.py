@@ -74,6 +74,58 @@ def test_a_python_loop_equals_the_simulators_loop_bit_for_bit(law, observer, u_m
         assert np.max(np.abs(us)) == u_max  # the saturation was reached and held
 
 
+@pytest.mark.parametrize("sampled", [
+    {"sampled_safe": True},
+    {"sampled_safe": True, "kappa": 40.0, "layer": 0.01},
+    {"sampled_safe": True, "layer": 0.01},
+    {"sampled_safe": True, "kappa": 40.0},
+    {"discretization": "implicit"},
+], ids=["deadbeat", "kappa-layer", "layer-alone", "kappa-alone", "implicit"])
+def test_the_sampled_forms_equal_the_simulators_bit_for_bit(sampled):
+    # The controller's keywords are the scenario law table's keys, the rule included (kappa
+    # = 5 c1 beside a layer alone, the layer inf beside kappa alone).
+    n = 2000
+    law, observer = adrcsm.Brl(epsilon=30, a=0.5), adrcsm.Reso(omega0=10)
+    ctl = adrcsm.SlidingModeController(c1=10.0, law=law, observer=observer, **sampled)
+    us, _, _ = python_loop(ctl, n)
+    sc = scenario(law, observer, n)
+    sc["controller"][0]["law"].update(sampled)
+    run = adrcsm.simulate(sc).controllers["C"]
+    np.testing.assert_array_equal(us.view(np.uint64), run.trace["u"].view(np.uint64))
+    plain = python_loop(adrcsm.SlidingModeController(c1=10.0, law=law, observer=observer), n)[0]
+    assert not np.array_equal(us, plain), "the sampled form changed nothing"
+    expected = {"deadbeat": (50.0, 0.0), "kappa-layer": (40.0, 0.01), "layer-alone": (50.0, 0.01),
+                "kappa-alone": (40.0, math.inf)}
+    if ctl.sampled_safe:
+        key = {(True, True): "kappa-layer", (False, True): "layer-alone",
+               (True, False): "kappa-alone", (False, False): "deadbeat"}[
+                   ("kappa" in sampled, "layer" in sampled)]
+        assert (ctl.kappa, ctl.layer) == expected[key]
+    else:
+        assert ctl.discretization == "implicit"
+
+
+def test_the_sampled_forms_refuse_what_a_scenario_refuses():
+    law, observer = adrcsm.Brl(), adrcsm.Reso(omega0=10)
+    with pytest.raises(ValueError) as e:
+        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, kappa=50.0)
+    assert str(e.value) == ("SlidingModeController: kappa belongs to the sampled-safe cap: "
+                            "pass sampled_safe=True with it")
+    with pytest.raises(ValueError) as e:
+        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, sampled_safe=True,
+                                     discretization="implicit")
+    assert str(e.value).startswith("SlidingModeController: sampled law: sampled_safe = 1 is "
+                                   "outside the allowed range false with discretization")
+    with pytest.raises(ValueError) as e:
+        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, sampled_safe=True,
+                                     layer=-1.0)
+    assert str(e.value) == "sampled law: layer = -1 is outside the allowed range [0, inf]"
+    with pytest.raises(ValueError, match="discretization = 'backward' is not one of"):
+        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, discretization="backward")
+    ok = adrcsm.SlidingModeController(c1=10, law=law, observer=observer, kappa=None, layer=None)
+    assert not ok.sampled_safe and ok.discretization == "explicit"
+
+
 def test_reset_starts_over_and_faults_hold_the_command():
     ctl = adrcsm.SlidingModeController(c1=10, law=adrcsm.Brl(epsilon=30), observer=adrcsm.Reso(omega0=10))
     first = [ctl.update(0.1 * k, 1.0, 0.0, 0.0, 0.0, T) for k in range(5)]

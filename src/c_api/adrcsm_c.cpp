@@ -95,23 +95,37 @@ const adrcsm_param* find(const char* name, const adrcsm_param* given, std::size_
   return nullptr;
 }
 
-/// P from the given parameters, the rest at their defaults; false with the message set.
+/// Whether `name` is a field of P.
 template <class P>
+bool has_field(const char* name) {
+  bool known = false;
+  for_each_field<P>(
+      [&](const auto& f) { known = known || (name && std::strcmp(name, f.name) == 0); });
+  return known;
+}
+
+/// P from the given parameters, the rest at their defaults; false with the message set.
+/// Parameters of Beside (a law's sampled form beside the law, or the law beside it) are
+/// left to their own read.
+template <class P, class Beside = void>
 bool read_params(P& p, const adrcsm_param* given, std::size_t n, Message& msg) {
+  constexpr bool kBeside = !std::is_void_v<Beside>;
   const char* owner = Describe<P>::kOwner;
   if (n > 0 && !given) {
     msg.set("%s: %zu parameters given but the array is NULL", owner, n);
     return false;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    bool known = false;
-    for_each_field<P>([&](const auto& f) {
-      known = known || (given[i].name && std::strcmp(given[i].name, f.name) == 0);
-    });
-    if (!known) {
+    bool beside = false;
+    if constexpr (kBeside) beside = has_field<Beside>(given[i].name);
+    if (!has_field<P>(given[i].name) && !beside) {
       msg.set("%s: no parameter '%s'; its parameters are: ", owner,
               given[i].name ? given[i].name : "(null)");
       msg.append_fields<P>();
+      if constexpr (kBeside) {
+        msg.append("; its sampled form's: ");
+        msg.append_fields<Beside>();
+      }
       return false;
     }
     if (find(given[i].name, given, i)) {
@@ -160,6 +174,29 @@ bool read_params(P& p, const adrcsm_param* given, std::size_t n, Message& msg) {
     msg.set("%s: %s = %.17g is outside the allowed range %s", e.owner, e.name, e.value, e.allowed);
     return false;
   }
+  return true;
+}
+
+/// The law's sampled form: sampled_safe from the config, kappa, layer and discretization
+/// from the law's parameters, and the rule of a scenario where the cap is on and kappa or
+/// the layer is not given (with_recommended_cap: kappa = 5 c1; the layer inf beside a
+/// given kappa, else 0, the deadbeat cap: the C API knows no sensor). False with the
+/// message set for kappa or layer without the cap, and for the cap with the implicit step.
+template <class LawParams>
+bool read_sampled(SampledParams<double>& sampled, const LawParams&, const adrcsm_config* config,
+                  Message& msg) {
+  if (!read_params<SampledParams<double>, LawParams>(sampled, config->law_params,
+                                                     config->law_param_count, msg))
+    return false;
+  const char* law = Describe<LawParams>::kOwner;
+  const bool kappa = find("kappa", config->law_params, config->law_param_count) != nullptr;
+  const bool layer = find("layer", config->law_params, config->law_param_count) != nullptr;
+  if ((kappa || layer) && !sampled.safe) {
+    msg.set("%s: %s belongs to the sampled-safe cap: set sampled_safe with it", law,
+            kappa ? "kappa" : "layer");
+    return false;
+  }
+  sampled = with_recommended_cap(sampled, kappa, layer, config->c1, SensorNoise<double>{});
   return true;
 }
 
@@ -286,7 +323,10 @@ adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
   const bool law_known = with_key(config->law, AllLaws<double>{}, [&](auto law_type) {
     using L = typename decltype(law_type)::type;
     typename L::Params lp{};
-    if (!read_params(lp, config->law_params, config->law_param_count, msg)) {
+    SampledParams<double> sampled{.safe = config->sampled_safe != 0};
+    if (!read_params<typename L::Params, SampledParams<double>>(lp, config->law_params,
+                                                                config->law_param_count, msg) ||
+        !read_sampled(sampled, lp, config, msg)) {
       failed = true;
       return;
     }
@@ -298,8 +338,8 @@ adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
         return;
       }
       auto* c = new (storage) adrcsm_controller;
-      new (c->body) AnyCtl(std::in_place_type<Ctl<L, O>>, cp,
-                           SampledSafe<L>(L(lp), config->sampled_safe != 0), O(op));
+      new (c->body)
+          AnyCtl(std::in_place_type<Ctl<L, O>>, cp, SampledSafe<L>(L(lp), sampled), O(op));
       c->tag = kLive;
       out = c;
     });

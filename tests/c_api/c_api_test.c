@@ -61,13 +61,35 @@ static void errors(void) {
   const adrcsm_param twice[] = {{"a", 1.0, NULL}, {"a", 2.0, NULL}};
   const adrcsm_param method[] = {{"omega0", 10.0, NULL}, {"method", 0.0, "rk4"}};
   const adrcsm_param as_text[] = {{"omega0", 0.0, "10"}};
+  const adrcsm_param kappa_alone[] = {{"kappa", 50.0, NULL}};
+  const adrcsm_param implicit[] = {{"discretization", 0.0, "implicit"}};
+  const adrcsm_param bad_kappa[] = {{"kappa", -1.0, NULL}};
   adrcsm_config cfg = adrcsm_config_default();
   char small[16];
 
   expect_error(build("brl", brl_bad, 2, "reso", reso, 1, err, sizeof err), err,
                "BRL: a = -1 is outside the allowed range (0, inf)");
   expect_error(build("brl", unknown, 1, "reso", reso, 1, err, sizeof err), err,
-               "BRL: no parameter 'eps'; its parameters are: epsilon, a");
+               "BRL: no parameter 'eps'; its parameters are: epsilon, a; its sampled form's: "
+               "kappa, layer, discretization");
+  /* The sampled form's parameters: kappa and layer want the cap, the cap not the implicit
+   * step; a bad value gets the core's text. */
+  expect_error(build("brl", kappa_alone, 1, "reso", reso, 1, err, sizeof err), err,
+               "BRL: kappa belongs to the sampled-safe cap: set sampled_safe with it");
+  cfg.c1 = 10.0;
+  cfg.law = "brl";
+  cfg.law_params = implicit;
+  cfg.law_param_count = 1;
+  cfg.sampled_safe = 1;
+  cfg.observer = "none";
+  expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
+               "sampled law: sampled_safe = 1 is outside the allowed range false with "
+               "discretization = implicit (the implicit step never crosses the surface by "
+               "itself)");
+  cfg.law_params = bad_kappa;
+  expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
+               "sampled law: kappa = -1 is outside the allowed range (0, inf]");
+  cfg = adrcsm_config_default();
   expect_error(build("brl", twice, 2, "reso", reso, 1, err, sizeof err), err,
                "BRL: a is given twice");
   expect_error(build("brl", NULL, 0, "reso", NULL, 0, err, sizeof err), err,
@@ -266,6 +288,11 @@ int main(int argc, char** argv) {
   const adrcsm_param usde[] = {{"k", 0.05, NULL}, {"method", 0.0, "zoh"}};
   const adrcsm_param crl[] = {{"epsilon", 20.0, NULL}};
   const adrcsm_param leso[] = {{"omega0", 30.0, NULL}};
+  const adrcsm_param slope[] = {
+      {"epsilon", 30.0, NULL}, {"a", 0.5, NULL}, {"kappa", 40.0, NULL}, {"layer", 0.01, NULL}};
+  const adrcsm_param layer[] = {{"layer", 0.01, NULL}, {"epsilon", 30.0, NULL}, {"a", 0.5, NULL}};
+  const adrcsm_param implicit[] = {
+      {"epsilon", 30.0, NULL}, {"alpha", 0.5, NULL}, {"discretization", 0.0, "implicit"}};
   if (argc != 2) {
     fprintf(stderr, "usage: c_api_test TRACE_DIR\n");
     return 2;
@@ -275,6 +302,9 @@ int main(int argc, char** argv) {
   loop(argv[1], "BRL-RESO", "brl", brl, 2, "reso", reso, 1, 1.0, INFINITY, 0);
   loop(argv[1], "BRL-SAFE-USDE-ZOH", "brl", brl, 2, "usde", usde, 2, 1.0, 8.0, 1);
   loop(argv[1], "CRL-LESO", "crl", crl, 1, "leso", leso, 1, 1.2, INFINITY, 0);
+  loop(argv[1], "BRL-SLOPE", "brl", slope, 4, "reso", reso, 1, 1.0, INFINITY, 1);
+  loop(argv[1], "BRL-LAYER", "brl", layer, 3, "reso", reso, 1, 1.0, INFINITY, 1);
+  loop(argv[1], "PRL-IMPLICIT", "prl", implicit, 3, "reso", reso, 1, 1.0, INFINITY, 0);
   printf("%s\n", failures ? "FAILED" : "ok");
   return failures ? 1 : 0;
 }
