@@ -48,7 +48,7 @@ struct ControllerResult {
   SampledParams<double> sampled;  ///< the law's sampled form (cap, kappa, implicit)
   /// The band of settling_time and first_entry_time [output units] (sim::metrics_band).
   double band = std::numeric_limits<double>::quiet_NaN();
-  /// The |s| of reaching_time (metrics.reaching_tolerance).
+  /// The least reaching_level (metrics.reaching_tolerance).
   double reaching_tolerance = std::numeric_limits<double>::quiet_NaN();
 };
 

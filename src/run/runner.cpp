@@ -113,8 +113,10 @@ std::vector<report::ControllerResult> simulate_scenario(const scenario::Scenario
       sim::Metrics m = metrics[c].finish();
       if (!status.ok()) {
         // The steady window lies at the planned end of the run, which was not reached, and
-        // whether |e1| stays in the band after the stop is not known.
-        m.steady_error = m.settling_time = std::numeric_limits<double>::quiet_NaN();
+        // whether |e1| stays in the band after the stop is not known; nor is the band of s
+        // that reaching_level is measured from.
+        m.steady_error = m.settling_time = m.reaching_level = m.reaching_time =
+            std::numeric_limits<double>::quiet_NaN();
       }
       result.channels.push_back({plant->channel_name(c), m});
     }

@@ -84,7 +84,11 @@ Metrics MetricsAccumulator::finish() const {
   m.settling_time = outside_ ? nan : ever_outside_ ? settled_at_ : first_t_;
   m.chattering_index = last_t_ > first_t_ ? m.tv_u / (last_t_ - first_t_) : nan;
   m.reaching_level = std::max(c_.reaching_tolerance, kReachingBandFactor * steady_max_s_);
-  m.reaching_time = reaching_time(m.reaching_level);
+  // A steady window from the window's first sample on makes a level above the tolerance
+  // hold every sample: no reaching is measured then.
+  const bool level_of_everything =
+      steady_from_ <= first_t_ && m.reaching_level > c_.reaching_tolerance;
+  m.reaching_time = level_of_everything ? nan : reaching_time(m.reaching_level);
   return m;
 }
 
@@ -95,42 +99,58 @@ void MetricsAccumulator::add_reaching(double t, double s) {
   const double s0 = prev_s_;
   prev_s_ = s;
   if (nearest_ <= c_.reaching_tolerance) return;  // within every level already
-  // The first sample is a segment of no length; then the one from the previous sample.
-  const double nearest = !any_ ? a : (s0 < 0.0) != (s < 0.0) ? 0.0 : std::min(std::abs(s0), a);
+  // The first sample is a segment of no length; then the one from the previous sample,
+  // which crosses 0 where both ends are finite and of opposite signs.
+  const bool crosses = std::isfinite(s0) && std::isfinite(s) && (s0 < 0.0) != (s < 0.0);
+  const double nearest = !any_ ? a : crosses ? 0.0 : std::min(std::abs(s0), a);
   if (!(nearest < nearest_)) return;
   nearest_ = nearest;
-  if (n_records_ == kMaxReachingRecords) {
-    // Keep the first record and every other one after it; mark where some were left out.
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < n_records_; i += 2) {
-      records_[kept] = records_[i];
-      records_[kept].thinned_after = i + 1 < n_records_;
-      ++kept;
-    }
-    n_records_ = kept;
+  if (n_records_ > 0 && records_[n_records_ - 1].count < stride_) {
+    // Into the newest block: its stretch now ends with this segment.
+    Record& r = records_[n_records_ - 1];
+    r.stretch_t1 = t;
+    r.stretch_nearest = nearest;
+    ++r.count;
+    return;
   }
-  records_[n_records_++] =
-      any_ ? Record{prev_t_, s0, t, s, nearest, false} : Record{t, s, t, s, nearest, false};
+  if (n_records_ == kMaxReachingRecords) {
+    // Merge the blocks two by two: every block then holds 2 stride_ segments.
+    for (std::size_t i = 0; i < n_records_ / 2; ++i) {
+      Record r = records_[2 * i];
+      const Record& next = records_[2 * i + 1];
+      r.stretch_t1 = next.count > 1 ? next.stretch_t1 : next.t1;
+      r.stretch_nearest = next.count > 1 ? next.stretch_nearest : next.nearest;
+      r.count += next.count;
+      records_[i] = r;
+    }
+    n_records_ /= 2;
+    stride_ *= 2;
+  }
+  records_[n_records_++] = any_ ? Record{prev_t_, s0, t, s, nearest, t, nearest, 1}
+                                : Record{t, s, t, s, nearest, t, nearest, 1};
 }
 
 double MetricsAccumulator::reaching_time(double level) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(level) || last_abs_s_ > level) return nan;
-  // The records' least |s| falls from the oldest to the newest: the first within the level.
+  // The blocks' least |s| falls from the oldest to the newest: the first block reaching the
+  // level holds the first segment within it.
   const auto begin = records_.begin(), end = begin + static_cast<std::ptrdiff_t>(n_records_);
-  const auto within =
-      std::partition_point(begin, end, [level](const Record& r) { return r.nearest > level; });
+  const auto within = std::partition_point(
+      begin, end, [level](const Record& r) { return r.stretch_nearest > level; });
   if (within == end) return nan;  // not reached: the last sample is above the level
   const Record& r = *within;
-  const double a0 = std::abs(r.s0);
-  if (a0 <= level) {
-    // At its start: the first sample, or a segment after a stretch left out, which was
-    // within the level somewhere between the kept segments on either side of it.
-    if (within == begin || !(within - 1)->thinned_after) return r.t0;
-    const Record& p = *(within - 1);
-    const double a1 = std::abs(p.s1);
-    return a1 > a0 ? p.t1 + (r.t0 - p.t1) * std::clamp((a1 - level) / (a1 - a0), 0.0, 1.0) : p.t1;
+  if (r.nearest > level) {
+    // Within the level in the block's stretch after its first segment, whose segments were
+    // left out: where a straight line from the first segment's end to the stretch's end
+    // reaches the level.
+    const double a1 = std::abs(r.s1);
+    if (!std::isfinite(a1)) return r.stretch_t1;
+    return r.t1 +
+           (r.stretch_t1 - r.t1) * std::clamp((a1 - level) / (a1 - r.stretch_nearest), 0.0, 1.0);
   }
+  const double a0 = std::abs(r.s0);
+  if (a0 <= level) return r.t0;  // the first sample
   // On the segment: where the straight line from s0 to s1 reaches |s| = level (at its end
   // if it starts from an infinite s).
   if (!std::isfinite(a0)) return r.t1;

@@ -22,16 +22,20 @@
 //   reaching_time     the first time s, its samples joined by straight lines, is within L
 //                     (a change of sign crosses 0, so it counts); the window's first sample
 //                     if it is within L; NaN if the last sample is above L (a run stopped
-//                     before its steady window) or L is not finite
-// reaching_time is continuous in the run's parameters (a gain's small change moves it a
-// little) where the first sample within a fixed tolerance is not: a law whose band is about
+//                     before its steady window), if L is not finite, and if L is above the
+//                     tolerance while the steady window starts at the window's first
+//                     sample (every sample is then within L by construction)
+// A gain's small change moves reaching_time a little (away from the rare gains where a
+// local minimum of |s| touches L, as for any first-passage time) where the first sample
+// within a fixed tolerance jumps: a law whose band is about
 // the tolerance has a sample in it, or not, by the luck of one sample, and a band offset
 // from 0 that grows past the tolerance took the time away.
 // The accumulator's state is bounded: reaching_time keeps the segments between samples
 // that came nearer to 0 than every earlier one, until one is within the tolerance (the
-// approach: one a sample while |s| falls towards the tolerance), at most
-// kMaxReachingRecords of them; past that it keeps every other one, and a crossing in a
-// stretch left out is interpolated between the kept segments on either side of it.
+// approach: one a sample while |s| falls towards the tolerance), in kMaxReachingRecords
+// entries; past that an entry holds a block of 2, 4, ... consecutive ones, the first in
+// full, and a crossing inside a block's rest is interpolated across it (exact to within the
+// block's time).
 // Nothing else it holds grows with the number of samples.
 #pragma once
 
@@ -98,7 +102,7 @@ static_assert(sizeof(kMetricColumns) / sizeof(kMetricColumns[0]) * sizeof(double
 
 /// The factor of reaching_level over the steady band of |s|.
 inline constexpr double kReachingBandFactor = 2.0;
-/// The most segments reaching_time's record keeps (48 bytes each, inside the accumulator).
+/// The entries of reaching_time's record (64 bytes each, inside the accumulator).
 inline constexpr std::size_t kMaxReachingRecords = 1024;
 
 class MetricsAccumulator {
@@ -128,16 +132,20 @@ class MetricsAccumulator {
   double settled_at_ = 0.0;  ///< the crossing after the last sample outside, once inside
   // reaching_time: the first sample, then each segment from sample k to k + 1 that came
   // nearer to 0 than every earlier one (its least |s|, 0 where s changes sign), oldest
-  // first, until one is within the tolerance.
+  // first, until one is within the tolerance. An entry is a block of `count` such segments:
+  // the first in full, the rest as their stretch (to stretch_t1, at least |s| =
+  // stretch_nearest); blocks hold one segment until the array is full, then 2, 4, ...
   struct Record {
     double t0, s0, t1, s1;
-    double nearest;      ///< the least |s| on the segment
-    bool thinned_after;  ///< records after this one were left out
+    double nearest;                      ///< the least |s| on the first segment
+    double stretch_t1, stretch_nearest;  ///< where the block ends and its least |s|
+    long count;
   };
   void add_reaching(double t, double s);
   double reaching_time(double level) const;
   std::array<Record, kMaxReachingRecords> records_{};
   std::size_t n_records_ = 0;
+  long stride_ = 1;                                           ///< the segments a block holds
   double nearest_ = std::numeric_limits<double>::infinity();  ///< of the newest record
   double prev_s_ = 0.0;
   double last_abs_s_ = 0.0;

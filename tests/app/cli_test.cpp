@@ -52,10 +52,19 @@ const std::string kScenario =
     adrcsm_test::nominal_pair("clitest", "two controllers on the nominal plant");
 
 const char* kHeader = "t,x1,x2,xd,e1,e2,s,u,e3_hat,e3,y_meas,y_dot_meas,u_applied";
-const std::vector<std::string> kMetricKeys{"steady_error", "settling_time", "first_entry_time",
-                                           "iau",          "tv_u",          "chattering_index",
-                                           "u_max_abs",    "e_ave",         "e_max",
-                                           "ise",          "reaching_time", "itae",
+const std::vector<std::string> kMetricKeys{"steady_error",
+                                           "settling_time",
+                                           "first_entry_time",
+                                           "iau",
+                                           "tv_u",
+                                           "chattering_index",
+                                           "u_max_abs",
+                                           "e_ave",
+                                           "e_max",
+                                           "ise",
+                                           "reaching_time",
+                                           "itae",
+                                           "reaching_level",
                                            "samples"};
 const std::vector<std::string> kFigures{"output", "e1", "e1-log", "u", "phase", "e3"};
 

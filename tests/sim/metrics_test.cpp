@@ -209,7 +209,7 @@ TEST(Metrics, ReachingTimeIsTheFirstTimeTheJoinedSamplesAreWithinTheLevel) {
   const double T = 0.1;
   MetricsConfig c;
   c.reaching_tolerance = 0.01;
-  c.steady_window = 0.25;  // samples 7, 8 and 9
+  c.steady_window = 0.25;  // samples 6 to 9 (half a sample of slack)
   auto end = [&](const std::vector<double>& s) { return static_cast<double>(s.size() - 1) * T; };
   // s changes sign between 0.3 (0.03) and 0.4 (-0.02): the line between them is within the
   // tolerance from 0.3 + T (0.03 - 0.01) / 0.05 on, though the first sample within it is at
@@ -341,6 +341,10 @@ BruteReaching brute_reaching(const std::vector<double>& s, double T, std::size_t
   if (std::abs(s[0]) <= level) return {level, 0.0};
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const double a = s[k], b = s[k + 1];
+    if (!std::isfinite(a) || !std::isfinite(b)) {  // no line through a non-finite end
+      if (std::abs(b) <= level) return {level, static_cast<double>(k + 1) * T};
+      continue;
+    }
     double tau = NAN;
     if (a > level && b <= level) tau = (a - level) / (a - b);     // down through +level
     if (a < -level && b >= -level) tau = (-level - a) / (b - a);  // up through -level
@@ -353,7 +357,7 @@ TEST(Metrics, ReachingTimeAgreesWithBruteForceOnRandomSeries) {
   // Decays at random rates to a floor of random chattering, sometimes below half the
   // tolerance (the level is the tolerance), sometimes above it (twice the band), with
   // bursts; a third of them change sign every sample from a random time on, a third settle
-  // off 0.
+  // off 0; some lose samples (NaN: no line through them) before the last 40.
   std::mt19937 rng(20261220);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double T = 0.01, tol = 0.01;
@@ -366,9 +370,10 @@ TEST(Metrics, ReachingTimeAgreesWithBruteForceOnRandomSeries) {
     for (std::size_t k = 0; k < n; ++k) {
       const double t = static_cast<double>(k) * T;
       s[k] = 3.0 * std::exp(-rate * t) * (1.0 + 0.3 * unit(rng)) + floor * unit(rng);
-      if (unit(rng) > 0.97) s[k] *= 5.0;                              // a burst
-      if (trial % 3 == 1 && t > chatter_from && k % 2) s[k] = -s[k];  // a sign-changing cycle
-      if (trial % 3 == 2) s[k] += offset;                             // a band off 0
+      if (unit(rng) > 0.97) s[k] *= 5.0;                                 // a burst
+      if (trial % 3 == 1 && t > chatter_from && k % 2) s[k] = -s[k];     // a sign-changing cycle
+      if (trial % 3 == 2) s[k] += offset;                                // a band off 0
+      if (trial % 7 == 3 && unit(rng) > 0.95 && k + 40 < n) s[k] = NAN;  // a lost sample
     }
     MetricsConfig c;
     c.reaching_tolerance = tol;
@@ -386,21 +391,48 @@ TEST(Metrics, ReachingTimeAgreesWithBruteForceOnRandomSeries) {
   EXPECT_GT(at_band, 30);
 }
 
-TEST(Metrics, ReachingTimePastTheRecordsCapacityIsInterpolatedBetweenTheKeptSamples) {
-  // |s| = 10 exp(-t) falls for 6.9 s above the tolerance 1e-2: about 6900 record samples at
-  // T = 1 ms, so the record is halved three times and keeps every 8th. Interpolating the
-  // exponential linearly over 8 samples misplaces its crossing by less than (8 T)^2.
+TEST(Metrics, ReachingTimePastTheRecordsCapacityIsInterpolatedAcrossABlock) {
+  // |s| = 10 exp(-t / 2) falls for 15 s, then chatters at +-0.05 (a sign change every
+  // sample): the level is 0.1, reached at 2 ln(100) = 9.2 s, and the approach is a new
+  // nearest sample 15000 times at T = 1 ms, before and after the crossing, so the record
+  // holds blocks of 16 samples. The crossing inside a block is interpolated across its 16
+  // ms: the exponential's chord misplaces it by about (16 ms)^2 / 16, far less than 0.1 ms.
   const double T = 1e-3;
-  const long n = 10000;
+  const long n = 20000;
   std::vector<double> s(static_cast<std::size_t>(n));
-  for (long k = 0; k < n; ++k)
-    s[static_cast<std::size_t>(k)] = 10.0 * std::exp(-static_cast<double>(k) * T);
+  for (long k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * T;
+    s[static_cast<std::size_t>(k)] = t < 15.0 ? 10.0 * std::exp(-t / 2.0) : (k % 2 ? 0.05 : -0.05);
+  }
   MetricsConfig c;
-  c.reaching_tolerance = 1e-2;
+  c.reaching_tolerance = 1e-6;
   const Metrics m = reaching(c, T, s, static_cast<double>(n - 1) * T);
-  ASSERT_GT(std::log(1e3) / T, 4.0 * kMaxReachingRecords);
-  EXPECT_EQ(m.reaching_level, 1e-2);
-  EXPECT_NEAR(m.reaching_time, std::log(1e3), 64.0 * T * T);
+  const BruteReaching b = brute_reaching(s, T, 2001, 1e-6);
+  ASSERT_GT(15.0 / T, 8.0 * kMaxReachingRecords);
+  EXPECT_EQ(m.reaching_level, b.level);
+  EXPECT_EQ(b.level, 0.1);
+  EXPECT_NEAR(b.time, 2.0 * std::log(100.0), T * T);
+  EXPECT_NEAR(m.reaching_time, b.time, 1e-4);
+  // The crossing at the start of the approach stays exact: the level 9 (a tolerance that
+  // high) is crossed on the first segment, which a block keeps in full.
+  c.reaching_tolerance = 9.9;
+  const Metrics early = reaching(c, T, s, static_cast<double>(n - 1) * T);
+  EXPECT_NEAR(early.reaching_time, brute_reaching(s, T, 2001, 9.9).time, 1e-12);
+}
+
+TEST(Metrics, ReachingTimeIsNotMeasuredWhereTheSteadyWindowIsTheWholeWindow) {
+  // The steady window from the first sample on: twice its band holds every sample, so a
+  // level above the tolerance measures nothing; at the tolerance it still does.
+  const double T = 0.1;
+  const std::vector<double> band{4.0, 2.0, 1.0, 0.5, 0.25, 0.125, 0.1, -0.1, 0.1, -0.1};
+  MetricsConfig c;
+  c.reaching_tolerance = 0.01;
+  c.steady_window = 2.0;  // longer than the run
+  const Metrics m = reaching(c, T, band, 0.9);
+  EXPECT_EQ(m.reaching_level, 8.0);
+  EXPECT_TRUE(std::isnan(m.reaching_time));
+  c.reaching_tolerance = 10.0;
+  EXPECT_EQ(reaching(c, T, band, 0.9).reaching_time, 0.0);
 }
 
 TEST(Metrics, SettlingAndFirstEntryAgreeWithBruteForceOnRandomSeries) {
