@@ -45,7 +45,7 @@ template <class P>
 void read_two_state(Reader& r, P& p) {
   r.attempt([&] { p.b = r.number("b", 1.0, Domain::kNonZero); });
   r.attempt([&] {
-    if (r.has("x0")) {
+    if (r.find("x0")) {  // find(): x0 is a key of the plant even where absent
       const auto x0 = r.numbers("x0", 2, Domain::kFinite);
       p.x0 = {x0[0], x0[1]};
     }
