@@ -21,8 +21,8 @@ struct NoiseStudyRow {
 };
 
 /// The metrics the study writes, in order.
-inline constexpr const char* kNoiseStudyMetrics[] = {"tv_u", "iau", "steady_error",
-                                                     "reaching_time", "reaching_level"};
+inline constexpr const char* kNoiseStudyMetrics[] = {"tv_u", "iau", "steady_error", "reaching_time",
+                                                     "reaching_level"};
 
 /// Runs the study (nothing when sc.noise_study is empty).
 std::vector<NoiseStudyRow> noise_study(const scenario::Scenario& sc);
