@@ -60,16 +60,25 @@ const CLI::Validator kDoubleRange(
 
 // --law KEY and one --NAME flag per field name of any law (run/law_options.hpp).
 struct LawFlags {
-  std::string law = Describe<BrlParams<double>>::kKey;  ///< the default law
-  std::map<std::string, std::string> values;            ///< every flag, given or not
+  std::string law;                            ///< the law's key; no default
+  std::map<std::string, std::string> values;  ///< every flag, given or not
   CLI::App* command = nullptr;
 
   void add_to(CLI::App* cmd) {
     command = cmd;
     std::string keys;
     for (const auto& k : run::law_keys()) keys += (keys.empty() ? "" : " | ") + k;
-    cmd->add_option("--law", law, "the law: " + keys)->check(CLI::IsMember(run::law_keys()));
+    cmd->add_option("--law", law, "the law (required): " + keys)
+        ->check(CLI::IsMember(run::law_keys()));
     for (const auto& o : run::law_options()) cmd->add_option("--" + o.name, values[o.name], o.help);
+  }
+  /// "" when --law is given, else what the command says (a law chosen silently would be
+  /// the wrong one for whoever forgot the flag).
+  std::string missing_law() const {
+    if (command->count("--law") > 0) return "";
+    std::string keys;
+    for (const auto& k : run::law_keys()) keys += (keys.empty() ? "" : ", ") + k;
+    return "--law is required; the laws are: " + keys;
   }
   /// The flags given on the command line.
   std::map<std::string, std::string> given() const {
@@ -332,6 +341,10 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
     std::fprintf(stderr, "band: --controller and --channel name a scenario's: give the scenario\n");
     return 2;
   }
+  if (const std::string missing = flags.missing_law(); !missing.empty()) {
+    std::fprintf(stderr, "band: %s (or give a SCENARIO)\n", missing.c_str());
+    return 2;
+  }
   auto made = run::law_from_values(flags.law, flags.given());
   if (auto* err = std::get_if<std::string>(&made)) {
     std::fprintf(stderr, "band: %s\n", err->c_str());
@@ -361,6 +374,10 @@ int band_command(const LawFlags& flags, const SampledFlags& sf, const MapFlags& 
 }
 
 int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& sf, bool json) {
+  if (const std::string missing = flags.missing_law(); !missing.empty()) {
+    std::fprintf(stderr, "reaching-time: %s\n", missing.c_str());
+    return 2;
+  }
   auto made = run::law_from_values(flags.law, flags.given());
   if (auto* err = std::get_if<std::string>(&made)) {
     std::fprintf(stderr, "reaching-time: %s\n", err->c_str());
@@ -398,7 +415,8 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
   // reaching time (run::reaching_row).
   const run::ReachingRow row = run::reaching_row(flags.law, law, s0, 100.0);
   if (json) {
-    nlohmann::json j{{"law", flags.law}, {"s0", s0}, {"brl_constant", brl_constant()}};
+    nlohmann::json j{{"law", flags.law}, {"s0", s0}};
+    if (flags.law == "brl") j["brl_constant"] = brl_constant();  // Theorem 1's, BRL's alone
     j["analytic"] = row.kind == ReachKind::kFinite ? nlohmann::json(row.analytic) : nullptr;
     j["numeric"] = row.numeric ? nlohmann::json(*row.numeric) : nullptr;
     if (row.rounded_to_zero) j["numeric_rounded_to_zero"] = *row.rounded_to_zero;
@@ -439,7 +457,7 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
   if (row.disagreement)
     std::printf("WARNING:      the numeric time disagrees with the closed form by %.3g %%\n",
                 100.0 * *row.disagreement);
-  std::printf("Theorem 1 C = %.12f\n", brl_constant());
+  if (flags.law == "brl") std::printf("Theorem 1 C = %.12f\n", brl_constant());
   if (sampled) {
     std::printf("sampled every %g s%s, euler map:\n", sf.sample_time,
                 sampled_words(sf.sampled).c_str());

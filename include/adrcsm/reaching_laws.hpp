@@ -19,7 +19,12 @@
 //   Gao   s' = -q s - eps sgn(s), Gao's discrete-time law (the classical sampled baseline)
 //
 // sampled.hpp adds the sampled forms every law accepts (the cap, the implicit step) on the
-// loop's one-step map of s, band.hpp the analysis of that map.
+// loop's one-step map of s, band.hpp the analysis of that map. A law that knows more of its
+// own sampled form says it through two optional members, read by sample_time_condition()
+// and euler_cycle_note() below (a law without them has no condition and no note):
+//
+//   law.sample_time_condition(T)  a product of a parameter and T that must stay below 1
+//   law.euler_cycle_note(T, d)    what `band` adds where the Euler map settles in a cycle
 #pragma once
 
 #include <cmath>
@@ -31,6 +36,46 @@
 #include "reaching_time.hpp"
 
 namespace adrcsm {
+
+/// A condition a law's sampled form puts on the sample time T: value < 1, value the
+/// product of the law's parameter `param` and T (Gao's q T). No param: no condition.
+template <std::floating_point T>
+struct SampleTimeCondition {
+  T value{T(0)};
+  const char* param = nullptr;  ///< the parameter's key, e.g. "q"
+  const char* why = "";         ///< "Gao's law needs 1 - q T > 0"
+  bool violated() const noexcept { return param && !(value < T(1)); }
+};
+
+/// What `band` says of a law's Euler map, as it is, settling in a cycle: `text`, with
+/// "{low}" and "{high}" standing for the numbers low and high where it has them. No text:
+/// nothing to say.
+template <std::floating_point T>
+struct EulerCycleNote {
+  const char* text = nullptr;
+  T low{T(0)}, high{T(0)};
+};
+
+/// The law's sample-time condition, none where it states none.
+template <class L>
+SampleTimeCondition<typename L::Scalar> sample_time_condition(const L& law,
+                                                              typename L::Scalar dt) noexcept {
+  if constexpr (requires { law.sample_time_condition(dt); })
+    return law.sample_time_condition(dt);
+  else
+    return {};
+}
+
+/// The law's note on its Euler map's cycle at sample time dt under the disturbance d, none
+/// where it has none.
+template <class L>
+EulerCycleNote<typename L::Scalar> euler_cycle_note(const L& law, typename L::Scalar dt,
+                                                    typename L::Scalar d) noexcept {
+  if constexpr (requires { law.euler_cycle_note(dt, d); })
+    return law.euler_cycle_note(dt, d);
+  else
+    return {};
+}
 
 // ---------------------------------------------------------------------------------------
 /// CRL, constant-rate reaching law: s' = -eps sgn(s).
@@ -64,6 +109,14 @@ class Crl {
   /// t_r = |s0| / eps.
   ReachingTime<T> reaching_time(T s0) const noexcept {
     return ReachingTime<T>::finite(std::abs(s0) / p_.epsilon);
+  }
+  /// Undisturbed, the Euler map's 2-cycle s, s - eps T sgn(s) is set by where s arrives.
+  EulerCycleNote<T> euler_cycle_note(T dt, T d) const noexcept {
+    if (d != T(0)) return {};
+    return {
+        "CRL's 2-cycle depends on the phase at which s arrives: its band lies between eps T "
+        "/ 2 = {low} and eps T = {high}; this s0 gives the value above",
+        p_.epsilon * dt / T(2), p_.epsilon * dt};
   }
 
  private:
@@ -386,6 +439,15 @@ class Gao {
   /// t_r = ln(1 + q |s0| / eps) / q, the continuous law's time.
   ReachingTime<T> reaching_time(T s0) const noexcept {
     return ReachingTime<T>::finite(std::log1p(p_.q * std::abs(s0) / p_.epsilon) / p_.q);
+  }
+  /// The discrete law s[k+1] = (1 - q T) s[k] - eps T sgn(s[k]) is meant for q T < 1.
+  SampleTimeCondition<T> sample_time_condition(T dt) const noexcept {
+    return {p_.q * dt, "q", "Gao's law needs 1 - q T > 0"};
+  }
+  EulerCycleNote<T> euler_cycle_note(T, T) const noexcept {
+    return {
+        "samples_to_band is the first sample inside the band; the orbit approaches the cycle "
+        "by a factor (1 - q T)^2 every two samples"};
   }
 
  private:

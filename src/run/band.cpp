@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "scenario/reader.hpp"
@@ -41,8 +43,8 @@ std::variant<SampledBand<double>, std::string> analyse(const BandRequest& r,
 
 std::vector<std::string> band_warnings(const BandRequest& r) {
   std::vector<std::string> out;
-  if (std::string gao = scenario::gao_sample_time_problem(r.law, r.sample_time); !gao.empty())
-    out.push_back(std::move(gao));
+  if (auto problem = scenario::law_sample_time_problem(r.law, r.sample_time))
+    out.push_back(std::move(problem->text));
   return out;
 }
 
@@ -69,19 +71,18 @@ std::string band_note(const BandRequest& r, const SampledBand<double>& b, const 
     default:
       break;
   }
-  if (const auto* crl = std::get_if<CrlParams<double>>(&r.law);
-      crl && !r.sampled.active() && r.c1 == 0.0 && r.disturbance == 0.0 &&
-      b.settling == Settling::kCycle) {
-    const double step = crl->epsilon * r.sample_time;
-    return "CRL's 2-cycle depends on the phase at which s arrives: its band lies between eps T / 2 "
-           "= " +
-           scenario::number_text(step / 2) + " and eps T = " + scenario::number_text(step) +
-           "; this s0 gives the value above";
+  if (!r.sampled.active() && r.c1 == 0.0 && b.settling == Settling::kCycle) {
+    const EulerCycleNote<double> note =
+        sim::law_euler_cycle_note(r.law, r.sample_time, r.disturbance);
+    if (note.text) {
+      std::string out = note.text;
+      for (const auto& [mark, value] :
+           {std::pair{"{low}", note.low}, std::pair{"{high}", note.high}})
+        if (const auto at = out.find(mark); at != std::string::npos)
+          out.replace(at, std::string(mark).size(), scenario::number_text(value));
+      return out;
+    }
   }
-  if (std::holds_alternative<GaoParams<double>>(r.law) && !r.sampled.active() && r.c1 == 0.0 &&
-      b.settling == Settling::kCycle)
-    return "samples_to_band is the first sample inside the band; the orbit approaches the cycle "
-           "by a factor (1 - q T)^2 every two samples";
   return "";
 }
 

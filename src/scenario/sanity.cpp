@@ -21,11 +21,11 @@ std::vector<sim::ChannelSample> first_samples(const Scenario& sc) {
   return first;
 }
 
-std::string gao_sample_time_problem(const sim::LawConfig& law, double T) {
-  const auto* gao = std::get_if<GaoParams<double>>(&law);
-  if (!gao || !(gao->q * T >= 1.0)) return "";
-  return "q * sample_time = " + sim::six_digits(gao->q * T) +
-         " is not below 1: Gao's law needs 1 - q T > 0";
+std::optional<SamplingWarning> law_sample_time_problem(const sim::LawConfig& law, double T) {
+  const SampleTimeCondition<double> c = sim::law_sample_time_condition(law, T);
+  if (!c.violated()) return std::nullopt;
+  return SamplingWarning{c.param, std::string(c.param) + " * sample_time = " +
+                                      sim::six_digits(c.value) + " is not below 1: " + c.why};
 }
 
 std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
@@ -59,8 +59,8 @@ std::vector<SamplingWarning> sampling_warnings(const Scenario& sc) {
   const std::vector<sim::ChannelSample> first = first_samples(sc);
   for (const auto& c : sc.controllers) {
     const std::string key = "controller." + c.name;
-    if (const std::string gao = gao_sample_time_problem(c.law, T); !gao.empty())
-      out.push_back({key + ".law.q", gao});
+    if (const auto problem = law_sample_time_problem(c.law, T))
+      out.push_back({key + ".law." + problem->key, problem->text});
     // The loop's nominal one-step map from the first sample's s and e2 (docs/maths.md, "The
     // loop's one-step map").
     for (const sim::ChannelSample& m : first) {

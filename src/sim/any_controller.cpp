@@ -115,6 +115,16 @@ double observer_max_stable_step(const ObserverConfig& observer) {
                     observer);
 }
 
+SampleTimeCondition<double> law_sample_time_condition(const LawConfig& law, double T) {
+  return std::visit([T](const auto& p) { return sample_time_condition(LawFor<decltype(p)>(p), T); },
+                    law);
+}
+
+EulerCycleNote<double> law_euler_cycle_note(const LawConfig& law, double T, double d) {
+  return std::visit(
+      [T, d](const auto& p) { return euler_cycle_note(LawFor<decltype(p)>(p), T, d); }, law);
+}
+
 ReachingTime<double> reaching_time(const LawConfig& law, double s0) {
   return std::visit([s0](const auto& p) { return LawFor<decltype(p)>(p).reaching_time(s0); }, law);
 }

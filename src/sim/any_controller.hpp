@@ -72,6 +72,14 @@ bool observer_estimates_rate(const ObserverConfig& observer);
 /// (+inf for the exact ZOH steps and stateless observers).
 double observer_max_stable_step(const ObserverConfig& observer);
 
+/// The law's condition on the sample time T (adrcsm::sample_time_condition), none where it
+/// states none.
+SampleTimeCondition<double> law_sample_time_condition(const LawConfig& law, double T);
+
+/// The law's note on its Euler map's cycle (adrcsm::euler_cycle_note), none where it has
+/// none.
+EulerCycleNote<double> law_euler_cycle_note(const LawConfig& law, double T, double d);
+
 /// s' = law(s) of a configured law.
 std::function<double(double)> law_function(const LawConfig& law);
 /// The law's closed-form reaching time from s0.

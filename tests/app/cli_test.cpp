@@ -465,6 +465,32 @@ TEST(CliReachingTime, BrlAboveTwoAMatchesTheoremOne) {
   EXPECT_EQ(j.at("s0").get<double>(), 6.0);
 }
 
+TEST(CliReachingTime, AndBandRefuseAMissingLaw) {
+  // No law is chosen for whoever forgot --law; band with a scenario takes the scenario's.
+  TempDir dir;
+  const std::string laws = "the laws are: crl, prl, erl, sprl, dhrl, brl, gao";
+  const CliResult r = run_cli({"reaching-time", "--s0", "6"}, dir.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "reaching-time: --law is required; " + laws + "\n");
+  const CliResult b = run_cli({"band", "--sample-time", "1e-3"}, dir.path());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_EQ(b.err, "band: --law is required; " + laws + " (or give a SCENARIO)\n");
+}
+
+TEST(CliReachingTime, TheoremOnesConstantIsPrintedForBrlAlone) {
+  // C is the cycloid's constant of BRL's reaching time (Theorem 1): no other law has it.
+  TempDir dir;
+  for (const char* law : {"crl", "prl", "erl", "sprl", "dhrl", "gao"}) {
+    const json j = reaching(dir, {"--law", law, "--s0", "6", "--json"});
+    EXPECT_FALSE(j.contains("brl_constant")) << law;
+    const CliResult r = run_cli({"reaching-time", "--law", law, "--s0", "6"}, dir.path());
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out.find("Theorem 1"), std::string::npos) << law << ": " << r.out;
+  }
+  const CliResult brl = run_cli({"reaching-time", "--law", "brl", "--s0", "6"}, dir.path());
+  EXPECT_NE(brl.out.find("Theorem 1 C = 1.07178"), std::string::npos) << brl.out;
+}
+
 TEST(CliReachingTime, BrlBelowTwoAMatchesTheoremOne) {
   TempDir dir;
   const json j =
@@ -522,6 +548,26 @@ TEST(CliBand, PrintsTheIssueKeysAndThePrlClosedForm) {
   EXPECT_EQ(j.at("method"), "closed-form");
   EXPECT_EQ(j.at("cycle"), 2);
   EXPECT_NEAR(j.at("band").get<double>(), std::pow(100 * 0.001 / 2, 2.0), 1e-15);  // (eps T/2)^2
+}
+
+TEST(CliBand, ALawsOwnCycleNoteIsPrintedWithItsNumbers) {
+  // The note comes from the law (Crl::euler_cycle_note), its numbers filled in; a disturbed
+  // CRL and a law without a note get none.
+  TempDir dir;
+  auto note = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), "band");
+    args.insert(args.end(), {"--sample-time", "0.001", "--s0", "1.03", "--json"});
+    const CliResult r = run_cli(args, dir.path());
+    EXPECT_EQ(r.code, 0) << r.err;
+    const json j = json::parse(r.out);
+    return j.contains("note") ? j.at("note").get<std::string>() : std::string();
+  };
+  EXPECT_EQ(note({"--law", "crl", "--epsilon", "100"}),
+            "CRL's 2-cycle depends on the phase at which s arrives: its band lies between eps T / "
+            "2 = 0.05 and eps T = 0.1; this s0 gives the value above");
+  EXPECT_EQ(note({"--law", "crl", "--epsilon", "100", "--disturbance", "10"}).find("2-cycle"),
+            std::string::npos);
+  EXPECT_EQ(note({"--law", "erl", "--epsilon", "100"}), "");
 }
 
 TEST(CliBand, TheSampledSafeLawUnderALoadRestsAtTD) {

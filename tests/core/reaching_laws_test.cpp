@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <tuple>
 
+#include "adrcsm/band.hpp"
 #include "support/numerics.hpp"
 #include "support/type_lists.hpp"
 
@@ -83,6 +86,52 @@ TYPED_TEST(EveryLaw, ReachingTimeIsZeroOnTheSurface) {
   const auto rt = make_law<TypeParam>().reaching_time(T(0));
   EXPECT_EQ(rt.kind, ReachKind::kFinite);
   EXPECT_EQ(rt.seconds, T(0));
+}
+
+TYPED_TEST(EveryLaw, ASampleTimeConditionIsOneOfItsParametersTimesTBelowOne) {
+  // A law with a condition names one of its own fields, the product grows with T as
+  // param * T, and it is violated from 1 on; a law without one is never violated.
+  using T = typename TypeParam::Scalar;
+  const auto law = make_law<TypeParam>();
+  const SampleTimeCondition<T> c = sample_time_condition(law, T(1e-3));
+  if (!c.param) {
+    for (T dt : {T(1e-6), T(1e-2), T(10), T(1e6)})
+      EXPECT_FALSE(sample_time_condition(law, dt).violated()) << TypeParam::kName;
+    return;
+  }
+  bool named = false;
+  for_each_field<typename TypeParam::Params>(
+      [&](const auto& f) { named = named || std::string(f.name) == c.param; });
+  EXPECT_TRUE(named) << c.param;
+  const T at_one = T(1e-3) / c.value;  // the sample time of product 1
+  EXPECT_NEAR(sample_time_condition(law, T(2e-3)).value, T(2) * c.value, T(1e-6) * c.value);
+  EXPECT_FALSE(sample_time_condition(law, at_one * T(0.99)).violated());
+  EXPECT_TRUE(sample_time_condition(law, at_one * T(1.01)).violated());
+}
+
+TEST(EulerCycleNote, CrlsBandLiesBetweenItsLowAndHighWhereverSArrives) {
+  // The note's claim, checked on the map it describes: from s0 all over one step eps T, the
+  // Euler map's band is between eps T / 2 and eps T, and both ends are approached.
+  const Crl<double> crl({.epsilon = 100.0});
+  const double dt = 1e-3;
+  const EulerCycleNote<double> note = euler_cycle_note(crl, dt, 0.0);
+  ASSERT_NE(note.text, nullptr);
+  EXPECT_EQ(note.low, 0.05);
+  EXPECT_EQ(note.high, 0.1);
+  double least = 1.0, most = 0.0;
+  for (int i = 1; i < 200; ++i) {
+    const double s0 = 1.0 + 0.1 * i / 200.0;  // one step's worth of arrival phases
+    const double band = analyse_band(crl, dt, 0.0, s0).band;
+    EXPECT_GE(band, note.low * (1 - 1e-12)) << s0;
+    EXPECT_LE(band, note.high * (1 + 1e-12)) << s0;
+    least = std::min(least, band);
+    most = std::max(most, band);
+  }
+  EXPECT_LT(least, 0.052);
+  EXPECT_GT(most, 0.098);
+  // Disturbed, the cycle is another one: no note; and a law without a note has none.
+  EXPECT_EQ(euler_cycle_note(crl, dt, 1.0).text, nullptr);
+  EXPECT_EQ(euler_cycle_note(Brl<double>(), dt, 0.0).text, nullptr);
 }
 
 // --- Closed-form reaching times against an RK4 integration of s' = law(s) ---------------
