@@ -240,7 +240,15 @@ class Reader {
       const std::size_t d = edit_distance(word, o);
       if (d < best_d) best_d = d, best = o;
     }
-    return best_d <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
+    if (best_d <= std::max<std::size_t>(2, word.size() / 3)) return best;
+    // An abbreviation (eps for epsilon) is far in edits: the one key it begins.
+    std::string begun;
+    for (const auto& o : options)
+      if (word.size() >= 2 && o.size() > word.size() && o.compare(0, word.size(), word) == 0) {
+        if (!begun.empty()) return "";
+        begun = o;
+      }
+    return begun;
   }
   static std::string type_name(const toml::node& n) {
     switch (n.type()) {
