@@ -1,6 +1,8 @@
 // The progress line of adrcsm sweep and tune on stderr: "COMMAND [#####.....] DONE/TOTAL
-// WHAT", shown once the command has run a second and redrawn in place.
+// WHAT", shown once the command has run a second and redrawn in place, on a terminal only.
 #pragma once
+
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -9,10 +11,14 @@
 
 namespace adrcsm::run {
 
+/// Whether a progress line may be drawn: stderr is a terminal. Redrawn with '\r', a line
+/// in a log file or a pipe is noise.
+inline bool progress_wanted() { return isatty(fileno(stderr)) != 0; }
+
 class ProgressLine {
  public:
   ProgressLine(std::string command, long total, bool quiet)
-      : command_(std::move(command)), total_(total), quiet_(quiet) {}
+      : command_(std::move(command)), total_(total), quiet_(quiet || !progress_wanted()) {}
   ~ProgressLine() { end(); }
   ProgressLine(const ProgressLine&) = delete;
   ProgressLine& operator=(const ProgressLine&) = delete;

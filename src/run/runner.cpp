@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "progress.hpp"
 #include "report/figures.hpp"
 #include "report/mat.hpp"
 #include "run.hpp"
@@ -17,10 +18,12 @@
 namespace adrcsm::run {
 namespace {
 
-// A progress line on stderr, shown only once a run has taken more than a second.
+// A progress line on stderr, shown only once a run has taken more than a second, and only
+// on a terminal (progress_wanted()).
 class Progress {
  public:
-  Progress(std::string label, bool quiet) : label_(std::move(label)), quiet_(quiet) {}
+  Progress(std::string label, bool quiet)
+      : label_(std::move(label)), quiet_(quiet || !progress_wanted()) {}
   ~Progress() {
     if (shown_) std::fprintf(stderr, "\r%s: done%*s\n", label_.c_str(), 10, "");
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -612,6 +613,18 @@ TEST_F(Sweep, RunsThatDivergeAreCountedAndLeftOutOfTheStatistics) {
   EXPECT_NE(summary.find("| BRL | " + std::to_string(n) + " | " + std::to_string(failed) + " | "),
             std::string::npos)
       << summary;
+}
+
+TEST_F(Sweep, NoProgressLineIsDrawnIntoAFile) {
+  // stderr is a file here, not a terminal: a sweep long enough for the line (it shows after
+  // a second) leaves no '\r' in it.
+  const auto start = std::chrono::steady_clock::now();
+  const CliResult r = sweep({"--samples", "400", "--vary", "plant.b=uniform(0.8,1.2)", "--set",
+                             "simulation.duration=8", "--no-figures", "-o", path("p")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_GT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1))
+      << "too short to show the line at all: lengthen the sweep";
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
 }
 
 TEST_F(Sweep, MetricPicksWhatIsShownAndAnUnknownOneIsAnError) {
