@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -187,6 +188,15 @@ void check_parameters_used(Reader& plant_reader, const Scenario& sc,
 ReferenceSpec read_reference(Reader& r) {
   return read_one_of<ReferenceSpec>(
       r, sim::AllReferences{}, "signal", []<class P>(Reader& rr, P& p) {
+        if constexpr (std::is_same_v<P, sim::SineParams>) {
+          // frequency [Hz] beside omega [rad/s]: one of them (find() makes it a key here).
+          if (const toml::node* f = rr.find("frequency")) {
+            if (rr.has("omega"))
+              rr.fail(f, "frequency", "give omega [rad/s] or frequency [Hz], not both");
+            p.omega = 2.0 * std::numbers::pi *
+                      rr.number("frequency", std::nullopt, Domain::kFinite, "Hz");
+          }
+        }
         if constexpr (std::is_same_v<P, sim::ExpressionReferenceParams>) {
           p.xd = rr.string("xd", std::nullopt);
           p.xd_dot = rr.string("xd_dot", "");

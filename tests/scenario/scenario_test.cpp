@@ -235,6 +235,11 @@ std::vector<PartialError> partial_errors() {
        "x_0",
        "plant.x_0",
        {"did you mean \"x0\"", "allowed here: b, model, parameters, x0"}},
+      {"Reference_FrequencyAndOmegaTogetherAreRefused",
+       replace_line(kGood, "signal", "signal = \"sine\"\nomega = 2.0\nfrequency = 0.5"),
+       "frequency",
+       "reference.frequency",
+       {"give omega [rad/s] or frequency [Hz], not both"}},
       {"UnknownKey_InAControllerNamesTheControllerIndex",
        replace_line(kGood, "c1 = 10", "c1 = 10\numax = 5"),
        "umax",
@@ -1176,6 +1181,19 @@ TEST(ScenarioOverride, OneKeySetTwiceIsAnErrorNamingBoth) {
 }
 
 // --- Valid files ------------------------------------------------------------------------------
+
+TEST(ScenarioValid, TheSinesFrequencyInHertzIsOmegaOverTwoPi) {
+  TempDir dir;
+  const Outcome o =
+      load_error(dir, replace_line(kGood, "signal", "signal = \"sine\"\nfrequency = 0.5"));
+  ASSERT_FALSE(o.error) << *o.error;
+  EXPECT_EQ(std::get<sim::SineParams>(load(o.file).reference).omega, std::numbers::pi);
+  // A misspelt key is offered it, as the descriptor's keys are.
+  const Outcome typo =
+      load_error(dir, replace_line(kGood, "signal", "signal = \"sine\"\nfrequncy = 0.5"));
+  ASSERT_TRUE(typo.error);
+  EXPECT_NE(typo.error->find("did you mean \"frequency\""), std::string::npos) << *typo.error;
+}
 
 TEST(ScenarioValid, DefaultsAreApplied) {
   TempDir dir;
