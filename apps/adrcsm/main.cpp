@@ -68,7 +68,7 @@ struct LawFlags {
     command = cmd;
     std::string keys;
     for (const auto& k : run::law_keys()) keys += (keys.empty() ? "" : " | ") + k;
-    cmd->add_option("--law", law, "the law (required): " + keys)
+    cmd->add_option("--law", law, "the law (required where no SCENARIO gives it): " + keys)
         ->check(CLI::IsMember(run::law_keys()));
     for (const auto& o : run::law_options()) cmd->add_option("--" + o.name, values[o.name], o.help);
   }

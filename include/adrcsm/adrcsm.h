@@ -92,7 +92,8 @@ ADRCSM_C_API size_t adrcsm_controller_size(void);
  * or NULL with the reason in err (err_len bytes, always terminated when err_len > 0): an
  * unknown law, observer or parameter (the message lists the known ones), a value outside
  * its range ("BRL: a = -1 is outside the allowed range (0, inf)", the C++ core's text), a
- * missing required one, or storage too small or misaligned. Allocates nothing. */
+ * missing required one, kappa or layer without sampled_safe, sampled_safe with
+ * discretization = "implicit", or storage too small or misaligned. Allocates nothing. */
 ADRCSM_C_API adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
                                                        const adrcsm_config* config, char* err,
                                                        size_t err_len);

@@ -24,9 +24,10 @@
 // at most k |p|, so |v| <= kappa |p| (about kappa |s|): the slope measurement noise reaches
 // the command with. kappa = inf (k = 1; the default) is the deadbeat cap, which lands on
 // s = 0; so is w = 0 whatever kappa. w = inf (the default) limits the slope everywhere,
-// |v| <= min(|law|, kappa |s|). recommended_kappa() and noise_layer() give the rule that the
-// scenario reader applies where a scenario gives neither (docs/maths.md, "The slope limit
-// and the layer").
+// |v| <= min(|law|, kappa |s|). recommended_kappa() and noise_layer() give the rule that
+// with_recommended_cap() applies where kappa or the layer is not given: the scenario reader
+// with the scenario's sensor, the C API, the MEX and Python without one (docs/maths.md, "The
+// slope limit and the layer").
 // The implicit (backward-Euler) discretisation of Acary, Brogliato and Huber asks instead
 // for v = law(s[k+1]) on the same map: s[k+1] = z solves z = p + G law(z), a monotone scalar
 // equation solved in closed form for CRL and Gao and by a bracketed root search otherwise.

@@ -190,8 +190,10 @@ class Controller {
     if ((kappa || layer) && !safe)
       throw py::value_error(std::string("SlidingModeController: ") + (kappa ? "kappa" : "layer") +
                             " belongs to the sampled-safe cap: pass sampled_safe=True with it");
-    if (const ParamError e = sampled_.validate())
-      throw py::value_error("SlidingModeController: " + to_string(e));
+    if (safe && sampled_.discretization == LawDiscretization::kImplicit)
+      throw py::value_error(
+          "SlidingModeController: choose one: sampled_safe=True (the cap) or "
+          "discretization='implicit', which never crosses the surface by itself");
     sampled_ = with_recommended_cap(sampled_, kappa, layer, params_.c1, SensorNoise<double>{});
     law_ = law_config(law, AllLaws<double>{});
     observer_ = observer_config(observer, AllObservers<double>{});

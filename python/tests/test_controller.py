@@ -114,8 +114,12 @@ def test_the_sampled_forms_refuse_what_a_scenario_refuses():
     with pytest.raises(ValueError) as e:
         adrcsm.SlidingModeController(c1=10, law=law, observer=observer, sampled_safe=True,
                                      discretization="implicit")
-    assert str(e.value).startswith("SlidingModeController: sampled law: sampled_safe = 1 is "
-                                   "outside the allowed range false with discretization")
+    assert str(e.value) == ("SlidingModeController: choose one: sampled_safe=True (the cap) or "
+                            "discretization='implicit', which never crosses the surface by itself")
+    with pytest.raises(ValueError) as e:
+        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, layer=0.01)
+    assert str(e.value) == ("SlidingModeController: layer belongs to the sampled-safe cap: "
+                            "pass sampled_safe=True with it")
     with pytest.raises(ValueError) as e:
         adrcsm.SlidingModeController(c1=10, law=law, observer=observer, sampled_safe=True,
                                      layer=-1.0)

@@ -1,6 +1,6 @@
 // adrcsm C API (include/adrcsm/adrcsm.h): the core's controller behind C functions.
 //
-// A controller is one alternative of a variant over every law (with the sampled-safe switch)
+// A controller is one alternative of a variant over every law (in its sampled form)
 // and every observer of AllLaws x AllObservers, built in place in the caller's storage.
 // Parameters are read through the descriptors (Describe<P>::kFields), so a new law or
 // observer is reachable from C without an edit here. Nothing allocates, nothing throws:
@@ -119,6 +119,13 @@ bool read_params(P& p, const adrcsm_param* given, std::size_t n, Message& msg) {
     bool beside = false;
     if constexpr (kBeside) beside = has_field<Beside>(given[i].name);
     if (!has_field<P>(given[i].name) && !beside) {
+      if (kBeside && given[i].name && std::strcmp(given[i].name, "sampled_safe") == 0) {
+        msg.set(
+            "%s: sampled_safe is the config's (adrcsm_config.sampled_safe), not a law "
+            "parameter",
+            owner);
+        return false;
+      }
       msg.set("%s: no parameter '%s'; its parameters are: ", owner,
               given[i].name ? given[i].name : "(null)");
       msg.append_fields<P>();
@@ -185,10 +192,19 @@ bool read_params(P& p, const adrcsm_param* given, std::size_t n, Message& msg) {
 template <class LawParams>
 bool read_sampled(SampledParams<double>& sampled, const LawParams&, const adrcsm_config* config,
                   Message& msg) {
+  const char* law = Describe<LawParams>::kOwner;
+  sampled.safe = false;  // the cap and the implicit step are refused together below
   if (!read_params<SampledParams<double>, LawParams>(sampled, config->law_params,
                                                      config->law_param_count, msg))
     return false;
-  const char* law = Describe<LawParams>::kOwner;
+  sampled.safe = config->sampled_safe != 0;
+  if (sampled.safe && sampled.discretization == LawDiscretization::kImplicit) {
+    msg.set(
+        "%s: choose one: sampled_safe (the cap) or discretization = implicit, which never "
+        "crosses the surface by itself",
+        law);
+    return false;
+  }
   const bool kappa = find("kappa", config->law_params, config->law_param_count) != nullptr;
   const bool layer = find("layer", config->law_params, config->law_param_count) != nullptr;
   if ((kappa || layer) && !sampled.safe) {

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <string>
 
@@ -14,6 +15,15 @@ namespace adrcsm::run {
 /// Whether a progress line may be drawn: stderr is a terminal. Redrawn with '\r', a line
 /// in a log file or a pipe is noise.
 inline bool progress_wanted() { return isatty(fileno(stderr)) != 0; }
+
+/// How long a command runs before its progress line shows: 1 s, or the seconds in the
+/// environment's ADRCSM_PROGRESS_DELAY (the tests' 0).
+inline std::chrono::duration<double> progress_delay() {
+  const char* given = std::getenv("ADRCSM_PROGRESS_DELAY");
+  char* end = nullptr;
+  const double s = given ? std::strtod(given, &end) : 1.0;
+  return std::chrono::duration<double>(given && end != given && s >= 0.0 ? s : 1.0);
+}
 
 class ProgressLine {
  public:
@@ -32,7 +42,7 @@ class ProgressLine {
   void show(long done, const std::string& what) {
     if (quiet_) return;
     std::lock_guard lock(mu_);
-    if (!shown_ && std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return;
+    if (!shown_ && std::chrono::steady_clock::now() - start_ < progress_delay()) return;
     shown_ = true;
     const int width = 30, filled = static_cast<int>(width * done / total_);
     // The trailing spaces clear what a longer line before left.

@@ -30,7 +30,7 @@ class Progress {
   void operator()(double fraction) {
     if (quiet_) return;
     const auto elapsed = std::chrono::steady_clock::now() - start_;
-    if (!shown_ && elapsed < std::chrono::seconds(1)) return;
+    if (!shown_ && elapsed < progress_delay()) return;
     shown_ = true;
     std::fprintf(stderr, "\r%s: %3.0f%%", label_.c_str(), 100.0 * fraction);
     std::fflush(stderr);
@@ -557,7 +557,10 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     nlohmann::json root;
     root["scenario"] = sc.name;
     root["s0"] = spec.s0;
-    root["brl_constant"] = brl_constant();
+    // Theorem 1's C belongs to BRL: written where a BRL is among the laws.
+    const bool has_brl = std::any_of(out.reaching.begin(), out.reaching.end(),
+                                     [](const ReachingRow& r) { return r.type == "brl"; });
+    if (has_brl) root["brl_constant"] = brl_constant();
     for (const auto& r : out.reaching) {
       nlohmann::json j{{"name", r.name}, {"type", r.type}};
       j["analytic"] = r.kind == ReachKind::kFinite ? nlohmann::json(r.analytic) : nullptr;
@@ -580,7 +583,9 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
       const std::string a = closed_form_text(r);
       o << "| " << r.name << " | " << r.type << " | " << a << " | " << numeric_text(r) << " |\n";
     }
-    o << fmt::format("\nTheorem 1 constant C = {:.10f}\n", brl_constant());
+    if (std::any_of(out.reaching.begin(), out.reaching.end(),
+                    [](const ReachingRow& r) { return r.type == "brl"; }))
+      o << fmt::format("\nTheorem 1 constant C = {:.10f}\n", brl_constant());
     f.commit();
   }
   if (opt.figures) {

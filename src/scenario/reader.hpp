@@ -234,21 +234,23 @@ class Reader {
   }
 
   static std::string suggest(const std::string& word, const std::vector<std::string>& options) {
+    // An abbreviation (eps for epsilon) first: the one key it begins; none where it begins
+    // several (re: reaching-time and reproduce), whatever is near in edits.
+    if (word.size() >= 2) {
+      std::string begun;
+      int count = 0;
+      for (const auto& o : options)
+        if (o.size() > word.size() && o.compare(0, word.size(), word) == 0) begun = o, ++count;
+      if (count == 1) return begun;
+      if (count > 1) return "";
+    }
     std::string best;
     std::size_t best_d = std::numeric_limits<std::size_t>::max();
     for (const auto& o : options) {
       const std::size_t d = edit_distance(word, o);
       if (d < best_d) best_d = d, best = o;
     }
-    if (best_d <= std::max<std::size_t>(2, word.size() / 3)) return best;
-    // An abbreviation (eps for epsilon) is far in edits: the one key it begins.
-    std::string begun;
-    for (const auto& o : options)
-      if (word.size() >= 2 && o.size() > word.size() && o.compare(0, word.size(), word) == 0) {
-        if (!begun.empty()) return "";
-        begun = o;
-      }
-    return begun;
+    return best_d <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
   }
   static std::string type_name(const toml::node& n) {
     switch (n.type()) {

@@ -664,7 +664,7 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       mc.band_relative = mr.number("band_relative", mc.band_relative, Domain::kPositive);
     });
     bool window_read = true;
-    if (mr.has("window"))
+    if (mr.find("window"))  // find(): window is a key here even where absent
       window_read = mr.attempt([&] {
         const auto w = mr.numbers("window", 2, Domain::kNonNegative);
         if (!(w[1] > w[0]))

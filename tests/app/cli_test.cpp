@@ -133,6 +133,11 @@ TEST(CliCommand, AMistypedCommandGetsTheNearestOne) {
   EXPECT_EQ(runn.code, 2);
   EXPECT_EQ(runn.err, std::string("adrcsm: no command 'runn' (did you mean 'run'?); commands: ") +
                           kCommands + " (adrcsm help COMMAND for its options)\n");
+  // An abbreviation gets the one command it begins, over a short one near in edits; one
+  // that begins two gets none.
+  EXPECT_NE(run_cli({"tun"}).err.find("(did you mean 'tune'?)"), std::string::npos);
+  EXPECT_NE(run_cli({"rea"}).err.find("(did you mean 'reaching-time'?)"), std::string::npos);
+  EXPECT_EQ(run_cli({"re"}).err.find("did you mean"), std::string::npos);
   const CliResult far = run_cli({"-q", "frobnicate"});
   EXPECT_EQ(far.code, 2);
   EXPECT_EQ(far.err, std::string("adrcsm: no command 'frobnicate'; commands: ") + kCommands +
@@ -568,6 +573,9 @@ TEST(CliBand, ALawsOwnCycleNoteIsPrintedWithItsNumbers) {
   EXPECT_EQ(note({"--law", "crl", "--epsilon", "100", "--disturbance", "10"}).find("2-cycle"),
             std::string::npos);
   EXPECT_EQ(note({"--law", "erl", "--epsilon", "100"}), "");
+  EXPECT_EQ(note({"--law", "gao", "--epsilon", "100", "--q", "10"}),
+            "samples_to_band is the first sample inside the band; the orbit approaches the cycle "
+            "by a factor (1 - q T)^2 every two samples");
 }
 
 TEST(CliBand, TheSampledSafeLawUnderALoadRestsAtTD) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -615,16 +614,21 @@ TEST_F(Sweep, RunsThatDivergeAreCountedAndLeftOutOfTheStatistics) {
       << summary;
 }
 
-TEST_F(Sweep, NoProgressLineIsDrawnIntoAFile) {
-  // stderr is a file here, not a terminal: a sweep long enough for the line (it shows after
-  // a second) leaves no '\r' in it.
-  const auto start = std::chrono::steady_clock::now();
-  const CliResult r = sweep({"--samples", "400", "--vary", "plant.b=uniform(0.8,1.2)", "--set",
-                             "simulation.duration=8", "--no-figures", "-o", path("p")});
-  ASSERT_EQ(r.code, 0) << r.err;
-  ASSERT_GT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1))
-      << "too short to show the line at all: lengthen the sweep";
-  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+// The progress line shows at once with ADRCSM_PROGRESS_DELAY=0: on a terminal (script(1)'s
+// pseudo-terminal is stderr) it is there, in a file it is not.
+TEST_F(Sweep, TheProgressLineIsDrawnOnATerminalAndNotIntoAFile) {
+  const std::string args =
+      " sweep " + scenario() + " --samples 20 --vary 'plant.b=uniform(0.8,1.2)' --no-figures -o ";
+  const CliResult file = adrcsm_test::run_command(
+      {"sh", "-c", "ADRCSM_PROGRESS_DELAY=0 " + std::string(ADRCSM_CLI) + args + path("f")});
+  ASSERT_EQ(file.code, 0) << file.err;
+  EXPECT_EQ(file.err.find('\r'), std::string::npos) << file.err;
+  if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  const CliResult tty = adrcsm_test::run_command(
+      {"script", "-qc", "ADRCSM_PROGRESS_DELAY=0 " + std::string(ADRCSM_CLI) + args + path("t"),
+       "/dev/null"});
+  ASSERT_EQ(tty.code, 0) << tty.out << tty.err;
+  EXPECT_NE(tty.out.find("\rsweep ["), std::string::npos) << tty.out;
 }
 
 TEST_F(Sweep, MetricPicksWhatIsShownAndAnUnknownOneIsAnError) {

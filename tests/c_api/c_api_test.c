@@ -64,6 +64,8 @@ static void errors(void) {
   const adrcsm_param kappa_alone[] = {{"kappa", 50.0, NULL}};
   const adrcsm_param implicit[] = {{"discretization", 0.0, "implicit"}};
   const adrcsm_param bad_kappa[] = {{"kappa", -1.0, NULL}};
+  const adrcsm_param safe_as_param[] = {{"sampled_safe", 1.0, NULL}};
+  const adrcsm_param layer_alone[] = {{"layer", 0.01, NULL}};
   adrcsm_config cfg = adrcsm_config_default();
   char small[16];
 
@@ -83,9 +85,17 @@ static void errors(void) {
   cfg.sampled_safe = 1;
   cfg.observer = "none";
   expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
-               "sampled law: sampled_safe = 1 is outside the allowed range false with "
-               "discretization = implicit (the implicit step never crosses the surface by "
-               "itself)");
+               "BRL: choose one: sampled_safe (the cap) or discretization = implicit, which "
+               "never crosses the surface by itself");
+  cfg.law_params = safe_as_param;
+  expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
+               "BRL: sampled_safe is the config's (adrcsm_config.sampled_safe), not a law "
+               "parameter");
+  cfg.law_params = layer_alone;
+  cfg.sampled_safe = 0;
+  expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
+               "BRL: layer belongs to the sampled-safe cap: set sampled_safe with it");
+  cfg.sampled_safe = 1;
   cfg.law_params = bad_kappa;
   expect_error(adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err), err,
                "sampled law: kappa = -1 is outside the allowed range (0, inf]");
@@ -291,6 +301,7 @@ int main(int argc, char** argv) {
   const adrcsm_param slope[] = {
       {"epsilon", 30.0, NULL}, {"a", 0.5, NULL}, {"kappa", 40.0, NULL}, {"layer", 0.01, NULL}};
   const adrcsm_param layer[] = {{"layer", 0.01, NULL}, {"epsilon", 30.0, NULL}, {"a", 0.5, NULL}};
+  const adrcsm_param kappa[] = {{"epsilon", 30.0, NULL}, {"a", 0.5, NULL}, {"kappa", 40.0, NULL}};
   const adrcsm_param implicit[] = {
       {"epsilon", 30.0, NULL}, {"alpha", 0.5, NULL}, {"discretization", 0.0, "implicit"}};
   if (argc != 2) {
@@ -304,6 +315,7 @@ int main(int argc, char** argv) {
   loop(argv[1], "CRL-LESO", "crl", crl, 1, "leso", leso, 1, 1.2, INFINITY, 0);
   loop(argv[1], "BRL-SLOPE", "brl", slope, 4, "reso", reso, 1, 1.0, INFINITY, 1);
   loop(argv[1], "BRL-LAYER", "brl", layer, 3, "reso", reso, 1, 1.0, INFINITY, 1);
+  loop(argv[1], "BRL-KAPPA", "brl", kappa, 3, "reso", reso, 1, 1.0, INFINITY, 1);
   loop(argv[1], "PRL-IMPLICIT", "prl", implicit, 3, "reso", reso, 1, 1.0, INFINITY, 0);
   printf("%s\n", failures ? "FAILED" : "ok");
   return failures ? 1 : 0;
