@@ -105,28 +105,29 @@ def test_the_sampled_forms_equal_the_simulators_bit_for_bit(sampled):
         assert ctl.discretization == "implicit"
 
 
-def test_the_sampled_forms_refuse_what_a_scenario_refuses():
-    law, observer = adrcsm.Brl(), adrcsm.Reso(omega0=10)
+@pytest.mark.parametrize("given,message", [
+    ({"kappa": 50.0}, "SlidingModeController: kappa belongs to the sampled-safe cap: "
+                      "pass sampled_safe=True with it"),
+    ({"layer": 0.01}, "SlidingModeController: layer belongs to the sampled-safe cap: "
+                      "pass sampled_safe=True with it"),
+    ({"sampled_safe": True, "discretization": "implicit"},
+     "SlidingModeController: choose one: sampled_safe=True (the cap) or "
+     "discretization='implicit', which never crosses the surface by itself"),
+    ({"sampled_safe": True, "layer": -1.0},
+     "sampled law: layer = -1 is outside the allowed range [0, inf]"),
+    ({"discretization": "backward"},
+     "sampled law: discretization = 'backward' is not one of 'explicit', 'implicit'"),
+], ids=["kappa-without-cap", "layer-without-cap", "cap-and-implicit", "bad-layer", "bad-choice"])
+def test_the_sampled_forms_refuse_what_a_scenario_refuses(given, message):
     with pytest.raises(ValueError) as e:
-        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, kappa=50.0)
-    assert str(e.value) == ("SlidingModeController: kappa belongs to the sampled-safe cap: "
-                            "pass sampled_safe=True with it")
-    with pytest.raises(ValueError) as e:
-        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, sampled_safe=True,
-                                     discretization="implicit")
-    assert str(e.value) == ("SlidingModeController: choose one: sampled_safe=True (the cap) or "
-                            "discretization='implicit', which never crosses the surface by itself")
-    with pytest.raises(ValueError) as e:
-        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, layer=0.01)
-    assert str(e.value) == ("SlidingModeController: layer belongs to the sampled-safe cap: "
-                            "pass sampled_safe=True with it")
-    with pytest.raises(ValueError) as e:
-        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, sampled_safe=True,
-                                     layer=-1.0)
-    assert str(e.value) == "sampled law: layer = -1 is outside the allowed range [0, inf]"
-    with pytest.raises(ValueError, match="discretization = 'backward' is not one of"):
-        adrcsm.SlidingModeController(c1=10, law=law, observer=observer, discretization="backward")
-    ok = adrcsm.SlidingModeController(c1=10, law=law, observer=observer, kappa=None, layer=None)
+        adrcsm.SlidingModeController(c1=10, law=adrcsm.Brl(), observer=adrcsm.Reso(omega0=10),
+                                     **given)
+    assert str(e.value) == message
+
+
+def test_none_is_a_sampled_keyword_not_given():
+    ok = adrcsm.SlidingModeController(c1=10, law=adrcsm.Brl(), observer=adrcsm.Reso(omega0=10),
+                                      kappa=None, layer=None)
     assert not ok.sampled_safe and ok.discretization == "explicit"
 
 
