@@ -49,7 +49,10 @@ def test_bad_input_raises_value_error_with_the_commands_message():
     with pytest.raises(ValueError, match=r'^tune: --objective "itaee": unknown name "itaee" '
                                          r'\(did you mean "itae"\?\)'):
         adrcsm.tune(path, FREE, "itaee", controller="BRL", sets=SETS)
-    with pytest.raises(ValueError, match=r"^tune: --controller: the scenario has 5 controllers"):
-        adrcsm.tune(path, FREE, "itae", sets=SETS)
+    # Free keys of two controllers name none of them (those of one would).
+    with pytest.raises(ValueError, match=r"^tune: --controller: the scenario has 5 controllers .*"
+                                         r"name the one to tune, or free keys of one of them$"):
+        adrcsm.tune(path, ["controller.BRL.c1=3:300", "controller.CRL.c1=3:300"], "itae",
+                    sets=SETS)
     with pytest.raises(ValueError, match=r"free controller.BRL.c1: expected \(lo, hi\)"):
         adrcsm.tune(path, {"controller.BRL.c1": 3}, "itae", controller="BRL")

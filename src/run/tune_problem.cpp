@@ -33,6 +33,24 @@ double value_in_file(const toml::table& root, const std::string& key) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// The controller every --free key belongs to, "" where one belongs to none or they belong
+// to several (or one does not parse: the loop below says why once a controller is named).
+std::string free_keys_owner(const std::vector<std::string>& frees,
+                            const scenario::Scenario& nominal) {
+  std::string owner;
+  for (const auto& text : frees) {
+    std::string of;
+    try {
+      of = controller_of(parse_free(text).key, nominal.controllers);
+    } catch (const std::exception&) {
+      return "";
+    }
+    if (of.empty() || (!owner.empty() && of != owner)) return "";
+    owner = of;
+  }
+  return owner;
+}
+
 }  // namespace
 
 std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file,
@@ -40,10 +58,17 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
   std::vector<std::string> controllers;
   for (const auto& c : nominal.controllers) controllers.push_back(c.name);
   if (opt.controller.empty()) {
-    if (controllers.size() != 1)
-      return fmt::format("--controller: the scenario has {} controllers ({}); name the one to tune",
-                         controllers.size(), scenario::join(controllers));
-    spec.controller = controllers.front();
+    // The scenario's only controller, or the one every free key belongs to.
+    std::string owner = controllers.size() == 1 ? controllers.front() : "";
+    if (owner.empty() && !opt.frees.empty()) {
+      owner = free_keys_owner(opt.frees, nominal);
+    }
+    if (owner.empty())
+      return fmt::format(
+          "--controller: the scenario has {} controllers ({}); name the one to tune, or free "
+          "keys of one of them",
+          controllers.size(), scenario::join(controllers));
+    spec.controller = owner;
   } else {
     if (std::find(controllers.begin(), controllers.end(), opt.controller) == controllers.end())
       return "--controller " + opt.controller + ": no controller named \"" + opt.controller +

@@ -366,6 +366,23 @@ TEST_F(Tune, ConstraintsNoPointMeetsGiveAClearReportAndExitStatusOne) {
             std::string::npos);
 }
 
+TEST_F(Tune, TheFreeKeysNameTheControllerWhereTheScenarioHasSeveral) {
+  // s.toml has BRL and CRL: free keys of CRL alone tune CRL without --controller; keys of
+  // both, or of none, need it.
+  const CliResult r = tune("s.toml", {"--free", "controller.CRL.c1=1:10", "--objective", "itae",
+                                      "--budget", "4", "-o", path("t"), "-q", "--no-figures"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(read_file(dir_ / "t" / "tune.json")).at("controller"), "CRL");
+  const std::string need =
+      "tune: --controller: the scenario has 2 controllers (BRL, CRL); name the one to tune, or "
+      "free keys of one of them\n";
+  EXPECT_EQ(tune("s.toml", {"--free", "controller.CRL.c1=1:10", "--free", "controller.BRL.c1=1:10",
+                            "--objective", "itae"})
+                .err,
+            need);
+  EXPECT_EQ(tune("s.toml", {"--free", "simulation.substeps=1:3", "--objective", "itae"}).err, need);
+}
+
 TEST_F(Tune, BadArgumentsGetOneClearErrorLine) {
   struct Case {
     Args args;
@@ -427,14 +444,8 @@ TEST_F(Tune, BadArgumentsGetOneClearErrorLine) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
-  // Two controllers: --controller names one, and a key of the other is refused.
-  const CliResult two = tune("s.toml", {"--free", "controller.CRL.c1=1:10", "--objective", "itae",
-                                        "-q", "-o", path("bad")});
-  EXPECT_EQ(two.err.rfind("tune: --controller: the scenario has 2 controllers (BRL, CRL); name "
-                          "the one to tune",
-                          0),
-            0u)
-      << two.err;
+  // Two controllers: a key of the other than --controller names is refused (without
+  // --controller the keys name it: TheFreeKeysNameTheControllerWhereTheScenarioHasSeveral).
   const CliResult other = tune("s.toml", {"--controller", "BRL", "--free", "controller.CRL.c1=1:10",
                                           "--objective", "itae", "-q", "-o", path("bad")});
   EXPECT_EQ(other.err,
