@@ -553,13 +553,13 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
     }
     csv.commit();
   }
+  // Theorem 1's C belongs to BRL: written where a BRL is among the laws.
+  const bool has_brl = std::any_of(out.reaching.begin(), out.reaching.end(),
+                                   [](const ReachingRow& r) { return r.type == "brl"; });
   {
     nlohmann::json root;
     root["scenario"] = sc.name;
     root["s0"] = spec.s0;
-    // Theorem 1's C belongs to BRL: written where a BRL is among the laws.
-    const bool has_brl = std::any_of(out.reaching.begin(), out.reaching.end(),
-                                     [](const ReachingRow& r) { return r.type == "brl"; });
     if (has_brl) root["brl_constant"] = brl_constant();
     for (const auto& r : out.reaching) {
       nlohmann::json j{{"name", r.name}, {"type", r.type}};
@@ -583,9 +583,7 @@ RunOutcome run_reaching(const scenario::Scenario& sc, const RunOptions& opt) {
       const std::string a = closed_form_text(r);
       o << "| " << r.name << " | " << r.type << " | " << a << " | " << numeric_text(r) << " |\n";
     }
-    if (std::any_of(out.reaching.begin(), out.reaching.end(),
-                    [](const ReachingRow& r) { return r.type == "brl"; }))
-      o << fmt::format("\nTheorem 1 constant C = {:.10f}\n", brl_constant());
+    if (has_brl) o << fmt::format("\nTheorem 1 constant C = {:.10f}\n", brl_constant());
     f.commit();
   }
   if (opt.figures) {
