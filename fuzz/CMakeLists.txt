@@ -13,11 +13,11 @@ endfunction()
 adrcsm_fuzzer(fuzz_scenario adrcsm_scenario)
 # g, h, g_dot and parameters -> sim::ExpressionPlant, constructed and evaluated.
 adrcsm_fuzzer(fuzz_expression adrcsm_sim)
-# --set, --grid and --vary arguments -> scenario::apply_override, scenario::load, run::sweep.
-adrcsm_fuzzer(fuzz_overrides adrcsm_run tomlplusplus::tomlplusplus)
+# --set, --grid and --vary arguments -> scenario::apply_override, scenario::load, sweep::run.
+adrcsm_fuzzer(fuzz_overrides adrcsm_sweep tomlplusplus::tomlplusplus)
 
-# --grid and --vary arguments -> run::parse_grid, run::parse_vary, run::count_runs, and
-# tune's --free, --objective, --constraint and --statistic -> run/tune_spec.hpp, with the
+# --grid and --vary arguments -> sweep::parse_grid, sweep::parse_vary, sweep::count_runs, and
+# tune's --free, --objective, --constraint and --statistic -> tune/spec.hpp, with the
 # invariants of what they accept checked.
 adrcsm_fuzzer(fuzz_sweep_spec adrcsm_tune)
 

@@ -5,7 +5,7 @@
 //  1. every --set goes through scenario::apply_override (src/scenario/overrides.hpp) on a
 //     parsed closed-loop scenario, and through scenario::ScenarioFile::load of that
 //     scenario's file (read once) with the --set list, which validates the result;
-//  2. when there is a --grid or --vary: run::sweep (src/run/run.hpp) with the lot on a
+//  2. when there is a --grid or --vary: sweep::run (src/sweep/sweep.hpp) with the lot on a
 //     [reaching] scenario. sweep parses them, counts the runs and loads the scenario, then
 //     stops (sweep runs closed loops only) before any simulation or output: zero runs.
 //     fuzz_sweep_spec fuzzes the grid and vary parsers alone, faster.
@@ -99,7 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const toml::table closed_loop_table = toml::parse(kClosedLoop);
   static const adrcsm::scenario::ScenarioFile closed_loop_file(closed_loop);
 
-  adrcsm::run::SweepOptions opt;
+  adrcsm::sweep::SweepOptions opt;
   opt.scenario = reaching;
   opt.out_dir = adrcsm_fuzz::scratch_dir() / "sweep-out";
   opt.figures = false;
@@ -131,7 +131,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if ((!opt.grids.empty() || !opt.varies.empty()) &&
       grid_runs(opt.grids) * static_cast<double>(std::max(1L, opt.samples)) <= kMaxRuns) {
-    const int code = adrcsm::run::sweep(opt);
+    const int code = adrcsm::sweep::run(opt);
     if (code != 2) std::abort();  // a [reaching] scenario: sweep must refuse before any run
   }
   return 0;

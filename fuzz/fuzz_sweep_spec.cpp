@@ -1,6 +1,6 @@
 // libFuzzer harness: the --grid and --vary parsers of adrcsm sweep and its run count
-// (src/run/sweep_spec.hpp), and the --free, --objective, --constraint and --statistic parsers
-// of adrcsm tune (src/run/tune_spec.hpp), called directly: no scenario, no file.
+// (src/sweep/spec.hpp), and the --free, --objective, --constraint and --statistic parsers
+// of adrcsm tune (src/tune/spec.hpp), called directly: no scenario, no file.
 //
 // The input is lines "--grid SPEC", "--vary SPEC", "--samples N", "--free SPEC",
 // "--objective TEXT", "--constraint TEXT" and "--statistic TEXT"; other lines are ignored.
@@ -10,17 +10,17 @@
 //    in [0, 1];
 //  - an objective or a constraint evaluates (any double) at the metric names set to a few
 //    values, and names only metric names;
-//  - a statistic is mean, p95 or max. Each SPEC goes through run::parse_grid or run::parse_vary,
-//  and what they accept
+//  - a statistic is mean, p95 or max. Each SPEC goes through sweep::parse_grid or
+//  sweep::parse_vary, and what they accept
 // is checked against the spec's own text, read back here independently (strtod):
 //  - a grid KEY=START:STOP:COUNT has COUNT values, all finite, the first == START, the
 //    last == STOP, monotone from one to the other, and a key of the allowed characters;
 //  - a vary KEY=uniform(A,B) has A < B, KEY=normal(MEAN,SD) has SD > 0, both finite;
 // (a grid of COUNT above 10 000 is skipped: too slow to build for every input; the unit
-// tests have them), then run::count_runs of the accepted grids' COUNTs and --samples either returns
-// their exact product (computed here in 128 bits) when it is at most kMaxSweepRuns, or throws
-// BadSpec when it is above. BadSpec is the only exception the three document; anything
-// else escaping, a broken invariant (abort), a crash or a sanitizer report is a finding.
+// tests have them), then sweep::count_runs of the accepted grids' COUNTs and --samples either
+// returns their exact product (computed here in 128 bits) when it is at most kMaxSweepRuns, or
+// throws BadSpec when it is above. BadSpec is the only exception the three document; anything else
+// escaping, a broken invariant (abort), a crash or a sanitizer report is a finding.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -31,9 +31,9 @@
 #include <vector>
 
 #include "fuzz_support.hpp"
-#include "run/run.hpp"
-#include "run/sweep_spec.hpp"
-#include "run/tune_spec.hpp"
+#include "sweep/spec.hpp"
+#include "sweep/sweep.hpp"
+#include "tune/spec.hpp"
 
 namespace {
 
@@ -52,7 +52,7 @@ bool key_ok(const std::string& key) {
 
 double read(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
 
-void check_grid(const std::string& spec, const adrcsm::run::Axis& axis) {
+void check_grid(const std::string& spec, const adrcsm::sweep::Axis& axis) {
   // KEY=START:STOP:COUNT, as accepted: KEY has no '=' or ':', the three fields no ':'.
   const auto eq = spec.find('=');
   check(eq != std::string::npos && axis.key == spec.substr(0, eq) && key_ok(axis.key));
@@ -70,7 +70,7 @@ void check_grid(const std::string& spec, const adrcsm::run::Axis& axis) {
   }
 }
 
-void check_vary(const std::string& spec, const adrcsm::run::Vary& vary) {
+void check_vary(const std::string& spec, const adrcsm::sweep::Vary& vary) {
   const auto eq = spec.find('=');
   check(eq != std::string::npos && vary.key == spec.substr(0, eq) && key_ok(vary.key));
   check(vary.normal == (spec.compare(eq + 1, 7, "normal(") == 0));
@@ -82,7 +82,7 @@ void check_vary(const std::string& spec, const adrcsm::run::Vary& vary) {
   check(vary.normal ? vary.b > 0 : vary.a < vary.b);
 }
 
-void check_free(const adrcsm::run::FreeKey& k) {
+void check_free(const adrcsm::tune::FreeKey& k) {
   check(std::isfinite(k.lo) && std::isfinite(k.hi) && k.lo < k.hi && key_ok(k.key));
   check(!k.log || k.lo > 0);
   check(k.value_at(0.0) == k.lo && k.value_at(1.0) == k.hi);
@@ -99,7 +99,7 @@ void check_free(const adrcsm::run::FreeKey& k) {
 // The metric names of a plant of one channel and of two: a formula is parsed for both.
 const std::vector<std::vector<std::string>>& name_sets() {
   static const std::vector<std::vector<std::string>> sets = {
-      adrcsm::run::formula_names({""}), adrcsm::run::formula_names({"joint4", "joint5"})};
+      adrcsm::tune::formula_names({""}), adrcsm::tune::formula_names({"joint4", "joint5"})};
   return sets;
 }
 
@@ -108,7 +108,8 @@ void check_names(const std::vector<std::string>& used, const std::vector<std::st
 }
 
 void tune_line(const std::string& line) {
-  using namespace adrcsm::run;
+  using namespace adrcsm::tune;
+  using namespace adrcsm::sweep;
   try {
     if (line.rfind("--free ", 0) == 0) {
       check_free(parse_free(line.substr(7)));
@@ -136,7 +137,7 @@ void tune_line(const std::string& line) {
         }
       }
     }
-  } catch (const adrcsm::run::BadSpec&) {
+  } catch (const adrcsm::sweep::BadSpec&) {
   }
 }
 
@@ -155,16 +156,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto colon = spec.rfind(':');
       if (colon != std::string::npos && !(read(spec.substr(colon + 1)) <= kMaxCount)) continue;
       try {
-        const adrcsm::run::Axis axis = adrcsm::run::parse_grid(spec);
+        const adrcsm::sweep::Axis axis = adrcsm::sweep::parse_grid(spec);
         check_grid(spec, axis);
         counts.push_back(static_cast<long>(axis.values.size()));
-      } catch (const adrcsm::run::BadSpec&) {
+      } catch (const adrcsm::sweep::BadSpec&) {
       }
     } else if (line.rfind("--vary ", 0) == 0) {
       const std::string spec = line.substr(7);
       try {
-        check_vary(spec, adrcsm::run::parse_vary(spec));
-      } catch (const adrcsm::run::BadSpec&) {
+        check_vary(spec, adrcsm::sweep::parse_vary(spec));
+      } catch (const adrcsm::sweep::BadSpec&) {
       }
     } else if (line.rfind("--samples ", 0) == 0) {
       samples = std::strtol(line.c_str() + 10, nullptr, 10);
@@ -179,10 +180,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     product = samples > (1L << 40) ? __int128(1) << 80
                                    : std::min<__int128>(product * samples, __int128(1) << 80);
   try {
-    const long total = adrcsm::run::count_runs(counts, samples);
-    check(product <= adrcsm::run::kMaxSweepRuns && total == static_cast<long>(product));
-  } catch (const adrcsm::run::BadSpec&) {
-    check(product > adrcsm::run::kMaxSweepRuns);
+    const long total = adrcsm::sweep::count_runs(counts, samples);
+    check(product <= adrcsm::sweep::kMaxSweepRuns && total == static_cast<long>(product));
+  } catch (const adrcsm::sweep::BadSpec&) {
+    check(product > adrcsm::sweep::kMaxSweepRuns);
   }
   return 0;
 }

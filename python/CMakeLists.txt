@@ -12,7 +12,7 @@ set(ADRCSM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 pybind11_add_module(adrcsm_python MODULE NO_EXTRAS src/module.cpp src/simulate.cpp)
 set_target_properties(adrcsm_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${ADRCSM_PYTHON_DIR}/adrcsm)
-target_link_libraries(adrcsm_python PRIVATE adrcsm_run adrcsm_tune tomlplusplus::tomlplusplus adrcsm_warnings)
+target_link_libraries(adrcsm_python PRIVATE adrcsm_tune tomlplusplus::tomlplusplus adrcsm_warnings)
 configure_file(adrcsm/__init__.py ${ADRCSM_PYTHON_DIR}/adrcsm/__init__.py COPYONLY)
 
 # Installed into a Python environment by `cmake --install BUILD --component python --prefix

@@ -25,22 +25,27 @@ if(ADRCSM_WITH_MATLAB)
 endif()
 add_subdirectory(report)
 
-# The runner: scenarios to outputs, reaching laws, sweeps (threads and MPI ranks) and the
-# reproduction report, as a library that the command and the tests call in-process.
-add_library(adrcsm_run STATIC run/band.cpp run/band_study.cpp run/law_options.cpp run/noise_study.cpp run/reproduce.cpp run/runner.cpp run/sweep.cpp
-            run/sweep_parallel.cpp run/sweep_report.cpp run/sweep_figures.cpp run/sweep_mat.cpp run/sweep_spec.cpp
-            run/sweep_stats.cpp run/swept_keys.cpp)
+# The runner: scenarios to outputs, reaching-time and band analyses and the reproduction
+# report, as a library that the command and the tests call in-process.
+add_library(adrcsm_run STATIC run/band.cpp run/band_study.cpp run/law_options.cpp run/noise_study.cpp
+            run/reproduce.cpp run/runner.cpp)
 target_link_libraries(adrcsm_run PUBLIC adrcsm_scenario adrcsm_writers adrcsm_report
                       PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                               adrcsm_warnings)
+# adrcsm sweep: grids and Monte Carlo draws of a scenario on threads and MPI ranks.
+add_library(adrcsm_sweep STATIC sweep/figures.cpp sweep/mat.cpp sweep/parallel.cpp sweep/report.cpp
+            sweep/spec.cpp sweep/stats.cpp sweep/sweep.cpp sweep/swept_keys.cpp)
+target_link_libraries(adrcsm_sweep PUBLIC adrcsm_run
+                      PRIVATE fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+                              adrcsm_warnings)
 # adrcsm tune: gains by NLopt's derivative-free optimisers over the runner's simulations.
-add_library(adrcsm_tune STATIC run/tune.cpp run/tune_problem.cpp run/tune_report.cpp run/tune_spec.cpp)
-target_link_libraries(adrcsm_tune PUBLIC adrcsm_run
+add_library(adrcsm_tune STATIC tune/problem.cpp tune/report.cpp tune/spec.cpp tune/tune.cpp)
+target_link_libraries(adrcsm_tune PUBLIC adrcsm_sweep
                       PRIVATE NLopt::nlopt muparser::muparser fmt::fmt nlohmann_json::nlohmann_json
                               tomlplusplus::tomlplusplus adrcsm_warnings)
 option(ADRCSM_WITH_MPI "Build adrcsm sweep with MPI" OFF)
 if(ADRCSM_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  target_link_libraries(adrcsm_run PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(adrcsm_run PRIVATE ADRCSM_WITH_MPI=1)
+  target_link_libraries(adrcsm_sweep PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(adrcsm_sweep PRIVATE ADRCSM_WITH_MPI=1)
 endif()

@@ -34,11 +34,12 @@
 #include "run/band.hpp"
 #include "run/law_options.hpp"
 #include "run/run.hpp"
-#include "run/sweep_parallel.hpp"
-#include "run/tune.hpp"
 #include "scenario/reader.hpp"
 #include "scenario/sanity.hpp"
 #include "scenario/schema_docs.hpp"
+#include "sweep/parallel.hpp"
+#include "sweep/sweep.hpp"
+#include "tune/tune.hpp"
 
 #ifndef ADRCSM_SCENARIO_DIR
 #define ADRCSM_SCENARIO_DIR "scenarios/paper"
@@ -593,7 +594,7 @@ std::optional<int> command_word(CLI::App& app, int argc, char** argv) {
 int main(int argc, char** argv) {
   // First, before any thread: Ctrl-C and SIGTERM take this process's staging folders along.
   report::remove_staging_on_signals();
-  run::MpiSession mpi(&argc, &argv);
+  sweep::MpiSession mpi(&argc, &argv);
   CLI::App app{"adrcsm: active disturbance rejection control with sliding modes", "adrcsm"};
   app.require_subcommand(1);
   app.fallthrough();  // --quiet works before or after the subcommand
@@ -675,10 +676,10 @@ int main(int argc, char** argv) {
   rep->add_option("-o,--output", reproduce_out, "output directory");
   rep->add_option("--scenarios", scenario_dir, "directory of scenario files");
 
-  run::SweepOptions sw;
+  sweep::SweepOptions sw;
   auto* swp = app.add_subcommand(
       "sweep", "run a scenario over a grid and/or Monte Carlo draws, at most " +
-                   std::to_string(run::kMaxSweepRuns) +
+                   std::to_string(sweep::kMaxSweepRuns) +
                    " runs in all (the product of the --grid COUNTs and --samples)");
   swp->add_option("scenario", sw.scenario, "scenario file (TOML)")->required();
   swp->add_option(
@@ -688,13 +689,13 @@ int main(int argc, char** argv) {
   swp->add_option("--vary", sw.varies, "KEY=uniform(A,B) or KEY=normal(MEAN,SD)")->take_all();
   swp->add_option("--samples", sw.samples,
                   "Monte Carlo draws per grid point; grid points x samples at most " +
-                      std::to_string(run::kMaxSweepRuns))
-      ->check(CLI::Range(1L, run::kMaxSweepRuns));
+                      std::to_string(sweep::kMaxSweepRuns))
+      ->check(CLI::Range(1L, sweep::kMaxSweepRuns));
   std::string seed_text;
   swp->add_option("--seed", seed_text,
                   "seed of the Monte Carlo streams, an integer in [0, 18446744073709551615] "
                   "(default 1)");
-  swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, run::kMaxJobs));
+  swp->add_option("--jobs", sw.jobs, "threads")->check(CLI::Range(1, sweep::kMaxJobs));
   swp->add_option("--set", sw.sets, "override a scenario key in every run")->take_all();
   std::string sweep_out;
   swp->add_option("-o,--output", sweep_out, "output directory (default out/<scenario>-sweep)");
@@ -714,7 +715,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   swp->add_flag("--no-figures", no_figures, "skip the figure");
 
-  run::TuneOptions tn;
+  tune::TuneOptions tn;
   auto* tun = app.add_subcommand(
       "tune",
       "find gains that minimise a formula in the metrics, under constraints (docs/tuning.md)");
@@ -734,17 +735,17 @@ int main(int argc, char** argv) {
   tun->add_option("--vary", tn.varies, "KEY=uniform(A,B) or KEY=normal(MEAN,SD): robust tuning")
       ->take_all();
   tun->add_option("--samples", tn.samples, "Monte Carlo draws per evaluation (the same for each)")
-      ->check(CLI::Range(1L, run::kMaxSweepRuns));
+      ->check(CLI::Range(1L, sweep::kMaxSweepRuns));
   tun->add_option("--statistic", tn.statistic,
                   "mean, p95 or max: how an evaluation's draws are reduced (default p95)");
   tun->add_option("--budget", tn.budget, "evaluations in all (default 100)")
-      ->check(CLI::Range(1L, run::kMaxSweepRuns));
+      ->check(CLI::Range(1L, sweep::kMaxSweepRuns));
   std::string tune_seed;
   tun->add_option("--seed", tune_seed,
                   "seed of the Monte Carlo draws, an integer in [0, 18446744073709551615] "
                   "(default 1)");
   tun->add_option("--jobs", tn.jobs, "threads for the draws of an evaluation")
-      ->check(CLI::Range(1, run::kMaxJobs));
+      ->check(CLI::Range(1, sweep::kMaxJobs));
   tun->add_option("--set", tn.sets, "override a scenario key in every run")->take_all();
   std::string tune_out;
   tun->add_option("-o,--output", tune_out, "output directory (default out/<scenario>-tune)");
@@ -778,7 +779,7 @@ int main(int argc, char** argv) {
       tn.out_dir = tune_out.empty()
                        ? std::filesystem::path("out") / (tn.scenario.stem().string() + "-tune")
                        : std::filesystem::path(tune_out);
-      return run::tune(tn);
+      return tune::run(tn);
     }
     if (*swp) {
       if (swp->count("--seed") > 0 && !parse_seed("sweep", seed_text, sw.seed)) return 2;
@@ -795,12 +796,12 @@ int main(int argc, char** argv) {
         }
         sw.mat = sweep_files.mat;
       }
-      sw.quiet = quiet || run::mpi_rank() != 0;
+      sw.quiet = quiet || sweep::mpi_rank() != 0;
       if (sweep_out.empty())
         sweep_out =
             (std::filesystem::path("out") / (sw.scenario.stem().string() + "-sweep")).string();
       sw.out_dir = sweep_out;
-      return run::sweep(sw);
+      return sweep::run(sw);
     }
     const scenario::Scenario sc = scenario::load(scenario_file, sets);
     if (!sampling_ok(scenario_file, sc, strict)) return 2;

@@ -16,12 +16,14 @@
 #include "bindings.hpp"
 #include "report/writers.hpp"
 #include "run/run.hpp"
-#include "run/tune.hpp"
 #include "scenario/error.hpp"
 #include "scenario/nesting.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/run_types.hpp"
 #include "sim/trace_columns.hpp"
+#include "sweep/parallel.hpp"
+#include "sweep/sweep.hpp"
+#include "tune/tune.hpp"
 
 namespace adrcsm::python {
 namespace py = pybind11;
@@ -298,7 +300,7 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
   return out;
 }
 
-/// Runs command(opt) (run::sweep, run::tune) without the GIL, quiet, and turns its bad-input
+/// Runs command(opt) (sweep::run, tune::run) without the GIL, quiet, and turns its bad-input
 /// message (exit code 2) or an output folder it could not write into ValueError; returns
 /// the exit code otherwise.
 template <class Options, class Command>
@@ -317,14 +319,14 @@ int run_command(Options& opt, const char* name, Command command) {
   return code;
 }
 
-/// The command's refusal of a --jobs outside [1, run::kMaxJobs], for `jobs`.
+/// The command's refusal of a --jobs outside [1, sweep::kMaxJobs], for `jobs`.
 void check_jobs(const char* name, long long jobs) {
-  if (jobs < 1 || jobs > run::kMaxJobs)
+  if (jobs < 1 || jobs > sweep::kMaxJobs)
     throw py::value_error(std::string(name) + ": jobs: Value " + std::to_string(jobs) +
-                          " not in range 1 to " + std::to_string(run::kMaxJobs));
+                          " not in range 1 to " + std::to_string(sweep::kMaxJobs));
 }
 
-/// run::sweep on a scenario file into out_dir; raises ValueError with the sweep's message on
+/// sweep::run on a scenario file into out_dir; raises ValueError with the sweep's message on
 /// bad input; returns the exit code (0 done, 1 a run stopped early).
 int sweep(const std::string& scenario_file, const py::object& sets,
           const std::vector<std::string>& grids, const std::vector<std::string>& varies,
@@ -332,7 +334,7 @@ int sweep(const std::string& scenario_file, const py::object& sets,
           const std::vector<std::string>& metrics, const std::vector<std::string>& controllers,
           bool figures, bool log) {
   check_jobs("sweep", jobs);
-  run::SweepOptions opt;
+  sweep::SweepOptions opt;
   opt.scenario = scenario_file;
   opt.sets = override_list(sets);
   opt.grids = grids;
@@ -345,10 +347,10 @@ int sweep(const std::string& scenario_file, const py::object& sets,
   opt.controllers = controllers;
   opt.figures = figures;
   opt.log = log;
-  return run_command(opt, "sweep", [](const run::SweepOptions& o) { return run::sweep(o); });
+  return run_command(opt, "sweep", [](const sweep::SweepOptions& o) { return sweep::run(o); });
 }
 
-/// run::tune on a scenario file into out_dir; raises ValueError with the tune's message on
+/// tune::run on a scenario file into out_dir; raises ValueError with the tune's message on
 /// bad input; returns the exit code (0 done, 1 no evaluation met every constraint).
 int tune(const std::string& scenario_file, const std::vector<std::string>& frees,
          const std::string& objective, const std::vector<std::string>& constraints,
@@ -358,7 +360,7 @@ int tune(const std::string& scenario_file, const std::vector<std::string>& frees
   check_jobs("tune", jobs);
   if (budget < 1) throw py::value_error("tune: budget must be >= 1");
   if (samples < 0) throw py::value_error("tune: samples must be >= 0");
-  run::TuneOptions opt;
+  tune::TuneOptions opt;
   opt.scenario = scenario_file;
   opt.frees = frees;
   opt.objective = objective;
@@ -373,7 +375,7 @@ int tune(const std::string& scenario_file, const std::vector<std::string>& frees
   opt.jobs = jobs;
   opt.out_dir = out_dir;
   opt.figures = figures;
-  return run_command(opt, "tune", [](const run::TuneOptions& o) { return run::tune(o); });
+  return run_command(opt, "tune", [](const tune::TuneOptions& o) { return tune::run(o); });
 }
 
 }  // namespace
@@ -384,7 +386,7 @@ void bind_simulator(py::module_& m) {
       "The scenario dict as the TOML text simulate() reads; errors in a dict name lines of it");
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("overrides") = py::none(),
         py::arg("decimate") = 1, py::arg("max_trace_bytes") = py::none());
-  m.attr("_MAX_JOBS") = run::kMaxJobs;
+  m.attr("_MAX_JOBS") = sweep::kMaxJobs;
   m.def("_sweep", &sweep, py::arg("scenario"), py::arg("sets"), py::arg("grids"), py::arg("varies"),
         py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("out_dir"),
         py::arg("metrics"), py::arg("controllers"), py::arg("figures"), py::arg("log"));

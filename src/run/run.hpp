@@ -1,4 +1,5 @@
-// The adrcsm command: run, check, reaching-time, reproduce.
+// The runner: a scenario to its outputs, reaching times by closed form and integration,
+// and the reproduction report (src/sweep and src/tune build on it).
 #pragma once
 
 #include <cstdint>
@@ -106,39 +107,6 @@ NumericReaching numeric_reaching(const sim::LawConfig& law, double s0, double t_
 
 /// numeric_reaching()'s time; none when s did not reach 0, gave up or was refused.
 std::optional<double> numeric_reaching_time(const sim::LawConfig& law, double s0, double t_max);
-
-/// The most runs one sweep may have: the product of the --grid COUNTs and --samples.
-inline constexpr long kMaxSweepRuns = 10000000;
-/// The most threads sweep and tune take (--jobs, and Python's jobs=).
-inline constexpr int kMaxJobs = 1024;
-
-struct SweepOptions {
-  std::filesystem::path scenario;
-  std::vector<std::string> sets;    ///< --set, applied to every run
-  std::vector<std::string> grids;   ///< KEY=START:STOP:COUNT
-  std::vector<std::string> varies;  ///< KEY=uniform(A,B) | KEY=normal(MEAN,SD)
-  long samples = 0;                 ///< Monte Carlo draws per grid point (0: none)
-  std::uint64_t seed = 1;
-  int jobs = 1;
-  std::filesystem::path out_dir;
-  /// --metric: the metrics of summary.md, stats.json and the figures, each a name or a
-  /// comma-separated list, or "all"; empty: kDefaultSweepMetrics (sweep_stats.hpp).
-  std::vector<std::string> metrics;
-  /// --controllers: the controllers that run, each a name or a comma-separated list; empty:
-  /// the one whose keys are swept when every swept key is one controller's, else all.
-  std::vector<std::string> controllers;
-  bool log = false;     ///< --log: log scales wherever the values are positive
-  long trace_run = -1;  ///< write full outputs of this run, -1: none
-  bool figures = true;
-  bool quiet = false;
-  bool mat = false;  ///< also sweep.mat (report/mat.hpp), sweep.csv's columns
-  /// Receives the message of bad input (one "sweep: ..." line, no newline) before sweep()
-  /// returns 2; empty: the message goes to stderr.
-  std::function<void(const std::string&)> on_error;
-};
-
-/// adrcsm sweep: returns the exit code (0 done, 1 a run stopped early, 2 bad input).
-int sweep(const SweepOptions& options);
 
 /// Writes out_dir/report.md for every scenario under scenario_dir; returns the exit code.
 int reproduce(const std::filesystem::path& scenario_dir, const std::filesystem::path& out_dir,

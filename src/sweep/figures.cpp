@@ -1,10 +1,10 @@
-#include "sweep_figures.hpp"
+#include "sweep/figures.hpp"
 
 #include <fmt/format.h>
 
 #include "report/figures.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 namespace {
 
 namespace fs = std::filesystem;
@@ -164,4 +164,4 @@ std::vector<std::string> draw_sweep_figures(const SweepFigureData& data, std::st
   return files;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

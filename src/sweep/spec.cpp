@@ -1,13 +1,13 @@
-#include "sweep_spec.hpp"
+#include "sweep/spec.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <regex>
 
-#include "run.hpp"
+#include "sweep/sweep.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 double parse_number(const std::string& text, const std::string& what, const std::string& spec) {
   const char* begin = text.c_str();
@@ -101,4 +101,4 @@ long count_runs(const std::vector<long>& counts, long samples) {
   return total;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

@@ -1,5 +1,5 @@
 // adrcsm tune, internal to src/run: the checked problem, the budget's split between the
-// stages, the choice of the best evaluation, and the outputs (tune_report.cpp).
+// stages, the choice of the best evaluation, and the outputs (report.cpp).
 #pragma once
 
 #include <optional>
@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "scenario/scenario.hpp"
-#include "tune.hpp"
-#include "tune_spec.hpp"
+#include "tune/spec.hpp"
+#include "tune/tune.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::tune {
 
 /// A tune's arguments, checked against the scenario.
 struct TuneSpec {
@@ -18,7 +18,7 @@ struct TuneSpec {
   std::vector<FreeKey> keys;
   std::vector<std::string> key_specs;  ///< the --free arguments
   std::vector<double> start;           ///< the scenario's value of each key; NaN: not set
-  std::vector<Vary> varies;
+  std::vector<sweep::Vary> varies;
   Statistic statistic = Statistic::kP95;
   std::vector<std::string> channels;  ///< the plant's channel names ("" for one channel)
   std::vector<std::string> names;     ///< formula_names(channels)
@@ -52,4 +52,4 @@ std::size_t closest(const std::vector<TuneEvaluation>& history);
 int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
                        const scenario::ScenarioFile& file, const TuneResult& found);
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::tune

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "sweep_spec.hpp"
+#include "sweep/spec.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::tune {
 
 /// One --free key: KEY=LO:HI[:log|:linear], LO < HI finite. The search runs over u in
 /// [0, 1], the key's value LO + u (HI - LO), or LO (HI / LO)^u on a log scale. The log
@@ -84,4 +84,4 @@ struct Constraint {
 /// formulas' errors.
 Constraint parse_constraint(const std::string& text, const std::vector<std::string>& names);
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::tune

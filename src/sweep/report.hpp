@@ -11,9 +11,9 @@
 
 #include "report/output_dir.hpp"
 #include "scenario/scenario.hpp"
-#include "sweep_stats.hpp"
+#include "sweep/stats.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 struct SweepDesign {
   std::string scenario;  ///< the scenario's name
@@ -55,4 +55,4 @@ class SweepReport {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

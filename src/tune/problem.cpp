@@ -1,4 +1,4 @@
-#include "tune_problem.hpp"
+#include "tune/problem.hpp"
 
 #include <fmt/format.h>
 
@@ -6,13 +6,14 @@
 #include <cmath>
 #include <limits>
 
-#include "run.hpp"
+#include "run/run.hpp"
 #include "scenario/factories.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
-#include "swept_keys.hpp"
+#include "sweep/sweep.hpp"
+#include "sweep/swept_keys.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::tune {
 namespace {
 
 // The key as the loader names it (controller[4].c1 for controller.BRL.c1), so that two
@@ -41,7 +42,7 @@ std::string free_keys_owner(const std::vector<std::string>& frees,
   for (const auto& text : frees) {
     std::string of;
     try {
-      of = controller_of(parse_free(text).key, nominal.controllers);
+      of = sweep::controller_of(parse_free(text).key, nominal.controllers);
     } catch (const std::exception&) {
       return "";
     }
@@ -87,9 +88,10 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
       for (std::size_t j = 0; j < spec.keys.size(); ++j)
         if (resolved(root, spec.keys[j].key) == resolved(root, k.key))
           return where + ": " + k.key + " is free already by --free " + spec.key_specs[j];
-      if (std::string p = swept_key_problem(file, nominal, opt.sets, k.key, k.lo); !p.empty())
+      if (std::string p = sweep::swept_key_problem(file, nominal, opt.sets, k.key, k.lo);
+          !p.empty())
         return where + ": " + p;
-      if (const std::string owner = controller_of(k.key, nominal.controllers);
+      if (const std::string owner = sweep::controller_of(k.key, nominal.controllers);
           !owner.empty() && owner != spec.controller)
         return where + ": a key of controller " + owner + "; the tuned one is " + spec.controller;
       // Every value of the box must be one the key takes: its ends, its middle and a value
@@ -109,7 +111,7 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
       spec.start.push_back(value_in_file(root, k.key));
     }
     for (const auto& text : opt.varies) {
-      const Vary v = parse_vary(text);
+      const sweep::Vary v = sweep::parse_vary(text);
       const std::string where = "--vary " + scenario::one_line(text);
       for (std::size_t j = 0; j < spec.keys.size(); ++j)
         if (resolved(root, spec.keys[j].key) == resolved(root, v.key))
@@ -117,12 +119,13 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
       for (const auto& w : spec.varies)
         if (resolved(root, w.key) == resolved(root, v.key))
           return where + ": " + v.key + " is varied already";
-      if (const std::string owner = controller_of(v.key, nominal.controllers);
+      if (const std::string owner = sweep::controller_of(v.key, nominal.controllers);
           !owner.empty() && owner != spec.controller)
         return where + ": a key of controller " + owner +
                ", which does not run (the tuned one is " + spec.controller + ")";
       const double probe = v.normal ? v.a : 0.5 * (v.a + v.b);
-      if (std::string p = swept_key_problem(file, nominal, opt.sets, v.key, probe); !p.empty())
+      if (std::string p = sweep::swept_key_problem(file, nominal, opt.sets, v.key, probe);
+          !p.empty())
         return where + ": " + p;
       spec.varies.push_back(v);
     }
@@ -145,7 +148,7 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
     spec.objective = parse_objective(opt.objective, spec.names);
     for (const auto& c : opt.constraints)
       spec.constraints.push_back(parse_constraint(c, spec.names));
-  } catch (const BadSpec& e) {
+  } catch (const sweep::BadSpec& e) {
     return e.what();
   } catch (const scenario::ScenarioError& e) {
     return e.what();
@@ -157,11 +160,11 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
         "values, then DIRECT-L's first 2 n + 1 points)",
         opt.budget, n, n == 1 ? "" : "s", least);
   const long draws = std::max(1L, opt.samples);
-  if (opt.budget > kMaxSweepRuns / draws)
+  if (opt.budget > sweep::kMaxSweepRuns / draws)
     return fmt::format(
         "--budget {} x --samples {}: more than {} simulations, the limit of one tune (and of "
         "one sweep)",
-        opt.budget, draws, kMaxSweepRuns);
+        opt.budget, draws, sweep::kMaxSweepRuns);
   return "";
 }
 
@@ -206,4 +209,4 @@ std::size_t closest(const std::vector<TuneEvaluation>& history) {
   return pick;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::tune

@@ -1,4 +1,4 @@
-#include "sweep_stats.hpp"
+#include "sweep/stats.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "report/writers.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 double quantile_of_sorted(const std::vector<double>& sorted, double q) {
   const double h = static_cast<double>(sorted.size() - 1) * q;
@@ -123,4 +123,4 @@ void PointStats::clear() {
   for (auto& s : stats_) s = {};
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

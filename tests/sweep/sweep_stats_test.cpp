@@ -1,7 +1,5 @@
 // The sweep's statistics against values computed by hand from their definitions, the
 // --metric list and its error text, the metrics' units, and tic labels that never repeat.
-#include "run/sweep_stats.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,8 +11,9 @@
 #include <vector>
 
 #include "report/figures.hpp"
+#include "sweep/stats.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 namespace {
 
 // Type 7 by hand: x = 1, 2, 3, 4 (n = 4): h = 3 q; p5: h = 0.15, 1 + 0.15 = 1.15; p50: h = 1.5,
@@ -174,4 +173,4 @@ TEST(LogScale, OnlyForPositiveValuesSpanningMoreThanTwoDecades) {
 }
 
 }  // namespace
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

@@ -8,7 +8,7 @@
 
 #include "scenario/scenario.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 /// The controller whose key `key` is (controller.NAME.KEY or controller[N].KEY, as --set
 /// names them), "" for a key of no controller.
@@ -24,4 +24,4 @@ std::string swept_key_problem(const scenario::ScenarioFile& file, const scenario
                               const std::vector<std::string>& sets, const std::string& key,
                               double probe);
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

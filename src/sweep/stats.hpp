@@ -17,7 +17,7 @@
 #include "sim/metrics.hpp"
 #include "sim/run_types.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 /// The q-quantile (q in [0, 1]) of `sorted` (ascending, finite, not empty) by linear
 /// interpolation between order statistics: with h = (n - 1) q, x[floor h] + (h - floor h)
@@ -93,4 +93,4 @@ class PointStats {
   std::vector<MetricStats> stats_;
 };
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

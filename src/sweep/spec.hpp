@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 /// A --grid or --vary argument that is not of its form, or a sweep with too many runs.
 /// what() is one line: "--grid SPEC: why", "--vary SPEC: why" or "more than ... runs ...".
@@ -51,4 +51,4 @@ Vary parse_vary(const std::string& spec);
 /// kMaxSweepRuns (run.hpp).
 long count_runs(const std::vector<long>& counts, long samples);
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

@@ -1,8 +1,8 @@
-#include "sweep_mat.hpp"
+#include "sweep/mat.hpp"
 
 #include <cmath>
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 SweepTable::SweepTable(const std::vector<std::string>& swept,
                        const std::vector<std::string>& metrics)
@@ -34,4 +34,4 @@ void SweepTable::add(long run, const std::vector<double>& values, const report::
   }
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

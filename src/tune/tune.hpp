@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace adrcsm::run {
+namespace adrcsm::tune {
 
 struct TuneOptions {
   std::filesystem::path scenario;
@@ -55,6 +55,6 @@ struct TuneResult {
 
 /// adrcsm tune: returns the exit code (0 done, 1 no evaluation met every constraint or an
 /// output failed, 2 bad input). With `result`, also what it found.
-int tune(const TuneOptions& options, TuneResult* result = nullptr);
+int run(const TuneOptions& options, TuneResult* result = nullptr);
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::tune

@@ -1,4 +1,4 @@
-#include "sweep_report.hpp"
+#include "sweep/report.hpp"
 
 #include <fmt/format.h>
 
@@ -10,9 +10,9 @@
 
 #include "report/figures.hpp"
 #include "report/writers.hpp"
-#include "sweep_figures.hpp"
+#include "sweep/figures.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 namespace {
 
 namespace fs = std::filesystem;
@@ -346,4 +346,4 @@ void SweepReport::write_summary(const std::vector<std::string>& figures) {
   impl_->write_summary(figures);
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

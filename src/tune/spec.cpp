@@ -1,4 +1,4 @@
-#include "tune_spec.hpp"
+#include "tune/spec.hpp"
 
 #include <muParser.h>
 
@@ -12,7 +12,7 @@
 #include "scenario/reader.hpp"
 #include "sim/metrics.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::tune {
 
 double FreeKey::value_at(double u) const {
   if (!(u > 0)) return lo;
@@ -34,20 +34,21 @@ FreeKey parse_free(const std::string& spec) {
   static const std::regex form(R"(^([A-Za-z0-9_.\-\[\]]+)=([^:]+):([^:]+)(:(log|linear))?$)");
   std::smatch m;
   if (!std::regex_match(spec, m, form))
-    throw BadSpec(where +
-                  ": expected KEY=LO:HI, KEY=LO:HI:log or KEY=LO:HI:linear, e.g. "
-                  "controller.BRL.c1=3:300");
-  FreeKey k{m[1], parse_number(m[2], "LO", where), parse_number(m[3], "HI", where), false};
-  if (!(k.lo < k.hi)) throw BadSpec(where + ": needs LO < HI");
+    throw sweep::BadSpec(where +
+                         ": expected KEY=LO:HI, KEY=LO:HI:log or KEY=LO:HI:linear, e.g. "
+                         "controller.BRL.c1=3:300");
+  FreeKey k{m[1], sweep::parse_number(m[2], "LO", where), sweep::parse_number(m[3], "HI", where),
+            false};
+  if (!(k.lo < k.hi)) throw sweep::BadSpec(where + ": needs LO < HI");
   if (m[5] == "log") {
-    if (!(k.lo > 0)) throw BadSpec(where + ": a log scale needs LO > 0");
+    if (!(k.lo > 0)) throw sweep::BadSpec(where + ": a log scale needs LO > 0");
     k.log = true;
   } else if (m[5] != "linear") {
     k.log = k.lo > 0 && k.hi >= 100 * k.lo;
   }
   // A span that overflows (LO = -1e308, HI = 1e308) would give inf between the ends.
   if (!k.log && !std::isfinite(k.hi - k.lo))
-    throw BadSpec(where + ": HI - LO overflows; give a narrower box");
+    throw sweep::BadSpec(where + ": HI - LO overflows; give a narrower box");
   return k;
 }
 
@@ -55,7 +56,7 @@ Statistic parse_statistic(const std::string& text) {
   if (text == "mean") return Statistic::kMean;
   if (text == "p95") return Statistic::kP95;
   if (text == "max") return Statistic::kMax;
-  throw BadSpec("--statistic " + scenario::one_line(text) + ": expected mean, p95 or max");
+  throw sweep::BadSpec("--statistic " + scenario::one_line(text) + ": expected mean, p95 or max");
 }
 
 const char* statistic_key(Statistic s) {
@@ -123,8 +124,8 @@ Formula::Formula(const std::string& text, const std::vector<std::string>& names,
     if (text[i] == '=' &&
         (i == 0 || std::string_view("<>!=").find(text[i - 1]) == std::string::npos) &&
         (i + 1 == text.size() || text[i + 1] != '='))
-      throw BadSpec(where +
-                    ": has =, which muParser reads as an assignment; a formula is one value");
+      throw sweep::BadSpec(
+          where + ": has =, which muParser reads as an assignment; a formula is one value");
   impl_->values.assign(names.size(), 1.0);
   try {
     for (std::size_t i = 0; i < names.size(); ++i)
@@ -142,13 +143,13 @@ Formula::Formula(const std::string& text, const std::vector<std::string>& names,
                ")";
       else if (const auto s = scenario::Reader::suggest(e.GetToken(), names); !s.empty())
         why += " (did you mean \"" + s + "\"?)";
-      throw BadSpec(why + "; the names are " + scenario::join(names));
+      throw sweep::BadSpec(why + "; the names are " + scenario::join(names));
     }
-    throw BadSpec(where + ": " + e.GetMsg());
+    throw sweep::BadSpec(where + ": " + e.GetMsg());
   }
   if (impl_->parser.GetNumResults() != 1)
-    throw BadSpec(where + ": has " + std::to_string(impl_->parser.GetNumResults()) +
-                  " comma-separated results; a formula is one value");
+    throw sweep::BadSpec(where + ": has " + std::to_string(impl_->parser.GetNumResults()) +
+                         " comma-separated results; a formula is one value");
   const auto& used = impl_->parser.GetUsedVar();
   for (const auto& n : names)
     if (used.count(n)) used_.push_back(n);
@@ -166,14 +167,15 @@ constexpr const char* kComparisons[] = {"<=", ">=", "==", "!=", "<", ">"};
 Formula parse_objective(const std::string& text, const std::vector<std::string>& names) {
   for (const char* op : kComparisons)
     if (text.find(op) != std::string::npos)
-      throw BadSpec("--objective \"" + scenario::one_line(text) + "\": has the comparison " + op +
-                    "; the objective is a number to minimise, a comparison belongs in "
-                    "--constraint");
+      throw sweep::BadSpec("--objective \"" + scenario::one_line(text) + "\": has the comparison " +
+                           op +
+                           "; the objective is a number to minimise, a comparison belongs in "
+                           "--constraint");
   Formula f(text, names, "--objective");
   if (f.used().empty())
-    throw BadSpec("--objective \"" + scenario::one_line(text) +
-                  "\": uses no metric, so every point is as good as any; the names are " +
-                  scenario::join(names));
+    throw sweep::BadSpec("--objective \"" + scenario::one_line(text) +
+                         "\": uses no metric, so every point is as good as any; the names are " +
+                         scenario::join(names));
   return f;
 }
 
@@ -187,7 +189,7 @@ Constraint parse_constraint(const std::string& text, const std::vector<std::stri
     if (c != '<' && c != '>' && c != '=' && c != '!') continue;
     const bool two = i + 1 < text.size() && text[i + 1] == '=';
     if (c == '=' || c == '!') {
-      if (two) throw BadSpec(where + ": has " + text.substr(i, 2) + form);
+      if (two) throw sweep::BadSpec(where + ": has " + text.substr(i, 2) + form);
       continue;  // muParser's own error says what a lone = or ! is
     }
     ++count;
@@ -196,14 +198,16 @@ Constraint parse_constraint(const std::string& text, const std::vector<std::stri
     at_most = c == '<';
     i += len - 1;
   }
-  if (count != 1) throw BadSpec(where + (count ? ": has more than one comparison" : "") + form);
+  if (count != 1)
+    throw sweep::BadSpec(where + (count ? ": has more than one comparison" : "") + form);
   const std::string lhs = text.substr(0, at), rhs = text.substr(at + len);
   Constraint c{text, Formula(lhs, names, where + ": the left side"),
                Formula(rhs, names, where + ": the right side"), at_most};
   if (c.lhs.used().empty() && c.rhs.used().empty())
-    throw BadSpec(where + ": uses no metric, so it holds everywhere or nowhere; the names are " +
-                  scenario::join(names));
+    throw sweep::BadSpec(where +
+                         ": uses no metric, so it holds everywhere or nowhere; the names are " +
+                         scenario::join(names));
   return c;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::tune

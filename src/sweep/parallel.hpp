@@ -7,7 +7,10 @@
 
 #include "report/writers.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
+
+/// The most threads sweep and tune take (--jobs, and Python's jobs=).
+inline constexpr int kMaxJobs = 1024;
 
 using RunResults = std::vector<report::ControllerResult>;
 
@@ -44,4 +47,4 @@ struct MpiSession {
   ~MpiSession();
 };
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

@@ -9,7 +9,7 @@
 // function of the gains and the search does not chase sampling noise. NLopt asks for one point at a
 // time, so --jobs runs the draws of an evaluation in parallel; the results and their order do not
 // depend on it.
-#include "tune.hpp"
+#include "tune/tune.hpp"
 
 #include <fmt/format.h>
 
@@ -22,16 +22,16 @@
 #include <numbers>
 #include <optional>
 
-#include "progress.hpp"
-#include "run.hpp"
+#include "run/progress.hpp"
+#include "run/run.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"
-#include "sweep_parallel.hpp"
-#include "swept_keys.hpp"
-#include "tune_problem.hpp"
-#include "tune_spec.hpp"
+#include "sweep/parallel.hpp"
+#include "sweep/swept_keys.hpp"
+#include "tune/problem.hpp"
+#include "tune/spec.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::tune {
 
 bool TuneEvaluation::feasible() const {
   if (!std::isfinite(objective)) return false;
@@ -53,7 +53,7 @@ class TuneProgress {
   }
 
  private:
-  ProgressLine line_;
+  run::ProgressLine line_;
 };
 
 // Evaluates points: the draws of each, simulated on `jobs` threads, reduced.
@@ -69,10 +69,11 @@ class Evaluator {
       for (std::size_t k = 0; k < spec_.keys.size(); ++k)
         base.push_back(spec_.keys[k].key + "=" + value_text((*values)[k]));
     const long draws = std::max(1L, opt_.samples);
-    const auto results = run_all(draws, opt_.jobs, [&](long j) {
+    const auto results = sweep::run_all(draws, opt_.jobs, [&](long j) {
       std::vector<std::string> sets = base;
       sim::SplitMix64 s = sim::stream_for(opt_.seed, static_cast<std::uint64_t>(j));
-      for (const auto& v : spec_.varies) sets.push_back(v.key + "=" + value_text(draw(v, s)));
+      for (const auto& v : spec_.varies)
+        sets.push_back(v.key + "=" + value_text(sweep::draw(v, s)));
       scenario::Scenario sc;
       try {
         sc = file_.load(sets);
@@ -81,7 +82,7 @@ class Evaluator {
         r.status.reason = sim::StopReason::kInvalidDraw;
         const std::string text = e.what();
         r.status.message = text.substr(0, text.find('\n'));
-        return RunResults{r};
+        return sweep::RunResults{r};
       }
       std::erase_if(sc.controllers, [&](const auto& c) { return c.name != spec_.controller; });
       // Draw j's noise is run j's of adrcsm sweep with the same --seed and --samples; without
@@ -89,7 +90,7 @@ class Evaluator {
       if (opt_.samples > 0)
         sc.simulation.seed =
             sim::run_noise_seed(sc.simulation.seed, opt_.seed, static_cast<std::uint64_t>(j));
-      return simulate_scenario(sc, nullptr, 1, true);
+      return run::simulate_scenario(sc, nullptr, 1, true);
     });
     TuneEvaluation e;
     const std::size_t m = spec_.constraints.size(), names = spec_.names.size();
@@ -311,7 +312,7 @@ class Search {
 
 }  // namespace
 
-int tune(const TuneOptions& opt, TuneResult* result) {
+int run(const TuneOptions& opt, TuneResult* result) {
   auto fail = [&](const std::string& text) {
     const std::string line = "tune: " + scenario::one_line(text);
     if (opt.on_error)
@@ -320,7 +321,7 @@ int tune(const TuneOptions& opt, TuneResult* result) {
       std::fprintf(stderr, "%s\n", line.c_str());
     return 2;
   };
-  if (mpi_size() > 1) return fail("runs on one process; use --jobs for threads");
+  if (sweep::mpi_size() > 1) return fail("runs on one process; use --jobs for threads");
   TuneSpec spec;
   std::optional<scenario::ScenarioFile> file;
   scenario::Scenario nominal;
@@ -375,4 +376,4 @@ int tune(const TuneOptions& opt, TuneResult* result) {
   return code;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::tune

@@ -6,12 +6,12 @@
 #include <new>
 #include <thread>
 
-#include "run/sweep_parallel.hpp"
+#include "sweep/parallel.hpp"
 
 int main(int argc, char** argv) {
-  adrcsm::run::MpiSession mpi(&argc, &argv);
+  adrcsm::sweep::MpiSession mpi(&argc, &argv);
   try {
-    const auto out = adrcsm::run::run_all(4, 1, [](long i) -> adrcsm::run::RunResults {
+    const auto out = adrcsm::sweep::run_all(4, 1, [](long i) -> adrcsm::sweep::RunResults {
       if (i == 1) throw std::bad_alloc();
       if (i == 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));
       return {};

@@ -1,4 +1,4 @@
-#include "sweep_parallel.hpp"
+#include "sweep/parallel.hpp"
 
 #include <atomic>
 #include <cstdio>
@@ -12,7 +12,7 @@
 #include <mpi.h>
 #endif
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 namespace {
 
 // What went wrong in a run, as one line.
@@ -265,4 +265,4 @@ std::vector<RunResults> run_all(long total, int jobs, const std::function<RunRes
   return out;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

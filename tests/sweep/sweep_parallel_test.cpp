@@ -1,7 +1,5 @@
 // run_all: results in index order whatever the threads; a run that throws ends the sweep with
 // its error instead of terminating the process.
-#include "run/sweep_parallel.hpp"
-
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,7 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace adrcsm::run {
+#include "sweep/parallel.hpp"
+
+namespace adrcsm::sweep {
 namespace {
 
 RunResults named(long i) {
@@ -57,4 +57,4 @@ TEST(RunAll, AnExceptionOfUnknownTypeIsReportedToo) {
 }
 
 }  // namespace
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

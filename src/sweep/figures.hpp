@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "sweep_report.hpp"
-#include "sweep_stats.hpp"
+#include "sweep/report.hpp"
+#include "sweep/stats.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 /// The range of the finite values added; empty() until one is.
 struct Range {
@@ -55,4 +55,4 @@ std::string draws_note(const SweepDesign& design);
 std::vector<std::string> draw_sweep_figures(const SweepFigureData& data, std::string& message,
                                             bool& ok);
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

@@ -7,7 +7,7 @@
 #include "report/mat.hpp"
 #include "report/writers.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 /// The columns of sweep.csv, row by row: run, the swept keys, controller, channel,
 /// completed (1 or 0), reason and the metrics (NaN where sweep.csv has nan or is empty).
@@ -23,4 +23,4 @@ class SweepTable {
   std::vector<std::string> metrics_;
 };
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

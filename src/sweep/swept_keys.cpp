@@ -1,4 +1,4 @@
-#include "swept_keys.hpp"
+#include "sweep/swept_keys.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 
 std::string controller_of(const std::string& key,
                           const std::vector<scenario::ControllerSpec>& controllers) {
@@ -63,4 +63,4 @@ std::string swept_key_problem(const scenario::ScenarioFile& file, const scenario
   return "";
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

@@ -1,8 +1,6 @@
-// adrcsm tune's argument parsers (src/run/tune_spec.hpp): the box and its scales, the
+// adrcsm tune's argument parsers (src/tune/spec.hpp): the box and its scales, the
 // statistic of an evaluation's draws against its definition, and the formulas in the metric
 // names, with the exact error each bad one gets.
-#include "run/tune_spec.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,11 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "run/tune_problem.hpp"
+#include "tune/problem.hpp"
+#include "tune/spec.hpp"
 
 namespace {
 
-using namespace adrcsm::run;
+using namespace adrcsm::tune;
+using namespace adrcsm::sweep;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 

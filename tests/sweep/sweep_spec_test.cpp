@@ -1,19 +1,18 @@
-// The --grid and --vary parsers and the run count of src/run/sweep_spec.hpp, called directly.
-#include "run/sweep_spec.hpp"
-
+// The --grid and --vary parsers and the run count of src/sweep/spec.hpp, called directly.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include "run/run.hpp"
+#include "sweep/spec.hpp"
+#include "sweep/sweep.hpp"
 
 namespace {
 
-using adrcsm::run::Axis;
-using adrcsm::run::BadSpec;
-using adrcsm::run::parse_grid;
+using adrcsm::sweep::Axis;
+using adrcsm::sweep::BadSpec;
+using adrcsm::sweep::parse_grid;
 
 // The message of the BadSpec that f throws, "" when it throws none.
 template <class F>
@@ -84,17 +83,17 @@ TEST(SweepSpec, NumbersOutOfTheRangeOfDoublesAreOutOfRange) {
             "--grid k=0:1e400:3: STOP \"1e400\" " + range);
   EXPECT_EQ(bad_spec([] { parse_grid("k=0:1e-310:3"); }),
             "--grid k=0:1e-310:3: STOP \"1e-310\" " + range);
-  EXPECT_EQ(bad_spec([] { adrcsm::run::parse_vary("k=normal(1,-5e-324)"); }),
+  EXPECT_EQ(bad_spec([] { adrcsm::sweep::parse_vary("k=normal(1,-5e-324)"); }),
             "--vary k=normal(1,-5e-324): second argument \"-5e-324\" " + range);
-  EXPECT_EQ(bad_spec([] { adrcsm::run::parse_vary("k=uniform(1e-400x,1)"); }),
+  EXPECT_EQ(bad_spec([] { adrcsm::sweep::parse_vary("k=uniform(1e-400x,1)"); }),
             "--vary k=uniform(1e-400x,1): first argument \"1e-400x\" is not a finite number");
   // The smallest normal and 0 are fine.
   EXPECT_EQ(bad_spec([] { parse_grid("k=0:2.2250738585072014e-308:2"); }), "");
 }
 
 TEST(SweepSpec, RunCountIsTheProductUpToTheLimit) {
-  using adrcsm::run::count_runs;
-  using adrcsm::run::kMaxSweepRuns;
+  using adrcsm::sweep::count_runs;
+  using adrcsm::sweep::kMaxSweepRuns;
   EXPECT_EQ(count_runs({}, 0), 1);
   EXPECT_EQ(count_runs({3, 4}, 0), 12);
   EXPECT_EQ(count_runs({3, 4}, 5), 60);

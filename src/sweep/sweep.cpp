@@ -4,6 +4,8 @@
 // slowest), each repeated --samples times with fresh draws for the --vary keys. Draw j of
 // run i comes from a stream seeded by (seed, i) alone, so the rows, their order and their
 // bytes do not depend on --jobs (or, with MPI, on the number of ranks).
+#include "sweep/sweep.hpp"
+
 #include <fmt/format.h>
 
 #include <atomic>
@@ -17,20 +19,20 @@
 #include <optional>
 #include <thread>
 
-#include "progress.hpp"
 #include "report/figures.hpp"
-#include "run.hpp"
+#include "run/progress.hpp"
+#include "run/run.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"
-#include "sweep_mat.hpp"
-#include "sweep_parallel.hpp"
-#include "sweep_report.hpp"
-#include "sweep_spec.hpp"
-#include "sweep_stats.hpp"
-#include "swept_keys.hpp"
+#include "sweep/mat.hpp"
+#include "sweep/parallel.hpp"
+#include "sweep/report.hpp"
+#include "sweep/spec.hpp"
+#include "sweep/stats.hpp"
+#include "sweep/swept_keys.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::sweep {
 namespace {
 
 /// Reports a bad-input message (printf-style, "sweep: ...\n") through opt.on_error, or on
@@ -79,13 +81,13 @@ class SweepProgress {
   void done_one() { line_.show(++done_, "runs"); }
 
  private:
-  ProgressLine line_;
+  run::ProgressLine line_;
   std::atomic<long> done_{0};
 };
 
 }  // namespace
 
-int sweep(const SweepOptions& opt) {
+int run(const SweepOptions& opt) {
   std::vector<Axis> axes;
   std::vector<Vary> varies;
   std::vector<std::string> metrics;
@@ -348,7 +350,7 @@ int sweep(const SweepOptions& opt) {
       [&](long i) {
         std::string why;
         const auto sc = load_run(i, why);
-        auto r = sc ? simulate_scenario(*sc, nullptr, 1, true) : invalid_result(why);
+        auto r = sc ? run::simulate_scenario(*sc, nullptr, 1, true) : invalid_result(why);
         progress.done_one();
         return r;
       },
@@ -405,7 +407,7 @@ int sweep(const SweepOptions& opt) {
     const auto run_dir = out_dir / ("run-" + std::to_string(opt.trace_run));
     std::string why;
     if (const auto sc = load_run(opt.trace_run, why)) {
-      ok = run_scenario(*sc, {run_dir, opt.figures, opt.quiet, 1}).ok && ok;
+      ok = run::run_scenario(*sc, {run_dir, opt.figures, opt.quiet, 1}).ok && ok;
     } else {
       std::fprintf(stderr, "sweep: --trace-run %ld: the run's draw is invalid: %s\n", opt.trace_run,
                    why.c_str());
@@ -444,4 +446,4 @@ int sweep(const SweepOptions& opt) {
   return ok ? 0 : 1;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::sweep

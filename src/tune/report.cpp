@@ -9,12 +9,12 @@
 
 #include "report/figures.hpp"
 #include "report/output_dir.hpp"
-#include "run.hpp"
+#include "run/run.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
-#include "tune_problem.hpp"
+#include "tune/problem.hpp"
 
-namespace adrcsm::run {
+namespace adrcsm::tune {
 namespace {
 
 namespace fs = std::filesystem;
@@ -324,7 +324,7 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
     // tuned.toml must load as written: its run is the tuned controller's.
     scenario::Scenario tuned = scenario::load((out / "tuned.toml").string(), {});
     std::erase_if(tuned.controllers, [&](const auto& c) { return c.name != spec.controller; });
-    const RunOutcome run = run_scenario(tuned, {out / "tuned", opt.figures, true, 1});
+    const run::RunOutcome run = run::run_scenario(tuned, {out / "tuned", opt.figures, true, 1});
     ok = ok && run.ok;
     tuned_run = true;
     if (!run.figure_message.empty()) messages.push_back("tuned run: " + run.figure_message);
@@ -370,4 +370,4 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
   return ok ? 0 : 1;
 }
 
-}  // namespace adrcsm::run
+}  // namespace adrcsm::tune
