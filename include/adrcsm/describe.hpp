@@ -22,8 +22,10 @@
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "params.hpp"
+#include "type_list.hpp"
 
 namespace adrcsm {
 
@@ -195,17 +197,21 @@ ParamError validate_fields(const P& p) noexcept {
   return out;
 }
 
-/// A compile-time list of types (laws or observers).
-template <class... Ts>
-struct TypeList {
-  static constexpr std::size_t size = sizeof...(Ts);
-};
-
 namespace detail {
 constexpr bool same_text(const char* a, const char* b) noexcept {
   return std::string_view(a) == std::string_view(b);
 }
 }  // namespace detail
+
+/// Calls f(std::type_identity<T>{}) for the type T of List whose Params' key is `key`;
+/// returns whether there was one.
+template <class List, class F>
+constexpr bool with_key(std::string_view key, List list, F&& f) {
+  return with_first_type(
+      list,
+      [&]<class T>(std::type_identity<T>) { return key == Describe<typename T::Params>::kKey; },
+      std::forward<F>(f));
+}
 
 /// Whether the keys of the parameter structs Ps are all different.
 template <class... Ps>

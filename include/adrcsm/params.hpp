@@ -6,7 +6,6 @@
 // `to_string`, which hosted code uses to build a message.
 #pragma once
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -47,47 +46,4 @@ inline void enforce(const ParamError& e) {
 #endif
 }
 
-namespace detail {
-
-// Each check returns an empty error or one naming the field. NaN fails every check.
-template <class T>
-ParamError positive(const char* owner, const char* name, T v) noexcept {
-  if (std::isfinite(v) && v > T(0)) return {};
-  return {owner, name, static_cast<double>(v), "(0, inf)"};
-}
-template <class T>
-ParamError positive_or_inf(const char* owner, const char* name, T v) noexcept {
-  if (!std::isnan(v) && v > T(0)) return {};
-  return {owner, name, static_cast<double>(v), "(0, inf]"};
-}
-template <class T>
-ParamError non_negative(const char* owner, const char* name, T v) noexcept {
-  if (std::isfinite(v) && v >= T(0)) return {};
-  return {owner, name, static_cast<double>(v), "[0, inf)"};
-}
-template <class T>
-ParamError open_unit(const char* owner, const char* name, T v) noexcept {
-  if (std::isfinite(v) && v > T(0) && v < T(1)) return {};
-  return {owner, name, static_cast<double>(v), "(0, 1)"};
-}
-template <class T>
-ParamError finite(const char* owner, const char* name, T v) noexcept {
-  if (std::isfinite(v)) return {};
-  return {owner, name, static_cast<double>(v), "(-inf, inf), finite"};
-}
-template <class T>
-ParamError nonzero(const char* owner, const char* name, T v) noexcept {
-  if (std::isfinite(v) && v != T(0)) return {};
-  return {owner, name, static_cast<double>(v), "finite and nonzero"};
-}
-
-/// The first non-empty error of a list, or an empty one.
-template <class... E>
-ParamError first_of(const E&... errors) noexcept {
-  ParamError out{};
-  ((out = out ? out : errors), ...);
-  return out;
-}
-
-}  // namespace detail
 }  // namespace adrcsm

@@ -138,7 +138,9 @@ void bind_observers(py::module_& m, TypeList<O...>) {
 template <class... L>
 sim::LawConfig law_config(const py::handle& h, TypeList<L...>) {
   std::optional<sim::LawConfig> out;
-  ((!out && py::isinstance<L>(h) ? (out = h.cast<const L&>().params(), true) : false), ...);
+  with_first_type(
+      TypeList<L...>{}, [&]<class T>(std::type_identity<T>) { return py::isinstance<T>(h); },
+      [&]<class T>(std::type_identity<T>) { out = h.cast<const T&>().params(); });
   if (!out)
     throw py::type_error("law must be one of adrcsm.LAWS (e.g. adrcsm.Brl(epsilon=30, a=0.5))");
   return *out;
@@ -147,10 +149,10 @@ sim::LawConfig law_config(const py::handle& h, TypeList<L...>) {
 template <class... O>
 sim::ObserverConfig observer_config(const py::handle& h, TypeList<O...>) {
   std::optional<sim::ObserverConfig> out;
-  ((!out && py::isinstance<typename O::Params>(h)
-        ? (out = h.cast<const typename O::Params&>(), true)
-        : false),
-   ...);
+  with_first_type(
+      TypeList<O...>{},
+      [&]<class T>(std::type_identity<T>) { return py::isinstance<typename T::Params>(h); },
+      [&]<class T>(std::type_identity<T>) { out = h.cast<const typename T::Params&>(); });
   if (!out) throw py::type_error("observer must be one of adrcsm.OBSERVERS (e.g. adrcsm.Reso())");
   return *out;
 }

@@ -216,18 +216,6 @@ bool read_sampled(SampledParams<double>& sampled, const LawParams&, const adrcsm
   return true;
 }
 
-/// Calls f(std::type_identity<T>{}) for the type of List whose Params' key is `key`; false
-/// when there is none.
-template <class F, class... Ts>
-bool with_key(const char* key, TypeList<Ts...>, F&& f) {
-  bool found = false;
-  ((!found && key && std::strcmp(key, Describe<typename Ts::Params>::kKey) == 0
-        ? (found = true, f(std::type_identity<Ts>{}))
-        : void()),
-   ...);
-  return found;
-}
-
 /// Appends the keys of the types of a TypeList, comma-separated.
 template <class... Ts>
 void append_keys(Message& msg, TypeList<Ts...>) {
@@ -336,36 +324,38 @@ adrcsm_controller* adrcsm_controller_init(void* storage, size_t storage_len,
   }
   adrcsm_controller* out = nullptr;
   bool failed = false;
-  const bool law_known = with_key(config->law, AllLaws<double>{}, [&](auto law_type) {
-    using L = typename decltype(law_type)::type;
-    typename L::Params lp{};
-    SampledParams<double> sampled{.safe = config->sampled_safe != 0};
-    if (!read_params<typename L::Params, SampledParams<double>>(lp, config->law_params,
-                                                                config->law_param_count, msg) ||
-        !read_sampled(sampled, lp, config, msg)) {
-      failed = true;
-      return;
-    }
-    const bool obs_known = with_key(config->observer, AllObservers<double>{}, [&](auto obs_type) {
-      using O = typename decltype(obs_type)::type;
-      typename O::Params op{};
-      if (!read_params(op, config->observer_params, config->observer_param_count, msg)) {
-        failed = true;
-        return;
-      }
-      auto* c = new (storage) adrcsm_controller;
-      new (c->body)
-          AnyCtl(std::in_place_type<Ctl<L, O>>, cp, SampledSafe<L>(L(lp), sampled), O(op));
-      c->tag = kLive;
-      out = c;
-    });
-    if (!obs_known && !failed) {
-      msg.set("no observer '%s'; the observers are: ",
-              config->observer ? config->observer : "(null)");
-      append_keys(msg, AllObservers<double>{});
-      failed = true;
-    }
-  });
+  const bool law_known =
+      with_key(config->law ? config->law : "", AllLaws<double>{}, [&](auto law_type) {
+        using L = typename decltype(law_type)::type;
+        typename L::Params lp{};
+        SampledParams<double> sampled{.safe = config->sampled_safe != 0};
+        if (!read_params<typename L::Params, SampledParams<double>>(lp, config->law_params,
+                                                                    config->law_param_count, msg) ||
+            !read_sampled(sampled, lp, config, msg)) {
+          failed = true;
+          return;
+        }
+        const bool obs_known = with_key(
+            config->observer ? config->observer : "", AllObservers<double>{}, [&](auto obs_type) {
+              using O = typename decltype(obs_type)::type;
+              typename O::Params op{};
+              if (!read_params(op, config->observer_params, config->observer_param_count, msg)) {
+                failed = true;
+                return;
+              }
+              auto* c = new (storage) adrcsm_controller;
+              new (c->body)
+                  AnyCtl(std::in_place_type<Ctl<L, O>>, cp, SampledSafe<L>(L(lp), sampled), O(op));
+              c->tag = kLive;
+              out = c;
+            });
+        if (!obs_known && !failed) {
+          msg.set("no observer '%s'; the observers are: ",
+                  config->observer ? config->observer : "(null)");
+          append_keys(msg, AllObservers<double>{});
+          failed = true;
+        }
+      });
   if (!law_known) {
     msg.set("no law '%s'; the laws are: ", config->law ? config->law : "(null)");
     append_keys(msg, AllLaws<double>{});

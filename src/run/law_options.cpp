@@ -64,17 +64,6 @@ std::variant<sim::LawConfig, std::string> build(const std::map<std::string, std:
 }
 
 template <class... L>
-std::variant<sim::LawConfig, std::string> build_of(
-    TypeList<L...>, const std::string& key, const std::map<std::string, std::string>& given) {
-  std::optional<std::variant<sim::LawConfig, std::string>> out;
-  ((!out && key == Describe<typename L::Params>::kKey ? void(out = build<typename L::Params>(given))
-                                                      : void()),
-   ...);
-  if (!out) return "--law " + key + " is not one of " + scenario::join(law_keys());
-  return *out;
-}
-
-template <class... L>
 void collect_options(TypeList<L...>, std::map<std::string, std::string>& help) {
   (for_each_field<typename L::Params>([&](const auto& f) {
      std::string& h = help[f.name];
@@ -99,7 +88,11 @@ std::vector<LawOption> law_options() {
 
 std::variant<sim::LawConfig, std::string> law_from_values(
     const std::string& key, const std::map<std::string, std::string>& given) {
-  return build_of(AllLaws<double>{}, key, given);
+  std::optional<std::variant<sim::LawConfig, std::string>> out;
+  with_key(key, AllLaws<double>{},
+           [&]<class L>(std::type_identity<L>) { out = build<typename L::Params>(given); });
+  if (!out) return "--law " + key + " is not one of " + scenario::join(law_keys());
+  return *out;
 }
 
 }  // namespace adrcsm::run

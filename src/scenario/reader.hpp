@@ -352,14 +352,12 @@ Variant read_one_of(Reader& r, TypeList<Ts...> list, const char* type_key, Extra
   const std::string type = r.string(type_key, std::nullopt, keys_of(list));
   const std::size_t before = r.errors();
   std::optional<Variant> out;
-  auto try_one = [&]<class P>(std::type_identity<P>) {
-    if (out || type != Describe<P>::kKey) return;
-    P p{};
+  with_key(type, list, [&]<class T>(std::type_identity<T>) {
+    typename T::Params p{};
     read_fields(r, p);
     if (r.errors() == before) r.attempt([&] { extra(r, p); });
     out = std::move(p);
-  };
-  (try_one(std::type_identity<typename Ts::Params>{}), ...);
+  });
   r.done();
   r.give_up_if_failed(before);
   return std::move(*out);  // r.string() admitted only the keys of the list

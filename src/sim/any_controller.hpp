@@ -17,22 +17,6 @@
 
 namespace adrcsm::sim {
 
-/// The variant of the Params of every type in a TypeList.
-template <class List>
-struct ParamsVariant;
-template <class... Ts>
-struct ParamsVariant<TypeList<Ts...>> {
-  using type = std::variant<typename Ts::Params...>;
-};
-
-/// The type of List whose Params is P.
-template <class P, class List>
-struct WithParams;
-template <class P, class First, class... Rest>
-struct WithParams<P, TypeList<First, Rest...>>
-    : std::conditional_t<std::is_same_v<P, typename First::Params>, std::type_identity<First>,
-                         WithParams<P, TypeList<Rest...>>> {};
-
 /// The law (observer) whose Params a config's alternative is: LawFor<BrlParams<double>> is
 /// Brl<double>.
 template <class Config>

@@ -379,13 +379,6 @@ namespace {
 
 // --- An extreme but finite sample: the observer's state overflows, and it restarts. -------
 
-template <class List>
-struct GTestTypesOf;
-template <class... O>
-struct GTestTypesOf<TypeList<O...>> {
-  using type = ::testing::Types<O...>;
-};
-
 // For each observer of AllObservers: its variants, the controller's u_max, and the finite
 // samples, taken at one instant of the loop, that drive its internal state to inf. An
 // observer added to the list without an entry here does not compile.
@@ -462,7 +455,7 @@ struct Extreme<Leso<double>> {
 
 template <class Obs>
 class ObserverRestart : public ::testing::Test {};
-using Observers = GTestTypesOf<AllObservers<double>>::type;
+using Observers = adrcsm_test::TypesOf<AllObservers<double>>;
 TYPED_TEST_SUITE(ObserverRestart, Observers);
 
 // The signals the controller hands its observer (controller.hpp, evaluate()).
@@ -736,11 +729,6 @@ template <class Law>
 class EveryLawRecovers : public ::testing::Test {};
 using LawsBothPrecisions = adrcsm_test::TypesOf<AllLaws<double>, AllLaws<float>>;
 TYPED_TEST_SUITE(EveryLawRecovers, LawsBothPrecisions);
-
-template <class... O, class F>
-void for_each_type(TypeList<O...>, F&& f) {
-  (f(std::type_identity<O>{}), ...);
-}
 
 TYPED_TEST(EveryLawRecovers, FromAnExtremeSampleInEveryInputWithEveryObserver) {
   using Law = TypeParam;

@@ -4,19 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "adrcsm/describe.hpp"
+#include "adrcsm/type_list.hpp"
 
 namespace adrcsm_test {
-
-template <class... Lists>
-struct Concat;
-template <class... A>
-struct Concat<adrcsm::TypeList<A...>> {
-  using type = adrcsm::TypeList<A...>;
-};
-template <class... A, class... B, class... Rest>
-struct Concat<adrcsm::TypeList<A...>, adrcsm::TypeList<B...>, Rest...>
-    : Concat<adrcsm::TypeList<A..., B...>, Rest...> {};
 
 template <class List>
 struct GTestTypes;
@@ -27,6 +17,6 @@ struct GTestTypes<adrcsm::TypeList<Ts...>> {
 
 /// ::testing::Types of the types of the given TypeLists, in order.
 template <class... Lists>
-using TypesOf = typename GTestTypes<typename Concat<Lists...>::type>::type;
+using TypesOf = typename GTestTypes<adrcsm::ConcatT<Lists...>>::type;
 
 }  // namespace adrcsm_test

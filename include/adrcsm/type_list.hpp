@@ -1,0 +1,62 @@
+// adrcsm: compile-time lists of types (the laws, the observers, the references) and the
+// few things done with them: visit each, find one, join two. Standard library only.
+#pragma once
+
+#include <cstddef>
+#include <type_traits>
+#include <variant>
+
+namespace adrcsm {
+
+/// A compile-time list of types.
+template <class... Ts>
+struct TypeList {
+  static constexpr std::size_t size = sizeof...(Ts);
+};
+
+/// Calls f(std::type_identity<T>{}) for every type T of the list, in order.
+template <class... Ts, class F>
+constexpr void for_each_type(TypeList<Ts...>, F&& f) {
+  (f(std::type_identity<Ts>{}), ...);
+}
+
+/// Calls f(std::type_identity<T>{}) for the first type T of the list for which
+/// pred(std::type_identity<T>{}) holds; returns whether there was one.
+template <class... Ts, class Pred, class F>
+constexpr bool with_first_type(TypeList<Ts...>, Pred&& pred, F&& f) {
+  bool found = false;
+  ((!found && pred(std::type_identity<Ts>{}) ? (found = true, void(f(std::type_identity<Ts>{})))
+                                             : void()),
+   ...);
+  return found;
+}
+
+/// The types of the lists, one after the other.
+template <class... Lists>
+struct Concat;
+template <class... A>
+struct Concat<TypeList<A...>> {
+  using type = TypeList<A...>;
+};
+template <class... A, class... B, class... Rest>
+struct Concat<TypeList<A...>, TypeList<B...>, Rest...> : Concat<TypeList<A..., B...>, Rest...> {};
+template <class... Lists>
+using ConcatT = typename Concat<Lists...>::type;
+
+/// The type of List whose Params is P (a compile error names P where there is none).
+template <class P, class List>
+struct WithParams;
+template <class P, class First, class... Rest>
+struct WithParams<P, TypeList<First, Rest...>>
+    : std::conditional_t<std::is_same_v<P, typename First::Params>, std::type_identity<First>,
+                         WithParams<P, TypeList<Rest...>>> {};
+
+/// std::variant of the Params of every type of List.
+template <class List>
+struct ParamsVariant;
+template <class... Ts>
+struct ParamsVariant<TypeList<Ts...>> {
+  using type = std::variant<typename Ts::Params...>;
+};
+
+}  // namespace adrcsm
