@@ -6,6 +6,7 @@
 #include <cmath>
 #include <concepts>
 #include <limits>
+#include <utility>
 
 #include "describe.hpp"
 #include "params.hpp"
@@ -109,5 +110,24 @@ class StatelessObserver : public ObserverBase<T, P, 0> {
 };
 
 }  // namespace detail
+
+/// What the controller needs of an observer.
+template <class O>
+concept Observer = std::floating_point<typename O::Scalar> &&
+    requires(O& obs, const ObserverSignals<typename O::Scalar>& sig, typename O::Scalar v) {
+  { std::as_const(obs).estimate(sig) } -> std::same_as<typename O::Scalar>;
+  obs.start(sig);
+  { obs.advance(sig, v, v) } -> std::same_as<bool>;  // false: state out of range, restarted
+  { std::as_const(obs).max_stable_step() } -> std::same_as<typename O::Scalar>;
+  obs.reset();
+  { O::kName } -> std::convertible_to<const char*>;
+  { O::kEstimatesRate } -> std::convertible_to<bool>;
+  { O::kReadsModelE3 } -> std::convertible_to<bool>;
+  { O::kStates } -> std::convertible_to<int>;
+  { obs.state() } -> std::same_as<typename O::State>;
+  obs.set_state(obs.state());
+  { obs.rates(sig, v) } -> std::same_as<typename O::State>;
+  typename O::Params;
+} && Described<typename O::Params> && std::constructible_from<O, typename O::Params>;
 
 }  // namespace adrcsm

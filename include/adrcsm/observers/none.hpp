@@ -1,0 +1,31 @@
+// adrcsm: the no-observer (e3_hat = 0), its parameters and their descriptor (observers.hpp has what
+// every observer does).
+#pragma once
+
+#include <concepts>
+
+#include "../observer_base.hpp"
+
+namespace adrcsm {
+
+/// The no-observer's parameters: none.
+struct NoObserverParams {
+  ParamError validate() const noexcept { return {}; }
+};
+template <>
+struct Describe<NoObserverParams> {
+  static constexpr const char* kKey = "none";
+  static constexpr const char* kOwner = "no observer";
+  static constexpr const char* kDoc = "no observer: e3_hat = 0";
+  static constexpr std::tuple<> kFields{};
+};
+
+/// No observer: e3_hat = 0 (the paper's plain "BRL" curves of Figs 7-10).
+template <std::floating_point T>
+class NoObserver : public detail::StatelessObserver<T, NoObserverParams> {
+ public:
+  using detail::StatelessObserver<T, NoObserverParams>::StatelessObserver;
+  T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
+};
+
+}  // namespace adrcsm
