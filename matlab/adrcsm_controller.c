@@ -12,6 +12,8 @@
  *   f = adrcsm_controller('faults', h)  the fault bits (ADRCSM_FAULT_* of adrcsm.h)
  *   s = adrcsm_controller('state', h)   struct e1, e2, s, e3_hat, u_unsaturated, u
  *   adrcsm_controller('destroy', h)
+ *   k = adrcsm_controller('laws')       the law keys, a cell row (adrcsm_law_key)
+ *   k = adrcsm_controller('observers')  the observer keys (adrcsm_observer_key)
  *
  * Errors are MATLAB errors with the C API's message (the C++ core's text for a value out
  * of range). A field of cfg other than those above is an error that lists them; a sparse or
@@ -171,6 +173,16 @@ static void create(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   plhs[0] = mxCreateDoubleScalar((generation[slot] - 1.0) * SLOTS + (double)(slot + 1));
 }
 
+/* A 1 x N cell of the keys key(0), key(1), ... */
+static mxArray* keys(const char* (*key)(size_t)) {
+  size_t n = 0, i;
+  mxArray* out;
+  while (key(n)) ++n;
+  out = mxCreateCellMatrix(1, n);
+  for (i = 0; i < n; ++i) mxSetCell(out, i, mxCreateString(key(i)));
+  return out;
+}
+
 void mexFunction(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   char cmd[16];
   int slot;
@@ -178,9 +190,13 @@ void mexFunction(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   if (nrhs < 1 || !mxIsChar(prhs[0]) || mxGetString(prhs[0], cmd, sizeof cmd) != 0)
     mexErrMsgIdAndTxt("adrcsm:usage",
                       "adrcsm_controller(CMD, ...): CMD is 'create', 'update', 'reset', "
-                      "'faults', 'state' or 'destroy'");
+                      "'faults', 'state', 'destroy', 'laws' or 'observers'");
   if (strcmp(cmd, "create") == 0) {
     create(nlhs, plhs, nrhs, prhs);
+    return;
+  }
+  if (strcmp(cmd, "laws") == 0 || strcmp(cmd, "observers") == 0) {
+    plhs[0] = keys(cmd[0] == 'l' ? adrcsm_law_key : adrcsm_observer_key);
     return;
   }
   slot = handle_of(nrhs, prhs);

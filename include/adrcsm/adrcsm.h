@@ -14,8 +14,8 @@
  * err); if (!ctl) { ... err says which parameter and its allowed range ... } every T seconds: u =
  * adrcsm_controller_update(ctl, xd, xd_dot, xd_ddot, y, y_dot, NAN, T);
  *
- * Laws and observers are named by the keys of scenario files ("crl", "prl", "erl", "sprl",
- * "dhrl", "brl", "gao"; "none", "model", "reso", "usde", "leso") and their parameters by the
+ * Laws and observers are named by the keys of scenario files ("brl", "reso"; the functions
+ * adrcsm_law_key() and adrcsm_observer_key() list them all) and their parameters by the
  * fields of docs/scenarios.md; a parameter not given keeps the C++ default, except those a
  * scenario file must give (reso and leso omega0, usde k). docs/c_api.md.
  */
@@ -84,6 +84,13 @@ typedef struct adrcsm_controller adrcsm_controller;
 
 /** c1 = NaN (must be set), b0 = 1, u_max = inf, sampled_safe = 0, no law, no observer. */
 ADRCSM_C_API adrcsm_config adrcsm_config_default(void);
+
+/** The key of law i ("crl" for i = 0, ...), in the order of docs/scenarios.md; NULL for i at
+ * or past the number of laws. The string is static. */
+ADRCSM_C_API const char* adrcsm_law_key(size_t i);
+
+/** The key of observer i ("none" for i = 0, ...); NULL past the last. The string is static. */
+ADRCSM_C_API const char* adrcsm_observer_key(size_t i);
 
 /** The bytes of storage a controller needs (at most ADRCSM_CONTROLLER_STORAGE). */
 ADRCSM_C_API size_t adrcsm_controller_size(void);

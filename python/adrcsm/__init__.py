@@ -1,7 +1,7 @@
 """adrcsm: active disturbance rejection control with sliding modes and the brachistochrone
 reaching law, from Python with numpy arrays.
 
-The laws (``LAWS``: Crl, Prl, Erl, Sprl, Dhrl, Brl, Gao), the observers (``OBSERVERS``),
+The laws (``LAWS``: one class per law of the core, e.g. Brl), the observers (``OBSERVERS``),
 ``SlidingModeController`` and ``simulate()`` come from the same C++ core and simulator as
 the ``adrcsm`` command. docs/python.md documents them.
 """

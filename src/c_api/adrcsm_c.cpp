@@ -216,6 +216,13 @@ bool read_sampled(SampledParams<double>& sampled, const LawParams&, const adrcsm
   return true;
 }
 
+/// The key of type i of List, or NULL past its end.
+template <class... Ts>
+const char* key_at(std::size_t i, TypeList<Ts...>) {
+  static constexpr const char* kKeys[] = {Describe<typename Ts::Params>::kKey...};
+  return i < sizeof...(Ts) ? kKeys[i] : nullptr;
+}
+
 /// Appends the keys of the types of a TypeList, comma-separated.
 template <class... Ts>
 void append_keys(Message& msg, TypeList<Ts...>) {
@@ -290,6 +297,9 @@ adrcsm_config adrcsm_config_default(void) {
   c.u_max = std::numeric_limits<double>::infinity();
   return c;
 }
+
+const char* adrcsm_law_key(size_t i) { return key_at(i, AllLaws<double>{}); }
+const char* adrcsm_observer_key(size_t i) { return key_at(i, AllObservers<double>{}); }
 
 size_t adrcsm_controller_size(void) { return sizeof(adrcsm_controller); }
 

@@ -9,7 +9,7 @@ add_dependencies(adrcsm_test_cli adrcsm_cli)
 
 add_executable(cli_test cli_test.cpp)
 adrcsm_test_options(cli_test)
-target_link_libraries(cli_test PRIVATE adrcsm_test_cli adrcsm_warnings nlohmann_json::nlohmann_json
+target_link_libraries(cli_test PRIVATE adrcsm_test_cli adrcsm::adrcsm adrcsm_warnings nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 # The project's version, which `adrcsm --version` must print.
 target_compile_definitions(cli_test PRIVATE ADRCSM_PROJECT_VERSION="${PROJECT_VERSION}")

@@ -16,9 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "adrcsm/reaching_laws.hpp"
 #include "support/files.hpp"
 #include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
+#include "support/type_lists.hpp"
 
 namespace {
 
@@ -473,7 +475,7 @@ TEST(CliReachingTime, BrlAboveTwoAMatchesTheoremOne) {
 TEST(CliReachingTime, AndBandRefuseAMissingLaw) {
   // No law is chosen for whoever forgot --law; band with a scenario takes the scenario's.
   TempDir dir;
-  const std::string laws = "the laws are: crl, prl, erl, sprl, dhrl, brl, gao";
+  const std::string laws = "the laws are: " + adrcsm_test::keys_text(adrcsm::AllLaws<double>{});
   const CliResult r = run_cli({"reaching-time", "--s0", "6"}, dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "reaching-time: --law is required; " + laws + "\n");
@@ -485,13 +487,15 @@ TEST(CliReachingTime, AndBandRefuseAMissingLaw) {
 TEST(CliReachingTime, TheoremOnesConstantIsPrintedForBrlAlone) {
   // C is the cycloid's constant of BRL's reaching time (Theorem 1): no other law has it.
   TempDir dir;
-  for (const char* law : {"crl", "prl", "erl", "sprl", "dhrl", "gao"}) {
+  adrcsm::for_each_type(adrcsm::AllLaws<double>{}, [&]<class L>(std::type_identity<L>) {
+    const std::string law = adrcsm::Describe<typename L::Params>::kKey;
+    if (law == "brl") return;
     const json j = reaching(dir, {"--law", law, "--s0", "6", "--json"});
     EXPECT_FALSE(j.contains("brl_constant")) << law;
     const CliResult r = run_cli({"reaching-time", "--law", law, "--s0", "6"}, dir.path());
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.out.find("Theorem 1"), std::string::npos) << law << ": " << r.out;
-  }
+  });
   const CliResult brl = run_cli({"reaching-time", "--law", "brl", "--s0", "6"}, dir.path());
   EXPECT_NE(brl.out.find("Theorem 1 C = 1.07178"), std::string::npos) << brl.out;
 }

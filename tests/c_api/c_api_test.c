@@ -53,8 +53,41 @@ static void expect_error(adrcsm_controller* ctl, const char* err, const char* ex
   CHECK(strcmp(err, expected) == 0, "got \"%s\"\n     expected \"%s\"", err, expected);
 }
 
+/* "PREFIX k0, k1, ..." of the keys key(0), key(1), ... into out. */
+static void keys_text(const char* prefix, const char* (*key)(size_t), char* out, size_t len) {
+  size_t i;
+  snprintf(out, len, "%s", prefix);
+  for (i = 0; key(i); ++i)
+    snprintf(out + strlen(out), len - strlen(out), "%s%s", i ? ", " : "", key(i));
+}
+
+/* Every law the library lists builds with its defaults, and so does every observer, given
+ * the bandwidth that RESO and LESO (omega0) and USDE (k) require: the lists name what init
+ * takes. */
+static void every_listed_key_builds(void) {
+  char err[256];
+  const adrcsm_param omega0[] = {{"omega0", 10.0, NULL}};
+  const adrcsm_param k[] = {{"k", 0.01, NULL}};
+  size_t i;
+  CHECK(adrcsm_law_key(0) && adrcsm_observer_key(0), "no law or no observer listed");
+  for (i = 0; adrcsm_law_key(i); ++i)
+    CHECK(build(adrcsm_law_key(i), NULL, 0, "none", NULL, 0, err, sizeof err) != NULL, "law %s: %s",
+          adrcsm_law_key(i), err);
+  for (i = 0; adrcsm_observer_key(i); ++i) {
+    const char* key = adrcsm_observer_key(i);
+    const int needs_omega0 = strcmp(key, "reso") == 0 || strcmp(key, "leso") == 0;
+    const int needs_k = strcmp(key, "usde") == 0;
+    const adrcsm_param* p = needs_omega0 ? omega0 : needs_k ? k : NULL;
+    CHECK(build("brl", NULL, 0, key, p, p ? 1 : 0, err, sizeof err) != NULL, "observer %s: %s", key,
+          err);
+  }
+  CHECK(adrcsm_law_key((size_t)-1) == NULL && adrcsm_observer_key((size_t)-1) == NULL,
+        "a key past the end");
+}
+
 static void errors(void) {
   char err[256];
+  char laws[256], observers[256];
   const adrcsm_param brl_bad[] = {{"epsilon", 30.0, NULL}, {"a", -1.0, NULL}};
   const adrcsm_param reso[] = {{"omega0", 10.0, NULL}};
   const adrcsm_param unknown[] = {{"eps", 30.0, NULL}};
@@ -108,10 +141,11 @@ static void errors(void) {
                "RESO: method = 'rk4' is not one of 'euler', 'zoh'");
   expect_error(build("brl", NULL, 0, "reso", as_text, 1, err, sizeof err), err,
                "RESO: omega0 is a number: give it as value, with text NULL");
-  expect_error(build("blr", NULL, 0, "reso", reso, 1, err, sizeof err), err,
-               "no law 'blr'; the laws are: crl, prl, erl, sprl, dhrl, brl, gao");
-  expect_error(build("brl", NULL, 0, "rso", reso, 1, err, sizeof err), err,
-               "no observer 'rso'; the observers are: none, model, reso, usde, leso");
+  keys_text("no law 'blr'; the laws are: ", adrcsm_law_key, laws, sizeof laws);
+  expect_error(build("blr", NULL, 0, "reso", reso, 1, err, sizeof err), err, laws);
+  keys_text("no observer 'rso'; the observers are: ", adrcsm_observer_key, observers,
+            sizeof observers);
+  expect_error(build("brl", NULL, 0, "rso", reso, 1, err, sizeof err), err, observers);
   /* c1 not set: the config's NaN is outside (0, inf). */
   cfg.law = "crl";
   cfg.observer = "none";
@@ -309,6 +343,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   errors();
+  every_listed_key_builds();
   not_initialized();
   loop(argv[1], "BRL-RESO", "brl", brl, 2, "reso", reso, 1, 1.0, INFINITY, 0);
   loop(argv[1], "BRL-SAFE-USDE-ZOH", "brl", brl, 2, "usde", usde, 2, 1.0, 8.0, 1);

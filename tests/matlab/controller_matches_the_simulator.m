@@ -57,7 +57,18 @@ function controller_matches_the_simulator(trace_dir)
       'BRL: a = -1 is outside the allowed range (0, inf)');
   expect_error(@() adrcsm_controller('create', struct('c1', 10, ...
       'law', struct('type', 'blr'), 'observer', struct('type', 'reso', 'omega0', 10))), ...
-      'no law ''blr''; the laws are: crl, prl, erl, sprl, dhrl, brl, gao');
+      ['no law ''blr''; the laws are: ' strjoin(adrcsm_controller('laws'), ', ')]);
+  % Every law it lists is one it builds (with its defaults, without an observer).
+  laws = adrcsm_controller('laws');
+  for i = 1:numel(laws)
+    h = adrcsm_controller('create', struct('c1', 10, 'law', struct('type', laws{i}), ...
+        'observer', struct('type', 'none')));
+    adrcsm_controller('destroy', h);
+  end
+  if !any(strcmp(laws, 'brl')) || !any(strcmp(adrcsm_controller('observers'), 'reso'))
+    error('the lists miss brl or reso: %s; %s', strjoin(laws, ', '), ...
+          strjoin(adrcsm_controller('observers'), ', '));
+  end
   expect_error(@() adrcsm_controller('create', struct('c1', 10, ...
       'law', struct('type', 'brl', 'kappa', 50), 'observer', struct('type', 'none'))), ...
       'BRL: kappa belongs to the sampled-safe cap: set sampled_safe with it');

@@ -17,6 +17,7 @@
 #include "scenario/factories.hpp"
 #include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
+#include "support/type_lists.hpp"
 
 namespace adrcsm::scenario {
 namespace {
@@ -138,8 +139,7 @@ std::vector<ExactError> exact_errors() {
       {"Missing_LawTypeListsTheLaws",
        replace_line(kGood, "epsilon = 100", "law = { epsilon = 100 }"), "law = { epsilon",
        "controller[0].law.type",
-       "missing; required, one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\", "
-       "\"gao\""},
+       "missing; required, one of " + adrcsm_test::keys_text(AllLaws<double>{}, "\"")},
       {"Missing_ObserverBandwidthIsRequired",
        replace_line(kGood, "omega0 = 10", "observer = { type = \"reso\", method = \"zoh\" }"),
        "observer =", "controller[1].observer.omega0", "missing; required, a number in (0, inf)"},
@@ -157,9 +157,8 @@ std::vector<ExactError> exact_errors() {
       {"Law_UnknownTypeSuggestsTheNearest",
        replace_line(kGood, "epsilon = 100", "law = { type = \"sprll\", epsilon = 5 }"), "sprll",
        "controller[0].law.type",
-       "\"sprll\" is not one of \"crl\", \"prl\", \"erl\", \"sprl\", \"dhrl\", \"brl\", \"gao\" "
-       "(did you "
-       "mean \"sprl\"?)"},
+       "\"sprll\" is not one of " + adrcsm_test::keys_text(AllLaws<double>{}, "\"") +
+           " (did you mean \"sprl\"?)"},
       {"Observer_UnknownTypeSuggestsTheNearest",
        replace_line(kGood, "omega0 = 10", "observer = { type = \"lesso\", omega0 = 10 }"), "lesso",
        "controller[1].observer.type",

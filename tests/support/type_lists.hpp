@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "adrcsm/describe.hpp"
 #include "adrcsm/type_list.hpp"
 
 namespace adrcsm_test {
@@ -18,5 +21,16 @@ struct GTestTypes<adrcsm::TypeList<Ts...>> {
 /// ::testing::Types of the types of the given TypeLists, in order.
 template <class... Lists>
 using TypesOf = typename GTestTypes<adrcsm::ConcatT<Lists...>>::type;
+
+/// The keys of the Params of the types of List, each between `quote`s, joined by ", ":
+/// keys_text(AllLaws<double>{}) is "crl, prl, ...", as the errors that list them write it.
+template <class List>
+std::string keys_text(List list, const std::string& quote = "") {
+  std::string out;
+  adrcsm::for_each_type(list, [&]<class T>(std::type_identity<T>) {
+    out += (out.empty() ? "" : ", ") + quote + adrcsm::Describe<typename T::Params>::kKey + quote;
+  });
+  return out;
+}
 
 }  // namespace adrcsm_test
