@@ -35,7 +35,8 @@ fi
 
 adrcsm_install_missing
 adrcsm_sanitize_configure
-cmake --build "$SANITIZE_BUILD" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
+# adrcsm_cli: `adrcsm keys --dictionary`, the described keys for the dictionaries below.
+cmake --build "$SANITIZE_BUILD" -j "$(nproc)" --target "${targets[@]/#/fuzz_}" adrcsm_cli
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
@@ -59,7 +60,15 @@ fuzz_one() {
   local t=$1 bin=$SANITIZE_BUILD/fuzz/fuzz_$1 work=$SANITIZE_BUILD/fuzz/corpus/$1
   local artifacts=$SANITIZE_BUILD/fuzz/artifacts/$1 dict=()
   mkdir -p "$work" "$artifacts"
-  [ -f "$ROOT/fuzz/$t.dict" ] && dict=(-dict="$ROOT/fuzz/$t.dict")
+  # The scenario and override dictionaries: fuzz/TARGET.dict (syntax, table names, keys no
+  # descriptor holds) and every described key, type and choice, generated from the code.
+  if [ "$t" = scenario ] || [ "$t" = overrides ]; then
+    { cat "$ROOT/fuzz/$t.dict"; "$SANITIZE_BUILD/apps/adrcsm/adrcsm" keys --dictionary; } \
+      >"$SANITIZE_BUILD/fuzz/$t.dict"
+    dict=(-dict="$SANITIZE_BUILD/fuzz/$t.dict")
+  elif [ -f "$ROOT/fuzz/$t.dict" ]; then
+    dict=(-dict="$ROOT/fuzz/$t.dict")
+  fi
   # -close_fd_mask=2: the code's own stderr (sweep's messages) is dropped; libFuzzer and the
   # sanitizers keep reporting.
   if ! "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \

@@ -468,8 +468,13 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
 }
 
 // The key tables of one section, or of all under ### headings when none is given.
-int keys_command(const std::string* section) {
+int keys_command(const std::string* section, bool dictionary) {
   try {
+    if (dictionary) {
+      if (section) throw std::invalid_argument("--dictionary takes no section");
+      std::cout << scenario::schema_dictionary();
+      return 0;
+    }
     if (section) {
       std::cout << scenario::schema_markdown(*section);
       return 0;
@@ -756,6 +761,9 @@ int main(int argc, char** argv) {
   keys->add_option(
       "section", keys_section,
       "laws, observers, controller, reference, joint-pair, sensor or actuator (default: all)");
+  bool keys_dictionary = false;
+  keys->add_flag("--dictionary", keys_dictionary,
+                 "print every key, type and choice as a libFuzzer dictionary instead");
 
   if (const auto early = command_word(app, argc, argv)) return *early;
   try {
@@ -766,7 +774,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*keys) return keys_command(keys->count("section") > 0 ? &keys_section : nullptr);
+    if (*keys)
+      return keys_command(keys->count("section") > 0 ? &keys_section : nullptr, keys_dictionary);
     if (*rt) return reaching_time_command(lf, s0, rt_sampled, json);
     if (*band)
       return band_command(band_law, band_sampled, band_map, band_from, disturbance, band_s0,

@@ -1,5 +1,6 @@
 #include "schema_docs.hpp"
 
+#include <set>
 #include <stdexcept>
 #include <string_view>
 #include <type_traits>
@@ -99,7 +100,42 @@ std::string fields_table() {
   return out;
 }
 
+/// The dictionary entries of P: its key (a quoted TOML string), its field names and its
+/// choices' texts (quoted TOML strings).
+template <Described P>
+void add_names(std::set<std::string>& out) {
+  auto entry = [&](const std::string& word) { out.insert("\"" + word + "\""); };
+  if (std::string_view(Describe<P>::kKey) != "")
+    entry(std::string("\\\"") + Describe<P>::kKey + "\\\"");
+  for_each_field<P>([&](const auto& f) {
+    entry(f.name);
+    if constexpr (!is_number_field<decltype(f)>())
+      for (const auto& c : f.choices) entry(std::string("\\\"") + c.text + "\\\"");
+  });
+}
+
+template <class... Ts>
+void add_names(std::set<std::string>& out, TypeList<Ts...>) {
+  (add_names<typename Ts::Params>(out), ...);
+}
+
 }  // namespace
+
+std::string schema_dictionary() {
+  std::set<std::string> names;
+  add_names(names, AllLaws<double>{});
+  add_names(names, AllObservers<double>{});
+  add_names(names, sim::AllReferences{});
+  add_names<SampledParams<double>>(names);
+  add_names<ControllerParams<double>>(names);
+  add_names<sim::JointPairParams>(names);
+  add_names<sim::OutputSensorParams>(names);
+  add_names<sim::RateSensorParams>(names);
+  add_names<sim::ActuatorParams>(names);
+  std::string out;
+  for (const auto& n : names) out += n + "\n";
+  return out;
+}
 
 std::vector<std::string> schema_sections() {
   return {"laws", "observers", "controller", "reference", "joint-pair", "sensor", "actuator"};

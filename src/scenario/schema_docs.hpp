@@ -2,6 +2,7 @@
 // descriptors (adrcsm/describe.hpp) so that they cannot drift from the code.
 //
 //   adrcsm keys laws        prints schema_markdown("laws")
+//   adrcsm keys --dictionary prints schema_dictionary()
 //
 // The test tests/scenario/schema_docs_test.cpp checks that the text between the markers
 // <!-- adrcsm keys SECTION: generated, do not edit --> and <!-- end adrcsm keys SECTION -->
@@ -24,5 +25,11 @@ std::vector<std::string> schema_sections();
 /// that reads back as the same double. Throws std::invalid_argument naming the allowed
 /// sections if section is not one of them.
 std::string schema_markdown(const std::string& section);
+
+/// A libFuzzer dictionary of every described name, one sorted entry a line: each type's
+/// key and each choice's text as a quoted TOML string ("\"brl\""), each field's name
+/// ("epsilon"). `adrcsm keys --dictionary` prints it; scripts/fuzz.sh adds it to the
+/// hand-written dictionaries of fuzz/ (TOML syntax, table names, undescribed keys).
+std::string schema_dictionary();
 
 }  // namespace adrcsm::scenario

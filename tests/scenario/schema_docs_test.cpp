@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -128,21 +129,31 @@ TEST(SchemaDocs, CellsShowDefaultsChoicesAndEscapedPipes) {
 // fuzz/scenario.dict gives the scenario fuzzer every key it would not guess: each law's,
 // observer's and reference signal's type (quoted, as a value) and each of their fields.
 TEST(SchemaDocs, FuzzDictionaryHasEveryDescribedKeyAndField) {
-  const std::string dict =
-      "\n" + adrcsm_test::read_file(std::string(ADRCSM_FUZZ_DIR) + "/scenario.dict");
-  ASSERT_GT(dict.size(), 1u) << "cannot read " << ADRCSM_FUZZ_DIR << "/scenario.dict";
+  // scripts/fuzz.sh gives libFuzzer fuzz/scenario.dict and schema_dictionary() together.
+  const std::string generated = "\n" + adrcsm::scenario::schema_dictionary();
   auto check = [&](const std::vector<std::vector<std::string>>& lists) {
     for (const auto& names : lists) {
-      EXPECT_NE(dict.find("\n\"\\\"" + names[0] + "\\\"\"\n"), std::string::npos)
-          << "fuzz/scenario.dict has no line \"\\\"" << names[0] << "\\\"\"";
+      EXPECT_NE(generated.find("\n\"\\\"" + names[0] + "\\\"\"\n"), std::string::npos)
+          << "no line \"\\\"" << names[0] << "\\\"\"";
       for (std::size_t i = 1; i < names.size(); ++i)
-        EXPECT_NE(dict.find("\n\"" + names[i] + "\"\n"), std::string::npos)
-            << "fuzz/scenario.dict has no line \"" << names[i] << "\" (" << names[0] << ")";
+        EXPECT_NE(generated.find("\n\"" + names[i] + "\"\n"), std::string::npos)
+            << "no line \"" << names[i] << "\" (" << names[0] << ")";
     }
   };
   check(names_of(adrcsm::AllLaws<double>{}));
   check(names_of(adrcsm::AllObservers<double>{}));
   check(names_of(adrcsm::sim::AllReferences{}));
+  // The hand-written part holds only what no descriptor does, so it never needs a new law's
+  // keys; every line of both is a quoted entry or a comment.
+  const std::string hand = adrcsm_test::read_file(std::string(ADRCSM_FUZZ_DIR) + "/scenario.dict");
+  ASSERT_FALSE(hand.empty()) << "cannot read " << ADRCSM_FUZZ_DIR << "/scenario.dict";
+  std::istringstream lines(hand);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    EXPECT_TRUE(line.size() >= 2 && line.front() == '"' && line.back() == '"') << line;
+    EXPECT_EQ(generated.find("\n" + line + "\n"), std::string::npos)
+        << line << " is generated: drop it from fuzz/scenario.dict";
+  }
 }
 
 TEST(SchemaDocs, UnknownSectionThrowsNamingTheAllowedOnes) {
