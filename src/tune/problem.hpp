@@ -1,4 +1,4 @@
-// adrcsm tune, internal to src/run: the checked problem, the budget's split between the
+// adrcsm tune, internal to src/tune: the checked problem, the budget's split between the
 // stages, the choice of the best evaluation, and the outputs (report.cpp).
 #pragma once
 

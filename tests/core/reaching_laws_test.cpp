@@ -19,24 +19,16 @@ constexpr double kPi = std::numbers::pi;
 
 // --- One property over every law ---------------------------------------------------------
 
-// The law of type Law that the properties below are checked on.
+// The properties below are checked on each law with its default parameters (Law{}), which
+// are those of docs/scenarios.md.
 template <class Law>
 Law make_law() {
-  const std::tuple laws{Crl<double>({.epsilon = 5.0}),
-                        Prl<double>({.epsilon = 5.0, .alpha = 0.5}),
-                        Erl<double>({.epsilon = 5.0, .alpha = 0.5, .beta = 2.0, .p = 1.0}),
-                        Sprl<double>({.epsilon = 5.0, .alpha = 0.5, .delta = 0.5}),
-                        Dhrl<double>({.k1 = 5.0, .k2 = 0.5, .a = 1.0, .b = 1.0}),
-                        Brl<double>({.epsilon = 5.0, .a = 0.5}),
-                        Gao<double>({.epsilon = 5.0, .q = 10.0}),
-                        Crl<float>({.epsilon = 5.0f}),
-                        Brl<float>({.epsilon = 5.0f, .a = 0.5f})};
-  return std::get<Law>(laws);
+  return Law{};
 }
 
 template <class Law>
 class EveryLaw : public ::testing::Test {};
-// Every law in double (a law without an entry in make_law() does not compile), two in float.
+// Every law in double, two in float.
 using Laws = adrcsm_test::TypesOf<AllLaws<double>, TypeList<Crl<float>, Brl<float>>>;
 TYPED_TEST_SUITE(EveryLaw, Laws);
 

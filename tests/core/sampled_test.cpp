@@ -149,9 +149,11 @@ TYPED_TEST(EverySafeLaw, KeepsSWithinTDAgainstAnyDisturbanceOnceInside) {
     bool condition = true;
     for (T s = T(1e-6) * D * dt; s <= dt * D; s *= T(1.01)) condition &= dt * std::abs(law(s)) >= s;
     condition &= dt * std::abs(law(dt * D)) >= dt * D;
-    // It holds for these gains except where the docs say it does not: SPRL and DHRL are linear
-    // near 0 with T * slope < 1, PRL needs T D <= (eps T)^2 = 0.01.
-    const bool expected = !(name == "SPRL" || name == "DHRL" || (name == "PRL" && D == T(20)));
+    // It holds for these gains except where the docs say it does not: a law that reaches 0
+    // only asymptotically (SPRL, DHRL) is linear near 0, here with T * slope < 1; PRL needs
+    // T D <= (eps T)^2 = 0.01.
+    const bool asymptotic = law.reaching_time(T(1)).kind == ReachKind::kAsymptotic;
+    const bool expected = !(asymptotic || (name == "PRL" && D == T(20)));
     ASSERT_EQ(condition, expected) << name << ", D = " << D;
     if (!condition) continue;
     Disturbance d{42};

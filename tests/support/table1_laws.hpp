@@ -1,5 +1,7 @@
-// Every law with Table 1's gains (the paper's 1 kHz comparison; DHRL's and Gao's are the
-// project's), in float or double. A law without an entry here does not compile.
+// Every law with Table 1's gains (the paper's 1 kHz comparison), in float or double: the
+// law's first field, its gain (epsilon, or DHRL's k1), is 100 and the others keep their
+// defaults; DHRL's k2 and b, which Table 1 does not give, are the project's. A new law takes
+// the rule without an edit here.
 #pragma once
 
 #include <tuple>
@@ -11,15 +13,19 @@ namespace adrcsm_test {
 template <class Law>
 Law table1_law() {
   using T = typename Law::Scalar;
-  using namespace adrcsm;
-  const std::tuple laws{Crl<T>({.epsilon = T(100)}),
-                        Prl<T>({.epsilon = T(100), .alpha = T(0.5)}),
-                        Erl<T>({.epsilon = T(100), .alpha = T(0.5), .beta = T(2), .p = T(1)}),
-                        Sprl<T>({.epsilon = T(100), .alpha = T(0.5), .delta = T(0.5)}),
-                        Dhrl<T>({.k1 = T(100), .k2 = T(10), .a = T(1), .b = T(0.1)}),
-                        Brl<T>({.epsilon = T(100), .a = T(0.5)}),
-                        Gao<T>({.epsilon = T(100), .q = T(10)})};
-  return std::get<Law>(laws);
+  using P = typename Law::Params;
+  P p{};
+  bool first = true;
+  adrcsm::for_each_field<P>([&](const auto& f) {
+    if constexpr (adrcsm::kIsNumberField<std::decay_t<decltype(f)>>)
+      if (first) p.*(f.member) = T(100);
+    first = false;
+  });
+  if constexpr (std::is_same_v<P, adrcsm::DhrlParams<T>>) {
+    p.k2 = T(10);
+    p.b = T(0.1);
+  }
+  return Law(p);
 }
 
 }  // namespace adrcsm_test
