@@ -34,6 +34,18 @@ function(adrcsm_src_test name library)
 endfunction()
 
 adrcsm_test(reaching_laws_test core/reaching_laws_test.cpp)
+# A test file of one law or one observer, tests/core/laws/NAME_test.cpp or
+# tests/core/observers/NAME_test.cpp, is a test executable (law_NAME_test, observer_NAME_test)
+# without an edit here.
+file(GLOB adrcsm_part_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/laws/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/core/observers/*_test.cpp)
+foreach(source ${adrcsm_part_tests})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(area ${source} DIRECTORY)
+  get_filename_component(area ${area} NAME)
+  string(REGEX REPLACE "s$" "" area ${area})
+  adrcsm_test(${area}_${name} ${source})
+endforeach()
 adrcsm_test(observers_test core/observers_test.cpp)
 adrcsm_test(controller_test core/controller_test.cpp)
 adrcsm_test(params_test core/params_test.cpp)

@@ -22,7 +22,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -468,8 +470,23 @@ int reaching_time_command(const LawFlags& flags, double s0, const SampledFlags& 
 }
 
 // The key tables of one section, or of all under ### headings when none is given.
-int keys_command(const std::string* section, bool dictionary) {
+int keys_command(const std::string* section, bool dictionary, const std::string& update) {
   try {
+    if (!update.empty()) {
+      if (section || dictionary) throw std::invalid_argument("--update takes no section");
+      std::ifstream in(update, std::ios::binary);
+      if (!in) throw std::invalid_argument(update + ": cannot read it");
+      const std::string doc{std::istreambuf_iterator<char>(in), {}};
+      const std::string now = scenario::schema_update(doc);
+      if (now == doc) return 0;
+      const std::filesystem::path tmp = update + ".update-tmp";
+      report::OutputFile f(tmp);
+      f.stream() << now;
+      f.commit();
+      std::filesystem::rename(tmp, update);
+      std::cout << "keys: updated the key tables of " << update << "\n";
+      return 0;
+    }
     if (dictionary) {
       if (section) throw std::invalid_argument("--dictionary takes no section");
       std::cout << scenario::schema_dictionary();
@@ -484,7 +501,7 @@ int keys_command(const std::string* section, bool dictionary) {
       all += (all.empty() ? "### " : "\n### ") + s + "\n\n" + scenario::schema_markdown(s);
     std::cout << all;
     return 0;
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "keys: %s\n", e.what());
     return 2;
   }
@@ -764,6 +781,9 @@ int main(int argc, char** argv) {
   bool keys_dictionary = false;
   keys->add_flag("--dictionary", keys_dictionary,
                  "print every key, type and choice as a libFuzzer dictionary instead");
+  std::string keys_update;
+  keys->add_option("--update", keys_update,
+                   "rewrite the generated tables of this Markdown file (docs/scenarios.md)");
 
   if (const auto early = command_word(app, argc, argv)) return *early;
   try {
@@ -775,7 +795,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*keys)
-      return keys_command(keys->count("section") > 0 ? &keys_section : nullptr, keys_dictionary);
+      return keys_command(keys->count("section") > 0 ? &keys_section : nullptr, keys_dictionary,
+                          keys_update);
     if (*rt) return reaching_time_command(lf, s0, rt_sampled, json);
     if (*band)
       return band_command(band_law, band_sampled, band_map, band_from, disturbance, band_s0,

@@ -137,6 +137,24 @@ std::string schema_dictionary() {
   return out;
 }
 
+std::string schema_update(const std::string& doc) {
+  std::string out = doc;
+  for (const auto& s : schema_sections()) {
+    const std::string begin = "<!-- adrcsm keys " + s + ": generated, do not edit -->\n";
+    const std::string end = "<!-- end adrcsm keys " + s + " -->\n";
+    const auto b = out.find(begin);
+    if (b == std::string::npos)
+      throw std::invalid_argument("no line " + begin.substr(0, begin.size() - 1));
+    const auto from = b + begin.size();
+    const auto e = out.find(end, from);
+    if (e == std::string::npos)
+      throw std::invalid_argument("no line " + end.substr(0, end.size() - 1) + " after " +
+                                  begin.substr(0, begin.size() - 1));
+    out.replace(from, e - from, schema_markdown(s));
+  }
+  return out;
+}
+
 std::vector<std::string> schema_sections() {
   return {"laws", "observers", "controller", "reference", "joint-pair", "sensor", "actuator"};
 }

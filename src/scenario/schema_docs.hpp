@@ -4,6 +4,8 @@
 //   adrcsm keys laws        prints schema_markdown("laws")
 //   adrcsm keys --dictionary prints schema_dictionary()
 //
+//   adrcsm keys --update docs/scenarios.md   rewrites the tables there (schema_update)
+//
 // The test tests/scenario/schema_docs_test.cpp checks that the text between the markers
 // <!-- adrcsm keys SECTION: generated, do not edit --> and <!-- end adrcsm keys SECTION -->
 // of docs/scenarios.md is exactly schema_markdown(SECTION).
@@ -25,6 +27,11 @@ std::vector<std::string> schema_sections();
 /// that reads back as the same double. Throws std::invalid_argument naming the allowed
 /// sections if section is not one of them.
 std::string schema_markdown(const std::string& section);
+
+/// doc with the text between each section's markers replaced by schema_markdown(SECTION):
+/// `adrcsm keys --update docs/scenarios.md` writes it back. Throws std::invalid_argument
+/// naming the first marker that is missing.
+std::string schema_update(const std::string& doc);
 
 /// A libFuzzer dictionary of every described name, one sorted entry a line: each type's
 /// key and each choice's text as a quoted TOML string ("\"brl\""), each field's name

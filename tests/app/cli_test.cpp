@@ -806,3 +806,32 @@ TEST(CliReachingTime, SampledSafeNeedsASampleTime) {
 }
 
 }  // namespace
+
+TEST(CliKeys, UpdateRewritesTheTablesOfAFileAndDictionaryListsTheKeys) {
+  TempDir dir;
+  const std::string doc =
+      "intro\n<!-- adrcsm keys laws: generated, do not edit -->\n| old |\n"
+      "<!-- end adrcsm keys laws -->\n";
+  std::string all;
+  for (const char* s : {"observers", "controller", "reference", "joint-pair", "sensor", "actuator"})
+    all += std::string("<!-- adrcsm keys ") + s +
+           ": generated, do not edit -->\n<!-- end adrcsm keys " + s + " -->\n";
+  const auto path = dir.path() / "keys.md";
+  adrcsm_test::write_file(path, doc + all);
+  const CliResult r = run_cli({"keys", "--update", path.string()}, dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string laws = run_cli({"keys", "laws"}, dir.path()).out;
+  const std::string now = adrcsm_test::read_file(path);
+  EXPECT_EQ(now.substr(0, now.find("<!-- end adrcsm keys laws")),
+            "intro\n<!-- adrcsm keys laws: generated, do not edit -->\n" + laws);
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".update-tmp"));
+  // Without the markers the file is left as it was, and the error names the missing one.
+  adrcsm_test::write_file(path, "no markers\n");
+  const CliResult bad = run_cli({"keys", "--update", path.string()}, dir.path());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "keys: no line <!-- adrcsm keys laws: generated, do not edit -->\n");
+  EXPECT_EQ(adrcsm_test::read_file(path), "no markers\n");
+  const std::string dict = run_cli({"keys", "--dictionary"}, dir.path()).out;
+  EXPECT_NE(dict.find("\n\"\\\"brl\\\"\"\n"), std::string::npos) << dict;
+  EXPECT_NE(dict.find("\n\"epsilon\"\n"), std::string::npos) << dict;
+}

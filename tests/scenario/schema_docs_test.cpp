@@ -70,8 +70,29 @@ TEST(SchemaDocs, DocumentTablesAreTheGeneratedOnes) {
     ASSERT_NE(e, std::string::npos)
         << "docs/scenarios.md has no line " << end << " after " << begin;
     EXPECT_EQ(doc.substr(from, e - from), schema_markdown(s))
-        << "the " << s << " table of docs/scenarios.md is out of date: run `build/apps/adrcsm/"
-        << "adrcsm keys " << s << "` and paste its output between the " << s << " markers";
+        << "the " << s << " table of docs/scenarios.md is out of date: run "
+        << "`build/apps/adrcsm/adrcsm keys --update docs/scenarios.md`";
+  }
+}
+
+TEST(SchemaDocs, UpdateReplacesEveryTableAndKeepsTheRest) {
+  // A document with every section's markers around stale text, and text between them.
+  std::string stale = "# title\n";
+  std::string fresh = stale;
+  for (const auto& s : schema_sections()) {
+    const std::string begin = "<!-- adrcsm keys " + s + ": generated, do not edit -->\n";
+    const std::string end = "<!-- end adrcsm keys " + s + " -->\n";
+    stale += begin + "| old |\n" + end + "prose " + s + "\n";
+    fresh += begin + schema_markdown(s) + end + "prose " + s + "\n";
+  }
+  EXPECT_EQ(adrcsm::scenario::schema_update(stale), fresh);
+  EXPECT_EQ(adrcsm::scenario::schema_update(fresh), fresh);
+  EXPECT_EQ(adrcsm::scenario::schema_update(scenarios_md()), scenarios_md());
+  try {
+    (void)adrcsm::scenario::schema_update("# no markers\n");
+    FAIL() << "no exception without markers";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "no line <!-- adrcsm keys laws: generated, do not edit -->");
   }
 }
 
