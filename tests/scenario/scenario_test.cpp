@@ -162,8 +162,8 @@ std::vector<ExactError> exact_errors() {
       {"Observer_UnknownTypeSuggestsTheNearest",
        replace_line(kGood, "omega0 = 10", "observer = { type = \"lesso\", omega0 = 10 }"), "lesso",
        "controller[1].observer.type",
-       "\"lesso\" is not one of \"none\", \"model\", \"reso\", \"usde\", \"leso\" (did you mean "
-       "\"leso\"?)"},
+       "\"lesso\" is not one of " + adrcsm_test::keys_text(AllObservers<double>{}, "\"") +
+           " (did you mean \"leso\"?)"},
       {"Controller_NameWithADotIsRejectedBecauseSetKeysSplitOnDots",
        replace_line(kGood, "name = \"RESO\"", "name = \"RE.SO\""), "RE.SO", "controller[1].name",
        "\"RE.SO\" is not allowed; start with a letter or digit, then use letters, digits, '_' or "
