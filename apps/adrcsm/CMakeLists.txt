@@ -1,4 +1,4 @@
-add_executable(adrcsm_cli main.cpp)
+add_executable(adrcsm_cli main.cpp flags.cpp law_commands.cpp)
 set_target_properties(adrcsm_cli PROPERTIES OUTPUT_NAME adrcsm)
 target_link_libraries(adrcsm_cli PRIVATE adrcsm_tune CLI11::CLI11 nlohmann_json::nlohmann_json
                       adrcsm_warnings)

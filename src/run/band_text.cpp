@@ -1,0 +1,191 @@
+#include "run/band_text.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "adrcsm/reaching_time.hpp"
+#include "report/writers.hpp"
+#include "scenario/factories.hpp"
+#include "scenario/sanity.hpp"
+#include "scenario/scenario.hpp"
+
+namespace adrcsm::run {
+namespace {
+
+/// printf into a string.
+[[gnu::format(printf, 1, 2)]] std::string format(const char* f, ...) {
+  va_list args, again;
+  va_start(args, f);
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, f, args);
+  va_end(args);
+  std::string out(static_cast<std::size_t>(n > 0 ? n : 0), '\0');
+  if (n > 0) std::vsnprintf(out.data(), out.size() + 1, f, again);
+  va_end(again);
+  return out;
+}
+
+/// " (sampled-safe)", " (sampled-safe, kappa = 300)", " (implicit)" or "".
+std::string sampled_words(const SampledParams<double>& sampled) {
+  const std::string w = report::sampled_words(sampled);
+  return w.empty() ? w : " (" + w + ")";
+}
+
+/// The band, how it settles, the samples to reach it and the note.
+std::string band_lines(const BandRequest& req, const SampledBand<double>& b, double T,
+                       const BandOptions& options) {
+  std::string out;
+  if (std::isfinite(b.band))
+    out += format("band:             %.9g (%s)\n", b.band, band_method_key(b.method));
+  out += format("settles:          %s", settling_key(b.settling));
+  if (b.cycle > 0) out += format(", a cycle of %ld samples", b.cycle);
+  out += "\n";
+  if (b.samples_to_band >= 0)
+    out += format("samples to band:  %ld (%.9g s)\n", b.samples_to_band,
+                  static_cast<double>(b.samples_to_band) * T);
+  if (const std::string note = band_note(req, b, options); !note.empty())
+    out += format("note:             %s\n", note.c_str());
+  return out;
+}
+
+/// The index of the channel named `name` of the plant, or the error.
+std::variant<int, std::string> channel_index(const sim::Plant& plant, const std::string& name) {
+  if (name.empty()) return 0;
+  std::string names;
+  int channel = -1;
+  for (int c = 0; c < plant.channels(); ++c) {
+    if (plant.channel_name(c) == name) channel = c;
+    names += (names.empty() ? "" : ", ") + plant.channel_name(c);
+  }
+  if (channel >= 0) return channel;
+  return "--channel " + name + ": the plant's channels are " +
+         (names.empty() ? std::string("one, unnamed") : names);
+}
+
+}  // namespace
+
+std::string band_text(const BandRequest& req, const SampledBand<double>& b,
+                      const std::optional<NoisyBand>& noisy, const BandOptions& options,
+                      const std::string& source) {
+  std::string out = source.empty() ? "" : source + "\n";
+  const std::string words = sampled_words(req.sampled);
+  if (req.c1 > 0.0)
+    out += format(
+        "law %s%s, zoh map s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) (v + d), c1 = %g, "
+        "T = %g s, d = %g, s0 = %g, e2(0) = %g\n",
+        req.law_key.c_str(), words.c_str(), req.c1, req.sample_time, req.disturbance, req.s0,
+        req.e2);
+  else
+    out += format("law %s%s, euler map s[k+1] = s[k] + T (v + d), T = %g s, d = %g, s0 = %g\n",
+                  req.law_key.c_str(), words.c_str(), req.sample_time, req.disturbance, req.s0);
+  out += band_lines(req, b, req.sample_time, options);
+  if (noisy)
+    out += format(
+        "with noise:       sd %g on y' (seed %llu): |s| p50 %.4g, p95 %.4g; mean |du| %.4g a "
+        "sample (%ld samples after %ld)\n",
+        req.noise, static_cast<unsigned long long>(req.seed), noisy->p50, noisy->p95,
+        noisy->mean_du, noisy->samples, noisy->warmup);
+  return out;
+}
+
+std::variant<BandRequest, std::string> scenario_band_request(const ScenarioBandSource& from) {
+  const scenario::Scenario sc = scenario::load(from.file);
+  if (sc.reaching || sc.controllers.empty())
+    return from.file + " is a [reaching] scenario: it has no controller";
+  const scenario::ControllerSpec* spec = &sc.controllers.front();
+  if (!from.controller.empty()) {
+    spec = nullptr;
+    std::string names;
+    for (const auto& c : sc.controllers) {
+      if (c.name == from.controller) spec = &c;
+      names += (names.empty() ? "" : ", ") + c.name;
+    }
+    if (!spec)
+      return "--controller " + from.controller + ": not in " + from.file + " (" + names + ")";
+  }
+  const auto channel = channel_index(*scenario::make_plant(sc), from.channel);
+  if (const auto* err = std::get_if<std::string>(&channel)) return *err;
+  const Reference<double> r0 = scenario::make_reference(sc.reference)->at(0.0);
+  const sim::ChannelSample m =
+      scenario::first_samples(sc).at(static_cast<std::size_t>(std::get<int>(channel)));
+  const double e2 = r0.xd_dot - m.x1_dot;
+  const double T = sc.simulation.sample_time;
+  const double noise = from.noise ? *from.noise
+                       : sim::observer_estimates_rate(spec->observer)
+                           ? 0.0
+                           : sc.instruments.noise(T).y_dot_sd;
+  return BandRequest{spec->law,
+                     sim::config_key(spec->law),
+                     spec->sampled,
+                     T,
+                     from.disturbance,
+                     spec->params.c1 * (r0.xd - m.x1) + e2,
+                     spec->params.c1,
+                     e2,
+                     noise,
+                     from.seed};
+}
+
+std::string scenario_band_source(const ScenarioBandSource& from) {
+  return "scenario " + from.file + ", controller " +
+         (from.controller.empty() ? std::string("(the first)") : from.controller) +
+         (from.channel.empty() ? "" : ", channel " + from.channel);
+}
+
+std::string reaching_text(const ReachingRow& row, const BandRequest& req,
+                          const std::optional<SampledBand<double>>& sampled) {
+  std::string out = format("law %s from s0 = %g\n", req.law_key.c_str(), req.s0);
+  switch (row.kind) {
+    case ReachKind::kFinite:
+      out += format("closed form:  %.12g s\n", row.analytic);
+      break;
+    case ReachKind::kAsymptotic:
+      out += "closed form:  asymptotic, no finite reaching time\n";
+      break;
+    case ReachKind::kNoClosedForm:
+      out += "closed form:  none for these parameters\n";
+      break;
+  }
+  if (row.numeric)
+    out += format("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n",
+                  *row.numeric);
+  else if (row.gave_up_after)
+    out += format("numeric:      %s\n", row.refused.c_str());
+  else if (!row.refused.empty())
+    out += format("numeric:      refused: %s\n", row.refused.c_str());
+  else if (row.rounded_to_zero)
+    out += format(
+        "numeric:      s = 0 not reached (s rounded to 0 at %.12g s; the law is "
+        "asymptotic)\n",
+        *row.rounded_to_zero);
+  else
+    out += format("numeric:      s = 0 not reached within %g s\n", row.horizon);
+  if (row.disagreement)
+    out += format("WARNING:      the numeric time disagrees with the closed form by %.3g %%\n",
+                  100.0 * *row.disagreement);
+  if (req.law_key == "brl") out += format("Theorem 1 C = %.12f\n", brl_constant());
+  if (sampled) {
+    out += format("sampled every %g s%s, euler map:\n", req.sample_time,
+                  sampled_words(req.sampled).c_str());
+    out += band_lines(req, *sampled, req.sample_time, BandOptions{});
+  }
+  return out;
+}
+
+nlohmann::json reaching_json(const ReachingRow& row, const BandRequest& req,
+                             const std::optional<SampledBand<double>>& sampled) {
+  nlohmann::json j{{"law", req.law_key}, {"s0", req.s0}};
+  if (req.law_key == "brl") j["brl_constant"] = brl_constant();  // Theorem 1's, BRL's alone
+  j["analytic"] = row.kind == ReachKind::kFinite ? nlohmann::json(row.analytic) : nullptr;
+  j["numeric"] = row.numeric ? nlohmann::json(*row.numeric) : nullptr;
+  if (row.rounded_to_zero) j["numeric_rounded_to_zero"] = *row.rounded_to_zero;
+  if (row.gave_up_after) j["numeric_gave_up_after_steps"] = *row.gave_up_after;
+  if (!row.refused.empty()) j["numeric_not_computed"] = row.refused;
+  if (row.disagreement) j["numeric_disagreement"] = *row.disagreement;
+  j["kind"] = reach_kind_key(row.kind);
+  if (sampled) j["sampled"] = band_json(req, *sampled);
+  return j;
+}
+
+}  // namespace adrcsm::run
