@@ -105,7 +105,7 @@ struct SampledMap {
   const L& law;
   T dt;
   T d = T(0);
-  T operator()(T s) const noexcept { return s + dt * (held_rate(law, s, dt) + d); }
+  [[nodiscard]] T operator()(T s) const noexcept { return s + dt * (held_rate(law, s, dt) + d); }
 };
 
 /// A point of the loop's one-step map: s and e2 at a sample.

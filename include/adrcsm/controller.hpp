@@ -39,7 +39,7 @@ struct ControllerParams {
   T c1{T(10)};  ///< sliding-surface slope [1/s], (0, inf)
   T b0{T(1)};   ///< nominal input gain [x1'' units per u unit], finite and nonzero
   T u_max{std::numeric_limits<T>::infinity()};  ///< saturation |u| <= u_max, (0, inf]
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>

@@ -44,7 +44,7 @@ enum class Domain {
 };
 
 /// The allowed range as errors and documentation write it.
-constexpr const char* domain_text(Domain d) noexcept {
+[[nodiscard]] constexpr const char* domain_text(Domain d) noexcept {
   switch (d) {
     case Domain::kAny:
       return "any number";
@@ -73,7 +73,7 @@ constexpr const char* domain_text(Domain d) noexcept {
 
 /// Whether v lies in d. NaN lies in none.
 template <std::floating_point T>
-bool in_domain(T v, Domain d) noexcept {
+[[nodiscard]] bool in_domain(T v, Domain d) noexcept {
   switch (d) {
     case Domain::kAny:
       return !std::isnan(v);
@@ -185,7 +185,7 @@ constexpr void for_each_field(F&& f) {
 
 /// The first number field of p outside its domain, or an empty error.
 template <Described P>
-ParamError validate_fields(const P& p) noexcept {
+[[nodiscard]] ParamError validate_fields(const P& p) noexcept {
   ParamError out{};
   for_each_field<P>([&](const auto& f) {
     if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {

@@ -47,8 +47,8 @@ struct EulerCycleNote {
 
 /// The law's sample-time condition, none where it states none.
 template <class L>
-SampleTimeCondition<typename L::Scalar> sample_time_condition(const L& law,
-                                                              typename L::Scalar dt) noexcept {
+[[nodiscard]] SampleTimeCondition<typename L::Scalar> sample_time_condition(
+    const L& law, typename L::Scalar dt) noexcept {
   if constexpr (requires { law.sample_time_condition(dt); })
     return law.sample_time_condition(dt);
   else
@@ -58,8 +58,9 @@ SampleTimeCondition<typename L::Scalar> sample_time_condition(const L& law,
 /// The law's note on its Euler map's cycle at sample time dt under the disturbance d, none
 /// where it has none.
 template <class L>
-EulerCycleNote<typename L::Scalar> euler_cycle_note(const L& law, typename L::Scalar dt,
-                                                    typename L::Scalar d) noexcept {
+[[nodiscard]] EulerCycleNote<typename L::Scalar> euler_cycle_note(const L& law,
+                                                                  typename L::Scalar dt,
+                                                                  typename L::Scalar d) noexcept {
   if constexpr (requires { law.euler_cycle_note(dt, d); })
     return law.euler_cycle_note(dt, d);
   else
@@ -77,7 +78,7 @@ class LawBase {
   static constexpr const char* kName = Describe<P>::kOwner;
 
   explicit LawBase(const P& p = {}) : p_(p) { enforce(p_.validate()); }
-  const P& params() const noexcept { return p_; }
+  [[nodiscard]] const P& params() const noexcept { return p_; }
 
  protected:
   P p_;

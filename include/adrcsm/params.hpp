@@ -27,7 +27,7 @@ struct ParamError {
 };
 
 /// "BRL: a = -1 is outside the allowed range (0, inf)".
-inline std::string to_string(const ParamError& e) {
+[[nodiscard]] inline std::string to_string(const ParamError& e) {
   if (!e) return "no error";
   char value[64];
   std::snprintf(value, sizeof value, "%.17g", e.value);

@@ -45,14 +45,14 @@ struct ReachingTime {
 
 /// sgn with sgn(0) = 0.
 template <std::floating_point T>
-constexpr T sgn(T s) noexcept {
+[[nodiscard]] constexpr T sgn(T s) noexcept {
   return static_cast<T>((T(0) < s) - (s < T(0)));
 }
 
 /// fal(s, alpha, delta): |s|^alpha sgn(s) outside |s| <= delta, the line s / delta^(1-alpha)
 /// inside. Continuous at |s| = delta (both sides equal delta^alpha).
 template <std::floating_point T>
-T fal(T s, T alpha, T delta) noexcept {
+[[nodiscard]] T fal(T s, T alpha, T delta) noexcept {
   const T m = std::abs(s);
   if (m > delta) return std::pow(m, alpha) * sgn(s);
   return s / std::pow(delta, T(1) - alpha);

@@ -87,7 +87,7 @@ struct SampledParams {
   T kappa{std::numeric_limits<T>::infinity()};  ///< the cap's slope limit [1/s], (0, inf]
   T layer{std::numeric_limits<T>::infinity()};  ///< where the slope limit acts, |s| <= layer
   LawDiscretization discretization{LawDiscretization::kExplicit};
-  ParamError validate() const noexcept;
+  [[nodiscard]] ParamError validate() const noexcept;
   /// Whether the law has a sampled form at all (the cap or the implicit step): false is the
   /// law as published.
   bool active() const noexcept { return safe || discretization == LawDiscretization::kImplicit; }
@@ -313,14 +313,16 @@ class SampledSafe {
   const SampledParams<T>& sampled_params() const noexcept { return sampled_; }
   bool enabled() const noexcept { return sampled_.safe; }
 
-  T operator()(T s) const noexcept { return law_(s); }
+  [[nodiscard]] T operator()(T s) const noexcept { return law_(s); }
   T sampled(T s, const HeldSample<T>& h) const noexcept {
     return sampled_rate(law_, s, h, sampled_);
   }
   /// The Euler map's form (c1 = 0).
   T sampled(T s, T dt) const noexcept { return sampled(s, HeldSample<T>{dt, T(0), T(0)}); }
   /// The continuous law's reaching time: the sampled forms change nothing as T -> 0.
-  ReachingTime<T> reaching_time(T s0) const noexcept { return law_.reaching_time(s0); }
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
+    return law_.reaching_time(s0);
+  }
 
  private:
   L law_;

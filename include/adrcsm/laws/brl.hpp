@@ -16,7 +16,7 @@ namespace adrcsm {
 /// B is continuous at 2a (value pi a) with slope tan(u/2): 0 from the left, pi/2 from
 /// the right. Near 0, B ~ 2 sqrt(2 a |s|): an infinite slope, like PRL with alpha = 1/2.
 template <std::floating_point T>
-T brachistochrone(T s, T a) noexcept {
+[[nodiscard]] T brachistochrone(T s, T a) noexcept {
   const T m = std::abs(s);
   const T two_a = T(2) * a;
   T b;
@@ -33,7 +33,7 @@ template <std::floating_point T>
 struct BrlParams {
   T epsilon{T(5)};  ///< gain [1/s], (0, inf)
   T a{T(0.5)};      ///< cycloid radius: the branch spans |s| < 2a [units of s], (0, inf)
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
@@ -55,12 +55,12 @@ class Brl : public LawBase<T, BrlParams<T>> {
  public:
   using LawBase<T, BrlParams<T>>::LawBase;
 
-  T operator()(T s) const noexcept { return -p_.epsilon * brachistochrone(s, p_.a); }
+  [[nodiscard]] T operator()(T s) const noexcept { return -p_.epsilon * brachistochrone(s, p_.a); }
 
   /// Theorem 1, with C = brl_constant():
   ///   |s0| <  2a: t_r = (1/eps) int_0^v0 sin(v)/(sin(v) + v) dv, v0 = 2 asin(sqrt(|s0|/2a))
   ///   |s0| >= 2a: t_r = (2 / (pi eps)) ln(|s0| / 2a) + C / eps
-  ReachingTime<T> reaching_time(T s0) const noexcept {
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     const double m = std::abs(static_cast<double>(s0));
     const double two_a = 2.0 * static_cast<double>(p_.a);
     const double eps = static_cast<double>(p_.epsilon);

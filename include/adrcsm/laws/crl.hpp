@@ -12,7 +12,7 @@ namespace adrcsm {
 template <std::floating_point T>
 struct CrlParams {
   T epsilon{T(5)};  ///< gain [units of s per second], (0, inf)
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
@@ -32,13 +32,13 @@ class Crl : public LawBase<T, CrlParams<T>> {
  public:
   using LawBase<T, CrlParams<T>>::LawBase;
 
-  T operator()(T s) const noexcept { return -p_.epsilon * sgn(s); }
+  [[nodiscard]] T operator()(T s) const noexcept { return -p_.epsilon * sgn(s); }
   /// t_r = |s0| / eps.
-  ReachingTime<T> reaching_time(T s0) const noexcept {
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     return ReachingTime<T>::finite(std::abs(s0) / p_.epsilon);
   }
   /// Undisturbed, the Euler map's 2-cycle s, s - eps T sgn(s) is set by where s arrives.
-  EulerCycleNote<T> euler_cycle_note(T dt, T d) const noexcept {
+  [[nodiscard]] EulerCycleNote<T> euler_cycle_note(T dt, T d) const noexcept {
     if (d != T(0)) return {};
     return {
         "CRL's 2-cycle depends on the phase at which s arrives: its band lies between eps T "

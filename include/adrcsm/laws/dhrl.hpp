@@ -23,7 +23,7 @@ struct DhrlParams {
   T a{T(1)};     ///< tanh slope [1/(units of s)], (0, inf)
   T b{T(1)};     ///< sinh/cosh slope [1/(units of s)], (0, inf)
   DhrlForm form{DhrlForm::kSinh};
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
@@ -48,11 +48,11 @@ class Dhrl : public LawBase<T, DhrlParams<T>> {
  public:
   using LawBase<T, DhrlParams<T>>::LawBase;
 
-  T operator()(T s) const noexcept {
+  [[nodiscard]] T operator()(T s) const noexcept {
     const T hyper = p_.form == DhrlForm::kSinh ? std::sinh(p_.b * s) : s * std::cosh(p_.b * s);
     return -p_.k1 * std::tanh(p_.a * s) - p_.k2 * hyper;
   }
-  ReachingTime<T> reaching_time(T s0) const noexcept {
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     if (s0 == T(0)) return ReachingTime<T>::finite(T(0));
     return ReachingTime<T>::asymptotic();
   }

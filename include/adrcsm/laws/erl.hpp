@@ -19,7 +19,7 @@ struct ErlParams {
   T alpha{T(0.5)};  ///< floor of D, (0, 1)
   T beta{T(2)};     ///< decay rate [(units of s)^-p], (0, inf)
   T p{T(1)};        ///< exponent of |s|, (0, inf)
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
@@ -46,10 +46,10 @@ class Erl : public LawBase<T, ErlParams<T>> {
   T denominator(T s) const noexcept {
     return p_.alpha + (T(1) - p_.alpha) * std::exp(-p_.beta * std::pow(std::abs(s), p_.p));
   }
-  T operator()(T s) const noexcept { return -p_.epsilon * sgn(s) / denominator(s); }
+  [[nodiscard]] T operator()(T s) const noexcept { return -p_.epsilon * sgn(s) / denominator(s); }
   /// t_r = int_0^|s0| D(s) ds / eps; closed form for p = 1:
   /// (alpha |s0| + (1 - alpha)(1 - exp(-beta |s0|)) / beta) / eps.
-  ReachingTime<T> reaching_time(T s0) const noexcept {
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     const T m = std::abs(s0);
     if (m == T(0)) return ReachingTime<T>::finite(T(0));
     if (p_.p != T(1)) return ReachingTime<T>::no_closed_form();

@@ -16,7 +16,7 @@ template <std::floating_point T>
 struct GaoParams {
   T epsilon{T(5)};  ///< switching gain [units of s per second], (0, inf)
   T q{T(10)};       ///< exponential rate [1/s], (0, inf); the sample time must satisfy q T < 1
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
@@ -39,16 +39,16 @@ class Gao : public LawBase<T, GaoParams<T>> {
  public:
   using LawBase<T, GaoParams<T>>::LawBase;
 
-  T operator()(T s) const noexcept { return -p_.q * s - p_.epsilon * sgn(s); }
+  [[nodiscard]] T operator()(T s) const noexcept { return -p_.q * s - p_.epsilon * sgn(s); }
   /// t_r = ln(1 + q |s0| / eps) / q, the continuous law's time.
-  ReachingTime<T> reaching_time(T s0) const noexcept {
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     return ReachingTime<T>::finite(std::log1p(p_.q * std::abs(s0) / p_.epsilon) / p_.q);
   }
   /// The discrete law s[k+1] = (1 - q T) s[k] - eps T sgn(s[k]) is meant for q T < 1.
-  SampleTimeCondition<T> sample_time_condition(T dt) const noexcept {
+  [[nodiscard]] SampleTimeCondition<T> sample_time_condition(T dt) const noexcept {
     return {p_.q * dt, "q", "Gao's law needs 1 - q T > 0"};
   }
-  EulerCycleNote<T> euler_cycle_note(T, T) const noexcept {
+  [[nodiscard]] EulerCycleNote<T> euler_cycle_note(T, T) const noexcept {
     return {
         "samples_to_band is the first sample inside the band; the orbit approaches the cycle "
         "by a factor (1 - q T)^2 every two samples"};

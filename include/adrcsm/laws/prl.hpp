@@ -13,7 +13,7 @@ template <std::floating_point T>
 struct PrlParams {
   T epsilon{T(5)};  ///< gain [(units of s)^(1-alpha) per second], (0, inf)
   T alpha{T(0.5)};  ///< power, (0, 1)
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
@@ -34,11 +34,11 @@ class Prl : public LawBase<T, PrlParams<T>> {
  public:
   using LawBase<T, PrlParams<T>>::LawBase;
 
-  T operator()(T s) const noexcept {
+  [[nodiscard]] T operator()(T s) const noexcept {
     return -p_.epsilon * std::pow(std::abs(s), p_.alpha) * sgn(s);
   }
   /// t_r = |s0|^(1 - alpha) / (eps (1 - alpha)).
-  ReachingTime<T> reaching_time(T s0) const noexcept {
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     const T q = T(1) - p_.alpha;
     return ReachingTime<T>::finite(std::pow(std::abs(s0), q) / (p_.epsilon * q));
   }

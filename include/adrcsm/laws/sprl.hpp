@@ -15,7 +15,7 @@ struct SprlParams {
   T epsilon{T(5)};  ///< gain, (0, inf)
   T alpha{T(0.5)};  ///< power outside the linear band, (0, 1)
   T delta{T(0.5)};  ///< half-width of the linear band [units of s], (0, inf)
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
@@ -38,8 +38,10 @@ class Sprl : public LawBase<T, SprlParams<T>> {
  public:
   using LawBase<T, SprlParams<T>>::LawBase;
 
-  T operator()(T s) const noexcept { return -p_.epsilon * fal(s, p_.alpha, p_.delta); }
-  ReachingTime<T> reaching_time(T s0) const noexcept {
+  [[nodiscard]] T operator()(T s) const noexcept {
+    return -p_.epsilon * fal(s, p_.alpha, p_.delta);
+  }
+  [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     if (s0 == T(0)) return ReachingTime<T>::finite(T(0));
     return ReachingTime<T>::asymptotic();
   }

@@ -34,7 +34,7 @@ template <std::floating_point T>
 struct LesoParams {
   T omega0{T(50)};  ///< observer bandwidth: all three poles at -omega0 [rad/s], (0, inf)
   Discretization method{Discretization::kForwardEuler};
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>

@@ -10,7 +10,7 @@ namespace adrcsm {
 
 /// The model observer's parameters: none.
 struct ModelObserverParams {
-  ParamError validate() const noexcept { return {}; }
+  [[nodiscard]] ParamError validate() const noexcept { return {}; }
 };
 template <>
 struct Describe<ModelObserverParams> {

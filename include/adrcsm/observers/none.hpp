@@ -10,7 +10,7 @@ namespace adrcsm {
 
 /// The no-observer's parameters: none.
 struct NoObserverParams {
-  ParamError validate() const noexcept { return {}; }
+  [[nodiscard]] ParamError validate() const noexcept { return {}; }
 };
 template <>
 struct Describe<NoObserverParams> {

@@ -14,7 +14,7 @@ struct ResoParams {
   T omega0{T(10)};  ///< observer bandwidth, the pole is at -omega0 [rad/s], (0, inf)
   T e3_hat0{T(0)};  ///< initial estimate e3_hat(0), finite
   Discretization method{Discretization::kForwardEuler};
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>

@@ -14,7 +14,7 @@ struct UsdeParams {
   T k{T(0.1)};  ///< filter time constant [s], (0, inf); the paper's "k = 10" is read
                 ///< as a bandwidth of 10 rad/s, k = 0.1 s (docs/maths.md, section 5)
   Discretization method{Discretization::kForwardEuler};
-  ParamError validate() const noexcept { return validate_fields(*this); }
+  [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
 template <std::floating_point T>
