@@ -15,7 +15,10 @@
 //                [--budget N] [--seed S] [--jobs J] [-o DIR]
 //   adrcsm keys [laws | observers | controller | reference | joint-pair | sensor | actuator]
 //                the scenario key tables of docs/scenarios.md, from the descriptors
-// Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.#include <CLI/CLI.hpp>
+//   adrcsm keys --update docs/scenarios.md   rewrites those tables in place
+//   adrcsm keys --dictionary                  every described name, as a libFuzzer dictionary
+// Exit codes: 0 done, 1 a run stopped early or an output failed, 2 bad input.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -41,21 +44,35 @@ namespace adrcsm::cli {
 namespace {
 
 // The key tables of one section, or of all under ### headings when none is given.
-int keys(const std::string* section, bool dictionary, const std::string& update) {
+// FILE with its generated tables rewritten (schema_update): the new text goes to a file
+// beside it, with FILE's permissions, which then replaces FILE, so FILE is whole either way.
+void update_tables(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot read it");
+  const std::string doc{std::istreambuf_iterator<char>(in), {}};
+  const std::string now = scenario::schema_update(doc);
+  if (now == doc) return;
+  const std::filesystem::path tmp = file + ".update-tmp";
   try {
-    if (!update.empty()) {
-      if (section || dictionary) throw std::invalid_argument("--update takes no section");
-      std::ifstream in(update, std::ios::binary);
-      if (!in) throw std::invalid_argument(update + ": cannot read it");
-      const std::string doc{std::istreambuf_iterator<char>(in), {}};
-      const std::string now = scenario::schema_update(doc);
-      if (now == doc) return 0;
-      const std::filesystem::path tmp = update + ".update-tmp";
-      report::OutputFile f(tmp);
-      f.stream() << now;
-      f.commit();
-      std::filesystem::rename(tmp, update);
-      std::cout << "keys: updated the key tables of " << update << "\n";
+    report::OutputFile f(tmp);
+    f.stream() << now;
+    f.commit();
+    std::filesystem::permissions(tmp, std::filesystem::status(file).permissions());
+    std::filesystem::rename(tmp, file);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  std::cout << "keys: updated the key tables of " << file << "\n";
+}
+
+int keys(const std::string* section, bool dictionary, const std::string* update) {
+  try {
+    if (update) {
+      if (section) throw std::invalid_argument("--update takes no section");
+      if (dictionary) throw std::invalid_argument("choose one: --update or --dictionary");
+      update_tables(*update);
       return 0;
     }
     if (dictionary) {
@@ -144,9 +161,9 @@ Command run_command(CLI::App& app, const bool& quiet, bool check_only) {
   if (!check_only)
     cmd->add_option("-o,--output", f->out_dir, "output directory (default out/<scenario name>)");
   cmd->add_option("--set", f->sets, "override a scenario key: key=value")->take_all();
+  if (!check_only) cmd->add_flag("--no-figures", f->no_figures, "skip the gnuplot figures");
   cmd->add_flag("--strict", f->strict, "sampling warnings are errors (exit status 2)");
   if (!check_only) {
-    cmd->add_flag("--no-figures", f->no_figures, "skip the gnuplot figures");
     cmd->add_option("--decimate", f->decimate, "keep every N-th trace row")
         ->check(CLI::Range(1L, 1000000000L));
     cmd->add_option("--format", f->formats, "trace files: csv, mat or csv,mat (default csv)");
@@ -314,7 +331,7 @@ Command keys_command(CLI::App& app) {
                   "rewrite the generated tables of this Markdown file (docs/scenarios.md)");
   return {cmd, [f, cmd] {
             return keys(cmd->count("section") > 0 ? &f->section : nullptr, f->dictionary,
-                        f->update);
+                        cmd->count("--update") > 0 ? &f->update : nullptr);
           }};
 }
 

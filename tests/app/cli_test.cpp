@@ -825,6 +825,16 @@ TEST(CliKeys, UpdateRewritesTheTablesOfAFileAndDictionaryListsTheKeys) {
   EXPECT_EQ(now.substr(0, now.find("<!-- end adrcsm keys laws")),
             "intro\n<!-- adrcsm keys laws: generated, do not edit -->\n" + laws);
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".update-tmp"));
+  // The file keeps its permissions; --update with --dictionary is refused, the file untouched.
+  std::filesystem::permissions(
+      path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  adrcsm_test::write_file(path, doc + all);
+  ASSERT_EQ(run_cli({"keys", "--update", path.string()}, dir.path()).code, 0);
+  EXPECT_EQ(std::filesystem::status(path).permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  const CliResult both = run_cli({"keys", "--update", path.string(), "--dictionary"}, dir.path());
+  EXPECT_EQ(both.code, 2);
+  EXPECT_EQ(both.err, "keys: choose one: --update or --dictionary\n");
   // Without the markers the file is left as it was, and the error names the missing one.
   adrcsm_test::write_file(path, "no markers\n");
   const CliResult bad = run_cli({"keys", "--update", path.string()}, dir.path());

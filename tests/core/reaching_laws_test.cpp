@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <string>
 #include <tuple>
@@ -214,6 +215,29 @@ TEST(Erl, DenominatorUsesThePowerP) {
       adrcsm_test::rk4_crossing_time([&](double s) { return law(s); }, s0, 1e-5, 10.0);
   EXPECT_NEAR(rk4, quad, 1e-6);
   EXPECT_EQ(law.reaching_time(0.0).kind, ReachKind::kFinite);
+}
+
+}  // namespace
+}  // namespace adrcsm
+
+namespace adrcsm {
+namespace {
+
+TEST(AllLaws, OffersThePapersLawsAndGaosUnderTheirKeys) {
+  // The laws the paper compares (section 2) and the sampled baseline, each under the key
+  // scenario files use; a new law adds to the list, none of these leaves it.
+  for (const char* key : {"crl", "prl", "erl", "sprl", "dhrl", "brl", "gao"}) {
+    std::string owner;
+    EXPECT_TRUE(with_key(key, AllLaws<double>{}, [&]<class L>(std::type_identity<L>) {
+      owner = L::kName;
+    })) << key;
+    EXPECT_EQ(owner, key == std::string("gao") ? std::string("Gao") : [&] {
+      std::string up = key;
+      for (char& c : up) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      return up;
+    }()) << key;
+  }
+  EXPECT_FALSE(with_key("blr", AllLaws<double>{}, [](auto) {}));
 }
 
 }  // namespace
