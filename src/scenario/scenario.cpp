@@ -466,16 +466,11 @@ std::string substeps_advice(double T, double limit) {
          " is enough: use sample_time <= " + number_text(limit * kMaxSubsteps) + " s";
 }
 
-// Validates one parsed file with the overrides applied to its (own copy of the) table, and
-// throws one ScenarioError of every error found, one a line, in the order of the file's
-// tables. A table or value that has an error is not used further, so that one fault is one
-// error, not a cascade.
-Scenario from_table(toml::table root, const std::filesystem::path& file,
-                    const std::vector<std::string>& overrides) {
-  const std::string path = file.string();
-  Diagnostics diag;
-  // One key set twice, in any spelling (controller.BRL.c1 and controller[0].c1), is an
-  // error naming both: which of the two was meant is not ours to guess.
+// --set overrides applied to root, in order. One key set twice, in any spelling
+// (controller.BRL.c1 and controller[0].c1), is an error naming both: which of the two was
+// meant is not ours to guess.
+void apply_overrides(toml::table& root, const std::vector<std::string>& overrides,
+                     Diagnostics& diag) {
   std::map<std::string, std::string> set_by;
   for (const auto& o : overrides) {
     try {
@@ -486,10 +481,10 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       diag.add(e);
     }
   }
+}
 
-  Scenario sc;
-  sc.file = file;
-  Reader r(root, "", path, &diag);
+// name, description and [paper].
+void read_header(Reader& r, const toml::table& root, Scenario& sc) {
   r.attempt([&] {
     sc.name = r.string("name", std::nullopt);
     if (!valid_name(sc.name))
@@ -503,7 +498,10 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       read_paper(pr, sc);
     }
   });
+}
 
+// [plot]: the units on the axes.
+void read_plot(Reader& r, Scenario& sc) {
   r.attempt([&] {
     const toml::table* plot = r.table("plot", false);
     if (!plot) return;
@@ -521,21 +519,14 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     unit("time_unit", sc.plot.time_unit);
     pr.done();
   });
+}
 
-  const toml::table* reaching = nullptr;
-  r.attempt([&] { reaching = r.table("reaching", false); });
-  if (reaching) {
-    Reader rr = r.sub(*reaching, "reaching");
-    read_reaching(rr, sc);
-    r.done();
-    diag.raise(path);
-    return sc;
-  }
-
+// [simulation]; whether it was read without an error.
+bool read_simulation(Reader& r, Scenario& sc) {
   bool simulation_read = false;
   r.attempt([&] {
     Reader sr = r.sub(*r.table("simulation", true), "simulation");
-    const std::size_t before = diag.size();
+    const std::size_t before = r.errors();
     auto& s = sc.simulation;
     const bool duration_read =
         sr.attempt([&] { s.duration = sr.number("duration", std::nullopt, Domain::kPositive); });
@@ -562,8 +553,44 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
           sr.fail(sr.raw().get("duration"), "duration", "shorter than one sample_time");
       });
     sr.done();
-    simulation_read = diag.size() == before;
+    simulation_read = r.errors() == before;
   });
+  return simulation_read;
+}
+
+// The RK4 step sample_time / substeps against the plant's largest stable step (a stiff
+// plant: the joint pair's smoothed friction, or the actuator's lag integrated with it).
+void check_plant_step(Reader& r, const toml::table& root, const Scenario& sc,
+                      const sim::Plant& plant, const std::string& path) {
+  r.attempt([&] {
+    const double step = sc.simulation.sample_time / sc.simulation.substeps,
+                 limit = plant.max_stable_step();
+    if (step <= limit) return;
+    // The actuator's lag, integrated with the plant, may be what sets the limit.
+    if (const double tau = sc.instruments.actuator.time_constant;
+        tau > 0 && limit == sim::ActuatedPlant::lag_step_limit(tau)) {
+      const toml::table& a = *root.get_as<toml::table>("actuator");
+      Reader(a, "actuator", path)
+          .fail(a.get("time_constant"), "time_constant",
+                number_text(tau) +
+                    " s: the lag is integrated with the plant, and its RK4 step "
+                    "sample_time / substeps = " +
+                    number_text(step) + " s exceeds 2.5 tau = " + number_text(limit) + " s; " +
+                    substeps_advice(sc.simulation.sample_time, limit));
+    }
+    const toml::table& sim_table = *root.get_as<toml::table>("simulation");
+    const toml::node* n = sim_table.get("substeps");
+    Reader(sim_table, "simulation", path)
+        .fail(n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
+              "the RK4 step sample_time / substeps = " + number_text(step) +
+                  " s exceeds the plant's stable step " + number_text(limit) + " s; " +
+                  substeps_advice(sc.simulation.sample_time, limit));
+  });
+}
+
+// [plant], then the sensor, actuator and disturbance layer around it; the plant (none where
+// [plant] had an error; without the layer where the layer had one).
+std::unique_ptr<sim::Plant> read_plant_and_layer(Reader& r, const toml::table& root, Scenario& sc) {
   std::unique_ptr<sim::Plant> plant;
   std::set<std::string> used_parameters;
   r.attempt([&] {
@@ -576,9 +603,9 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
     for (const char* key : {"sensor", "actuator", "disturbance"}) r.find(key);
   if (plant)
     instruments_read = r.attempt([&] {
-      const std::size_t before = diag.size();
+      const std::size_t before = r.errors();
       read_instruments(r, sc, sc.simulation.mode == sim::Mode::kContinuous, used_parameters);
-      if (diag.size() != before) throw Recorded{};
+      if (r.errors() != before) throw Recorded{};
       // The lag joins the plant's state: its RK4 step limit is the wrapped plant's.
       if (sc.instruments.wraps_plant()) plant = make_plant(sc);
     });
@@ -587,36 +614,13 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       Reader pr = r.sub(*root.get_as<toml::table>("plant"), "plant");
       check_parameters_used(pr, sc, used_parameters);
     });
-  // A stiff plant (the joint pair's smoothed friction) has a largest stable RK4 step.
-  if (plant && simulation_read)
-    r.attempt([&] {
-      const double step = sc.simulation.sample_time / sc.simulation.substeps,
-                   limit = plant->max_stable_step();
-      if (step <= limit) return;
-      // The actuator's lag, integrated with the plant, may be what sets the limit.
-      if (const double tau = sc.instruments.actuator.time_constant;
-          tau > 0 && limit == sim::ActuatedPlant::lag_step_limit(tau)) {
-        const toml::table& a = *root.get_as<toml::table>("actuator");
-        Reader(a, "actuator", path)
-            .fail(a.get("time_constant"), "time_constant",
-                  number_text(tau) +
-                      " s: the lag is integrated with the plant, and its RK4 step "
-                      "sample_time / substeps = " +
-                      number_text(step) + " s exceeds 2.5 tau = " + number_text(limit) + " s; " +
-                      substeps_advice(sc.simulation.sample_time, limit));
-      }
-      const toml::table& sim_table = *root.get_as<toml::table>("simulation");
-      const toml::node* n = sim_table.get("substeps");
-      Reader(sim_table, "simulation", path)
-          .fail(n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
-                "the RK4 step sample_time / substeps = " + number_text(step) +
-                    " s exceeds the plant's stable step " + number_text(limit) + " s; " +
-                    substeps_advice(sc.simulation.sample_time, limit));
-    });
-  r.attempt([&] {
-    Reader rr = r.sub(*r.table("reference", true), "reference");
-    sc.reference = read_reference(rr);
-  });
+  return plant;
+}
+
+// The [[controller]] tables: names unique, and the model observer only on a plant that
+// knows e3.
+void read_controllers(Reader& r, Scenario& sc, const sim::Plant* plant, const std::string& path,
+                      Diagnostics& diag) {
   r.attempt([&] {
     const toml::node* n = r.find("controller");
     const toml::array* arr = n ? n->as_array() : nullptr;
@@ -639,6 +643,10 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       });
     }
   });
+}
+
+// [metrics], checked against the run's duration where [simulation] was read.
+void read_metrics(Reader& r, Scenario& sc, bool simulation_read) {
   // Default steady window: the last 2 s, or the whole run when it is shorter.
   sc.metrics.steady_window = std::min(2.0, sc.simulation.duration);
   r.attempt([&] {
@@ -693,6 +701,40 @@ Scenario from_table(toml::table root, const std::filesystem::path& file,
       });
     mr.done();
   });
+}
+
+// Validates one parsed file with the overrides applied to its (own copy of the) table, and
+// throws one ScenarioError of every error found, one a line, in the order of the file's
+// tables. A table or value that has an error is not used further, so that one fault is one
+// error, not a cascade.
+Scenario from_table(toml::table root, const std::filesystem::path& file,
+                    const std::vector<std::string>& overrides) {
+  const std::string path = file.string();
+  Diagnostics diag;
+  apply_overrides(root, overrides, diag);
+  Scenario sc;
+  sc.file = file;
+  Reader r(root, "", path, &diag);
+  read_header(r, root, sc);
+  read_plot(r, sc);
+  const toml::table* reaching = nullptr;
+  r.attempt([&] { reaching = r.table("reaching", false); });
+  if (reaching) {
+    Reader rr = r.sub(*reaching, "reaching");
+    read_reaching(rr, sc);
+    r.done();
+    diag.raise(path);
+    return sc;
+  }
+  const bool simulation_read = read_simulation(r, sc);
+  const std::unique_ptr<sim::Plant> plant = read_plant_and_layer(r, root, sc);
+  if (plant && simulation_read) check_plant_step(r, root, sc, *plant, path);
+  r.attempt([&] {
+    Reader rr = r.sub(*r.table("reference", true), "reference");
+    sc.reference = read_reference(rr);
+  });
+  read_controllers(r, sc, plant.get(), path, diag);
+  read_metrics(r, sc, simulation_read);
   r.attempt([&] { read_band_study(r, sc); });
   r.attempt([&] { read_noise_study(r, sc); });
   r.attempt([&] { read_targets(r, sc); });
