@@ -17,6 +17,7 @@
 #include <optional>
 #include <string_view>
 #include <system_error>
+#include <variant>
 
 #include "figure_support.hpp"
 
@@ -260,119 +261,120 @@ std::vector<std::string> fine_axis(const LinePlot& plot, const std::pair<double,
   return linear_axis("y", lo, hi);
 }
 
-}  // namespace
+// What a figure's series become: the plot elements per panel, each panel's y range, the
+// data blocks of the .data.csv file, and notes on series skipped.
+struct SeriesOut {
+  std::vector<std::vector<std::string>> elements;  // per panel
+  std::vector<std::pair<double, double>> y_range;
+  std::vector<std::string> notes;
+  std::string blocks;
+  std::size_t block = 0;
+};
 
-// The figure of `plot`, its CSV files scanned once into `cache` (several figures share them).
-FigureResult detail::draw_cached(const fs::path& out_dir, const LinePlot& plot, CsvCache& cache) {
-  if (plot.name.empty() || plot.name.find('/') != std::string::npos)
-    return failure(fmt::format("invalid figure name '{}'", plot.name));
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  const fs::path dir = fs::absolute(out_dir, ec);
-  if (ec || !fs::is_directory(dir, ec))
-    return failure(fmt::format("cannot create output directory '{}'", out_dir.string()));
-
-  const fs::path svg = plot.name + ".svg", png = plot.name + ".png", gp = plot.name + ".gp",
-                 data = plot.name + ".data.csv";
-
-  // The range the columns cut: the bin column's over every line series of the figure.
+// The range the columns cut: the bin column's over every line series of the figure; or the
+// error.
+std::variant<std::pair<double, double>, std::string> bin_range(const LinePlot& plot,
+                                                               CsvCache& cache) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const Series& s : plot.series) {
     if (!s.z_column.empty()) continue;
     const CsvInfo& info = csv_info(cache, s.csv);
-    if (!info.error.empty()) return failure(info.error);
+    if (!info.error.empty()) return info.error;
     const std::string& name = plot.bin_column.empty() ? s.x_column : plot.bin_column;
     const auto b = info.find(name);
-    if (!b) return failure(missing_column(info, s.csv, name));
+    if (!b) return missing_column(info, s.csv, name);
     lo = std::min(lo, info.min[*b]);
     hi = std::max(hi, info.max[*b]);
   }
+  return std::pair{lo, hi};
+}
 
-  FigureResult result;
-  const std::vector<PlotPanel> specs =
-      plot.panels.empty() ? std::vector<PlotPanel>{PlotPanel{}} : plot.panels;
-  std::vector<std::vector<std::string>> elements(specs.size());  // per panel
-  std::vector<std::pair<double, double>> y_range(
-      specs.size(),
-      {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()});
-  std::vector<std::string> notes;
-  std::string blocks;
-  std::size_t block = 0;
-  for (std::size_t index = 0; index < plot.series.size(); ++index) {
-    const Series& s = plot.series[index];
-    const CsvInfo& info = csv_info(cache, s.csv);
-    if (!info.error.empty()) return failure(info.error);
-    const auto x = info.find(s.x_column), y = info.find(s.y_column);
-    if (!x) return failure(missing_column(info, s.csv, s.x_column));
-    if (!y) return failure(missing_column(info, s.csv, s.y_column));
-    if (!info.has_value[*x] || !info.has_value[*y]) {
-      const auto& empty_column = info.has_value[*x] ? s.y_column : s.x_column;
-      notes.push_back(fmt::format("skipped series '{}': column '{}' of '{}' has no values", s.label,
-                                  empty_column, s.csv.string()));
-      continue;
-    }
-    if (!s.z_column.empty()) {
-      const auto z = info.find(s.z_column);
-      if (!z) return failure(missing_column(info, s.csv, s.z_column));
-      // Relative to the figure's folder, where gnuplot runs: the folder can move.
-      const fs::path csv = fs::absolute(s.csv, ec).lexically_relative(dir);
-      // The plot's title names what is coloured: no key entry.
-      elements[0].push_back(fmt::format("{} skip 1 using {}:{}:{} with image notitle",
-                                        quote(csv.string()), *x + 1, *y + 1, *z + 1));
-      continue;
-    }
-    if (!s.y_high_column.empty()) {
-      const auto high = info.find(s.y_high_column);
-      if (!high) return failure(missing_column(info, s.csv, s.y_high_column));
-      const fs::path csv = fs::absolute(s.csv, ec).lexically_relative(dir);
-      const std::string style = s.style.empty() ? "lc 1" : s.style;
-      elements[0].push_back(fmt::format(
-          "{} skip 1 using {}:{}:{} with filledcurves {} fs transparent solid 0.25 noborder "
-          "title {} noenhanced",
-          quote(csv.string()), *x + 1, *y + 1, *high + 1, style, quote(s.label)));
-      continue;
-    }
-    Columns c{*info.find(plot.bin_column.empty() ? s.x_column : plot.bin_column), *x, *y, {}};
-    for (const Term& t : s.plus) {
-      const auto k = info.find(t.column);
-      if (!k) return failure(missing_column(info, s.csv, t.column));
-      c.plus.emplace_back(*k, t.coefficient);
-    }
-    // The panels this series is drawn in, each cut into columns of its own range.
-    std::vector<std::size_t> in;
-    std::vector<Panel> cut;
-    for (std::size_t p = 0; p < specs.size(); ++p) {
-      const auto& only = specs[p].series;
-      if (!only.empty() && std::find(only.begin(), only.end(), index) == only.end()) continue;
-      in.push_back(p);
-      cut.push_back(
-          {std::max(lo, specs[p].from), std::min(hi, specs[p].to), info.rows <= kEnvelopeColumns});
-    }
-    if (const std::string e = envelope(s.csv, c, s, plot.log_y, cut); !e.empty()) return failure(e);
-    const std::string style = s.style.empty() ? "lines lw 1.5" : s.style;
-    bool drawn = false;
-    for (std::size_t i = 0; i < cut.size(); ++i) {
-      if (cut[i].points == 0) continue;
-      drawn = true;
-      y_range[in[i]].first = std::min(y_range[in[i]].first, cut[i].y_min);
-      y_range[in[i]].second = std::max(y_range[in[i]].second, cut[i].y_max);
-      blocks += fmt::format("# {}, panel {}\n", s.label, in[i] + 1);
-      cut[i].write(blocks);
-      blocks += "\n\n";
-      elements[in[i]].push_back(fmt::format("{} index {} using 1:2 with {} title {} noenhanced",
-                                            quote(data.string()), block++, style, quote(s.label)));
-    }
-    if (!drawn)
-      notes.push_back(fmt::format("skipped series '{}': no point of '{}' to draw{}", s.label,
-                                  s.csv.string(), plot.log_y ? " on a log scale" : ""));
+// Series `index` of the plot into out (a heat map, a band, or a line cut into the columns
+// of each panel it is drawn in); "" or the error.
+std::string add_series(const LinePlot& plot, std::size_t index, CsvCache& cache,
+                       const fs::path& dir, const fs::path& data, double lo, double hi,
+                       const std::vector<PlotPanel>& specs, SeriesOut& out) {
+  std::error_code ec;
+  auto& elements = out.elements;
+  auto& y_range = out.y_range;
+  auto& notes = out.notes;
+  auto& blocks = out.blocks;
+  auto& block = out.block;
+  const Series& s = plot.series[index];
+  const CsvInfo& info = csv_info(cache, s.csv);
+  if (!info.error.empty()) return info.error;
+  const auto x = info.find(s.x_column), y = info.find(s.y_column);
+  if (!x) return missing_column(info, s.csv, s.x_column);
+  if (!y) return missing_column(info, s.csv, s.y_column);
+  if (!info.has_value[*x] || !info.has_value[*y]) {
+    const auto& empty_column = info.has_value[*x] ? s.y_column : s.x_column;
+    notes.push_back(fmt::format("skipped series '{}': column '{}' of '{}' has no values", s.label,
+                                empty_column, s.csv.string()));
+    return "";
   }
-  for (auto& e : elements)
-    if (!e.empty()) e.insert(e.end(), plot.extra_gnuplot.begin(), plot.extra_gnuplot.end());
-  if (std::all_of(elements.begin(), elements.end(), [](const auto& e) { return e.empty(); })) {
-    return failure(
-        fmt::format("figure '{}' has nothing to plot ({})", plot.name,
-                    notes.empty() ? "no series" : fmt::format("{}", fmt::join(notes, "; "))));
+  if (!s.z_column.empty()) {
+    const auto z = info.find(s.z_column);
+    if (!z) return missing_column(info, s.csv, s.z_column);
+    // Relative to the figure's folder, where gnuplot runs: the folder can move.
+    const fs::path csv = fs::absolute(s.csv, ec).lexically_relative(dir);
+    // The plot's title names what is coloured: no key entry.
+    elements[0].push_back(fmt::format("{} skip 1 using {}:{}:{} with image notitle",
+                                      quote(csv.string()), *x + 1, *y + 1, *z + 1));
+    return "";
   }
+  if (!s.y_high_column.empty()) {
+    const auto high = info.find(s.y_high_column);
+    if (!high) return missing_column(info, s.csv, s.y_high_column);
+    const fs::path csv = fs::absolute(s.csv, ec).lexically_relative(dir);
+    const std::string style = s.style.empty() ? "lc 1" : s.style;
+    elements[0].push_back(fmt::format(
+        "{} skip 1 using {}:{}:{} with filledcurves {} fs transparent solid 0.25 noborder "
+        "title {} noenhanced",
+        quote(csv.string()), *x + 1, *y + 1, *high + 1, style, quote(s.label)));
+    return "";
+  }
+  Columns c{*info.find(plot.bin_column.empty() ? s.x_column : plot.bin_column), *x, *y, {}};
+  for (const Term& t : s.plus) {
+    const auto k = info.find(t.column);
+    if (!k) return missing_column(info, s.csv, t.column);
+    c.plus.emplace_back(*k, t.coefficient);
+  }
+  // The panels this series is drawn in, each cut into columns of its own range.
+  std::vector<std::size_t> in;
+  std::vector<Panel> cut;
+  for (std::size_t p = 0; p < specs.size(); ++p) {
+    const auto& only = specs[p].series;
+    if (!only.empty() && std::find(only.begin(), only.end(), index) == only.end()) continue;
+    in.push_back(p);
+    cut.push_back(
+        {std::max(lo, specs[p].from), std::min(hi, specs[p].to), info.rows <= kEnvelopeColumns});
+  }
+  if (const std::string e = envelope(s.csv, c, s, plot.log_y, cut); !e.empty()) return e;
+  const std::string style = s.style.empty() ? "lines lw 1.5" : s.style;
+  bool drawn = false;
+  for (std::size_t i = 0; i < cut.size(); ++i) {
+    if (cut[i].points == 0) continue;
+    drawn = true;
+    y_range[in[i]].first = std::min(y_range[in[i]].first, cut[i].y_min);
+    y_range[in[i]].second = std::max(y_range[in[i]].second, cut[i].y_max);
+    blocks += fmt::format("# {}, panel {}\n", s.label, in[i] + 1);
+    cut[i].write(blocks);
+    blocks += "\n\n";
+    elements[in[i]].push_back(fmt::format("{} index {} using 1:2 with {} title {} noenhanced",
+                                          quote(data.string()), block++, style, quote(s.label)));
+  }
+  if (!drawn)
+    notes.push_back(fmt::format("skipped series '{}': no point of '{}' to draw{}", s.label,
+                                s.csv.string(), plot.log_y ? " on a log scale" : ""));
+  return "";
+}
+
+// The plot commands: one panel, or stacked panels (the figure's title over all, each
+// panel's own above it, the x label under the last only).
+std::string panels_body(const LinePlot& plot, const std::vector<PlotPanel>& specs,
+                        const SeriesOut& out, double lo, double hi) {
+  const auto& elements = out.elements;
+  const auto& y_range = out.y_range;
   const auto plot_command = [](const std::vector<std::string>& e) {
     return fmt::format("plot {}\n", fmt::join(e, ", \\\n     "));
   };
@@ -412,12 +414,21 @@ FigureResult detail::draw_cached(const fs::path& out_dir, const LinePlot& plot, 
         "unset multiplot\nset xrange [*:*]\nset title {} noenhanced\nset xlabel {} noenhanced\n",
         quote(plot.title), quote(plot.x_label));
   }
+  return body;
+}
+
+// The .gp script that writes the figure's .svg and .png from its .data.csv.
+std::string gnuplot_script(const LinePlot& plot, const std::vector<PlotPanel>& specs,
+                           const std::string& body, const fs::path& svg, const fs::path& png,
+                           const fs::path& data) {
+  const std::size_t columns = specs.size() > 4 ? 2 : 1;
+  const std::size_t rows = (specs.size() + columns - 1) / columns;
   const std::string size = plot.height > 0     ? fmt::format("size 800,{}", plot.height)
                            : columns > 1       ? fmt::format("size 1000,{}", 150 + 190 * rows)
                            : specs.size() == 1 ? kSize
                            : specs.size() == 2 ? kTallSize
                                                : kTallerSize;
-  const std::string script = fmt::format(
+  return fmt::format(
       "# Generated by adrcsm::report. In this folder, `gnuplot {0}.gp` writes {0}.svg and\n"
       "# {0}.png from {9} (paths are relative to it); gnuplot -e \"svg_out='a.svg';\n"
       "# png_out='a.png'\" {0}.gp writes elsewhere. {9} holds every sample of a series, or\n"
@@ -449,6 +460,48 @@ FigureResult detail::draw_cached(const fs::path& out_dir, const LinePlot& plot, 
           (plot.log_y ? "set logscale y\nset format y '%.0e'\n" : "") +
           fmt::format("{}", fmt::join(plot.settings, "\n")) + (plot.settings.empty() ? "" : "\n"),
       size, body, data.string(), kEnvelopeColumns);
+}
+
+}  // namespace
+
+// The figure of `plot`, its CSV files scanned once into `cache` (several figures share them).
+FigureResult detail::draw_cached(const fs::path& out_dir, const LinePlot& plot, CsvCache& cache) {
+  if (plot.name.empty() || plot.name.find('/') != std::string::npos)
+    return failure(fmt::format("invalid figure name '{}'", plot.name));
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  const fs::path dir = fs::absolute(out_dir, ec);
+  if (ec || !fs::is_directory(dir, ec))
+    return failure(fmt::format("cannot create output directory '{}'", out_dir.string()));
+
+  const fs::path svg = plot.name + ".svg", png = plot.name + ".png", gp = plot.name + ".gp",
+                 data = plot.name + ".data.csv";
+  const auto range = bin_range(plot, cache);
+  if (const auto* e = std::get_if<std::string>(&range)) return failure(*e);
+  const auto [lo, hi] = std::get<std::pair<double, double>>(range);
+
+  FigureResult result;
+  const std::vector<PlotPanel> specs =
+      plot.panels.empty() ? std::vector<PlotPanel>{PlotPanel{}} : plot.panels;
+  SeriesOut out;
+  out.elements.resize(specs.size());
+  out.y_range.assign(specs.size(), {std::numeric_limits<double>::infinity(),
+                                    -std::numeric_limits<double>::infinity()});
+  for (std::size_t index = 0; index < plot.series.size(); ++index)
+    if (std::string e = add_series(plot, index, cache, dir, data, lo, hi, specs, out); !e.empty())
+      return failure(std::move(e));
+  auto& notes = out.notes;
+  for (auto& e : out.elements)
+    if (!e.empty()) e.insert(e.end(), plot.extra_gnuplot.begin(), plot.extra_gnuplot.end());
+  if (std::all_of(out.elements.begin(), out.elements.end(),
+                  [](const auto& e) { return e.empty(); })) {
+    return failure(
+        fmt::format("figure '{}' has nothing to plot ({})", plot.name,
+                    notes.empty() ? "no series" : fmt::format("{}", fmt::join(notes, "; "))));
+  }
+  const std::string script =
+      gnuplot_script(plot, specs, panels_body(plot, specs, out, lo, hi), svg, png, data);
+  const std::string& blocks = out.blocks;
 
   const std::optional<fs::path> gnuplot = find_on_path("gnuplot");
   if (!gnuplot) {
