@@ -43,20 +43,22 @@
 namespace adrcsm::cli {
 namespace {
 
-// The key tables of one section, or of all under ### headings when none is given.
 // FILE with its generated tables rewritten (schema_update): the new text goes to a file
 // beside it, with FILE's permissions, which then replaces FILE, so FILE is whole either way.
 void update_tables(const std::string& file) {
+  if (file.empty()) throw std::invalid_argument("--update needs the file to rewrite");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::invalid_argument(file + ": cannot read it");
   const std::string doc{std::istreambuf_iterator<char>(in), {}};
   const std::string now = scenario::schema_update(doc);
   if (now == doc) return;
   const std::filesystem::path tmp = file + ".update-tmp";
-  try {
-    report::OutputFile f(tmp);
+  {
+    report::OutputFile f(tmp);  // removes what it wrote when a write fails
     f.stream() << now;
     f.commit();
+  }
+  try {
     std::filesystem::permissions(tmp, std::filesystem::status(file).permissions());
     std::filesystem::rename(tmp, file);
   } catch (...) {
@@ -67,6 +69,8 @@ void update_tables(const std::string& file) {
   std::cout << "keys: updated the key tables of " << file << "\n";
 }
 
+// The key tables of one section, or of all under ### headings when none is given; or FILE
+// rewritten (--update), or the dictionary (--dictionary).
 int keys(const std::string* section, bool dictionary, const std::string* update) {
   try {
     if (update) {
@@ -89,9 +93,12 @@ int keys(const std::string* section, bool dictionary, const std::string* update)
       all += (all.empty() ? "### " : "\n### ") + s + "\n\n" + scenario::schema_markdown(s);
     std::cout << all;
     return 0;
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {  // bad input
     std::fprintf(stderr, "keys: %s\n", e.what());
     return 2;
+  } catch (const std::exception& e) {  // an output that failed
+    std::fprintf(stderr, "keys: %s\n", e.what());
+    return 1;
   }
 }
 

@@ -835,6 +835,13 @@ TEST(CliKeys, UpdateRewritesTheTablesOfAFileAndDictionaryListsTheKeys) {
   const CliResult both = run_cli({"keys", "--update", path.string(), "--dictionary"}, dir.path());
   EXPECT_EQ(both.code, 2);
   EXPECT_EQ(both.err, "keys: choose one: --update or --dictionary\n");
+  // What stands at the temporary name is not the command's to remove when it cannot write.
+  adrcsm_test::write_file(path, doc + all);
+  std::filesystem::create_directory(path.string() + ".update-tmp");
+  const CliResult blocked = run_cli({"keys", "--update", path.string()}, dir.path());
+  EXPECT_EQ(blocked.code, 1) << blocked.err;  // an output that failed
+  EXPECT_TRUE(std::filesystem::is_directory(path.string() + ".update-tmp"));
+  EXPECT_EQ(adrcsm_test::read_file(path), doc + all);
   // Without the markers the file is left as it was, and the error names the missing one.
   adrcsm_test::write_file(path, "no markers\n");
   const CliResult bad = run_cli({"keys", "--update", path.string()}, dir.path());
