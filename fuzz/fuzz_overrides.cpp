@@ -27,6 +27,7 @@
 #include "run/run.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/scenario.hpp"
+#include "sweep/sweep.hpp"
 
 namespace {
 
