@@ -224,10 +224,10 @@ const char* key_at(std::size_t i, TypeList<Ts...>) {
 }
 
 /// Appends the keys of the types of a TypeList, comma-separated.
-template <class... Ts>
-void append_keys(Message& msg, TypeList<Ts...>) {
-  bool first = true;
-  ((msg.append(first ? "%s" : ", %s", Describe<typename Ts::Params>::kKey), first = false), ...);
+template <class List>
+void append_keys(Message& msg, List list) {
+  for (std::size_t i = 0; const char* key = key_at(i, list); ++i)
+    msg.append(i ? ", %s" : "%s", key);
 }
 
 }  // namespace

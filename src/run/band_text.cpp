@@ -1,7 +1,6 @@
 #include "run/band_text.hpp"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 
 #include "adrcsm/reaching_time.hpp"
@@ -9,22 +8,12 @@
 #include "scenario/factories.hpp"
 #include "scenario/sanity.hpp"
 #include "scenario/scenario.hpp"
+#include "sim/text.hpp"
 
 namespace adrcsm::run {
 namespace {
 
-/// printf into a string.
-[[gnu::format(printf, 1, 2)]] std::string format(const char* f, ...) {
-  va_list args, again;
-  va_start(args, f);
-  va_copy(again, args);
-  const int n = std::vsnprintf(nullptr, 0, f, args);
-  va_end(args);
-  std::string out(static_cast<std::size_t>(n > 0 ? n : 0), '\0');
-  if (n > 0) std::vsnprintf(out.data(), out.size() + 1, f, again);
-  va_end(again);
-  return out;
-}
+using sim::printf_text;
 
 /// " (sampled-safe)", " (sampled-safe, kappa = 300)", " (implicit)" or "".
 std::string sampled_words(const SampledParams<double>& sampled) {
@@ -37,15 +26,15 @@ std::string band_lines(const BandRequest& req, const SampledBand<double>& b, dou
                        const BandOptions& options) {
   std::string out;
   if (std::isfinite(b.band))
-    out += format("band:             %.9g (%s)\n", b.band, band_method_key(b.method));
-  out += format("settles:          %s", settling_key(b.settling));
-  if (b.cycle > 0) out += format(", a cycle of %ld samples", b.cycle);
+    out += printf_text("band:             %.9g (%s)\n", b.band, band_method_key(b.method));
+  out += printf_text("settles:          %s", settling_key(b.settling));
+  if (b.cycle > 0) out += printf_text(", a cycle of %ld samples", b.cycle);
   out += "\n";
   if (b.samples_to_band >= 0)
-    out += format("samples to band:  %ld (%.9g s)\n", b.samples_to_band,
-                  static_cast<double>(b.samples_to_band) * T);
+    out += printf_text("samples to band:  %ld (%.9g s)\n", b.samples_to_band,
+                       static_cast<double>(b.samples_to_band) * T);
   if (const std::string note = band_note(req, b, options); !note.empty())
-    out += format("note:             %s\n", note.c_str());
+    out += printf_text("note:             %s\n", note.c_str());
   return out;
 }
 
@@ -71,17 +60,18 @@ std::string band_text(const BandRequest& req, const SampledBand<double>& b,
   std::string out = source.empty() ? "" : source + "\n";
   const std::string words = sampled_words(req.sampled);
   if (req.c1 > 0.0)
-    out += format(
+    out += printf_text(
         "law %s%s, zoh map s[k+1] = s[k] - (c1 T)^2/2 e2[k] + T (1 + c1 T/2) (v + d), c1 = %g, "
         "T = %g s, d = %g, s0 = %g, e2(0) = %g\n",
         req.law_key.c_str(), words.c_str(), req.c1, req.sample_time, req.disturbance, req.s0,
         req.e2);
   else
-    out += format("law %s%s, euler map s[k+1] = s[k] + T (v + d), T = %g s, d = %g, s0 = %g\n",
-                  req.law_key.c_str(), words.c_str(), req.sample_time, req.disturbance, req.s0);
+    out +=
+        printf_text("law %s%s, euler map s[k+1] = s[k] + T (v + d), T = %g s, d = %g, s0 = %g\n",
+                    req.law_key.c_str(), words.c_str(), req.sample_time, req.disturbance, req.s0);
   out += band_lines(req, b, req.sample_time, options);
   if (noisy)
-    out += format(
+    out += printf_text(
         "with noise:       sd %g on y' (seed %llu): |s| p50 %.4g, p95 %.4g; mean |du| %.4g a "
         "sample (%ld samples after %ld)\n",
         req.noise, static_cast<unsigned long long>(req.seed), noisy->p50, noisy->p95,
@@ -135,10 +125,10 @@ std::string scenario_band_source(const ScenarioBandSource& from) {
 
 std::string reaching_text(const ReachingRow& row, const BandRequest& req,
                           const std::optional<SampledBand<double>>& sampled) {
-  std::string out = format("law %s from s0 = %g\n", req.law_key.c_str(), req.s0);
+  std::string out = printf_text("law %s from s0 = %g\n", req.law_key.c_str(), req.s0);
   switch (row.kind) {
     case ReachKind::kFinite:
-      out += format("closed form:  %.12g s\n", row.analytic);
+      out += printf_text("closed form:  %.12g s\n", row.analytic);
       break;
     case ReachKind::kAsymptotic:
       out += "closed form:  asymptotic, no finite reaching time\n";
@@ -148,26 +138,26 @@ std::string reaching_text(const ReachingRow& row, const BandRequest& req,
       break;
   }
   if (row.numeric)
-    out += format("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n",
-                  *row.numeric);
+    out += printf_text("numeric:      %.12g s (Boost.Odeint Dormand-Prince, tolerance 1e-12)\n",
+                       *row.numeric);
   else if (row.gave_up_after)
-    out += format("numeric:      %s\n", row.refused.c_str());
+    out += printf_text("numeric:      %s\n", row.refused.c_str());
   else if (!row.refused.empty())
-    out += format("numeric:      refused: %s\n", row.refused.c_str());
+    out += printf_text("numeric:      refused: %s\n", row.refused.c_str());
   else if (row.rounded_to_zero)
-    out += format(
+    out += printf_text(
         "numeric:      s = 0 not reached (s rounded to 0 at %.12g s; the law is "
         "asymptotic)\n",
         *row.rounded_to_zero);
   else
-    out += format("numeric:      s = 0 not reached within %g s\n", row.horizon);
+    out += printf_text("numeric:      s = 0 not reached within %g s\n", row.horizon);
   if (row.disagreement)
-    out += format("WARNING:      the numeric time disagrees with the closed form by %.3g %%\n",
-                  100.0 * *row.disagreement);
-  if (req.law_key == "brl") out += format("Theorem 1 C = %.12f\n", brl_constant());
+    out += printf_text("WARNING:      the numeric time disagrees with the closed form by %.3g %%\n",
+                       100.0 * *row.disagreement);
+  if (req.law_key == "brl") out += printf_text("Theorem 1 C = %.12f\n", brl_constant());
   if (sampled) {
-    out += format("sampled every %g s%s, euler map:\n", req.sample_time,
-                  sampled_words(req.sampled).c_str());
+    out += printf_text("sampled every %g s%s, euler map:\n", req.sample_time,
+                       sampled_words(req.sampled).c_str());
     out += band_lines(req, *sampled, req.sample_time, BandOptions{});
   }
   return out;

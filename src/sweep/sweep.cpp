@@ -25,6 +25,7 @@
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"
+#include "sim/text.hpp"
 #include "sweep/mat.hpp"
 #include "sweep/parallel.hpp"
 #include "sweep/report.hpp"
@@ -40,14 +41,8 @@ namespace {
 [[gnu::format(printf, 2, 3)]] int fail(const SweepOptions& opt, const char* format, ...) {
   va_list args;
   va_start(args, format);
-  va_list again;
-  va_copy(again, args);
-  const int n = std::vsnprintf(nullptr, 0, format, args);
+  std::string text = sim::vprintf_text(format, args);
   va_end(args);
-  std::string text(static_cast<std::size_t>(std::max(n, 0)) + 1, '\0');
-  std::vsnprintf(text.data(), text.size(), format, again);
-  va_end(again);
-  text.resize(static_cast<std::size_t>(std::max(n, 0)));
   if (opt.on_error) {
     while (!text.empty() && text.back() == '\n') text.pop_back();
     opt.on_error(text);
