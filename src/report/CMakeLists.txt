@@ -4,7 +4,7 @@ if(NOT TARGET fmt::fmt)
 endif()
 
 add_library(adrcsm_report STATIC figure_support.cpp figure_support.hpp figures.cpp figures.hpp
-            trace_figures.cpp)
+            envelope.cpp envelope.hpp process.cpp process.hpp trace_figures.cpp)
 target_compile_features(adrcsm_report PUBLIC cxx_std_20)
 # Consumers include "report/figures.hpp".
 target_include_directories(adrcsm_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

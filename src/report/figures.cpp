@@ -1,27 +1,19 @@
 #include "figures.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <optional>
 #include <string_view>
-#include <system_error>
 #include <variant>
 
+#include "envelope.hpp"
 #include "figure_support.hpp"
-
-extern char** environ;
+#include "process.hpp"
 
 namespace adrcsm::report {
 namespace {
@@ -32,214 +24,6 @@ using namespace detail;
 constexpr const char* kSize = "size 800,500";
 constexpr const char* kTallSize = "size 800,800";     // two panels
 constexpr const char* kTallerSize = "size 800,1000";  // three or more
-
-// ---- gnuplot ----------------------------------------------------------------------------
-
-std::optional<fs::path> find_on_path(const std::string& name) {
-  const char* env = std::getenv("PATH");
-  if (env == nullptr) return std::nullopt;
-  const std::string_view path_list = env;
-  for (std::size_t start = 0;;) {
-    const std::size_t colon = path_list.find(':', start);
-    std::string_view dir = path_list.substr(start, colon - start);
-    if (dir.empty()) dir = ".";
-    const fs::path candidate = fs::path(dir) / name;
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0)
-      return candidate;
-    if (colon == std::string_view::npos) return std::nullopt;
-    start = colon + 1;
-  }
-}
-
-std::string shell_words(const std::vector<std::string>& argv) {
-  std::string out;
-  for (const auto& a : argv) {
-    if (!out.empty()) out += ' ';
-    const bool plain = !a.empty() && a.find_first_not_of(
-                                         "abcdefghijklmnopqrstuvwxyz"
-                                         "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                         "0123456789-_./=") == a.npos;
-    if (plain) {
-      out += a;
-    } else {
-      out += '\'';
-      for (const char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-      out += '\'';
-    }
-  }
-  return out;
-}
-
-struct RunResult {
-  std::string failure;  // empty on exit status 0
-  std::string errors;   // what the program wrote to stderr
-};
-
-// Runs argv[0] (an absolute path) in folder `cwd` with stdin and stdout on /dev/null,
-// capturing stderr.
-RunResult run(const std::vector<std::string>& argv, const fs::path& cwd) {
-  RunResult result;
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) {
-    result.failure = fmt::format("cannot create a pipe: {}", std::strerror(errno));
-    return result;
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
-  posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
-  std::vector<std::string> args = argv;
-  std::vector<char*> c_args;
-  for (auto& a : args) c_args.push_back(a.data());
-  c_args.push_back(nullptr);
-  // The program starts with no signal blocked: the command blocks SIGINT and SIGTERM in its
-  // own threads (report::remove_staging_on_signals), and a child would inherit that mask.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
-  pid_t pid = 0;
-  const int rc = ::posix_spawn(&pid, c_args[0], &actions, &attr, c_args.data(), environ);
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(fds[1]);
-  if (rc != 0) {
-    ::close(fds[0]);
-    result.failure = fmt::format("cannot start: {}", std::strerror(rc));
-    return result;
-  }
-  char buffer[4096];
-  for (;;) {
-    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    result.errors.append(buffer, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFSIGNALED(status)) {
-    result.failure = fmt::format("killed by signal {}", WTERMSIG(status));
-  } else if (WEXITSTATUS(status) != 0) {
-    result.failure = fmt::format("exited with status {}", WEXITSTATUS(status));
-  }
-  return result;
-}
-
-bool write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  return static_cast<bool>(out);
-}
-
-// ---- envelope ---------------------------------------------------------------------------
-
-struct Point {
-  std::size_t row;
-  double x, y;
-};
-
-// The rows of one column that are drawn: its first and last, and its extremes of x and y.
-struct Bin {
-  bool any = false;
-  Point first{}, last{}, min_x{}, max_x{}, min_y{}, max_y{};
-  void add(const Point& p) {
-    if (!any) {
-      first = last = min_x = max_x = min_y = max_y = p;
-      any = true;
-      return;
-    }
-    last = p;
-    if (p.x < min_x.x) min_x = p;
-    if (p.x > max_x.x) max_x = p;
-    if (p.y < min_y.y) min_y = p;
-    if (p.y > max_y.y) max_y = p;
-  }
-  // The distinct rows kept, in row order (at most 6).
-  void write(std::string& out) const {
-    if (!any) return;
-    Point kept[] = {first, min_x, max_x, min_y, max_y, last};
-    std::sort(std::begin(kept), std::end(kept),
-              [](const Point& a, const Point& b) { return a.row < b.row; });
-    for (std::size_t i = 0; i < std::size(kept); ++i) {
-      if (i > 0 && kept[i].row == kept[i - 1].row) continue;
-      fmt::format_to(std::back_inserter(out), "{},{}\n", kept[i].x, kept[i].y);
-    }
-  }
-};
-
-// The rows of a series in [lo, hi] of the bin column: all of them when the series has at
-// most kEnvelopeColumns rows (whatever their spacing: a log-spaced sweep bunches rows into
-// a linear column), else kEnvelopeColumns columns over [lo, hi].
-struct Panel {
-  double lo, hi;
-  bool whole;
-  std::vector<Bin> bins = std::vector<Bin>(whole ? 0 : kEnvelopeColumns);
-  std::vector<Point> rows{};  // whole: every row, at most kEnvelopeColumns
-  std::size_t points = 0;
-  double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min;
-  void add(double b, const Point& p) {
-    if (!(b >= lo && b <= hi)) return;
-    y_min = std::min(y_min, p.y);
-    y_max = std::max(y_max, p.y);
-    ++points;
-    if (whole) {
-      rows.push_back(p);
-      return;
-    }
-    const double f = hi > lo ? (b - lo) / (hi - lo) : 0.0;
-    const auto j = std::min(kEnvelopeColumns - 1,
-                            static_cast<std::size_t>(f * static_cast<double>(kEnvelopeColumns)));
-    bins[j].add(p);
-  }
-  void write(std::string& out) const {
-    for (const Point& p : rows) fmt::format_to(std::back_inserter(out), "{},{}\n", p.x, p.y);
-    for (const Bin& bin : bins) bin.write(out);
-  }
-};
-
-struct Columns {
-  std::size_t bin, x, y;
-  std::vector<std::pair<std::size_t, double>> plus;  // column index, coefficient
-};
-
-// Streams the series' CSV once into every panel (O(kEnvelopeColumns) memory per panel).
-std::string envelope(const fs::path& csv, const Columns& c, const Series& s, bool log_y,
-                     std::vector<Panel>& panels) {
-  std::ifstream in(csv);
-  std::string line;
-  if (!in || !std::getline(in, line)) return fmt::format("cannot read CSV file '{}'", csv.string());
-  std::vector<std::string_view> fields;
-  std::size_t needed = std::max({c.bin, c.x, c.y});
-  for (const auto& [k, coefficient] : c.plus) needed = std::max(needed, k);
-  for (std::size_t row = 0; std::getline(in, line);) {
-    if (trim(line).empty()) continue;
-    split(line, fields);
-    const std::size_t r = row++;
-    if (fields.size() <= needed) continue;
-    const auto b = value_of(fields[c.bin]), x = value_of(fields[c.x]), y0 = value_of(fields[c.y]);
-    if (!b || !x || !y0) continue;
-    double y = *y0;
-    bool missing = false;
-    for (const auto& [k, coefficient] : c.plus) {
-      const auto v = value_of(fields[k]);
-      if (!v) missing = true;
-      if (v) y += coefficient * *v;
-    }
-    if (s.absolute) y = std::abs(y);
-    if (missing || !std::isfinite(y) || (log_y && !(y > 0.0))) continue;
-    for (Panel& p : panels) p.add(*b, {r, *x, y});
-  }
-  if (in.bad()) return fmt::format("error reading CSV file '{}'", csv.string());
-  return "";
-}
 
 // A round tic step (1, 2 or 5 times a power of ten) that cuts `range` into about four.
 double tic_step(double range) {
