@@ -52,10 +52,10 @@ std::string free_keys_owner(const std::vector<std::string>& frees,
   return owner;
 }
 
-}  // namespace
-
-std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file,
-                      const scenario::Scenario& nominal, TuneSpec& spec) {
+// spec.controller: the one --controller names, the scenario's only one, or the one every
+// free key belongs to; an error, or "".
+std::string choose_controller(const TuneOptions& opt, const scenario::Scenario& nominal,
+                              TuneSpec& spec) {
   std::vector<std::string> controllers;
   for (const auto& c : nominal.controllers) controllers.push_back(c.name);
   if (opt.controller.empty()) {
@@ -76,59 +76,99 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
              "\"; the scenario has: " + scenario::join(controllers);
     spec.controller = opt.controller;
   }
+  return "";
+}
+
+// The --free keys into spec.keys, each checked at its box's ends, middle and a value between;
+// an error, or "".
+std::string add_free_keys(const TuneOptions& opt, const scenario::ScenarioFile& file,
+                          const scenario::Scenario& nominal, const toml::table& root,
+                          TuneSpec& spec) {
+  for (const auto& text : opt.frees) {
+    const FreeKey k = parse_free(text);
+    const std::string where = "--free " + scenario::one_line(text);
+    for (std::size_t j = 0; j < spec.keys.size(); ++j)
+      if (resolved(root, spec.keys[j].key) == resolved(root, k.key))
+        return where + ": " + k.key + " is free already by --free " + spec.key_specs[j];
+    if (std::string p = sweep::swept_key_problem(file, nominal, opt.sets, k.key, k.lo); !p.empty())
+      return where + ": " + p;
+    if (const std::string owner = sweep::controller_of(k.key, nominal.controllers);
+        !owner.empty() && owner != spec.controller)
+      return where + ": a key of controller " + owner + "; the tuned one is " + spec.controller;
+    // Every value of the box must be one the key takes: its ends, its middle and a value
+    // between that no integer key takes (1/pi of the way).
+    for (const double u : {0.0, 0.5, 1.0, 0.3183098861837907}) {
+      std::vector<std::string> sets = opt.sets;
+      sets.push_back(k.key + "=" + fmt::format("{}", k.value_at(u)));
+      try {
+        file.load(sets);
+      } catch (const scenario::ScenarioError& e) {
+        return where + ": at " + k.key + " = " + fmt::format("{}", k.value_at(u)) + ": " + e.what();
+      }
+    }
+    spec.keys.push_back(k);
+    spec.key_specs.push_back(text);
+    spec.start.push_back(value_in_file(root, k.key));
+  }
+  return "";
+}
+
+// The --vary keys into spec.varies; an error, or "".
+std::string add_varies(const TuneOptions& opt, const scenario::ScenarioFile& file,
+                       const scenario::Scenario& nominal, const toml::table& root, TuneSpec& spec) {
+  for (const auto& text : opt.varies) {
+    const sweep::Vary v = sweep::parse_vary(text);
+    const std::string where = "--vary " + scenario::one_line(text);
+    for (std::size_t j = 0; j < spec.keys.size(); ++j)
+      if (resolved(root, spec.keys[j].key) == resolved(root, v.key))
+        return where + ": " + v.key + " is free already by --free " + spec.key_specs[j];
+    for (const auto& w : spec.varies)
+      if (resolved(root, w.key) == resolved(root, v.key))
+        return where + ": " + v.key + " is varied already";
+    if (const std::string owner = sweep::controller_of(v.key, nominal.controllers);
+        !owner.empty() && owner != spec.controller)
+      return where + ": a key of controller " + owner + ", which does not run (the tuned one is " +
+             spec.controller + ")";
+    const double probe = v.normal ? v.a : 0.5 * (v.a + v.b);
+    if (std::string p = sweep::swept_key_problem(file, nominal, opt.sets, v.key, probe); !p.empty())
+      return where + ": " + p;
+    spec.varies.push_back(v);
+  }
+  return "";
+}
+
+// The budget against the free keys and the limit of runs; an error, or "".
+std::string check_budget(const TuneOptions& opt, const TuneSpec& spec) {
+  const long n = static_cast<long>(spec.keys.size()), least = 2 * n + 2;
+  if (opt.budget < least)
+    return fmt::format(
+        "--budget {}: {} free key{} need at least 2 n + 2 = {} evaluations (the scenario's own "
+        "values, then DIRECT-L's first 2 n + 1 points)",
+        opt.budget, n, n == 1 ? "" : "s", least);
+  const long draws = std::max(1L, opt.samples);
+  if (opt.budget > sweep::kMaxSweepRuns / draws)
+    return fmt::format(
+        "--budget {} x --samples {}: more than {} simulations, the limit of one tune (and of "
+        "one sweep)",
+        opt.budget, draws, sweep::kMaxSweepRuns);
+  return "";
+}
+
+}  // namespace
+
+std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file,
+                      const scenario::Scenario& nominal, TuneSpec& spec) {
+  if (std::string problem = choose_controller(opt, nominal, spec); !problem.empty()) return problem;
   try {
     if (opt.frees.empty())
       return "nothing to tune; give --free KEY=LO:HI, e.g. --free controller." + spec.controller +
              ".c1=3:300";
     toml::table root = scenario::parse(file.path().string());
     for (const auto& s : opt.sets) scenario::apply_override(root, s);
-    for (const auto& text : opt.frees) {
-      const FreeKey k = parse_free(text);
-      const std::string where = "--free " + scenario::one_line(text);
-      for (std::size_t j = 0; j < spec.keys.size(); ++j)
-        if (resolved(root, spec.keys[j].key) == resolved(root, k.key))
-          return where + ": " + k.key + " is free already by --free " + spec.key_specs[j];
-      if (std::string p = sweep::swept_key_problem(file, nominal, opt.sets, k.key, k.lo);
-          !p.empty())
-        return where + ": " + p;
-      if (const std::string owner = sweep::controller_of(k.key, nominal.controllers);
-          !owner.empty() && owner != spec.controller)
-        return where + ": a key of controller " + owner + "; the tuned one is " + spec.controller;
-      // Every value of the box must be one the key takes: its ends, its middle and a value
-      // between that no integer key takes (1/pi of the way).
-      for (const double u : {0.0, 0.5, 1.0, 0.3183098861837907}) {
-        std::vector<std::string> sets = opt.sets;
-        sets.push_back(k.key + "=" + fmt::format("{}", k.value_at(u)));
-        try {
-          file.load(sets);
-        } catch (const scenario::ScenarioError& e) {
-          return where + ": at " + k.key + " = " + fmt::format("{}", k.value_at(u)) + ": " +
-                 e.what();
-        }
-      }
-      spec.keys.push_back(k);
-      spec.key_specs.push_back(text);
-      spec.start.push_back(value_in_file(root, k.key));
-    }
-    for (const auto& text : opt.varies) {
-      const sweep::Vary v = sweep::parse_vary(text);
-      const std::string where = "--vary " + scenario::one_line(text);
-      for (std::size_t j = 0; j < spec.keys.size(); ++j)
-        if (resolved(root, spec.keys[j].key) == resolved(root, v.key))
-          return where + ": " + v.key + " is free already by --free " + spec.key_specs[j];
-      for (const auto& w : spec.varies)
-        if (resolved(root, w.key) == resolved(root, v.key))
-          return where + ": " + v.key + " is varied already";
-      if (const std::string owner = sweep::controller_of(v.key, nominal.controllers);
-          !owner.empty() && owner != spec.controller)
-        return where + ": a key of controller " + owner +
-               ", which does not run (the tuned one is " + spec.controller + ")";
-      const double probe = v.normal ? v.a : 0.5 * (v.a + v.b);
-      if (std::string p = sweep::swept_key_problem(file, nominal, opt.sets, v.key, probe);
-          !p.empty())
-        return where + ": " + p;
-      spec.varies.push_back(v);
-    }
+    if (std::string problem = add_free_keys(opt, file, nominal, root, spec); !problem.empty())
+      return problem;
+    if (std::string problem = add_varies(opt, file, nominal, root, spec); !problem.empty())
+      return problem;
     if (!spec.varies.empty() && opt.samples < 1) return "--vary needs --samples N with N >= 1";
     if (opt.samples > 0 && spec.varies.empty()) return "--samples needs at least one --vary";
     if (!opt.statistic.empty()) {
@@ -153,19 +193,7 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
   } catch (const scenario::ScenarioError& e) {
     return e.what();
   }
-  const long n = static_cast<long>(spec.keys.size()), least = 2 * n + 2;
-  if (opt.budget < least)
-    return fmt::format(
-        "--budget {}: {} free key{} need at least 2 n + 2 = {} evaluations (the scenario's own "
-        "values, then DIRECT-L's first 2 n + 1 points)",
-        opt.budget, n, n == 1 ? "" : "s", least);
-  const long draws = std::max(1L, opt.samples);
-  if (opt.budget > sweep::kMaxSweepRuns / draws)
-    return fmt::format(
-        "--budget {} x --samples {}: more than {} simulations, the limit of one tune (and of "
-        "one sweep)",
-        opt.budget, draws, sweep::kMaxSweepRuns);
-  return "";
+  return check_budget(opt, spec);
 }
 
 StagePlan stage_plan(long budget, std::size_t keys) {

@@ -252,21 +252,13 @@ void write_summary(const fs::path& path, const TuneOptions& opt, const TuneSpec&
   f.commit();
 }
 
-}  // namespace
-
-int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
-                       const scenario::ScenarioFile& file, const TuneResult& found) {
-  const scenario::Scenario nominal = file.load(opt.sets);
-  report::OutputDir dir(opt.out_dir);
-  const fs::path out = dir.path();
-  bool ok = true;
-  std::vector<std::string> messages;
+// tune.json: what was tuned, how, and every evaluation.
+nlohmann::json tune_json(const TuneOptions& opt, const TuneSpec& spec,
+                         const scenario::ScenarioFile& file, const scenario::Scenario& nominal,
+                         const TuneResult& found) {
   const TuneEvaluation& start = found.history.front();
   const TuneEvaluation* best = found.best ? &found.history[*found.best] : nullptr;
   const TuneEvaluation& shown = found.history[found.best.value_or(found.closest)];
-
-  write_history(out / "history.csv", spec, found);
-
   nlohmann::json j;
   j["scenario"] = nominal.name;
   j["file"] = file.path().string();
@@ -308,6 +300,45 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
   j["history"] = nlohmann::json::array();
   for (std::size_t i = 0; i < found.history.size(); ++i)
     j["history"].push_back(evaluation_json(spec, found.history[i], i));
+  return j;
+}
+
+// Why no evaluation met the constraints, on stderr; the exit status 1.
+int report_infeasible(const TuneOptions& opt, const TuneSpec& spec, const TuneResult& found) {
+  const TuneEvaluation& shown = found.history[found.closest];
+  std::string why;
+  for (std::size_t i = 0; i < spec.constraints.size(); ++i)
+    why += fmt::format("; {}: g = {}{}", spec.constraints[i].text, value_text(shown.g[i]),
+                       shown.g[i] <= 0 ? " (met)" : " (violated)");
+  if (!shown.failure.empty()) why += "; " + shown.failure;
+  if (spec.constraints.empty())
+    std::fprintf(stderr,
+                 "tune: no evaluation of %zu had a defined objective; the first: %s; no "
+                 "tuned.toml (summary.md and tune.json in %s)\n",
+                 found.history.size(), found.history.front().failure.c_str(), opt.out_dir.c_str());
+  else
+    std::fprintf(stderr,
+                 "tune: no evaluation of %zu met every constraint; the closest is evaluation "
+                 "%zu (%s)%s; no tuned.toml (summary.md and tune.json in %s)\n",
+                 found.history.size(), found.closest, shown.stage.c_str(), why.c_str(),
+                 opt.out_dir.c_str());
+  return 1;
+}
+
+}  // namespace
+
+int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
+                       const scenario::ScenarioFile& file, const TuneResult& found) {
+  const scenario::Scenario nominal = file.load(opt.sets);
+  report::OutputDir dir(opt.out_dir);
+  const fs::path out = dir.path();
+  bool ok = true;
+  std::vector<std::string> messages;
+  const TuneEvaluation* best = found.best ? &found.history[*found.best] : nullptr;
+
+  write_history(out / "history.csv", spec, found);
+
+  const nlohmann::json j = tune_json(opt, spec, file, nominal, found);
   {
     report::OutputFile f(out / "tune.json");
     f.stream() << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
@@ -343,26 +374,7 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
   dir.publish();
 
   for (const auto& m : messages) std::fprintf(stderr, "tune: %s\n", scenario::one_line(m).c_str());
-  if (!best) {
-    std::string why;
-    for (std::size_t i = 0; i < spec.constraints.size(); ++i)
-      why += fmt::format("; {}: g = {}{}", spec.constraints[i].text, value_text(shown.g[i]),
-                         shown.g[i] <= 0 ? " (met)" : " (violated)");
-    if (!shown.failure.empty()) why += "; " + shown.failure;
-    if (spec.constraints.empty())
-      std::fprintf(stderr,
-                   "tune: no evaluation of %zu had a defined objective; the first: %s; no "
-                   "tuned.toml (summary.md and tune.json in %s)\n",
-                   found.history.size(), found.history.front().failure.c_str(),
-                   opt.out_dir.c_str());
-    else
-      std::fprintf(stderr,
-                   "tune: no evaluation of %zu met every constraint; the closest is evaluation "
-                   "%zu (%s)%s; no tuned.toml (summary.md and tune.json in %s)\n",
-                   found.history.size(), found.closest, shown.stage.c_str(), why.c_str(),
-                   opt.out_dir.c_str());
-    return 1;
-  }
+  if (!best) return report_infeasible(opt, spec, found);
   if (!opt.quiet)
     std::fprintf(stderr, "tune: best %s = %s at evaluation %zu of %zu; results in %s\n",
                  spec.objective->text().c_str(), value_text(best->objective).c_str(), *found.best,
