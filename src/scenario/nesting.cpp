@@ -37,105 +37,134 @@ std::size_t skip_string(std::string_view s, std::size_t i, std::size_t& line) {
   return i;
 }
 
-}  // namespace
+// The scan of one text: the depth of every open table, array and dotted key, and the first
+// place past kMaxNesting.
+class Scanner {
+ public:
+  Scanner(std::string_view s, std::size_t base) : s_(s), base_(base) {
+    if (s_.starts_with("\xEF\xBB\xBF")) i_ = 3;  // a byte order mark, which toml++ skips too
+  }
 
-std::optional<NestingProblem> nesting_problem(std::string_view s, std::size_t base) {
+  std::optional<NestingProblem> run() {
+    while (i_ < s_.size()) {
+      const char c = s_[i_];
+      if (c == '\n') {
+        ++line_;
+        ++i_;
+        if (open_.empty()) in_key_ = in_value_ = false;
+        continue;
+      }
+      if (c == ' ' || c == '\t' || c == '\r') {
+        ++i_;
+        continue;
+      }
+      if (c == '#') {
+        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+        continue;
+      }
+      if (!in_key_ && !in_value_) {
+        if (c == '[') {  // a header, [a.b] or [[a.b]]
+          if (const auto p = header()) return p;
+          continue;
+        }
+        start_key();
+      }
+      if (c == '"' || c == '\'') {
+        i_ = skip_string(s_, i_, line_);
+        continue;
+      }
+      if (const auto p = in_key_ ? key_char(c) : value_char(c)) return p;
+      ++i_;
+    }
+    return std::nullopt;
+  }
+
+ private:
   struct Open {
     std::size_t depth;
     bool table;  // an inline table (keys inside), else an array
   };
-  std::vector<Open> open;  // the value's open [ and {: never more than kMaxNesting
-  std::size_t line = 1, i = 0;
-  std::size_t header = 0;      // the depth of the current [table]
-  std::size_t segments = 0;    // the dotted parts of the key being read
-  std::size_t value_base = 0;  // the depth of the table or array that holds the next value
-  bool in_key = false, in_value = false;
-  const auto problem = [&](std::size_t depth) -> std::optional<NestingProblem> {
-    if (base + depth > kMaxNesting) return NestingProblem{line, kMaxNesting + 1};
+
+  std::optional<NestingProblem> problem(std::size_t depth) const {
+    if (base_ + depth > kMaxNesting) return NestingProblem{line_, kMaxNesting + 1};
     return std::nullopt;
-  };
-  if (s.starts_with("\xEF\xBB\xBF")) i = 3;  // a byte order mark, which toml++ skips too
-  const auto start_key = [&] {
-    in_key = true;
-    in_value = false;
-    segments = 1;
-  };
-  while (i < s.size()) {
-    const char c = s[i];
-    if (c == '\n') {
-      ++line;
-      ++i;
-      if (open.empty()) in_key = in_value = false;
-      continue;
-    }
-    if (c == ' ' || c == '\t' || c == '\r') {
-      ++i;
-      continue;
-    }
-    if (c == '#') {
-      while (i < s.size() && s[i] != '\n') ++i;
-      continue;
-    }
-    if (!in_key && !in_value) {
-      if (c == '[') {  // a header, [a.b] or [[a.b]]
-        i += s.substr(i, 2) == "[[" ? 2 : 1;
-        std::size_t parts = 1;
-        while (i < s.size() && s[i] != ']' && s[i] != '\n') {
-          if (s[i] == '"' || s[i] == '\'') {
-            i = skip_string(s, i, line);
-            continue;
-          }
-          if (s[i] == '.') ++parts;
-          ++i;
-        }
-        header = parts;
-        if (const auto p = problem(header)) return p;
-        while (i < s.size() && s[i] == ']') ++i;
+  }
+
+  void start_key() {
+    in_key_ = true;
+    in_value_ = false;
+    segments_ = 1;
+  }
+
+  // [a.b] or [[a.b]], from its first '[' to past its last ']'.
+  std::optional<NestingProblem> header() {
+    i_ += s_.substr(i_, 2) == "[[" ? 2 : 1;
+    std::size_t parts = 1;
+    while (i_ < s_.size() && s_[i_] != ']' && s_[i_] != '\n') {
+      if (s_[i_] == '"' || s_[i_] == '\'') {
+        i_ = skip_string(s_, i_, line_);
         continue;
       }
-      start_key();
+      if (s_[i_] == '.') ++parts;
+      ++i_;
     }
-    if (c == '"' || c == '\'') {
-      i = skip_string(s, i, line);
-      continue;
+    header_ = parts;
+    if (const auto p = problem(header_)) return p;
+    while (i_ < s_.size() && s_[i_] == ']') ++i_;
+    return std::nullopt;
+  }
+
+  // A character of a key (outside quotes).
+  std::optional<NestingProblem> key_char(char c) {
+    if (c == '.') {
+      ++segments_;
+    } else if (c == '=') {
+      in_key_ = false;
+      in_value_ = true;
+      value_base_ = (open_.empty() ? header_ : open_.back().depth) + segments_ - 1;
+      if (const auto p = problem(value_base_)) return p;
+    } else if (c == '}' && !open_.empty() && open_.back().table) {
+      open_.pop_back();  // {} or a trailing comma
+      in_key_ = false;
+      in_value_ = true;
+      if (!open_.empty() && !open_.back().table) value_base_ = open_.back().depth;
     }
-    if (in_key) {
-      if (c == '.') {
-        ++segments;
-      } else if (c == '=') {
-        in_key = false;
-        in_value = true;
-        value_base = (open.empty() ? header : open.back().depth) + segments - 1;
-        if (const auto p = problem(value_base)) return p;
-      } else if (c == '}' && !open.empty() && open.back().table) {
-        open.pop_back();  // {} or a trailing comma
-        in_key = false;
-        in_value = true;
-        if (!open.empty() && !open.back().table) value_base = open.back().depth;
-      }
-      ++i;
-      continue;
-    }
+    return std::nullopt;
+  }
+
+  // A character of a value (outside quotes): an array or inline table opens or closes.
+  std::optional<NestingProblem> value_char(char c) {
     if (c == '[' || c == '{') {
-      const std::size_t depth = value_base + 1;
+      const std::size_t depth = value_base_ + 1;
       if (const auto p = problem(depth)) return p;
-      open.push_back({depth, c == '{'});
-      ++i;
+      open_.push_back({depth, c == '{'});
       if (c == '{')
         start_key();
       else
-        value_base = depth;
-      continue;
-    }
-    if ((c == ']' || c == '}') && !open.empty()) {
-      open.pop_back();
-      if (!open.empty() && !open.back().table) value_base = open.back().depth;
-    } else if (c == ',' && !open.empty() && open.back().table) {
+        value_base_ = depth;
+    } else if ((c == ']' || c == '}') && !open_.empty()) {
+      open_.pop_back();
+      if (!open_.empty() && !open_.back().table) value_base_ = open_.back().depth;
+    } else if (c == ',' && !open_.empty() && open_.back().table) {
       start_key();
     }
-    ++i;
+    return std::nullopt;
   }
-  return std::nullopt;
+
+  std::string_view s_;
+  std::size_t base_;
+  std::vector<Open> open_;  // the value's open [ and {: never more than kMaxNesting
+  std::size_t line_ = 1, i_ = 0;
+  std::size_t header_ = 0;      // the depth of the current [table]
+  std::size_t segments_ = 0;    // the dotted parts of the key being read
+  std::size_t value_base_ = 0;  // the depth of the table or array that holds the next value
+  bool in_key_ = false, in_value_ = false;
+};
+
+}  // namespace
+
+std::optional<NestingProblem> nesting_problem(std::string_view s, std::size_t base) {
+  return Scanner(s, base).run();
 }
 
 std::string nesting_message(const std::string& where) {

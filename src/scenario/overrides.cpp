@@ -162,6 +162,85 @@ std::vector<KeyPart> key_parts(const std::string& key, const std::string& arg) {
   }
 }
 
+// The table N of the array NAME that a part NAME[N] names (as errors name it:
+// controller[0].c1), with its name in `name_out`; none where the part is not of that form.
+toml::table* array_element(toml::table& t, const KeyPart& kp, const std::string& source,
+                           const std::string& key, std::string& name_out) {
+  const std::string& part = kp.text;
+  const auto open = part.find('[');
+  if (kp.quoted || open == std::string::npos || open == 0 || part.back() != ']' ||
+      open + 2 >= part.size())
+    return nullptr;
+  const std::string name = part.substr(0, open),
+                    digits = part.substr(open + 1, part.size() - open - 2);
+  std::size_t index = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+  if (ec != std::errc() || end != digits.data() + digits.size())
+    throw ScenarioError(
+        one_line(source + ": " + part + ": expected NAME[N] with N a non-negative integer"), {key});
+  toml::array* arr = t.get_as<toml::array>(name);
+  if (!arr || arr->empty())
+    throw ScenarioError(
+        one_line(source + ": " + part + ": " + name + " is not an array of tables here"), {key});
+  toml::table* element = index < arr->size() ? (*arr)[index].as_table() : nullptr;
+  if (!element)
+    throw ScenarioError(one_line(source + ": " + part + ": there are " + name + "[0] to " + name +
+                                 "[" + std::to_string(arr->size() - 1) + "]"),
+                        {key});
+  name_out = name + "[" + std::to_string(index) + "]";
+  return element;
+}
+
+// The [[controller]] table named `wanted`, with its index; the names there are in the error
+// where none has it.
+toml::table& named_controller(toml::array& arr, const std::string& wanted,
+                              const std::string& source, const std::string& key,
+                              std::size_t& index) {
+  toml::table* found = nullptr;
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    toml::table* ct = arr[k].as_table();
+    if (!ct) continue;
+    const auto n = ct->get_as<std::string>("name");
+    if (n) names.push_back(n->get());
+    if (n && n->get() == wanted) {
+      found = ct;
+      index = k;
+    }
+  }
+  if (!found)
+    throw ScenarioError(one_line(source + ": no controller named \"" + wanted +
+                                 "\"; the scenario has: " + join(names)),
+                        {key});
+  return *found;
+}
+
+// The value of a --set as TOML (numbers, inf, arrays, quoted strings), else as a bare string;
+// a table holding it as "v".
+toml::table parse_value(const std::string& value, const std::string& source,
+                        const std::string& key) {
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, source);
+  } catch (const toml::parse_error&) {
+    // A number TOML cannot hold (1e400, an integer past 64 bits) is not a string.
+    static const std::regex number(R"(^[+-]?[0-9][0-9_]*(\.[0-9_]+)?([eE][+-]?[0-9_]+)?$)");
+    if (std::regex_match(value, number))
+      throw ScenarioError(one_line(source + ": " + key + ": " + value +
+                                   " is out of range; allowed: a number of magnitude at most "
+                                   "1.7976931348623157e+308 (an integer: within "
+                                   "+-9223372036854775807)"));
+    // Any other text is a bare string, quotes and backslashes included.
+    parsed = toml::parse("v = \"\"", source);
+    parsed.get_as<std::string>("v")->get() = value;
+  }
+  std::string where, number;
+  toml::source_position at;
+  if (find_underflow(*parsed.get("v"), "v = " + value, key, where, number, at))
+    throw ScenarioError(one_line(source + ": " + where + ": " + number + range_problem(number)));
+  return parsed;
+}
+
 }  // namespace
 
 std::string apply_override(toml::table& root, const std::string& arg) {
@@ -191,55 +270,19 @@ std::string apply_override(toml::table& root, const std::string& arg) {
   auto extend = [&](const std::string& part) { target += (target.empty() ? "" : ".") + part; };
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     const std::string& part = parts[i].text;
-    // NAME[N]: the table N of the array NAME, as errors name it (controller[0].c1).
-    if (const auto open = part.find('['); !parts[i].quoted && open != std::string::npos &&
-                                          open > 0 && part.back() == ']' &&
-                                          open + 2 < part.size()) {
-      const std::string name = part.substr(0, open),
-                        digits = part.substr(open + 1, part.size() - open - 2);
-      std::size_t index = 0;
-      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
-      if (ec != std::errc() || end != digits.data() + digits.size())
-        throw ScenarioError(
-            one_line(source + ": " + part + ": expected NAME[N] with N a non-negative integer"),
-            {key});
-      toml::array* arr = t->get_as<toml::array>(name);
-      if (!arr || arr->empty())
-        throw ScenarioError(
-            one_line(source + ": " + part + ": " + name + " is not an array of tables here"),
-            {key});
-      toml::table* element = index < arr->size() ? (*arr)[index].as_table() : nullptr;
-      if (!element)
-        throw ScenarioError(one_line(source + ": " + part + ": there are " + name + "[0] to " +
-                                     name + "[" + std::to_string(arr->size() - 1) + "]"),
-                            {key});
+    std::string element_name;
+    if (toml::table* element = array_element(*t, parts[i], source, key, element_name)) {
       t = element;
-      extend(name + "[" + std::to_string(index) + "]");
+      extend(element_name);
       continue;
     }
     if (part == "controller") {
       toml::array* arr = t->get_as<toml::array>("controller");
       if (!arr || i + 2 >= parts.size())
         throw ScenarioError(one_line(source + ": expected controller.NAME.KEY=VALUE"));
-      toml::table* found = nullptr;
-      std::size_t found_index = 0;
-      std::vector<std::string> names;
-      for (std::size_t k = 0; k < arr->size(); ++k) {
-        toml::table* ct = (*arr)[k].as_table();
-        if (!ct) continue;
-        const auto n = ct->get_as<std::string>("name");
-        if (n) names.push_back(n->get());
-        if (n && n->get() == parts[i + 1].text) {
-          found = ct;
-          found_index = k;
-        }
-      }
-      if (!found)
-        throw ScenarioError(one_line(source + ": no controller named \"" + parts[i + 1].text +
-                                     "\"; the scenario has: " + join(names)),
-                            {key});
-      t = found;
-      extend("controller[" + std::to_string(found_index) + "]");
+      std::size_t index = 0;
+      t = &named_controller(*arr, parts[i + 1].text, source, key, index);
+      extend("controller[" + std::to_string(index) + "]");
       ++i;
       continue;
     }
@@ -255,26 +298,7 @@ std::string apply_override(toml::table& root, const std::string& arg) {
     extend(part);
   }
   extend(parts.back().text);
-  // The value as TOML (numbers, inf, arrays, quoted strings), else as a bare string.
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value, source);
-  } catch (const toml::parse_error&) {
-    // A number TOML cannot hold (1e400, an integer past 64 bits) is not a string.
-    static const std::regex number(R"(^[+-]?[0-9][0-9_]*(\.[0-9_]+)?([eE][+-]?[0-9_]+)?$)");
-    if (std::regex_match(value, number))
-      throw ScenarioError(one_line(source + ": " + key + ": " + value +
-                                   " is out of range; allowed: a number of magnitude at most "
-                                   "1.7976931348623157e+308 (an integer: within "
-                                   "+-9223372036854775807)"));
-    // Any other text is a bare string, quotes and backslashes included.
-    parsed = toml::parse("v = \"\"", source);
-    parsed.get_as<std::string>("v")->get() = value;
-  }
-  std::string where, number;
-  toml::source_position at;
-  if (find_underflow(*parsed.get("v"), "v = " + value, key, where, number, at))
-    throw ScenarioError(one_line(source + ": " + where + ": " + number + range_problem(number)));
+  toml::table parsed = parse_value(value, source, key);
   t->insert_or_assign(toml::key(parts.back().text, src), std::move(*parsed.get("v")));
   return target;
 }
