@@ -28,7 +28,8 @@ add_subdirectory(report)
 # The runner: scenarios to outputs, reaching-time and band analyses and the reproduction
 # report, as a library that the command and the tests call in-process.
 add_library(adrcsm_run STATIC run/band.cpp run/band_study.cpp run/band_text.cpp run/law_options.cpp run/noise_study.cpp
-            run/reproduce.cpp run/runner.cpp)
+            run/reaching.cpp run/reproduce.cpp run/runner.cpp
+            run/runner_parts.hpp)
 target_link_libraries(adrcsm_run PUBLIC adrcsm_scenario adrcsm_writers adrcsm_report
                       PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                               adrcsm_warnings)
