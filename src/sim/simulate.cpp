@@ -58,96 +58,129 @@ SimStatus RunEnd::bad_state(std::span<const double> x, double t_next, double bou
 }  // namespace detail
 namespace {
 
-// The continuous loop (simulate.hpp, mode kContinuous), through the interfaces.
-SimStatus continuous_loop(Plant& plant, const ReferenceSignal& reference,
-                          const std::vector<AnyController*>& controllers, const SimConfig& config,
-                          const TraceSink& sink, const Progress& progress) {
-  const int nc = plant.channels();
-  const std::size_t nx = plant.state_size();
-  const long n = sample_count(config);
-  const double T = config.sample_time;
-  const double h = T / config.substeps;
+// The continuous loop (simulate.hpp, mode kContinuous), through the interfaces: the plant's
+// state and every controller's observer state integrated together by RK4.
+class ContinuousLoop {
+ public:
+  ContinuousLoop(Plant& plant, const ReferenceSignal& reference,
+                 const std::vector<AnyController*>& controllers, const SimConfig& config)
+      : plant_(plant),
+        reference_(reference),
+        controllers_(controllers),
+        config_(config),
+        nc_(plant.channels()),
+        nx_(plant.state_size()),
+        obs_offset_(nc_ + 1, nx_),
+        u_(nc_, 0.0),
+        u_stage_(nc_, 0.0),
+        u_prev_stage_(nc_, 0.0),
+        evals_(nc_) {
+    // Layout of the integrated vector: plant state, then each controller's observer state.
+    for (int c = 0; c < nc_; ++c)
+      obs_offset_[c + 1] = obs_offset_[c] + controllers_[c]->observer_states();
+    y_ = plant.initial_state();
+    y_.resize(obs_offset_[nc_], 0.0);
+    for (auto& v : k_) v.assign(y_.size(), 0.0);
+    tmp_.resize(y_.size());
+    plant.want_disturbance(detail::wants_e3(controllers, config));
+  }
 
-  // Layout of the integrated vector: plant state, then each controller's observer state.
-  std::vector<std::size_t> obs_offset(nc + 1, nx);
-  for (int c = 0; c < nc; ++c)
-    obs_offset[c + 1] = obs_offset[c] + controllers[c]->observer_states();
-  std::vector<double> y = plant.initial_state();
-  y.resize(obs_offset[nc], 0.0);
-  std::vector<double> k[4], tmp(y.size());
-  for (auto& v : k) v.assign(y.size(), 0.0);
-  std::vector<double> u(nc, 0.0), u_stage(nc, 0.0), u_prev_stage(nc, 0.0);
-  plant.want_disturbance(detail::wants_e3(controllers, config));
+  SimStatus run(const TraceSink& sink, const Progress& progress) {
+    start_observers();
+    const long n = sample_count(config_);
+    const double T = config_.sample_time, h = T / config_.substeps;
+    const auto rhs = [this](double t, const std::vector<double>& v, std::vector<double>& dv) {
+      derivative(t, v, dv);
+    };
+    detail::RunEnd end;
+    detail::ProgressTicker ticker(progress, n);
+    for (long step = 0; step < n; ++step) {
+      const double t = static_cast<double>(step) * T;
+      const auto r = reference_.at(t);
+      commands(t, y_);
+      for (int c = 0; c < nc_; ++c) {
+        if (evals_[c].fault) return end.fault(t, c, plant_.channel_name(c), evals_[c].fault, "");
+        u_[c] = evals_[c].state.u;
+        const ChannelSample cs = plant_.sample(c, t, plant_state(y_), u_);
+        sink(c,
+             detail::make_row(t, r, cs, controllers_[c]->params().c1, u_[c], evals_[c].state.e3_hat,
+                              plant_.input_at(c, t, plant_state(y_), u_)));
+      }
+      end.delivered(step, t);  // the row is out; the step may still fail
+      for (int s = 0; s < config_.substeps; ++s) {
+        rk4_step(rhs, t + s * h, h, y_.size(), y_, k_, tmp_);
+        if (stage_fault_)
+          return end.fault(stage_fault_->t, stage_fault_->channel,
+                           plant_.channel_name(stage_fault_->channel), stage_fault_->fault,
+                           " at an RK4 stage");
+      }
+      if (!detail::RunEnd::state_ok(y_, config_.state_bound))
+        return end.bad_state(y_, t + T, config_.state_bound);
+      ticker.tick(step);
+    }
+    return end.status();
+  }
 
-  auto plant_state = [&](std::span<const double> v) { return v.subspan(0, nx); };
-  auto observer_state = [&](auto v, int c) {
-    return v.subspan(obs_offset[c], obs_offset[c + 1] - obs_offset[c]);
-  };
+ private:
+  std::span<const double> plant_state(std::span<const double> v) const { return v.subspan(0, nx_); }
+  template <class Span>
+  Span observer_state(Span v, int c) const {
+    return v.subspan(obs_offset_[c], obs_offset_[c + 1] - obs_offset_[c]);
+  }
+
+  // Every observer from the first sample (RESO: z(0) = e3_hat(0) - w0 e2(0)).
+  void start_observers() {
+    const auto r0 = reference_.at(0.0);
+    for (int c = 0; c < nc_; ++c) {
+      const ChannelSample cs = plant_.sample(c, 0.0, plant_state(y_), u_);
+      controllers_[c]->start_observer(
+          controllers_[c]->evaluate(r0, {cs.x1, cs.x1_dot, cs.e3}).signals);
+      controllers_[c]->get_observer_state(observer_state(std::span<double>(y_), c));
+    }
+  }
+
+  // The controllers' commands at (t, v), observers set from v. Every channel sees the
+  // commands of the previous stage; the new ones apply together.
+  void commands(double t, std::span<const double> v) {
+    const auto r = reference_.at(t);
+    u_prev_stage_ = u_stage_;
+    for (int c = 0; c < nc_; ++c) {
+      auto* ctl = controllers_[c];
+      ctl->set_observer_state(observer_state(v, c));
+      const ChannelSample cs = plant_.sample(c, t, plant_state(v), u_prev_stage_);
+      evals_[c] = ctl->evaluate(r, {cs.x1, cs.x1_dot, cs.e3});
+      u_stage_[c] = evals_[c].fault ? u_prev_stage_[c] : evals_[c].state.u;
+      if (evals_[c].fault && !stage_fault_) stage_fault_ = {c, evals_[c].fault, t};
+    }
+  }
+
+  void derivative(double t, const std::vector<double>& v, std::vector<double>& dv) {
+    commands(t, v);
+    plant_.derivative(t, plant_state(v), u_stage_, std::span<double>(dv).subspan(0, nx_));
+    for (int c = 0; c < nc_; ++c)
+      controllers_[c]->observer_rates(evals_[c].signals, u_stage_[c],
+                                      observer_state(std::span<double>(dv), c));
+  }
+
   // The first controller fault at an RK4 stage (the step is then void).
   struct StageFault {
     int channel;
     unsigned fault;
     double t;
   };
-  std::optional<StageFault> stage_fault;
-  // The controllers' commands at (t, v), observers set from v. Every channel sees the
-  // commands of the previous stage; the new ones apply together.
-  std::vector<AnyController::Evaluation> evals(nc);
-  auto commands = [&](double t, std::span<const double> v) {
-    const auto r = reference.at(t);
-    u_prev_stage = u_stage;
-    for (int c = 0; c < nc; ++c) {
-      auto* ctl = controllers[c];
-      ctl->set_observer_state(observer_state(v, c));
-      const ChannelSample cs = plant.sample(c, t, plant_state(v), u_prev_stage);
-      evals[c] = ctl->evaluate(r, {cs.x1, cs.x1_dot, cs.e3});
-      u_stage[c] = evals[c].fault ? u_prev_stage[c] : evals[c].state.u;
-      if (evals[c].fault && !stage_fault) stage_fault = {c, evals[c].fault, t};
-    }
-  };
-  auto rhs = [&](double t, const std::vector<double>& v, std::vector<double>& dv) {
-    commands(t, v);
-    plant.derivative(t, plant_state(v), u_stage, std::span<double>(dv).subspan(0, nx));
-    for (int c = 0; c < nc; ++c)
-      controllers[c]->observer_rates(evals[c].signals, u_stage[c],
-                                     observer_state(std::span<double>(dv), c));
-  };
 
-  // Start every observer from the first sample (RESO: z(0) = e3_hat(0) - w0 e2(0)).
-  const auto r0 = reference.at(0.0);
-  for (int c = 0; c < nc; ++c) {
-    const ChannelSample cs = plant.sample(c, 0.0, plant_state(y), u);
-    controllers[c]->start_observer(controllers[c]->evaluate(r0, {cs.x1, cs.x1_dot, cs.e3}).signals);
-    controllers[c]->get_observer_state(observer_state(std::span<double>(y), c));
-  }
-
-  detail::RunEnd end;
-  detail::ProgressTicker ticker(progress, n);
-  for (long step = 0; step < n; ++step) {
-    const double t = static_cast<double>(step) * T;
-    const auto r = reference.at(t);
-    commands(t, y);
-    for (int c = 0; c < nc; ++c) {
-      if (evals[c].fault) return end.fault(t, c, plant.channel_name(c), evals[c].fault, "");
-      u[c] = evals[c].state.u;
-      const ChannelSample cs = plant.sample(c, t, plant_state(y), u);
-      sink(c, detail::make_row(t, r, cs, controllers[c]->params().c1, u[c], evals[c].state.e3_hat,
-                               plant.input_at(c, t, plant_state(y), u)));
-    }
-    end.delivered(step, t);  // the row is out; the step may still fail
-    for (int s = 0; s < config.substeps; ++s) {
-      rk4_step(rhs, t + s * h, h, y.size(), y, k, tmp);
-      if (stage_fault)
-        return end.fault(stage_fault->t, stage_fault->channel,
-                         plant.channel_name(stage_fault->channel), stage_fault->fault,
-                         " at an RK4 stage");
-    }
-    if (!detail::RunEnd::state_ok(y, config.state_bound))
-      return end.bad_state(y, t + T, config.state_bound);
-    ticker.tick(step);
-  }
-  return end.status();
-}
+  Plant& plant_;
+  const ReferenceSignal& reference_;
+  const std::vector<AnyController*>& controllers_;
+  const SimConfig& config_;
+  const int nc_;
+  const std::size_t nx_;
+  std::vector<std::size_t> obs_offset_;
+  std::vector<double> y_, k_[4], tmp_;
+  std::vector<double> u_, u_stage_, u_prev_stage_;
+  std::vector<AnyController::Evaluation> evals_;
+  std::optional<StageFault> stage_fault_;
+};
 
 }  // namespace
 
@@ -179,7 +212,7 @@ SimStatus simulate(Plant& plant, const ReferenceSignal& reference,
       throw std::invalid_argument(
           "simulate: sensors, the actuator's rate limit, dead zone and delay and the output "
           "disturbance act at samples; mode continuous has none");
-    return continuous_loop(plant, reference, controllers, config, sink, progress);
+    return ContinuousLoop(plant, reference, controllers, config).run(sink, progress);
   }
   if (io) io->reset();
   if (controllers.size() == 1 && plant.channels() == 1)
