@@ -7,8 +7,9 @@ target_link_libraries(adrcsm_sim PUBLIC adrcsm::adrcsm PRIVATE Boost::headers mu
                       adrcsm_warnings)
 
 # Scenario files.
-add_library(adrcsm_scenario STATIC scenario/factories.cpp scenario/nesting.cpp scenario/overrides.cpp
-            scenario/reader.cpp scenario/report_keys.cpp scenario/sanity.cpp scenario/scenario.cpp scenario/schema_docs.cpp)
+add_library(adrcsm_scenario STATIC scenario/controller_reader.cpp scenario/factories.cpp scenario/nesting.cpp scenario/overrides.cpp
+            scenario/plant_reader.cpp scenario/reader.cpp scenario/report_keys.cpp scenario/sanity.cpp scenario/scenario.cpp scenario/schema_docs.cpp
+            scenario/sections.hpp)
 target_link_libraries(adrcsm_scenario PUBLIC adrcsm_sim PRIVATE tomlplusplus::tomlplusplus
                       adrcsm_warnings)
 
@@ -28,14 +29,15 @@ add_subdirectory(report)
 # The runner: scenarios to outputs, reaching-time and band analyses and the reproduction
 # report, as a library that the command and the tests call in-process.
 add_library(adrcsm_run STATIC run/band.cpp run/band_study.cpp run/band_text.cpp run/law_options.cpp run/noise_study.cpp
-            run/reaching.cpp run/reproduce.cpp run/runner.cpp
+            run/reaching.cpp run/reaching_scenario.cpp run/reproduce.cpp run/runner.cpp
             run/runner_parts.hpp)
 target_link_libraries(adrcsm_run PUBLIC adrcsm_scenario adrcsm_writers adrcsm_report
                       PRIVATE Boost::headers fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                               adrcsm_warnings)
 # adrcsm sweep: grids and Monte Carlo draws of a scenario on threads and MPI ranks.
 add_library(adrcsm_sweep STATIC sweep/figures.cpp sweep/mat.cpp sweep/parallel.cpp sweep/report.cpp
-            sweep/spec.cpp sweep/stats.cpp sweep/sweep.cpp sweep/swept_keys.cpp)
+            sweep/spec.cpp sweep/stats.cpp sweep/sweep.cpp sweep/sweep_outputs.cpp sweep/swept_keys.cpp
+            sweep/the_sweep.hpp)
 target_link_libraries(adrcsm_sweep PUBLIC adrcsm_run
                       PRIVATE fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                               adrcsm_warnings)
