@@ -1,189 +1,30 @@
+// adrcsm scenario files: one scenario's reader: --set applied, then the sections in the
+// order of the file (the plant and its layer in plant_reader.cpp, the controllers in
+// controller_reader.cpp), every error of the file in one ScenarioError.
 #include "scenario.hpp"
 
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numbers>
-#include <set>
-#include <sstream>
 
 #include "factories.hpp"
 #include "overrides.hpp"
 #include "reader.hpp"
 #include "report_keys.hpp"
+#include "sections.hpp"
 
 namespace adrcsm::scenario {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// --- Laws and observers --------------------------------------------------------------------
-
-sim::LawConfig read_law(Reader& r) { return read_one_of<sim::LawConfig>(r, AllLaws<double>{}); }
-
-sim::ObserverConfig read_observer(Reader& r) {
-  return read_one_of<sim::ObserverConfig>(r, AllObservers<double>{});
-}
-
-// A name used in file names: starts with a letter or digit; then letters, digits, '_',
-// '-' and, unless it names a controller (whose name is a segment of --set keys), '.'.
-bool valid_name(const std::string& s, bool allow_dot = true) {
-  return !s.empty() && std::isalnum(static_cast<unsigned char>(s[0])) &&
-         std::all_of(s.begin(), s.end(), [&](char c) {
-           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
-                  (allow_dot && c == '.');
-         });
-}
-
-// --- Sections ------------------------------------------------------------------------------
-
-// b and x0 of a two-state plant.
-template <class P>
-void read_two_state(Reader& r, P& p) {
-  r.attempt([&] { p.b = r.number("b", 1.0, Domain::kNonZero); });
-  r.attempt([&] {
-    if (r.find("x0")) {  // find(): x0 is a key of the plant even where absent
-      const auto x0 = r.numbers("x0", 2, Domain::kFinite);
-      p.x0 = {x0[0], x0[1]};
-    }
-  });
-}
-
-// [plant.parameters], of any model: name = number. A bad entry is an error of its own and is
-// left out.
-sim::Parameters read_parameters(Reader& r) {
-  sim::Parameters out;
-  const toml::table* params = r.table("parameters", false);
-  if (!params) return out;
-  Reader pr = r.sub(*params, "parameters");
-  for (auto&& [k, v] : *params) {
-    const std::string name(k.str());
-    const toml::node* node = &v;
-    pr.attempt([&] {
-      if (const std::string problem = sim::parameter_name_problem(name); !problem.empty())
-        pr.fail(node, name,
-                "not a usable parameter name (" + problem +
-                    "); allowed: " + sim::parameter_name_form());
-      out[name] = pr.number(name, std::nullopt, Domain::kFinite);
-    });
-  }
-  return out;
-}
-
-void read_expression_plant(Reader& r, sim::ExpressionPlantParams& p, const sim::Parameters& params,
-                           std::set<std::string>& used) {
-  const std::size_t before = r.errors();
-  read_two_state(r, p);
-  auto& e = p.expression;
-  e.parameters = params;
-  r.attempt([&] { e.g = r.string("g", "0"); });
-  r.attempt([&] { e.h = r.string("h", std::nullopt); });
-  r.attempt([&] { e.g_dot = r.string("g_dot", ""); });
-  // The expressions are compiled only when what they use was read.
-  r.give_up_if_failed(before);
-  try {
-    sim::ExpressionPlant check(e, p.b, p.x0);
-    const auto in_g_h = check.used_parameters();
-    used.insert(in_g_h.begin(), in_g_h.end());
-  } catch (const sim::ExpressionError& err) {
-    r.fail(r.raw().get(err.which), err.which, err.what());
-  }
-}
-
-template <sim::PaperPlantKind kKind>
-PlantSpec read_paper_plant(Reader& r, const sim::Parameters&, std::set<std::string>&) {
-  sim::PaperPlantParams p;
-  p.kind = kKind;
-  read_two_state(r, p);
-  return p;
-}
-
-PlantSpec read_expression(Reader& r, const sim::Parameters& params, std::set<std::string>& used) {
-  sim::ExpressionPlantParams p;
-  read_expression_plant(r, p, params, used);
-  return p;
-}
-
-PlantSpec read_joint_pair(Reader& r, const sim::Parameters&, std::set<std::string>&) {
-  sim::JointPairParams p;
-  const std::size_t before = r.errors();
-  // The joint pair's own encoder and noise keys became the layer every plant has.
-  constexpr std::pair<const char*, const char*> kMoved[] = {
-      {"encoder_counts_4", "[sensor.y] counts_per_rev"},
-      {"encoder_counts_5", "[sensor.y] counts_per_rev"},
-      {"noise_position_4", "[sensor.y] noise"},
-      {"noise_position_5", "[sensor.y] noise"},
-      {"noise_velocity_4", "[sensor.y_dot] noise"},
-      {"noise_velocity_5", "[sensor.y_dot] noise"},
-      {"seed", "[simulation] seed"}};
-  for (const auto& moved : kMoved) {
-    const char *old_key = moved.first, *new_key = moved.second;  // (clang 14 captures no binding)
-    if (r.has(old_key))  // find() only then: an absent one is no key to suggest
-      if (const toml::node* n = r.find(old_key))
-        r.attempt([&] {
-          r.fail(n, old_key,
-                 std::string("moved to the sensor layer, the same for every plant and both joints: "
-                             "give ") +
-                     new_key + " (docs/scenarios.md, [sensor])");
-        });
-  }
-  read_fields(r, p);
-  r.give_up_if_failed(before);
-  if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
-    const toml::node* n = r.raw().get(e.name);
-    r.fail(n, e.name, number_text(e.value) + " is outside the allowed range " + e.allowed);
-  }
-  return p;
-}
-
-// Every [plant] model key and its reader, in one table: the allowed keys are the table's.
-// Each reader gets the [plant.parameters] (its numbers are read as expressions in them
-// already) and adds the parameters its own expressions use.
-struct PlantModel {
-  const char* key;
-  PlantSpec (*read)(Reader&, const sim::Parameters&, std::set<std::string>&);
-};
-constexpr PlantModel kPlantModels[] = {
-    {"paper-nominal", read_paper_plant<sim::PaperPlantKind::kNominal>},
-    {"paper-matched", read_paper_plant<sim::PaperPlantKind::kMatched>},
-    {"paper-unmatched", read_paper_plant<sim::PaperPlantKind::kUnmatched>},
-    {"expression", read_expression},
-    {Describe<sim::JointPairParams>::kKey, read_joint_pair},
-};
-
-// The [plant] table into sc.plant and sc.plant_parameters; the parameters that its
-// expressions use are added to `used`.
-void read_plant(Reader& r, Scenario& sc, std::set<std::string>& used) {
-  std::vector<std::string> models;
-  for (const auto& m : kPlantModels) models.emplace_back(m.key);
-  const std::string model = r.string("model", std::nullopt, models);
-  const std::size_t before = r.errors();
-  r.attempt([&] { sc.plant_parameters = read_parameters(r); });
-  r.accept_expressions(sc.plant_parameters, used);
-  for (const auto& m : kPlantModels)
-    if (model == m.key) r.attempt([&] { sc.plant = m.read(r, sc.plant_parameters, used); });
-  r.done();
-  r.give_up_if_failed(before);
-}
-
-// A [plant.parameters] entry that no expression uses would take any value, a draw or a --set,
-// and change nothing: an error at its line.
-void check_parameters_used(Reader& plant_reader, const Scenario& sc,
-                           const std::set<std::string>& used) {
-  const toml::table* params = plant_reader.raw().get_as<toml::table>("parameters");
-  if (!params) return;
-  Reader pr = plant_reader.sub(*params, "parameters");
-  for (const auto& entry : sc.plant_parameters)
-    if (const std::string& name = entry.first; !used.count(name))
-      pr.attempt([&] {
-        pr.fail(params->get(name), name,
-                "not used by any expression of the plant (used: " + sim::name_list(used) + ")");
-      });
-}
+using detail::check_plant_step;
+using detail::read_controllers;
+using detail::read_law;
+using detail::read_plant_and_layer;
+using detail::valid_name;
 
 ReferenceSpec read_reference(Reader& r) {
   return read_one_of<ReferenceSpec>(
@@ -208,67 +49,6 @@ ReferenceSpec read_reference(Reader& r) {
           }
         }
       });
-}
-
-// channels: the plant's, or 0 when the plant could not be read (b0 is then not checked
-// against it).
-ControllerSpec read_controller(Reader& r, int channels) {
-  ControllerSpec c;
-  const std::size_t before = r.errors();
-  r.attempt([&] {
-    c.name = r.string("name", std::nullopt);
-    if (!valid_name(c.name, false))
-      r.fail(r.raw().get("name"), "name",
-             "\"" + c.name +
-                 "\" is not allowed; start with a letter or digit, then use letters, "
-                 "digits, '_' or '-'");
-  });
-  r.attempt([&] { c.params.c1 = r.number("c1", std::nullopt, Domain::kPositive); });
-  r.attempt([&] {
-    if (const toml::node* n = r.raw().get("b0"); n && n->is_array()) {
-      if (channels == 0) {
-        r.find("b0");
-        return;
-      }
-      if (channels == 1) r.fail(n, "b0", "expected a number (the plant has one channel)");
-      c.b0_per_channel = r.numbers("b0", static_cast<std::size_t>(channels), Domain::kNonZero);
-      c.params.b0 = c.b0_per_channel[0];
-    } else {
-      c.b0_from_plant = channels > 1 && !r.has("b0");
-      c.params.b0 = r.number("b0", 1.0, Domain::kNonZero);
-    }
-  });
-  r.attempt([&] { c.params.u_max = r.number("u_max", kInf, Domain::kPositiveOrInf); });
-  r.attempt([&] {
-    const toml::table* law = r.table("law", true);
-    Reader lr = r.sub(*law, "law");
-    lr.attempt([&] { c.sampled.safe = lr.boolean("sampled_safe", false); });
-    read_fields(lr, c.sampled);
-    c.kappa_given = lr.has("kappa");
-    c.layer_given = lr.has("layer");
-    lr.attempt([&] {
-      for (const char* key : {"kappa", "layer"})
-        if (lr.has(key) && !c.sampled.safe)
-          lr.fail(lr.find(key), key,
-                  "belongs to the sampled-safe cap: set sampled_safe = true with it");
-      if (c.sampled.safe && c.sampled.discretization == LawDiscretization::kImplicit)
-        lr.fail(lr.find("sampled_safe"), "sampled_safe",
-                "choose one: the cap (sampled_safe = true, with discretization = \"explicit\") or "
-                "discretization = \"implicit\", which never crosses the surface by itself");
-    });
-    c.law = read_law(lr);
-  });
-  r.attempt([&] {
-    if (const toml::table* obs = r.table("observer", false)) {
-      Reader orr = r.sub(*obs, "observer");
-      c.observer = read_observer(orr);
-    } else {
-      c.observer = NoObserverParams{};
-    }
-  });
-  r.done();
-  r.give_up_if_failed(before);
-  return c;
 }
 
 void read_reaching(Reader& r, Scenario& sc) {
@@ -319,151 +99,6 @@ void read_reaching(Reader& r, Scenario& sc) {
   });
   r.done();
   sc.reaching = std::move(spec);
-}
-
-// --- Sensors, actuator, disturbances -----------------------------------------------------
-
-// A delay of at most kMaxDelaySamples (its buffer is held in memory).
-void check_delay(Reader& r, double delay) {
-  if (delay > sim::kMaxDelaySamples)
-    r.fail(r.raw().get("delay"), "delay",
-           std::to_string(static_cast<long long>(delay)) + " samples exceeds the limit " +
-               std::to_string(static_cast<long long>(sim::kMaxDelaySamples)));
-}
-
-// One measured signal's table [sensor.KEY] into p (a described struct with a delay), then
-// extra(reader, table) for the checks across its keys.
-template <class P, class Extra>
-void read_signal(Reader& r, const char* key, P& p, Extra&& extra) {
-  r.attempt([&] {
-    const toml::table* t = r.table(key, false);
-    if (!t) return;
-    Reader sr = r.sub(*t, key);
-    const std::size_t before = sr.errors();
-    read_fields(sr, p);
-    sr.attempt([&] { check_delay(sr, p.delay); });
-    extra(sr, *t);
-    sr.done();
-    sr.give_up_if_failed(before);
-  });
-}
-
-// [sensor]: [sensor.y] and [sensor.y_dot].
-void read_sensor(Reader& r, sim::InstrumentsSpec& spec) {
-  read_signal(r, "y", spec.y, [](Reader& yr, const toml::table& t) {
-    if (yr.has("quantization") && yr.has("counts_per_rev"))
-      yr.attempt([&] {
-        yr.fail(t.get("counts_per_rev"), "counts_per_rev",
-                "give quantization (a step) or counts_per_rev (an encoder), not both");
-      });
-  });
-  read_signal(r, "y_dot", spec.y_dot, [&](Reader& vr, const toml::table& t) {
-    if (spec.y_dot.source != sim::RateSource::kDifference) return;
-    for (const char* key : {"noise", "quantization", "bias", "delay"})
-      if (vr.has(key))
-        vr.attempt([&] {
-          vr.fail(t.get(key), key,
-                  "applies to source = \"measured\"; the difference of y has y's noise, "
-                  "quantisation, bias and delay ([sensor.y])");
-        });
-  });
-  r.done();
-}
-
-void read_actuator(Reader& r, sim::InstrumentsSpec& spec) {
-  const std::size_t before = r.errors();
-  read_fields(r, spec.actuator);
-  r.attempt([&] { check_delay(r, spec.actuator.delay); });
-  r.done();
-  r.give_up_if_failed(before);
-}
-
-// [disturbance]: input and output, expressions in t, pi and the [plant.parameters]; the
-// parameters they use are added to `used`.
-void read_disturbance(Reader& r, sim::InstrumentsSpec& spec, std::set<std::string>& used) {
-  sim::DisturbanceParams& d = spec.disturbance;
-  for (auto [key, out] : {std::pair{"input", &d.input}, std::pair{"output", &d.output},
-                          std::pair{"output_dot", &d.output_dot}})
-    r.attempt([&, key = key, out = out] {
-      *out = r.string(key, "");
-      if (r.has(key) && out->find_first_not_of(" \t") == std::string::npos)
-        r.fail(r.raw().get(key), key, "expected an expression in t (\"0.2 * (t >= 2)\")");
-    });
-  if (!d.output_dot.empty() && d.output.empty())
-    r.attempt([&] {
-      r.fail(r.raw().get("output_dot"), "output_dot", "is the rate of output; give output too");
-    });
-  // Compiled as the simulator compiles them (ExpressionError names input, output or
-  // output_dot), for the parameters they use.
-  auto compile = [&](const std::string& text, const std::string& rate, const char* key,
-                     const char* rate_key) {
-    if (text.empty()) return;
-    r.attempt([&] {
-      try {
-        const sim::ExpressionReference signal(text, rate, "", spec.parameters,
-                                              {key, rate_key, key});
-        const auto in_it = signal.used_parameters();
-        used.insert(in_it.begin(), in_it.end());
-      } catch (const sim::ExpressionError& e) {
-        r.fail(r.raw().get(e.which), e.which, e.what());
-      }
-    });
-  };
-  compile(d.input, "", "input", "input");
-  compile(d.output, d.output_dot, "output", "output_dot");
-  r.done();
-}
-
-// The three tables, and what of them continuous mode cannot have.
-void read_instruments(Reader& r, Scenario& sc, bool continuous, std::set<std::string>& used) {
-  sim::InstrumentsSpec& spec = sc.instruments;
-  spec.parameters = sc.plant_parameters;
-  const toml::table *sensor = nullptr, *actuator = nullptr, *disturbance = nullptr;
-  r.attempt([&] {
-    if ((sensor = r.table("sensor", false))) {
-      Reader sr = r.sub(*sensor, "sensor");
-      read_sensor(sr, spec);
-    }
-  });
-  r.attempt([&] {
-    if ((actuator = r.table("actuator", false))) {
-      Reader ar = r.sub(*actuator, "actuator");
-      read_actuator(ar, spec);
-    }
-  });
-  r.attempt([&] {
-    if ((disturbance = r.table("disturbance", false))) {
-      Reader dr = r.sub(*disturbance, "disturbance");
-      read_disturbance(dr, spec, used);
-    }
-  });
-  if (!continuous) return;
-  constexpr const char* kWhy =
-      " acts at the samples; simulation.mode = \"continuous\" has none (its controller reads the "
-      "true outputs)";
-  if (sensor) r.attempt([&] { r.fail(sensor, "sensor", std::string("the sensor layer") + kWhy); });
-  if (actuator)
-    for (const char* key : {"rate_limit", "dead_zone", "delay"})
-      if (actuator->contains(key))
-        r.attempt([&] {
-          r.fail(actuator->get(key), std::string("actuator.") + key,
-                 std::string("the actuator's ") + key + kWhy);
-        });
-  if (disturbance && disturbance->contains("output"))
-    r.attempt([&] {
-      r.fail(disturbance->get("output"), "disturbance.output",
-             std::string("the output disturbance") + kWhy);
-    });
-}
-
-// What makes the RK4 step of sample_time T stable on a plant whose stable step is `limit`:
-// enough substeps, or, when even kMaxSubsteps is not, a shorter sample time.
-std::string substeps_advice(double T, double limit) {
-  const double needed = std::ceil(T / limit);
-  if (needed <= static_cast<double>(kMaxSubsteps))
-    return "use substeps >= " + std::to_string(static_cast<long>(needed));
-  return "no substeps up to " + std::to_string(kMaxSubsteps) +
-         " is enough: use sample_time <= " + number_text(limit * kMaxSubsteps) + " s";
 }
 
 // --set overrides applied to root, in order. One key set twice, in any spelling
@@ -556,93 +191,6 @@ bool read_simulation(Reader& r, Scenario& sc) {
     simulation_read = r.errors() == before;
   });
   return simulation_read;
-}
-
-// The RK4 step sample_time / substeps against the plant's largest stable step (a stiff
-// plant: the joint pair's smoothed friction, or the actuator's lag integrated with it).
-void check_plant_step(Reader& r, const toml::table& root, const Scenario& sc,
-                      const sim::Plant& plant, const std::string& path) {
-  r.attempt([&] {
-    const double step = sc.simulation.sample_time / sc.simulation.substeps,
-                 limit = plant.max_stable_step();
-    if (step <= limit) return;
-    // The actuator's lag, integrated with the plant, may be what sets the limit.
-    if (const double tau = sc.instruments.actuator.time_constant;
-        tau > 0 && limit == sim::ActuatedPlant::lag_step_limit(tau)) {
-      const toml::table& a = *root.get_as<toml::table>("actuator");
-      Reader(a, "actuator", path)
-          .fail(a.get("time_constant"), "time_constant",
-                number_text(tau) +
-                    " s: the lag is integrated with the plant, and its RK4 step "
-                    "sample_time / substeps = " +
-                    number_text(step) + " s exceeds 2.5 tau = " + number_text(limit) + " s; " +
-                    substeps_advice(sc.simulation.sample_time, limit));
-    }
-    const toml::table& sim_table = *root.get_as<toml::table>("simulation");
-    const toml::node* n = sim_table.get("substeps");
-    Reader(sim_table, "simulation", path)
-        .fail(n ? n : sim_table.get("sample_time"), n ? "substeps" : "sample_time",
-              "the RK4 step sample_time / substeps = " + number_text(step) +
-                  " s exceeds the plant's stable step " + number_text(limit) + " s; " +
-                  substeps_advice(sc.simulation.sample_time, limit));
-  });
-}
-
-// [plant], then the sensor, actuator and disturbance layer around it; the plant (none where
-// [plant] had an error; without the layer where the layer had one).
-std::unique_ptr<sim::Plant> read_plant_and_layer(Reader& r, const toml::table& root, Scenario& sc) {
-  std::unique_ptr<sim::Plant> plant;
-  std::set<std::string> used_parameters;
-  r.attempt([&] {
-    Reader pr = r.sub(*r.table("plant", true), "plant");
-    read_plant(pr, sc, used_parameters);
-    plant = make_plant(sc.plant);
-  });
-  bool instruments_read = false;
-  if (!plant)  // the layer's tables are not read without a plant, and are no unknown keys
-    for (const char* key : {"sensor", "actuator", "disturbance"}) r.find(key);
-  if (plant)
-    instruments_read = r.attempt([&] {
-      const std::size_t before = r.errors();
-      read_instruments(r, sc, sc.simulation.mode == sim::Mode::kContinuous, used_parameters);
-      if (r.errors() != before) throw Recorded{};
-      // The lag joins the plant's state: its RK4 step limit is the wrapped plant's.
-      if (sc.instruments.wraps_plant()) plant = make_plant(sc);
-    });
-  if (plant && instruments_read)
-    r.attempt([&] {
-      Reader pr = r.sub(*root.get_as<toml::table>("plant"), "plant");
-      check_parameters_used(pr, sc, used_parameters);
-    });
-  return plant;
-}
-
-// The [[controller]] tables: names unique, and the model observer only on a plant that
-// knows e3.
-void read_controllers(Reader& r, Scenario& sc, const sim::Plant* plant, const std::string& path,
-                      Diagnostics& diag) {
-  r.attempt([&] {
-    const toml::node* n = r.find("controller");
-    const toml::array* arr = n ? n->as_array() : nullptr;
-    if (!arr || arr->empty()) r.fail(n, "controller", "expected one or more [[controller]] tables");
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      r.attempt([&] {
-        const std::string key = "controller[" + std::to_string(i) + "]";
-        const toml::table* t = (*arr)[i].as_table();
-        if (!t) r.fail(&(*arr)[i], key, "expected a table");
-        Reader cr(*t, key, path, &diag);
-        ControllerSpec c = read_controller(cr, plant ? plant->channels() : 0);
-        if (!names.insert(c.name).second)
-          cr.fail(t->get("name"), "name", "\"" + c.name + "\" is used by another controller");
-        if (sim::observer_reads_model_e3(c.observer) && plant && !plant->knows_e3())
-          cr.fail(t->get("observer"), "observer",
-                  std::string("\"") + sim::config_key(c.observer) +
-                      "\" needs the plant's g' (set plant.g_dot) when g is not constant");
-        sc.controllers.push_back(std::move(c));
-      });
-    }
-  });
 }
 
 // [metrics], checked against the run's duration where [simulation] was read.
