@@ -49,6 +49,7 @@ endforeach()
 adrcsm_test(observers_test core/observers_test.cpp)
 adrcsm_test(controller_test core/controller_test.cpp)
 adrcsm_test(params_test core/params_test.cpp)
+adrcsm_test(type_list_test core/type_list_test.cpp)
 adrcsm_test(sampled_test core/sampled_test.cpp)
 adrcsm_test(sampled_forms_test core/sampled_forms_test.cpp)
 

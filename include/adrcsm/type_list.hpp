@@ -34,6 +34,10 @@ constexpr bool with_first_type(TypeList<Ts...>, Pred&& pred, F&& f) {
 /// The types of the lists, one after the other.
 template <class... Lists>
 struct Concat;
+template <>
+struct Concat<> {
+  using type = TypeList<>;
+};
 template <class... A>
 struct Concat<TypeList<A...>> {
   using type = TypeList<A...>;
@@ -42,6 +46,26 @@ template <class... A, class... B, class... Rest>
 struct Concat<TypeList<A...>, TypeList<B...>, Rest...> : Concat<TypeList<A..., B...>, Rest...> {};
 template <class... Lists>
 using ConcatT = typename Concat<Lists...>::type;
+
+/// Every C<A, B> of A in As and B in Bs, A slowest: TypeList<C<A1, B1>, C<A1, B2>, ...>.
+template <template <class, class> class C, class As, class Bs>
+struct Product;
+template <template <class, class> class C, class... A, class... B>
+struct Product<C, TypeList<A...>, TypeList<B...>> {
+  template <class One>
+  using Row = TypeList<C<One, B>...>;
+  using type = ConcatT<Row<A>...>;
+};
+template <template <class, class> class C, class As, class Bs>
+using ProductT = typename Product<C, As, Bs>::type;
+
+/// std::variant of the types of List.
+template <class List>
+struct VariantOf;
+template <class... Ts>
+struct VariantOf<TypeList<Ts...>> {
+  using type = std::variant<Ts...>;
+};
 
 /// The type of List whose Params is P (a compile error names P where there is none).
 template <class P, class List>

@@ -21,73 +21,18 @@
 
 #include "adrcsm/adrcsm.h"
 #include "adrcsm/adrcsm.hpp"
+#include "message.hpp"
 
 namespace {
 
 using namespace adrcsm;
+using adrcsm::c_api::Message;
 
 template <class L, class O>
 using Ctl = SlidingModeController<SampledSafe<L>, O>;
 
-template <class... V>
-struct Concat;
-template <class... A>
-struct Concat<std::variant<A...>> {
-  using type = std::variant<A...>;
-};
-template <class... A, class... B, class... Rest>
-struct Concat<std::variant<A...>, std::variant<B...>, Rest...>
-    : Concat<std::variant<A..., B...>, Rest...> {};
-
-template <class Laws, class Observers>
-struct Product;
-template <class... L, class... O>
-struct Product<TypeList<L...>, TypeList<O...>> {
-  template <class One>
-  using Row = std::variant<Ctl<One, O>...>;
-  using type = typename Concat<Row<L>...>::type;
-};
-
-using AnyCtl = Product<AllLaws<double>, AllObservers<double>>::type;
-
-/// The caller's message buffer; every write keeps it terminated.
-class Message {
- public:
-  Message(char* buf, std::size_t len) : buf_(buf), len_(len) {
-    if (buf_ && len_ > 0) buf_[0] = '\0';
-  }
-  [[gnu::format(printf, 2, 3)]] void set(const char* format, ...) {
-    if (!buf_ || len_ == 0) return;
-    va_list args;
-    va_start(args, format);
-    std::vsnprintf(buf_, len_, format, args);
-    va_end(args);
-  }
-  /// Appends the names of P's fields, comma-separated ("none" when it has none).
-  template <class P>
-  void append_fields() {
-    bool first = true;
-    for_each_field<P>([&](const auto& f) {
-      append(first ? "%s" : ", %s", f.name);
-      first = false;
-    });
-    if (first) append("none");
-  }
-  /// Appends to the message (cut at the buffer's end).
-  [[gnu::format(printf, 2, 3)]] void append(const char* format, ...) {
-    if (!buf_ || len_ == 0) return;
-    const std::size_t used = std::strlen(buf_);
-    if (used + 1 >= len_) return;
-    va_list args;
-    va_start(args, format);
-    std::vsnprintf(buf_ + used, len_ - used, format, args);
-    va_end(args);
-  }
-
- private:
-  char* buf_;
-  std::size_t len_;
-};
+// Every law (in its sampled form) with every observer.
+using AnyCtl = VariantOf<ProductT<Ctl, AllLaws<double>, AllObservers<double>>>::type;
 
 const adrcsm_param* find(const char* name, const adrcsm_param* given, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i)
