@@ -2,7 +2,6 @@
 // settles into, from flags or from a scenario's controller.
 #include <cstdio>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "commands.hpp"
@@ -24,79 +23,54 @@ std::string flag_given_by_scenario(const LawFlags& flags, const std::string& fil
   return "";
 }
 
-// Analyses a checked request and prints it (source: a first line naming where it came from).
-int run_band(const run::BandRequest& req, long max_samples, bool json, const std::string& source) {
-  const BandOptions options{.max_samples = max_samples};
-  const auto result = run::analyse(req, options);
-  if (auto* err = std::get_if<std::string>(&result)) {
-    std::fprintf(stderr, "band: %s\n", err->c_str());
-    return 2;
+// Prints what a query answered (warnings and errors on stderr after "COMMAND: "); its exit
+// code.
+int print(const char* command, const run::Outcome& out) {
+  for (const std::string& w : out.warnings)
+    std::fprintf(stderr, "%s: warning: %s\n", command, w.c_str());
+  if (!out.ok()) {
+    if (out.message_names_file)
+      std::fprintf(stderr, "%s\n", out.message.c_str());
+    else
+      std::fprintf(stderr, "%s: %s\n", command, out.message.c_str());
   }
-  const auto& b = std::get<SampledBand<double>>(result);
-  for (const std::string& w : run::band_warnings(req))
-    std::fprintf(stderr, "band: warning: %s\n", w.c_str());
-  std::optional<run::NoisyBand> noisy;
-  if (req.noise > 0.0) noisy = run::noisy_band(req, b);
-  if (json) {
-    nlohmann::json j = run::band_json(req, b, options);
-    if (noisy) j["noise"] = run::noisy_json(req, *noisy);
-    std::cout << j.dump() << '\n';
-  } else {
-    std::cout << run::band_text(req, b, noisy, options, source);
-  }
-  return 0;
+  std::cout << out.output;
+  return out.exit_code();
 }
 
 int band_of_scenario(const LawFlags& flags, const MapFlags& mf, run::ScenarioBandSource from,
                      long max_samples, bool json) {
-  if (const std::string flag = flag_given_by_scenario(flags, from.file); !flag.empty()) {
-    std::fprintf(stderr, "band: %s\n", flag.c_str());
-    return 2;
-  }
+  if (const std::string flag = flag_given_by_scenario(flags, from.file); !flag.empty())
+    return print("band", run::Outcome::bad_input(flag));
   if (mf.command->count("--noise") > 0) from.noise = mf.noise;
   from.seed = static_cast<std::uint64_t>(mf.seed);
-  std::variant<run::BandRequest, std::string> made = std::string();
-  try {
-    made = run::scenario_band_request(from);
-  } catch (const scenario::ScenarioError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
-  }
-  if (auto* err = std::get_if<std::string>(&made)) {
-    std::fprintf(stderr, "band: %s\n", err->c_str());
-    return 2;
-  }
-  return run_band(std::get<run::BandRequest>(made), max_samples, json,
-                  run::scenario_band_source(from));
+  return print("band", run::scenario_band_report(from, max_samples, json));
+}
+
+// The law of --law and its flags, or the refusal.
+std::variant<sim::LawConfig, run::Outcome> law_of(const LawFlags& flags, const char* or_else) {
+  if (const std::string missing = flags.missing_law(); !missing.empty())
+    return run::Outcome::bad_input(missing + or_else);
+  auto made = run::law_from_values(flags.law, flags.given());
+  if (auto* err = std::get_if<std::string>(&made)) return run::Outcome::bad_input(*err);
+  return std::get<sim::LawConfig>(made);
 }
 
 int band(const LawFlags& flags, const SampledFlags& sf, const MapFlags& mf,
          const run::ScenarioBandSource& from, double s0, long max_samples, bool json) {
   if (!from.file.empty()) return band_of_scenario(flags, mf, from, max_samples, json);
-  if (!from.controller.empty() || !from.channel.empty()) {
-    std::fprintf(stderr, "band: --controller and --channel name a scenario's: give the scenario\n");
-    return 2;
-  }
-  if (const std::string missing = flags.missing_law(); !missing.empty()) {
-    std::fprintf(stderr, "band: %s (or give a SCENARIO)\n", missing.c_str());
-    return 2;
-  }
-  auto made = run::law_from_values(flags.law, flags.given());
-  if (auto* err = std::get_if<std::string>(&made)) {
-    std::fprintf(stderr, "band: %s\n", err->c_str());
-    return 2;
-  }
+  if (!from.controller.empty() || !from.channel.empty())
+    return print("band", run::Outcome::bad_input(
+                             "--controller and --channel name a scenario's: give the scenario"));
+  const auto law = law_of(flags, " (or give a SCENARIO)");
+  if (const auto* refused = std::get_if<run::Outcome>(&law)) return print("band", *refused);
   const auto c1 = mf.c1_used();
-  if (auto* err = std::get_if<std::string>(&c1)) {
-    std::fprintf(stderr, "band: %s\n", err->c_str());
-    return 2;
-  }
-  if (const std::string p = sf.problem(std::get<double>(c1)); !p.empty()) {
-    std::fprintf(stderr, "band: %s\n", p.c_str());
-    return 2;
-  }
+  if (auto* err = std::get_if<std::string>(&c1))
+    return print("band", run::Outcome::bad_input(*err));
+  if (const std::string p = sf.problem(std::get<double>(c1)); !p.empty())
+    return print("band", run::Outcome::bad_input(p));
   const double c1_used = std::get<double>(c1);
-  const run::BandRequest req{std::get<sim::LawConfig>(made),
+  const run::BandRequest req{std::get<sim::LawConfig>(law),
                              flags.law,
                              sf.resolved(c1_used, mf.noise),
                              sf.sample_time,
@@ -106,55 +80,26 @@ int band(const LawFlags& flags, const SampledFlags& sf, const MapFlags& mf,
                              mf.e2,
                              mf.noise,
                              static_cast<std::uint64_t>(mf.seed)};
-  return run_band(req, max_samples, json, "");
+  return print("band", run::band_report(req, max_samples, json, ""));
 }
 
 int reaching_time(const LawFlags& flags, double s0, const SampledFlags& sf, bool json) {
-  if (const std::string missing = flags.missing_law(); !missing.empty()) {
-    std::fprintf(stderr, "reaching-time: %s\n", missing.c_str());
-    return 2;
-  }
-  auto made = run::law_from_values(flags.law, flags.given());
-  if (auto* err = std::get_if<std::string>(&made)) {
-    std::fprintf(stderr, "reaching-time: %s\n", err->c_str());
-    return 2;
-  }
-  const auto& law = std::get<sim::LawConfig>(made);
-  if (!in_domain(s0, Domain::kZeroOrNormal)) {
-    std::fprintf(stderr, "reaching-time: --s0 = %s is outside the allowed range %s\n",
-                 scenario::number_text(s0).c_str(), domain_text(Domain::kZeroOrNormal));
-    return 2;
-  }
-  if (const std::string p = sf.problem(0.0); !p.empty()) {
-    std::fprintf(stderr, "reaching-time: %s\n", p.c_str());
-    return 2;
-  }
-  if (sf.sampled.active() && !sf.time_given()) {
-    std::fprintf(stderr,
-                 "reaching-time: --sampled-safe and --discretization act over one sample: give "
-                 "--sample-time\n");
-    return 2;
-  }
-  const run::BandRequest band_request{law, flags.law, sf.sampled, sf.sample_time, 0.0, s0};
-  std::optional<SampledBand<double>> sampled;
-  if (sf.time_given()) {
-    const auto result = run::analyse(band_request);
-    if (auto* err = std::get_if<std::string>(&result)) {
-      std::fprintf(stderr, "reaching-time: %s\n", err->c_str());
-      return 2;
-    }
-    sampled = std::get<SampledBand<double>>(result);
-    for (const std::string& w : run::band_warnings(band_request))
-      std::fprintf(stderr, "reaching-time: warning: %s\n", w.c_str());
-  }
-  // The closed form and the integration; a rounded crossing of an asymptotic law is not a
-  // reaching time (run::reaching_row).
-  const run::ReachingRow row = run::reaching_row(flags.law, law, s0, 100.0);
-  if (json)
-    std::cout << run::reaching_json(row, band_request, sampled).dump() << '\n';
-  else
-    std::cout << run::reaching_text(row, band_request, sampled);
-  return 0;
+  const auto law = law_of(flags, "");
+  if (const auto* refused = std::get_if<run::Outcome>(&law))
+    return print("reaching-time", *refused);
+  if (!in_domain(s0, Domain::kZeroOrNormal))
+    return print("reaching-time", run::Outcome::bad_input("--s0 = " + scenario::number_text(s0) +
+                                                          " is outside the allowed range " +
+                                                          domain_text(Domain::kZeroOrNormal)));
+  if (const std::string p = sf.problem(0.0); !p.empty())
+    return print("reaching-time", run::Outcome::bad_input(p));
+  if (sf.sampled.active() && !sf.time_given())
+    return print("reaching-time", run::Outcome::bad_input("--sampled-safe and --discretization "
+                                                          "act over one sample: give "
+                                                          "--sample-time"));
+  const run::BandRequest request{
+      std::get<sim::LawConfig>(law), flags.law, sf.sampled, sf.sample_time, 0.0, s0};
+  return print("reaching-time", run::reaching_report(request, sf.time_given(), json));
 }
 
 }  // namespace

@@ -178,4 +178,52 @@ nlohmann::json reaching_json(const ReachingRow& row, const BandRequest& req,
   return j;
 }
 
+Outcome band_report(const BandRequest& req, long max_samples, bool json,
+                    const std::string& source) {
+  const BandOptions options{.max_samples = max_samples};
+  const auto result = analyse(req, options);
+  if (const auto* err = std::get_if<std::string>(&result)) return Outcome::bad_input(*err);
+  const auto& b = std::get<SampledBand<double>>(result);
+  Outcome out;
+  out.warnings = band_warnings(req);
+  std::optional<NoisyBand> noisy;
+  if (req.noise > 0.0) noisy = noisy_band(req, b);
+  if (json) {
+    nlohmann::json j = band_json(req, b, options);
+    if (noisy) j["noise"] = noisy_json(req, *noisy);
+    out.output = j.dump() + '\n';
+  } else {
+    out.output = band_text(req, b, noisy, options, source);
+  }
+  return out;
+}
+
+Outcome reaching_report(const BandRequest& req, bool sample_time_given, bool json) {
+  Outcome out;
+  std::optional<SampledBand<double>> sampled;
+  if (sample_time_given) {
+    const auto result = analyse(req);
+    if (const auto* err = std::get_if<std::string>(&result)) return Outcome::bad_input(*err);
+    sampled = std::get<SampledBand<double>>(result);
+    out.warnings = band_warnings(req);
+  }
+  // The closed form and the integration; a rounded crossing of an asymptotic law is not a
+  // reaching time (reaching_row).
+  const ReachingRow row = reaching_row(req.law_key, req.law, req.s0, 100.0);
+  out.output =
+      json ? reaching_json(row, req, sampled).dump() + '\n' : reaching_text(row, req, sampled);
+  return out;
+}
+
+Outcome scenario_band_report(const ScenarioBandSource& from, long max_samples, bool json) {
+  std::variant<BandRequest, std::string> made = std::string();
+  try {
+    made = scenario_band_request(from);
+  } catch (const scenario::ScenarioError& e) {
+    return Outcome::bad_input(e.what(), true);
+  }
+  if (const auto* err = std::get_if<std::string>(&made)) return Outcome::bad_input(*err);
+  return band_report(std::get<BandRequest>(made), max_samples, json, scenario_band_source(from));
+}
+
 }  // namespace adrcsm::run

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "run/band.hpp"
+#include "run/outcome.hpp"
 #include "run/run.hpp"
 
 namespace adrcsm::run {
@@ -44,5 +45,22 @@ std::string reaching_text(const ReachingRow& row, const BandRequest& request,
                           const std::optional<SampledBand<double>>& sampled);
 nlohmann::json reaching_json(const ReachingRow& row, const BandRequest& request,
                              const std::optional<SampledBand<double>>& sampled);
+
+/// `adrcsm band` of a checked request: the band (and the noisy orbit where request.noise > 0),
+/// as text after the line `source` (when not empty) or as JSON, with the request's warnings;
+/// bad input where the analysis refuses the request.
+Outcome band_report(const BandRequest& request, long max_samples, bool json,
+                    const std::string& source);
+
+/// `adrcsm reaching-time` of a law: the closed form and the integration from s0, and, where a
+/// sample time is given, the band of the sampled map (request.sampled at request.sample_time)
+/// with its warnings; as text or JSON. Bad input where the sampled analysis refuses the
+/// request. The caller checks s0 (0 or normal) and that a sampled form that acts over a sample
+/// has its sample time.
+Outcome reaching_report(const BandRequest& request, bool sample_time_given, bool json);
+
+/// `adrcsm band SCENARIO`: the request the scenario's controller makes (scenario_band_request),
+/// reported as band_report does; bad input (naming the file) where the scenario does not load.
+Outcome scenario_band_report(const ScenarioBandSource& from, long max_samples, bool json);
 
 }  // namespace adrcsm::run
