@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -76,6 +77,42 @@ inline TraceRow make_row(double t, const Reference<double>& r, const ChannelSamp
   return {t, cs.x1, cs.x2, r.xd, e1, e2, c1 * e1 + e2, u, e3_hat, cs.e3, cs.y, cs.y_dot, u_applied};
 }
 
+/// What the sampled loop asks of a channel's controller: its gains (c1 for the trace's s),
+/// whether it reads the measured rate and the plant's true e3, and one sampled update that
+/// returns the command, the disturbance estimate and the faults together. AnyController
+/// (every law and observer) is one.
+template <class C>
+concept LoopController = requires(C& c, const Reference<double>& r, const Measurement<double>& m,
+                                  double dt) {
+  { c.params().c1 } -> std::convertible_to<double>;
+  { c.needs_rate() } -> std::convertible_to<bool>;
+  { c.reads_model_e3() } -> std::convertible_to<bool>;
+  { c.update_sample(r, m, dt).u } -> std::convertible_to<double>;
+  { c.update_sample(r, m, dt).e3_hat } -> std::convertible_to<double>;
+  { c.update_sample(r, m, dt).faults } -> std::convertible_to<unsigned>;
+};
+
+/// The loop's controllers: controllers[c] points to channel c's LoopController.
+template <class Ctls>
+concept LoopControllers = requires(const Ctls& cs, std::size_t c) {
+  { cs.size() } -> std::convertible_to<std::size_t>;
+  requires LoopController<std::remove_cvref_t<decltype(*cs[c])>>;
+};
+
+/// What the sampled loop asks of a plant: its channels and state, the sample of a channel,
+/// the input it applies, and a step of its integration (Plant and its derived types).
+template <class P>
+concept LoopPlant = requires(P& p, const P& cp, int c, double t, std::span<double> x,
+                             std::span<const double> u) {
+  { cp.channels() } -> std::convertible_to<int>;
+  { cp.channel_name(c) } -> std::convertible_to<std::string>;
+  { cp.initial_state() } -> std::convertible_to<std::vector<double>>;
+  { p.sample(c, t, x, u) } -> std::convertible_to<ChannelSample>;
+  { p.input_at(c, t, x, u) } -> std::convertible_to<double>;
+  p.step(t, t, x, u);
+  p.want_disturbance(true);
+};
+
 /// One controller, as the loop indexes controllers.
 template <class Ctl>
 struct OneController {
@@ -125,7 +162,7 @@ auto loop_storage(std::size_t n) {
 /// The sampled-data loop (simulate.hpp, mode kSampled) for plant type P, reference type R
 /// and a controller range Ctls (controllers[c] points to channel c's controller); io, when
 /// given, the sensors and the actuator between them (instruments.hpp).
-template <class P, class R, class Ctls>
+template <LoopPlant P, class R, LoopControllers Ctls>
 ADRCSM_FLATTEN SimStatus sampled_loop(P& plant, const R& reference, const Ctls& controllers,
                                       const SimConfig& config, const TraceSink& sink,
                                       const Progress& progress, Instruments* io) {

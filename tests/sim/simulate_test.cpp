@@ -20,11 +20,29 @@
 #include <vector>
 
 #include "adrcsm/adrcsm.hpp"
+#include "sim/joint_pair.hpp"
+#include "sim/loop.hpp"
 #include "sim/paper_plants.hpp"
 #include "sim/reference.hpp"
 
 namespace adrcsm::sim {
 namespace {
+
+// The loop's requirements, stated as concepts: every controller and plant the simulator runs
+// meets them, and a type without the sampled update or the plant's step does not.
+struct NoSampledUpdate {
+  const ControllerParams<double>& params() const;
+  bool needs_rate() const;
+  bool reads_model_e3() const;
+};
+static_assert(detail::LoopController<AnyController>);
+static_assert(!detail::LoopController<NoSampledUpdate>);
+static_assert(detail::LoopControllers<std::vector<AnyController*>>);
+static_assert(detail::LoopControllers<detail::OneController<AnyController>>);
+static_assert(!detail::LoopControllers<std::vector<NoSampledUpdate*>>);
+static_assert(detail::LoopPlant<Plant> && detail::LoopPlant<PaperPlant> &&
+              detail::LoopPlant<ExpressionPlant> && detail::LoopPlant<JointPair>);
+static_assert(!detail::LoopPlant<NoSampledUpdate>);
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
