@@ -12,6 +12,7 @@ ADRCSM_PACKAGES=(
   clang-14 libclang-rt-14-dev llvm-14
   python3 python3-dev python3-venv pybind11-dev python3-numpy python3-pytest python3-matplotlib
   libmatio-dev octave liboctave-dev
+  doxygen libjs-mathjax
 )
 
 # apt-get install only the packages that are not installed yet; nothing when all are.

@@ -10,9 +10,11 @@
  *   cfg.law = "brl";       cfg.law_params = law_params;      cfg.law_param_count = 2;
  *   cfg.observer = "reso"; cfg.observer_params = obs_params; cfg.observer_param_count = 1;
  *   char err[256];
- *   adrcsm_controller* ctl = adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof
- * err); if (!ctl) { ... err says which parameter and its allowed range ... } every T seconds: u =
- * adrcsm_controller_update(ctl, xd, xd_dot, xd_ddot, y, y_dot, NAN, T);
+ *   adrcsm_controller* ctl =
+ *       adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err);
+ *   if (!ctl) { ... err says which parameter and its allowed range ... }
+ *   every T seconds:
+ *     u = adrcsm_controller_update(ctl, xd, xd_dot, xd_ddot, y, y_dot, NAN, T);
  *
  * Laws and observers are named by the keys of scenario files ("brl", "reso"; the functions
  * adrcsm_law_key() and adrcsm_observer_key() list them all) and their parameters by the
@@ -24,6 +26,7 @@
 
 #include <stddef.h>
 
+/** Marks the functions the shared library exports. */
 #if defined(__GNUC__)
 #define ADRCSM_C_API __attribute__((visibility("default")))
 #else
@@ -41,11 +44,13 @@ extern "C" {
 /** One parameter: a number field by its value (text NULL), a choice field ("method") by
  * its text (value ignored). */
 typedef struct adrcsm_param {
-  const char* name;
-  double value;
+  const char* name; /**< the field's key, e.g. "epsilon" or "method" */
+  double value;     /**< a number field's value; ignored for a choice field */
   const char* text; /**< NULL for a number field */
 } adrcsm_param;
 
+/** What adrcsm_controller_init builds: the controller's parameters, and the law and the
+ * observer by their keys with their parameters. Start from adrcsm_config_default(). */
 typedef struct adrcsm_config {
   double c1;        /**< sliding-surface slope [1/s], (0, inf); required (no default) */
   double b0;        /**< nominal input gain, finite and nonzero (default 1) */
@@ -56,11 +61,11 @@ typedef struct adrcsm_config {
                          kappa = 5 c1, the layer inf beside kappa, else 0, deadbeat) and, with
                          the cap off, "discretization" = "implicit" (docs/c_api.md) */
   const char* law;  /**< the law's key, e.g. "brl" */
-  const adrcsm_param* law_params;
-  size_t law_param_count;
-  const char* observer; /**< the observer's key, e.g. "reso" */
-  const adrcsm_param* observer_params;
-  size_t observer_param_count;
+  const adrcsm_param* law_params;      /**< the law's parameters; NULL when law_param_count is 0 */
+  size_t law_param_count;              /**< the number of law_params */
+  const char* observer;                /**< the observer's key, e.g. "reso" */
+  const adrcsm_param* observer_params; /**< the observer's; NULL when observer_param_count is 0 */
+  size_t observer_param_count;         /**< the number of observer_params */
 } adrcsm_config;
 
 /** The fault bits of adrcsm_controller_faults() (sticky until reset). */
@@ -77,9 +82,22 @@ enum {
 
 /** What the controller computed at its last good sample. */
 typedef struct adrcsm_state {
+  /** \var e1
+   * e1 = xd - x1.
+   * \var e2
+   * e2 = xd' - x1', with x1' measured or, for "leso", estimated.
+   * \var s
+   * s = c1 e1 + e2.
+   * \var e3_hat
+   * The observer's estimate of e3.
+   * \var u_unsaturated
+   * The command before saturation.
+   * \var u
+   * The command applied. */
   double e1, e2, s, e3_hat, u_unsaturated, u;
 } adrcsm_state;
 
+/** A controller, opaque: it lives in the caller's storage (adrcsm_controller_init). */
 typedef struct adrcsm_controller adrcsm_controller;
 
 /** c1 = NaN (must be set), b0 = 1, u_max = inf, sampled_safe = 0, no law, no observer. */
@@ -122,10 +140,13 @@ ADRCSM_C_API double adrcsm_controller_update(adrcsm_controller* ctl, double xd, 
                                              double xd_ddot, double y, double y_dot,
                                              double e3_model, double dt);
 
+/** The fault bits set since init or the last reset or clear_faults (sticky). */
 ADRCSM_C_API unsigned adrcsm_controller_faults(const adrcsm_controller* ctl);
+/** Clears the fault bits; every state stays as it is. */
 ADRCSM_C_API void adrcsm_controller_clear_faults(adrcsm_controller* ctl);
 /** Every state back to its initial value; faults cleared. */
 ADRCSM_C_API void adrcsm_controller_reset(adrcsm_controller* ctl);
+/** What the controller computed at its last good sample. */
 ADRCSM_C_API adrcsm_state adrcsm_controller_state(const adrcsm_controller* ctl);
 /** Ends the controller's lifetime (it holds no resource): clears the tag, so the storage is
  * refused until the next init. */

@@ -38,10 +38,11 @@ namespace adrcsm {
 /// The sampled map of a law: s -> s + dt (held_rate(law, s, dt) + d) (the Euler map).
 template <ReachingLaw L>
 struct SampledMap {
-  using T = typename L::Scalar;
-  const L& law;
-  T dt;
-  T d = T(0);
+  using T = typename L::Scalar;  ///< the law's float or double
+  const L& law;                  ///< the law, by reference: it must outlive the map
+  T dt;                          ///< sample time T [s]
+  T d = T(0);                    ///< constant disturbance left in s'
+  /// s[k+1] from s = s[k].
   [[nodiscard]] T operator()(T s) const noexcept { return s + dt * (held_rate(law, s, dt) + d); }
 };
 
@@ -49,11 +50,12 @@ struct SampledMap {
 /// held over the sample, s -> s - h e2 + G (v + d) and e2 -> e2 + dt (v + d - c1 e2).
 template <ReachingLaw L>
 struct ZohMap {
-  using T = typename L::Scalar;
-  const L& law;
-  T dt;
-  T c1;
-  T d = T(0);
+  using T = typename L::Scalar;  ///< the law's float or double
+  const L& law;                  ///< the law, by reference: it must outlive the map
+  T dt;                          ///< sample time T [s]
+  T c1;                          ///< surface slope [1/s]
+  T d = T(0);                    ///< constant disturbance left in s'
+  /// (s, e2) at k+1 from x at k.
   MapState<T> operator()(const MapState<T>& x) const noexcept {
     const HeldSample<T> h{dt, c1, x.e2};
     const T v = held_rate(law, x.s, h) + d;
@@ -65,11 +67,12 @@ struct ZohMap {
 // Closed forms (derived in docs/maths.md). Each gives the band and the cycle, or nothing where
 // none is derived for these parameters.
 
+/// A closed form's band, cycle and settling.
 template <std::floating_point T>
 struct BandForm {
-  T band;
-  long cycle;
-  Settling settling;
+  T band;             ///< the largest |s| of the cycle; 0 on the surface
+  long cycle;         ///< the cycle's period in samples; 0 for none
+  Settling settling;  ///< kSurface or kCycle
 };
 
 /// Any law without a derived form.

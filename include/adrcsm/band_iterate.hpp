@@ -13,6 +13,7 @@
 
 namespace adrcsm {
 
+/// Where a band comes from: a closed form (kClosedForm) or the iterated map (kIterated).
 enum class BandMethod { kClosedForm, kIterated };
 
 /// "closed-form" or "iterated".
@@ -54,15 +55,16 @@ constexpr const char* settling_key(Settling s) noexcept {
   return "";
 }
 
+/// What a band analysis found of an orbit: analyse_band() and iterate_band().
 template <std::floating_point T>
 struct SampledBand {
-  T band = T(0);              ///< NaN when not settled or diverged
+  T band = T(0);              ///< NaN when not settled, diverged or stalled
   long cycle = 0;             ///< period of the limit cycle in samples; 0 when there is none
   long samples_to_band = -1;  ///< first k with |s[k]| <= band; -1 when not found
-  Settling settling = Settling::kSurface;
-  BandMethod method = BandMethod::kIterated;
-  long samples = 0;    ///< map evaluations the analysis used
-  T tolerance = T(0);  ///< |s| <= tolerance counts as on the surface
+  Settling settling = Settling::kSurface;     ///< how the map settled
+  BandMethod method = BandMethod::kIterated;  ///< where band comes from
+  long samples = 0;                           ///< map evaluations the analysis used
+  T tolerance = T(0);                         ///< |s| <= tolerance counts as on the surface
   /// From exactly s0 the map lands on the surface, but from s0 (1 +- kKnifeEdge) it does not:
   /// band, cycle, settling and samples_to_band are then those of the nudged (generic) orbit.
   bool knife_edge = false;
@@ -72,6 +74,7 @@ struct SampledBand {
 template <std::floating_point T>
 constexpr T kKnifeEdge = std::max(T(1e-7), T(16) * std::numeric_limits<T>::epsilon());
 
+/// The budget and the tolerance of a band analysis.
 struct BandOptions {
   long max_samples = 10000000;        ///< budget of map evaluations for each pass
   double relative_tolerance = 1e-12;  ///< of |s0|: |s| below it is on the surface
@@ -80,8 +83,9 @@ struct BandOptions {
 /// A point of the loop's one-step map: s and e2 at a sample.
 template <std::floating_point T>
 struct MapState {
-  T s{};
-  T e2{};
+  T s{};   ///< the sliding variable s
+  T e2{};  ///< e2 = xd' - x1'
+  /// Equal in s and in e2, exactly: what an orbit's repeat is.
   bool operator==(const MapState&) const = default;
 };
 
@@ -207,14 +211,14 @@ void cycle_band(const F& map, X x0, const Repeat& r, SampledBand<T>& out) noexce
 template <class F, class X, std::floating_point T>
 void unrepeated_band(const F& map, X x0, const BandOptions& opt, long evals,
                      SampledBand<T>& out) noexcept {
-  const long third = opt.max_samples / 2, last = opt.max_samples - opt.max_samples / 4;
+  const long half = opt.max_samples / 2, last = opt.max_samples - opt.max_samples / 4;
   X x = x0;
   T before = T(0), band = T(0), low = std::numeric_limits<T>::infinity();
   T before_low = std::numeric_limits<T>::infinity();
   long crossings = 0;
   for (long k = 1; k <= opt.max_samples; ++k) {
     const X next = map(x);
-    if (k >= third && k < last) {
+    if (k >= half && k < last) {
       before = std::max(before, std::abs(s_of(next)));
       before_low = std::min(before_low, std::abs(s_of(next)));
     }

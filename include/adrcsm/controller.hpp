@@ -34,20 +34,25 @@
 
 namespace adrcsm {
 
+/// The controller's parameters: the surface's slope, the nominal input gain, the saturation.
 template <std::floating_point T>
 struct ControllerParams {
   T c1{T(10)};  ///< sliding-surface slope [1/s], (0, inf)
   T b0{T(1)};   ///< nominal input gain [x1'' units per u unit], finite and nonzero
   T u_max{std::numeric_limits<T>::infinity()};  ///< saturation |u| <= u_max, (0, inf]
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of ControllerParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<ControllerParams<T>> {
-  using P = ControllerParams<T>;
-  static constexpr const char* kKey = "";
-  static constexpr const char* kOwner = "controller";
+  using P = ControllerParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "";              ///< no key ("")
+  static constexpr const char* kOwner = "controller";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "u = sat((c1 e2 + xd'' + e3_hat + eps K(s)) / b0)";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("c1", &P::c1, Domain::kPositive, "1/s", "sliding-surface slope", true),
       number_field("b0", &P::b0, Domain::kNonZero, "x1'' per unit of u", "nominal input gain"),
@@ -58,23 +63,23 @@ struct Describe<ControllerParams<T>> {
 /// The reference and its first two derivatives at one sample.
 template <std::floating_point T>
 struct Reference {
-  T xd{};
-  T xd_dot{};
-  T xd_ddot{};
+  T xd{};       ///< the reference xd
+  T xd_dot{};   ///< its first derivative xd'
+  T xd_ddot{};  ///< its second derivative xd''
 };
 
 /// One sample's measurement. y_dot = x1' = x2 + g is ignored by rate-estimating
 /// observers (LESO); e3_model is read only by the "model" observer.
 template <std::floating_point T>
 struct Measurement {
-  T y{};
-  T y_dot{std::numeric_limits<T>::quiet_NaN()};
-  T e3_model{std::numeric_limits<T>::quiet_NaN()};
+  T y{};                                            ///< measured output x1
+  T y_dot{std::numeric_limits<T>::quiet_NaN()};     ///< measured x1' = x2 + g
+  T e3_model{std::numeric_limits<T>::quiet_NaN()};  ///< e3 of a known model
 };
 
 /// Fault bits, sticky until clear_faults() or reset().
 enum Fault : unsigned {
-  kFaultNone = 0,
+  kFaultNone = 0,               ///< no fault
   kFaultMeasurement = 1u << 0,  ///< y or y_dot not finite: last command held
   kFaultReference = 1u << 1,    ///< xd, xd' or xd'' not finite: last command held
   kFaultSampleTime = 1u << 2,   ///< dt < 0 or not finite: last command held
@@ -93,19 +98,31 @@ enum Fault : unsigned {
 /// What the controller computed at its last good sample.
 template <std::floating_point T>
 struct ControllerState {
+  /// \var e1
+  /// e1 = xd - x1.
+  /// \var e2
+  /// e2 = xd' - x1', with x1' measured or estimated by the observer.
+  /// \var s
+  /// s = c1 e1 + e2.
+  /// \var e3_hat
+  /// The observer's estimate of e3.
   T e1{}, e2{}, s{}, e3_hat{};
   T u_unsaturated{};  ///< before saturation
   T u{};              ///< the command applied
 };
 
+/// The modified ADRC-SM controller of a reaching law and an observer of one scalar type:
+/// u = (c1 e2 + xd'' + e3_hat - law(s)) / b0, saturated to |u| <= u_max. With b0 = b the loop
+/// is s' = law(s) + (e3 - e3_hat). update() runs one sample; evaluate() computes a command.
 template <ReachingLaw Law, Observer Obs>
 requires std::same_as<typename Law::Scalar, typename Obs::Scalar>
 class SlidingModeController {
  public:
-  using Scalar = typename Law::Scalar;
-  using T = Scalar;
-  using Params = ControllerParams<T>;
+  using Scalar = typename Law::Scalar;  ///< the law's and the observer's float or double
+  using T = Scalar;                     ///< Scalar
+  using Params = ControllerParams<T>;   ///< the controller's parameters
 
+  /// The controller with parameters p, the law and the observer; enforce()s p.validate().
   SlidingModeController(const Params& p, const Law& law, const Obs& obs)
       : p_(p), law_(law), obs_(obs) {
     enforce(p_.validate());
@@ -114,9 +131,9 @@ class SlidingModeController {
   /// What one evaluation of the law found: the observer's inputs, the controller's
   /// quantities and a fault bit (kFaultNone when the command is good).
   struct Evaluation {
-    ObserverSignals<T> signals;
-    ControllerState<T> state;
-    unsigned fault = kFaultNone;
+    ObserverSignals<T> signals;   ///< what the observer reads (value-initialised on a fault)
+    ControllerState<T> state;     ///< the controller's quantities (value-initialised on a fault)
+    unsigned fault = kFaultNone;  ///< one Fault bit, kFaultNone when the command is good
   };
 
   /// The command for this instant, to be held for dt_s seconds (0: continuous time); changes
@@ -168,12 +185,19 @@ class SlidingModeController {
     faults_ = kFaultNone;
   }
 
+  /// The Fault bits set since construction or the last clear_faults() or reset().
   unsigned faults() const noexcept { return faults_; }
+  /// Clears the fault bits; every state stays as it is.
   void clear_faults() noexcept { faults_ = kFaultNone; }
+  /// What the controller computed at its last good sample.
   const ControllerState<T>& state() const noexcept { return state_; }
+  /// The controller's parameters.
   const Params& params() const noexcept { return p_; }
+  /// The reaching law.
   const Law& law() const noexcept { return law_; }
+  /// The observer.
   const Obs& observer() const noexcept { return obs_; }
+  /// The observer, for a continuous-time simulation to set its state.
   Obs& observer() noexcept { return obs_; }
 
  private:

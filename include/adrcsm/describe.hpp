@@ -31,16 +31,16 @@ namespace adrcsm {
 
 /// The set of values a number field accepts.
 enum class Domain {
-  kAny,
-  kFinite,
-  kPositive,
-  kPositiveOrInf,
-  kNonNegative,
-  kNonNegativeOrInf,
-  kOpenUnit,
-  kNonZero,
-  kWholeNumber,   ///< an integer in [0, 2^53], each of which a double holds exactly
-  kZeroOrNormal,  ///< 0 or a finite normal number: no subnormal (|x| < the type's min())
+  kAny,               ///< any number but NaN
+  kFinite,            ///< (-inf, inf): finite
+  kPositive,          ///< (0, inf)
+  kPositiveOrInf,     ///< (0, inf]
+  kNonNegative,       ///< [0, inf)
+  kNonNegativeOrInf,  ///< [0, inf]
+  kOpenUnit,          ///< (0, 1)
+  kNonZero,           ///< finite and nonzero
+  kWholeNumber,       ///< an integer in [0, 2^53], each of which a double holds exactly
+  kZeroOrNormal,      ///< 0 or a finite normal number: no subnormal (|x| < the type's min())
 };
 
 /// The allowed range as errors and documentation write it.
@@ -102,11 +102,11 @@ template <std::floating_point T>
 /// A floating-point field of P.
 template <class P, std::floating_point T>
 struct NumberField {
-  using Params = P;
-  using Value = T;
+  using Params = P;  ///< the parameter struct the field belongs to
+  using Value = T;   ///< the field's type
   const char* name;  ///< key in files and flags, equal to the member's name
-  T P::*member;
-  Domain domain;
+  T P::*member;      ///< the member of P that holds the value
+  Domain domain;     ///< the values the field accepts
   const char* unit;  ///< e.g. "1/s"; "" for a pure number
   const char* doc;   ///< one line: what the field means
   bool required;     ///< a scenario file must give it (it has no useful default)
@@ -115,19 +115,19 @@ struct NumberField {
 /// One allowed text of a choice field and the value it stands for.
 template <class E>
 struct Choice {
-  const char* text;
-  E value;
+  const char* text;  ///< the text in files and flags, e.g. "zoh"
+  E value;           ///< the value it stands for
 };
 
 /// An enumeration field of P, given in files and flags as one of its choices' texts.
 template <class P, class E, std::size_t N>
 struct ChoiceField {
-  using Params = P;
-  using Value = E;
-  const char* name;
-  E P::*member;
-  std::array<Choice<E>, N> choices;
-  const char* doc;
+  using Params = P;                  ///< the parameter struct the field belongs to
+  using Value = E;                   ///< the field's enumeration type
+  const char* name;                  ///< key in files and flags, equal to the member's name
+  E P::*member;                      ///< the member of P that holds the value
+  std::array<Choice<E>, N> choices;  ///< every allowed text and its value
+  const char* doc;                   ///< one line: what the field means
 
   /// The text of value e ("" if it has none).
   constexpr const char* text_of(E e) const noexcept {
@@ -143,6 +143,8 @@ struct ChoiceField {
   }
 };
 
+/// The NumberField of `member`, key `name`, in `domain`, measured in `unit` ("" for a pure
+/// number), described by `doc`; `required`: a scenario file must give it.
 template <class P, std::floating_point T>
 constexpr NumberField<P, T> number_field(const char* name, T P::*member, Domain domain,
                                          const char* unit, const char* doc,
@@ -150,6 +152,8 @@ constexpr NumberField<P, T> number_field(const char* name, T P::*member, Domain 
   return {name, member, domain, unit, doc, required};
 }
 
+/// The ChoiceField of `member`, key `name`, with the allowed texts and values `choices`,
+/// described by `doc`.
 template <class P, class E, std::size_t N>
 constexpr ChoiceField<P, E, N> choice_field(const char* name, E P::*member,
                                             const std::type_identity_t<Choice<E>> (&choices)[N],
@@ -164,11 +168,14 @@ constexpr ChoiceField<P, E, N> choice_field(const char* name, E P::*member,
 template <class P>
 struct Describe;
 
+/// Whether F is a NumberField (false for a ChoiceField).
 template <class F>
 inline constexpr bool kIsNumberField = false;
+/// True: F is a NumberField.
 template <class P, class T>
 inline constexpr bool kIsNumberField<NumberField<P, T>> = true;
 
+/// A parameter struct with a descriptor: Describe<P> has kKey, kOwner, kDoc and kFields.
 template <class P>
 concept Described = requires {
   { Describe<P>::kKey } -> std::convertible_to<const char*>;

@@ -30,9 +30,10 @@ namespace adrcsm {
 /// product of the law's parameter `param` and T (Gao's q T). No param: no condition.
 template <std::floating_point T>
 struct SampleTimeCondition {
-  T value{T(0)};
+  T value{T(0)};                ///< the product of the parameter and T, e.g. q T
   const char* param = nullptr;  ///< the parameter's key, e.g. "q"
   const char* why = "";         ///< "Gao's law needs 1 - q T > 0"
+  /// Whether there is a condition and value breaks it (value >= 1, or NaN).
   bool violated() const noexcept { return param && !(value < T(1)); }
 };
 
@@ -41,7 +42,11 @@ struct SampleTimeCondition {
 /// nothing to say.
 template <std::floating_point T>
 struct EulerCycleNote {
-  const char* text = nullptr;
+  const char* text = nullptr;  ///< the note, or nullptr where there is none
+  /// \var low
+  /// The number "{low}" in text stands for.
+  /// \var high
+  /// The number "{high}" in text stands for.
   T low{T(0)}, high{T(0)};
 };
 
@@ -73,15 +78,17 @@ template <class L>
 template <std::floating_point T, Described P>
 class LawBase {
  public:
-  using Scalar = T;
-  using Params = P;
-  static constexpr const char* kName = Describe<P>::kOwner;
+  using Scalar = T;                                          ///< float or double
+  using Params = P;                                          ///< the law's parameter struct
+  static constexpr const char* kName = Describe<P>::kOwner;  ///< the name errors use, e.g. "BRL"
 
+  /// The law with parameters p; enforce()s p.validate().
   explicit LawBase(const P& p = {}) : p_(p) { enforce(p_.validate()); }
+  /// The parameters the law was built with.
   [[nodiscard]] const P& params() const noexcept { return p_; }
 
  protected:
-  P p_;
+  P p_;  ///< the parameters, validated on construction
 };
 
 /// What the controller needs of a reaching law.

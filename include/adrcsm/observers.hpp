@@ -1,7 +1,8 @@
 // adrcsm: observers of the lumped disturbance e3.
 //
-// Error dynamics (docs/maths.md): e1' = e2, e2' = xd'' + e3 - b0*u, e3 = -(g' + h), where
-// g is the unmatched and h the matched uncertainty of x1' = x2 + g, x2' = h + b*u.
+// Error dynamics (docs/maths.md): e1' = e2, e2' = xd'' + e3 - b*u, e3 = -(g' + h), where
+// g is the unmatched and h the matched uncertainty of x1' = x2 + g, x2' = h + b*u; with the
+// model's b0 in place of b, what an observer estimates is e3 + (b0 - b)*u.
 // An observer turns the signals of one sample into e3_hat and is then stepped over the
 // sample period with the input that was really applied (after saturation):
 //

@@ -23,6 +23,7 @@ struct ParamError {
   double value = 0.0;             ///< the rejected value
   const char* allowed = nullptr;  ///< e.g. "(0, inf)"
 
+  /// Whether there is an error (a field is named).
   constexpr explicit operator bool() const noexcept { return name != nullptr; }
 };
 

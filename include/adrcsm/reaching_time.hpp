@@ -29,15 +29,19 @@ constexpr const char* reach_kind_key(ReachKind kind) noexcept {
   return "";
 }
 
+/// A law's time from s0 to s = 0 when the law holds exactly, or why there is none to state.
 template <std::floating_point T>
 struct ReachingTime {
-  ReachKind kind = ReachKind::kFinite;
+  ReachKind kind = ReachKind::kFinite;  ///< finite, asymptotic or without a closed form
   T seconds = T(0);  ///< valid for kFinite; +inf for kAsymptotic; NaN for kNoClosedForm
 
+  /// s reaches 0 after t seconds.
   static constexpr ReachingTime finite(T t) noexcept { return {ReachKind::kFinite, t}; }
+  /// s tends to 0 but never reaches it: seconds = +inf.
   static constexpr ReachingTime asymptotic() noexcept {
     return {ReachKind::kAsymptotic, std::numeric_limits<T>::infinity()};
   }
+  /// Finite, but the law has no closed form for these parameters: seconds = NaN.
   static constexpr ReachingTime no_closed_form() noexcept {
     return {ReachKind::kNoClosedForm, std::numeric_limits<T>::quiet_NaN()};
   }

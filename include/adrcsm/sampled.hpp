@@ -85,20 +85,26 @@ template <std::floating_point T>
 struct SampledParams {
   bool safe = false;  ///< the sampled-safe cap (explicit discretisation only)
   T kappa{std::numeric_limits<T>::infinity()};  ///< the cap's slope limit [1/s], (0, inf]
-  T layer{std::numeric_limits<T>::infinity()};  ///< where the slope limit acts, |s| <= layer
-  LawDiscretization discretization{LawDiscretization::kExplicit};
+  T layer{std::numeric_limits<T>::infinity()};  ///< where the slope limit acts: |p| <= layer, p = s
+                                                ///< less the sample's drift (s on the Euler map)
+  LawDiscretization discretization{LawDiscretization::kExplicit};  ///< law(s[k]) or law(s[k+1])
+  /// The first field outside its domain, or the cap asked for with the implicit step; no
+  /// error otherwise.
   [[nodiscard]] ParamError validate() const noexcept;
   /// Whether the law has a sampled form at all (the cap or the implicit step): false is the
   /// law as published.
   bool active() const noexcept { return safe || discretization == LawDiscretization::kImplicit; }
 };
 
+/// The fields of SampledParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<SampledParams<T>> {
-  using P = SampledParams<T>;
-  static constexpr const char* kKey = "";
-  static constexpr const char* kOwner = "sampled law";
+  using P = SampledParams<T>;                           ///< the described struct
+  static constexpr const char* kKey = "";               ///< no key ("")
+  static constexpr const char* kOwner = "sampled law";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "the law held over a sample: cap or implicit step";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("kappa", &P::kappa, Domain::kPositiveOrInf, "1/s",
                    "the cap's slope limit |v| <= kappa |s| within the layer (inf: 1/T, deadbeat)"),
@@ -295,10 +301,10 @@ typename L::Scalar sampled_rate(const L& law, typename L::Scalar s,
 template <ReachingLaw L>
 class SampledSafe {
  public:
-  using Scalar = typename L::Scalar;
-  using T = Scalar;
-  using Params = typename L::Params;
-  static constexpr const char* kName = L::kName;
+  using Scalar = typename L::Scalar;              ///< the law's float or double
+  using T = Scalar;                               ///< Scalar
+  using Params = typename L::Params;              ///< the law's parameters
+  static constexpr const char* kName = L::kName;  ///< the law's name
 
   /// The law with the deadbeat cap (enabled) or as it is.
   explicit SampledSafe(const L& law = L(), bool enabled = true) noexcept
@@ -308,12 +314,18 @@ class SampledSafe {
     enforce(sampled_.validate());
   }
 
+  /// The law's parameters.
   const Params& params() const noexcept { return law_.params(); }
+  /// The law itself.
   const L& law() const noexcept { return law_; }
+  /// The sampled form.
   const SampledParams<T>& sampled_params() const noexcept { return sampled_; }
+  /// Whether the cap is on (SampledParams::safe).
   bool enabled() const noexcept { return sampled_.safe; }
 
+  /// The continuous law, law(s).
   [[nodiscard]] T operator()(T s) const noexcept { return law_(s); }
+  /// What a controller holding its command over the sample h asks for: sampled_rate().
   T sampled(T s, const HeldSample<T>& h) const noexcept {
     return sampled_rate(law_, s, h, sampled_);
   }

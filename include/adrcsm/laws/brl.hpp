@@ -33,21 +33,26 @@ template <std::floating_point T>
 struct BrlParams {
   T epsilon{T(5)};  ///< gain [1/s], (0, inf)
   T a{T(0.5)};      ///< cycloid radius: the branch spans |s| < 2a [units of s], (0, inf)
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of BrlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<BrlParams<T>> {
-  using P = BrlParams<T>;
-  static constexpr const char* kKey = "brl";
-  static constexpr const char* kOwner = "BRL";
+  using P = BrlParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "brl";    ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "BRL";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "brachistochrone law s' = -eps B(s)";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields =
       std::tuple{number_field("epsilon", &P::epsilon, Domain::kPositive, "1/s", "gain"),
                  number_field("a", &P::a, Domain::kPositive, "unit of s",
                               "cycloid radius: the branch spans |s| < 2a")};
 };
 
+/// BRL on LawBase: law(s) = -eps B(s), with the reaching time of Theorem 1.
 template <std::floating_point T>
 class Brl : public LawBase<T, BrlParams<T>> {
   using LawBase<T, BrlParams<T>>::p_;
@@ -55,6 +60,7 @@ class Brl : public LawBase<T, BrlParams<T>> {
  public:
   using LawBase<T, BrlParams<T>>::LawBase;
 
+  /// s' = -eps B(s).
   [[nodiscard]] T operator()(T s) const noexcept { return -p_.epsilon * brachistochrone(s, p_.a); }
 
   /// Theorem 1, with C = brl_constant():

@@ -12,19 +12,24 @@ namespace adrcsm {
 template <std::floating_point T>
 struct CrlParams {
   T epsilon{T(5)};  ///< gain [units of s per second], (0, inf)
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of CrlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<CrlParams<T>> {
-  using P = CrlParams<T>;
-  static constexpr const char* kKey = "crl";
-  static constexpr const char* kOwner = "CRL";
+  using P = CrlParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "crl";    ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "CRL";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "constant-rate law s' = -eps sgn(s)";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields =
       std::tuple{number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "gain")};
 };
 
+/// CRL on LawBase: law(s) = -eps sgn(s).
 template <std::floating_point T>
 class Crl : public LawBase<T, CrlParams<T>> {
   using LawBase<T, CrlParams<T>>::p_;
@@ -32,6 +37,7 @@ class Crl : public LawBase<T, CrlParams<T>> {
  public:
   using LawBase<T, CrlParams<T>>::LawBase;
 
+  /// s' = -eps sgn(s).
   [[nodiscard]] T operator()(T s) const noexcept { return -p_.epsilon * sgn(s); }
   /// t_r = |s0| / eps.
   [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {

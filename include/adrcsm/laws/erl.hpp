@@ -19,16 +19,20 @@ struct ErlParams {
   T alpha{T(0.5)};  ///< floor of D, (0, 1)
   T beta{T(2)};     ///< decay rate [(units of s)^-p], (0, inf)
   T p{T(1)};        ///< exponent of |s|, (0, inf)
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of ErlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<ErlParams<T>> {
-  using P = ErlParams<T>;
-  static constexpr const char* kKey = "erl";
-  static constexpr const char* kOwner = "ERL";
+  using P = ErlParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "erl";    ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "ERL";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc =
       "exponential law s' = -eps sgn(s) / (alpha + (1 - alpha) exp(-beta |s|^p))";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "gain"),
       number_field("alpha", &P::alpha, Domain::kOpenUnit, "", "floor of the denominator"),
@@ -36,6 +40,7 @@ struct Describe<ErlParams<T>> {
       number_field("p", &P::p, Domain::kPositive, "", "exponent of |s|")};
 };
 
+/// ERL on LawBase: law(s) = -eps sgn(s) / D(s).
 template <std::floating_point T>
 class Erl : public LawBase<T, ErlParams<T>> {
   using LawBase<T, ErlParams<T>>::p_;
@@ -43,9 +48,11 @@ class Erl : public LawBase<T, ErlParams<T>> {
  public:
   using LawBase<T, ErlParams<T>>::LawBase;
 
+  /// D(s) = alpha + (1 - alpha) exp(-beta |s|^p): 1 at s = 0, down to alpha far from it.
   T denominator(T s) const noexcept {
     return p_.alpha + (T(1) - p_.alpha) * std::exp(-p_.beta * std::pow(std::abs(s), p_.p));
   }
+  /// s' = -eps sgn(s) / D(s).
   [[nodiscard]] T operator()(T s) const noexcept { return -p_.epsilon * sgn(s) / denominator(s); }
   /// t_r = int_0^|s0| D(s) ds / eps; closed form for p = 1:
   /// (alpha |s0| + (1 - alpha)(1 - exp(-beta |s0|)) / beta) / eps.

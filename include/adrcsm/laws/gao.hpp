@@ -16,22 +16,27 @@ template <std::floating_point T>
 struct GaoParams {
   T epsilon{T(5)};  ///< switching gain [units of s per second], (0, inf)
   T q{T(10)};       ///< exponential rate [1/s], (0, inf); the sample time must satisfy q T < 1
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of GaoParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<GaoParams<T>> {
-  using P = GaoParams<T>;
-  static constexpr const char* kKey = "gao";
-  static constexpr const char* kOwner = "Gao";
+  using P = GaoParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "gao";    ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "Gao";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc =
       "Gao's discrete law s[k+1] = (1 - q T) s[k] - eps T sgn(s[k]): s' = -q s - eps sgn(s)";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "switching gain"),
       number_field("q", &P::q, Domain::kPositive, "1/s",
                    "exponential rate; 1 - q T > 0 at sample time T")};
 };
 
+/// Gao's law on LawBase: law(s) = -q s - eps sgn(s), with the sample-time condition q T < 1.
 template <std::floating_point T>
 class Gao : public LawBase<T, GaoParams<T>> {
   using LawBase<T, GaoParams<T>>::p_;
@@ -39,6 +44,7 @@ class Gao : public LawBase<T, GaoParams<T>> {
  public:
   using LawBase<T, GaoParams<T>>::LawBase;
 
+  /// s' = -q s - eps sgn(s).
   [[nodiscard]] T operator()(T s) const noexcept { return -p_.q * s - p_.epsilon * sgn(s); }
   /// t_r = ln(1 + q |s0| / eps) / q, the continuous law's time.
   [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
@@ -48,6 +54,8 @@ class Gao : public LawBase<T, GaoParams<T>> {
   [[nodiscard]] SampleTimeCondition<T> sample_time_condition(T dt) const noexcept {
     return {p_.q * dt, "q", "Gao's law needs 1 - q T > 0"};
   }
+  /// At any T and d: samples_to_band counts to the first sample inside the band, and the
+  /// orbit approaches the cycle by a factor (1 - q T)^2 every two samples.
   [[nodiscard]] EulerCycleNote<T> euler_cycle_note(T, T) const noexcept {
     return {
         "samples_to_band is the first sample inside the band; the orbit approaches the cycle "

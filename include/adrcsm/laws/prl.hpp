@@ -13,20 +13,25 @@ template <std::floating_point T>
 struct PrlParams {
   T epsilon{T(5)};  ///< gain [(units of s)^(1-alpha) per second], (0, inf)
   T alpha{T(0.5)};  ///< power, (0, 1)
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of PrlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<PrlParams<T>> {
-  using P = PrlParams<T>;
-  static constexpr const char* kKey = "prl";
-  static constexpr const char* kOwner = "PRL";
+  using P = PrlParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "prl";    ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "PRL";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "power-rate law s' = -eps |s|^alpha sgn(s)";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)^(1-alpha)/s", "gain"),
       number_field("alpha", &P::alpha, Domain::kOpenUnit, "", "power of |s|")};
 };
 
+/// PRL on LawBase: law(s) = -eps |s|^alpha sgn(s).
 template <std::floating_point T>
 class Prl : public LawBase<T, PrlParams<T>> {
   using LawBase<T, PrlParams<T>>::p_;
@@ -34,6 +39,7 @@ class Prl : public LawBase<T, PrlParams<T>> {
  public:
   using LawBase<T, PrlParams<T>>::LawBase;
 
+  /// s' = -eps |s|^alpha sgn(s).
   [[nodiscard]] T operator()(T s) const noexcept {
     return -p_.epsilon * std::pow(std::abs(s), p_.alpha) * sgn(s);
   }

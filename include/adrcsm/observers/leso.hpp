@@ -30,19 +30,24 @@ T leso_g2(T h) noexcept {
 
 }  // namespace detail
 
+/// LESO's parameters: the bandwidth and the discretisation.
 template <std::floating_point T>
 struct LesoParams {
   T omega0{T(50)};  ///< observer bandwidth: all three poles at -omega0 [rad/s], (0, inf)
-  Discretization method{Discretization::kForwardEuler};
+  Discretization method{Discretization::kForwardEuler};  ///< how advance() steps over a sample
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of LesoParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<LesoParams<T>> {
-  using P = LesoParams<T>;
-  static constexpr const char* kKey = "leso";
-  static constexpr const char* kOwner = "LESO";
+  using P = LesoParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "leso";    ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "LESO";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "full-order linear ESO from y alone, poles at -omega0";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields =
       std::tuple{number_field("omega0", &P::omega0, Domain::kPositive, "rad/s", "bandwidth", true),
                  method_field(&P::method)};
@@ -68,6 +73,7 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
 
   /// x1' estimate at the current sample; the controller forms e2 from it.
   T rate_estimate() const noexcept { return z_[1]; }
+  /// e3_hat = -z3; reads no signal.
   T estimate(const ObserverSignals<T>&) const noexcept { return -z_[2]; }
   /// z(0) = (y(0), 0, 0).
   void start(const ObserverSignals<T>& sig) noexcept {
@@ -94,25 +100,30 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
     reset();
     return false;
   }
+  /// (z1, z2, z3).
   State state() const noexcept { return {z_[0], z_[1], z_[2]}; }
+  /// z = x, started; x is not checked.
   void set_state(const State& x) noexcept {
     for (std::size_t i = 0; i < 3; ++i) z_[i] = x[i];
     started_ = true;
   }
+  /// z' of the dynamics above at sig.y, sig.b0 and the applied u.
   State rates(const ObserverSignals<T>& sig, T u) const noexcept {
     const T w = p_.omega0;
     const T innovation = sig.y - z_[0];
     return {z_[1] + T(3) * w * innovation, z_[2] + sig.b0 * u + T(3) * w * w * innovation,
             w * w * w * innovation};
   }
+  /// 2 / omega0 for forward Euler, +inf for the zero-order hold.
   T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
+  /// z = 0, unstarted: the next advance() starts from its sample's y.
   void reset() noexcept {
     z_[0] = z_[1] = z_[2] = T(0);
     started_ = false;
   }
-  T z1() const noexcept { return z_[0]; }
-  T z2() const noexcept { return z_[1]; }
-  T z3() const noexcept { return z_[2]; }
+  T z1() const noexcept { return z_[0]; }  ///< z1, the estimate of x1
+  T z2() const noexcept { return z_[1]; }  ///< z2, the estimate of x1'
+  T z3() const noexcept { return z_[2]; }  ///< z3, the estimate of the total disturbance f
 
  private:
   // exp([[M, N], [0, 0]] dt) = [[Phi, Gamma], [0, I]] with z' = M z + N (u, y), in closed

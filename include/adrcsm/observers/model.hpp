@@ -10,13 +10,17 @@ namespace adrcsm {
 
 /// The model observer's parameters: none.
 struct ModelObserverParams {
+  /// No fields: never an error.
   [[nodiscard]] ParamError validate() const noexcept { return {}; }
 };
+/// ModelObserverParams for the readers and writers: key, owner and doc line; no fields.
 template <>
 struct Describe<ModelObserverParams> {
-  static constexpr const char* kKey = "model";
-  static constexpr const char* kOwner = "model observer";
+  static constexpr const char* kKey = "model";  ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "model observer";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "e3_hat = the plant's true e3 (needs a plant that knows it)";
+  /// No fields.
   static constexpr std::tuple<> kFields{};
 };
 
@@ -26,7 +30,8 @@ template <std::floating_point T>
 class ModelObserver : public detail::StatelessObserver<T, ModelObserverParams> {
  public:
   using detail::StatelessObserver<T, ModelObserverParams>::StatelessObserver;
-  static constexpr bool kReadsModelE3 = true;
+  static constexpr bool kReadsModelE3 = true;  ///< estimate() reads sig.e3_model
+  /// e3_hat = sig.e3_model.
   T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
 };
 

@@ -10,13 +10,17 @@ namespace adrcsm {
 
 /// The no-observer's parameters: none.
 struct NoObserverParams {
+  /// No fields: never an error.
   [[nodiscard]] ParamError validate() const noexcept { return {}; }
 };
+/// NoObserverParams for the readers and writers: key, owner and doc line; no fields.
 template <>
 struct Describe<NoObserverParams> {
-  static constexpr const char* kKey = "none";
-  static constexpr const char* kOwner = "no observer";
+  static constexpr const char* kKey = "none";  ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "no observer";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "no observer: e3_hat = 0";
+  /// No fields.
   static constexpr std::tuple<> kFields{};
 };
 
@@ -25,6 +29,7 @@ template <std::floating_point T>
 class NoObserver : public detail::StatelessObserver<T, NoObserverParams> {
  public:
   using detail::StatelessObserver<T, NoObserverParams>::StatelessObserver;
+  /// e3_hat = 0.
   T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
 };
 

@@ -9,20 +9,25 @@
 
 namespace adrcsm {
 
+/// RESO's parameters: the bandwidth, the initial estimate and the discretisation.
 template <std::floating_point T>
 struct ResoParams {
   T omega0{T(10)};  ///< observer bandwidth, the pole is at -omega0 [rad/s], (0, inf)
   T e3_hat0{T(0)};  ///< initial estimate e3_hat(0), finite
-  Discretization method{Discretization::kForwardEuler};
+  Discretization method{Discretization::kForwardEuler};  ///< how advance() steps over a sample
+  /// The first field outside its domain, or no error.
   [[nodiscard]] ParamError validate() const noexcept { return validate_fields(*this); }
 };
 
+/// The fields of ResoParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
 struct Describe<ResoParams<T>> {
-  using P = ResoParams<T>;
-  static constexpr const char* kKey = "reso";
-  static constexpr const char* kOwner = "RESO";
+  using P = ResoParams<T>;                       ///< the described struct
+  static constexpr const char* kKey = "reso";    ///< the name scenario files and the command use
+  static constexpr const char* kOwner = "RESO";  ///< the name errors use
+  /// One line for the documentation tables.
   static constexpr const char* kDoc = "reduced-order ESO: e3_hat' = omega0 (e3 - e3_hat)";
+  /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("omega0", &P::omega0, Domain::kPositive, "rad/s", "bandwidth", true),
       number_field("e3_hat0", &P::e3_hat0, Domain::kFinite, "unit of e3", "initial estimate"),
@@ -46,6 +51,7 @@ class Reso : public detail::ObserverBase<T, ResoParams<T>, 1> {
   using Base::Base;
   using typename Base::State;
 
+  /// e3_hat = z + w0 e2; e3_hat0 until started (the first advance()).
   T estimate(const ObserverSignals<T>& sig) const noexcept {
     return started_ ? z_ + p_.omega0 * sig.e2 : p_.e3_hat0;
   }
@@ -69,17 +75,22 @@ class Reso : public detail::ObserverBase<T, ResoParams<T>, 1> {
     reset();
     return false;
   }
+  /// 2 / omega0 for forward Euler, +inf for the zero-order hold.
   T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
+  /// z = 0, unstarted: the next estimate() is e3_hat0 again.
   void reset() noexcept {
     z_ = T(0);
     started_ = false;
   }
-  T z() const noexcept { return z_; }
+  T z() const noexcept { return z_; }  ///< the state z = e3_hat - w0 e2
+  /// (z).
   State state() const noexcept { return {z_}; }
+  /// z = x[0], started; x is not checked.
   void set_state(const State& x) noexcept {
     z_ = x[0];
     started_ = true;
   }
+  /// z' = -w0 z - w0^2 e2 + w0 (b0 u - xd'').
   State rates(const ObserverSignals<T>& sig, T u) const noexcept {
     return {-p_.omega0 * z_ + forcing(sig, u)};
   }
