@@ -111,9 +111,13 @@ struct ControllerState {
   T u{};              ///< the command applied
 };
 
-/// The modified ADRC-SM controller of a reaching law and an observer of one scalar type:
-/// u = (c1 e2 + xd'' + e3_hat - law(s)) / b0, saturated to |u| <= u_max. With b0 = b the loop
-/// is s' = law(s) + (e3 - e3_hat). update() runs one sample; evaluate() computes a command.
+/// The modified ADRC-SM controller of a reaching law and an observer of one scalar type. For
+/// the plant x1' = x2 + g, x2' = h + b u, with \f$e_1 = x_d - x_1\f$, \f$e_2 = \dot x_d - \dot
+/// x_1\f$, \f$s = c_1 e_1 + e_2\f$ and \f$e_3 = -(\dot g + h)\f$, asking for \f$\dot s =
+/// \mathrm{law}(s)\f$ gives \f[ u = \frac{c_1 e_2 + \ddot x_d + \hat e_3 - \mathrm{law}(s)}{b_0},
+///     \qquad |u| \le u_{max}, \f]
+/// and with b0 = b the loop is \f$\dot s = \mathrm{law}(s) + (e_3 - \hat e_3)\f$. update() runs
+/// one sample; evaluate() computes a command.
 template <ReachingLaw Law, Observer Obs>
 requires std::same_as<typename Law::Scalar, typename Obs::Scalar>
 class SlidingModeController {

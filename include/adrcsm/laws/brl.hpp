@@ -11,9 +11,9 @@ namespace adrcsm {
 
 /// B(s), the brachistochrone function, odd in s. For 0 <= s < 2a, on the cycloid
 /// s = a (1 + cos u), B = a (sin u - u + pi); with v = pi - u = 2 asin(sqrt(s / 2a)),
-///   B(s) = sqrt(s (2a - s)) + 2a asin(sqrt(s / 2a)),
-/// the form evaluated here (no cancellation near s = 0). For s >= 2a, B = (pi/2) s.
-/// B is continuous at 2a (value pi a) with slope tan(u/2): 0 from the left, pi/2 from
+/// \f[ B(s) = \sqrt{s\,(2a - s)} + 2a \arcsin\sqrt{s / 2a}, \qquad 0 \le s < 2a, \f]
+/// the form evaluated here (no cancellation near s = 0), and \f$B(s) = \frac{\pi}{2} s\f$ for
+/// s >= 2a. B is continuous at 2a (value pi a) with slope tan(u/2): 0 from the left, pi/2 from
 /// the right. Near 0, B ~ 2 sqrt(2 a |s|): an infinite slope, like PRL with alpha = 1/2.
 template <std::floating_point T>
 [[nodiscard]] T brachistochrone(T s, T a) noexcept {
@@ -52,7 +52,8 @@ struct Describe<BrlParams<T>> {
                               "cycloid radius: the branch spans |s| < 2a")};
 };
 
-/// BRL on LawBase: law(s) = -eps B(s), with the reaching time of Theorem 1.
+/// BRL on LawBase: \f$\dot s = -\varepsilon B(s)\f$ (brachistochrone()), with the reaching
+/// time of Theorem 1.
 template <std::floating_point T>
 class Brl : public LawBase<T, BrlParams<T>> {
   using LawBase<T, BrlParams<T>>::p_;
@@ -63,9 +64,11 @@ class Brl : public LawBase<T, BrlParams<T>> {
   /// s' = -eps B(s).
   [[nodiscard]] T operator()(T s) const noexcept { return -p_.epsilon * brachistochrone(s, p_.a); }
 
-  /// Theorem 1, with C = brl_constant():
-  ///   |s0| <  2a: t_r = (1/eps) int_0^v0 sin(v)/(sin(v) + v) dv, v0 = 2 asin(sqrt(|s0|/2a))
-  ///   |s0| >= 2a: t_r = (2 / (pi eps)) ln(|s0| / 2a) + C / eps
+  /// Theorem 1, with C = brl_constant() and \f$v_0 = 2\arcsin\sqrt{|s_0| / 2a}\f$:
+  /// \f[ t_r = \frac{1}{\varepsilon} \int_0^{v_0} \frac{\sin v}{\sin v + v}\,dv
+  ///     \quad (|s_0| < 2a), \qquad
+  ///     t_r = \frac{2}{\pi \varepsilon} \ln\frac{|s_0|}{2a} + \frac{C}{\varepsilon}
+  ///     \quad (|s_0| \ge 2a). \f]
   [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     const double m = std::abs(static_cast<double>(s0));
     const double two_a = 2.0 * static_cast<double>(p_.a);
