@@ -16,11 +16,11 @@
 //   cycle            the period in samples of the limit cycle it settles into (0: none)
 //   samples_to_band  the first k with |s[k]| <= band (within the tolerance below)
 //
-// by iterating the map, and report a closed form's band where one is derived (docs/maths.md,
-// "Sampled reaching laws": CRL and PRL for d = 0, Gao's law) and the map settles into it. The map
-// is deterministic, so an orbit that repeats a value exactly is periodic from there on: Brent's
-// cycle detection finds the period with O(1) memory. A sample with |s| <= relative_tolerance * |s0|
-// counts as on the surface. Standard library only; nothing allocates or throws.
+// by iterating the map (iterate_band, band_iterate.hpp: Brent's cycle detection, O(1) memory),
+// and report a closed form's band where one is derived (docs/maths.md, "Sampled reaching laws":
+// CRL and PRL for d = 0, Gao's law) and the map settles into it. A sample with
+// |s| <= relative_tolerance * |s0| counts as on the surface. Standard library only; nothing
+// allocates or throws.
 #pragma once
 
 #include <algorithm>

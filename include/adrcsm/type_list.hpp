@@ -1,5 +1,6 @@
 // adrcsm: compile-time lists of types (the laws, the observers, the references) and the
-// few things done with them: visit each, find one, join two. Standard library only.
+// few things done with them: visit each, find one, join lists, pair two lists, make a
+// variant. Standard library only.
 #pragma once
 
 #include <cstddef>

@@ -9,10 +9,8 @@
 // shared library (hidden visibility), so its copies of the core's templates, compiled
 // without exceptions, never stand in for a C++ program's own.
 #include <cmath>
-#include <cstdarg>
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <new>

@@ -32,7 +32,7 @@ std::vector<double> reaching_column(const scenario::ReachingSpec& spec,
   State x{spec.s0};
   stepper.initialize(x, 0.0, 1e-6);
   std::vector<double> col(n);
-  col[0] = spec.s0;
+  if (n > 0) col[0] = spec.s0;
   long steps = 0;
   for (long k = 1; k < n; ++k) {
     const double t = static_cast<double>(k) * spec.sample_time;

@@ -47,7 +47,6 @@ std::string trace_name(const std::string& controller, const std::string& channel
 
 }  // namespace
 
-// Records the figures drawn, or why they are missing (also on stderr).
 void detail::add_figures(const scenario::Scenario& sc, const report::FigureResult& fig,
                          RunOutcome& out) {
   for (const auto& f : fig.files) out.figures.push_back(f.filename().string());

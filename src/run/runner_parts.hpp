@@ -1,5 +1,5 @@
 // adrcsm run: what the runner's two halves share, internal to src/run: the closed loop
-// (runner.cpp) and the reaching laws (reaching.cpp).
+// (runner.cpp) and the [reaching] scenario (reaching_scenario.cpp).
 #pragma once
 
 #include "report/figures.hpp"

@@ -8,12 +8,11 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <optional>
 
-#include "run/run.hpp"
+#include "scenario/factories.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"

@@ -2,6 +2,7 @@
 // writes as they arrive: sweep.csv (and .mat), the statistics, the figures and the summary.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "report/output_dir.hpp"
 #include "run/progress.hpp"
 #include "run/run.hpp"
+#include "scenario/factories.hpp"
 #include "sweep/mat.hpp"
 #include "sweep/the_sweep.hpp"
 

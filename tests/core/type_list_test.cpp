@@ -1,5 +1,6 @@
-// The type-list tools of include/adrcsm/type_list.hpp: each checked against the list it must
-// make, written out by hand.
+// The type-list tools of include/adrcsm/type_list.hpp that make lists (Concat, Product,
+// VariantOf) or walk them (for_each_type, with_first_type), each checked against the result
+// written out by hand; WithParams and ParamsVariant on the laws.
 #include "adrcsm/type_list.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 #include <utility>
 #include <variant>
 
+#include "adrcsm/reaching_laws.hpp"
+
 namespace adrcsm {
 namespace {
 
@@ -16,6 +19,7 @@ TEST(TypeList, ConcatKeepsTheOrderOfItsLists) {
   static_assert(std::is_same_v<ConcatT<TypeList<int>, TypeList<>, TypeList<char, double>>,
                                TypeList<int, char, double>>);
   static_assert(std::is_same_v<ConcatT<TypeList<>>, TypeList<>>);
+  static_assert(std::is_same_v<ConcatT<>, TypeList<>>);  // no list at all: the empty one
 }
 
 TEST(TypeList, ProductListsEveryPairWithTheFirstListSlowest) {
@@ -49,6 +53,14 @@ TEST(TypeList, ForEachTypeVisitsInOrderAndWithFirstTypeStopsAtTheFirstMatch) {
   EXPECT_EQ(first, "c");
   EXPECT_FALSE(with_first_type(TypeList<int>{}, not_int, [&](auto) { first += '!'; }));
   EXPECT_EQ(first, "c");
+}
+
+TEST(TypeList, WithParamsFindsTheLawOfAParamsStructAndParamsVariantHoldsTheirParams) {
+  static_assert(std::is_same_v<WithParams<PrlParams<double>, AllLaws<double>>::type, Prl<double>>);
+  static_assert(std::is_same_v<WithParams<CrlParams<float>, AllLaws<float>>::type, Crl<float>>);
+  using V = ParamsVariant<TypeList<Crl<double>, Brl<double>>>::type;
+  static_assert(std::is_same_v<V, std::variant<CrlParams<double>, BrlParams<double>>>);
+  EXPECT_EQ(V(BrlParams<double>{}).index(), 1u);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// run::numeric_reaching_time (src/run/runner.cpp, Boost.Odeint) against each law's closed
+// run::numeric_reaching_time (src/run/reaching.cpp, Boost.Odeint) against each law's closed
 // form (sim::reaching_time, include/adrcsm/reaching_time.hpp), two independent
 // computations, and run::reaching_row, which reports both.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The runner's numeric reaching time (run::numeric_reaching_time, src/run/runner.cpp) against
+// The runner's numeric reaching time (run::numeric_reaching_time, src/run/reaching.cpp) against
 // independent closed forms, down to the smallest normal s0.
 #include <gtest/gtest.h>
 
