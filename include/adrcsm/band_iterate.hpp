@@ -135,7 +135,6 @@ T within_band(T band, T tol) noexcept {
   return band * (T(1) + slack) + tol;
 }
 
-
 /// Where Brent's search for a repeat of the orbit from x0 ended.
 struct Repeat {
   bool diverged = false;  ///< a state went non-finite
