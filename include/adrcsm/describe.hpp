@@ -7,7 +7,8 @@
 //   kOwner   the name errors use ("BRL")
 //   kDoc     one line for the documentation tables: the law's equation, say
 //   kFields  a tuple of number_field(...) and choice_field(...) entries, in the order
-//            validate() checks them
+//            validate() checks them (the simulator's plants also use array_field and
+//            text_field: x0, an expression)
 //
 // From that table come validate() (domains), the scenario reader, the command's flags and
 // the scenario documentation, so a field is declared once. The default of a field is its
@@ -143,6 +144,30 @@ struct ChoiceField {
   }
 };
 
+/// A fixed-size array of numbers of P, each element in one domain (a plant's x0, say).
+template <class P, std::floating_point T, std::size_t N>
+struct ArrayField {
+  using Params = P;                        ///< the parameter struct the field belongs to
+  using Value = T;                         ///< the type of an element
+  static constexpr std::size_t kSize = N;  ///< the number of elements
+  const char* name;                        ///< key in files, equal to the member's name
+  std::array<T, N> P::*member;             ///< the member of P that holds the values
+  Domain domain;                           ///< the values every element accepts
+  const char* unit;                        ///< e.g. "rad"; "" for a pure number
+  const char* doc;                         ///< one line: what the field means
+};
+
+/// A text of P (an expression, say), held in a member of type S (std::string where the
+/// struct may allocate; the core's own structs have none).
+template <class P, class S>
+struct TextField {
+  using Params = P;  ///< the parameter struct the field belongs to
+  const char* name;  ///< key in files, equal to the member's name
+  S P::*member;      ///< the member of P that holds the text
+  bool required;     ///< a scenario file must give it; else the member's default stays
+  const char* doc;   ///< one line: what the field means
+};
+
 /// The NumberField of `member`, key `name`, in `domain`, measured in `unit` ("" for a pure
 /// number), described by `doc`; `required`: a scenario file must give it.
 template <class P, std::floating_point T>
@@ -163,6 +188,21 @@ constexpr ChoiceField<P, E, N> choice_field(const char* name, E P::*member,
   return {name, member, a, doc};
 }
 
+/// The ArrayField of `member`, key `name`, every element in `domain`, measured in `unit`.
+template <class P, std::floating_point T, std::size_t N>
+constexpr ArrayField<P, T, N> array_field(const char* name, std::array<T, N> P::*member,
+                                          Domain domain, const char* unit,
+                                          const char* doc) noexcept {
+  return {name, member, domain, unit, doc};
+}
+
+/// The TextField of `member`, key `name`; `required`: a scenario file must give it.
+template <class P, class S>
+constexpr TextField<P, S> text_field(const char* name, S P::*member, bool required,
+                                     const char* doc) noexcept {
+  return {name, member, required, doc};
+}
+
 /// Specialised beside each parameter struct; the primary template is never defined, so a
 /// struct without a descriptor fails to compile wherever one is needed.
 template <class P>
@@ -174,6 +214,19 @@ inline constexpr bool kIsNumberField = false;
 /// True: F is a NumberField.
 template <class P, class T>
 inline constexpr bool kIsNumberField<NumberField<P, T>> = true;
+
+/// Whether F is an ArrayField.
+template <class F>
+inline constexpr bool kIsArrayField = false;
+/// True: F is an ArrayField.
+template <class P, class T, std::size_t N>
+inline constexpr bool kIsArrayField<ArrayField<P, T, N>> = true;
+/// Whether F is a TextField.
+template <class F>
+inline constexpr bool kIsTextField = false;
+/// True: F is a TextField.
+template <class P, class S>
+inline constexpr bool kIsTextField<TextField<P, S>> = true;
 
 /// A parameter struct with a descriptor: Describe<P> has kKey, kOwner, kDoc and kFields.
 template <class P>
@@ -190,16 +243,19 @@ constexpr void for_each_field(F&& f) {
   std::apply([&](const auto&... field) { (f(field), ...); }, Describe<P>::kFields);
 }
 
-/// The first number field of p outside its domain, or an empty error.
+/// The first number (or array element) of p outside its field's domain, or an empty error.
 template <Described P>
 [[nodiscard]] ParamError validate_fields(const P& p) noexcept {
   ParamError out{};
   for_each_field<P>([&](const auto& f) {
-    if constexpr (kIsNumberField<std::decay_t<decltype(f)>>) {
-      if (!out && !in_domain(p.*(f.member), f.domain))
-        out = {Describe<P>::kOwner, f.name, static_cast<double>(p.*(f.member)),
-               domain_text(f.domain)};
-    }
+    using F = std::decay_t<decltype(f)>;
+    auto check = [&](auto v, Domain d) {
+      if (!out && !in_domain(v, d))
+        out = {Describe<P>::kOwner, f.name, static_cast<double>(v), domain_text(d)};
+    };
+    if constexpr (kIsNumberField<F>) check(p.*(f.member), f.domain);
+    if constexpr (kIsArrayField<F>)
+      for (const auto v : p.*(f.member)) check(v, f.domain);
   });
   return out;
 }

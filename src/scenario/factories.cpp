@@ -2,21 +2,6 @@
 
 namespace adrcsm::scenario {
 
-std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec) {
-  return std::visit(
-      []<class P>(const P& p) -> std::unique_ptr<sim::Plant> {
-        if constexpr (std::is_same_v<P, sim::PaperPlantParams>)
-          return std::make_unique<sim::PaperPlant>(p.kind, p.b, p.x0);
-        else if constexpr (std::is_same_v<P, sim::ExpressionPlantParams>)
-          return std::make_unique<sim::ExpressionPlant>(p.expression, p.b, p.x0);
-        else if constexpr (std::is_same_v<P, sim::JointPairParams>)
-          return std::make_unique<sim::JointPair>(p);
-        else
-          static_assert(sizeof(P) == 0, "make_plant: a PlantSpec alternative without a plant");
-      },
-      spec);
-}
-
 std::unique_ptr<sim::Plant> make_plant(const Scenario& sc) {
   auto plant = make_plant(sc.plant);
   if (!sc.instruments.wraps_plant()) return plant;

@@ -8,8 +8,8 @@
 
 namespace adrcsm::scenario {
 
-/// The bare plant of the [plant] table.
-std::unique_ptr<sim::Plant> make_plant(const PlantSpec& spec);
+/// The bare plant of the [plant] table: sim::make_plant(const PlantSpec&).
+using sim::make_plant;
 /// The plant a run integrates: the bare plant, wrapped in an ActuatedPlant when the scenario
 /// has an actuator lag or an input disturbance.
 std::unique_ptr<sim::Plant> make_plant(const Scenario& sc);

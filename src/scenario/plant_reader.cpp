@@ -17,18 +17,6 @@ namespace {
 
 // --- The plant --------------------------------------------------------------------------------
 
-// b and x0 of a two-state plant.
-template <class P>
-void read_two_state(Reader& r, P& p) {
-  r.attempt([&] { p.b = r.number("b", 1.0, Domain::kNonZero); });
-  r.attempt([&] {
-    if (r.find("x0")) {  // find(): x0 is a key of the plant even where absent
-      const auto x0 = r.numbers("x0", 2, Domain::kFinite);
-      p.x0 = {x0[0], x0[1]};
-    }
-  });
-}
-
 // [plant.parameters], of any model: name = number. A bad entry is an error of its own and is
 // left out.
 sim::Parameters read_parameters(Reader& r) {
@@ -50,98 +38,60 @@ sim::Parameters read_parameters(Reader& r) {
   return out;
 }
 
-void read_expression_plant(Reader& r, sim::ExpressionPlantParams& p, const sim::Parameters& params,
-                           std::set<std::string>& used) {
+// An error at each key of P that an earlier version had (Describe<P>::kMoved), naming where
+// it went.
+template <class P>
+void refuse_moved(Reader& r) {
+  if constexpr (requires { Describe<P>::kMoved; })
+    for (const auto& moved : Describe<P>::kMoved) {
+      const char *old_key = moved.first, *new_key = moved.second;  // (clang 14 captures no binding)
+      if (r.has(old_key))  // find() only then: an absent one is no key to suggest
+        if (const toml::node* n = r.find(old_key))
+          r.attempt([&] {
+            r.fail(n, old_key,
+                   std::string("moved to the sensor layer, the same for every plant and both "
+                               "joints: give ") +
+                       new_key + " (docs/scenarios.md, [sensor])");
+          });
+    }
+}
+
+// The keys of plant model T: its fields, then (when they are all in range) the check across
+// fields and the expressions, whose [plant.parameters] are added to `used`.
+template <sim::PlantModel T>
+typename T::Params read_model(Reader& r, const sim::Parameters& params,
+                              std::set<std::string>& used) {
+  using P = typename T::Params;
+  P p{};
   const std::size_t before = r.errors();
-  read_two_state(r, p);
-  auto& e = p.expression;
-  e.parameters = params;
-  r.attempt([&] { e.g = r.string("g", "0"); });
-  r.attempt([&] { e.h = r.string("h", std::nullopt); });
-  r.attempt([&] { e.g_dot = r.string("g_dot", ""); });
-  // The expressions are compiled only when what they use was read.
-  r.give_up_if_failed(before);
-  try {
-    sim::ExpressionPlant check(e, p.b, p.x0);
-    const auto in_g_h = check.used_parameters();
-    used.insert(in_g_h.begin(), in_g_h.end());
-  } catch (const sim::ExpressionError& err) {
-    r.fail(r.raw().get(err.which), err.which, err.what());
-  }
-}
-
-template <sim::PaperPlantKind kKind>
-PlantSpec read_paper_plant(Reader& r, const sim::Parameters&, std::set<std::string>&) {
-  sim::PaperPlantParams p;
-  p.kind = kKind;
-  read_two_state(r, p);
-  return p;
-}
-
-PlantSpec read_expression(Reader& r, const sim::Parameters& params, std::set<std::string>& used) {
-  sim::ExpressionPlantParams p;
-  read_expression_plant(r, p, params, used);
-  return p;
-}
-
-PlantSpec read_joint_pair(Reader& r, const sim::Parameters&, std::set<std::string>&) {
-  sim::JointPairParams p;
-  const std::size_t before = r.errors();
-  // The joint pair's own encoder and noise keys became the layer every plant has.
-  constexpr std::pair<const char*, const char*> kMoved[] = {
-      {"encoder_counts_4", "[sensor.y] counts_per_rev"},
-      {"encoder_counts_5", "[sensor.y] counts_per_rev"},
-      {"noise_position_4", "[sensor.y] noise"},
-      {"noise_position_5", "[sensor.y] noise"},
-      {"noise_velocity_4", "[sensor.y_dot] noise"},
-      {"noise_velocity_5", "[sensor.y_dot] noise"},
-      {"seed", "[simulation] seed"}};
-  for (const auto& moved : kMoved) {
-    const char *old_key = moved.first, *new_key = moved.second;  // (clang 14 captures no binding)
-    if (r.has(old_key))  // find() only then: an absent one is no key to suggest
-      if (const toml::node* n = r.find(old_key))
-        r.attempt([&] {
-          r.fail(n, old_key,
-                 std::string("moved to the sensor layer, the same for every plant and both joints: "
-                             "give ") +
-                     new_key + " (docs/scenarios.md, [sensor])");
-        });
-  }
+  refuse_moved<P>(r);
   read_fields(r, p);
   r.give_up_if_failed(before);
-  if (const ParamError e = p.validate()) {  // the cross-field check on the inertias
-    const toml::node* n = r.raw().get(e.name);
-    r.fail(n, e.name, number_text(e.value) + " is outside the allowed range " + e.allowed);
+  if constexpr (requires { p.validate(); })
+    if (const ParamError e = p.validate())  // the check across fields (the joint pair's inertia)
+      r.fail(r.raw().get(e.name), e.name,
+             number_text(e.value) + " is outside the allowed range " + e.allowed);
+  if constexpr (requires { T::bind(p, params); }) {
+    try {
+      const auto in_expressions = T::bind(p, params);
+      used.insert(in_expressions.begin(), in_expressions.end());
+    } catch (const sim::ExpressionError& err) {
+      r.fail(r.raw().get(err.which), err.which, err.what());
+    }
   }
   return p;
 }
-
-// Every [plant] model key and its reader, in one table: the allowed keys are the table's.
-// Each reader gets the [plant.parameters] (its numbers are read as expressions in them
-// already) and adds the parameters its own expressions use.
-struct PlantModel {
-  const char* key;
-  PlantSpec (*read)(Reader&, const sim::Parameters&, std::set<std::string>&);
-};
-constexpr PlantModel kPlantModels[] = {
-    {"paper-nominal", read_paper_plant<sim::PaperPlantKind::kNominal>},
-    {"paper-matched", read_paper_plant<sim::PaperPlantKind::kMatched>},
-    {"paper-unmatched", read_paper_plant<sim::PaperPlantKind::kUnmatched>},
-    {"expression", read_expression},
-    {Describe<sim::JointPairParams>::kKey, read_joint_pair},
-};
 
 // The [plant] table into sc.plant and sc.plant_parameters; the parameters that its
 // expressions use are added to `used`.
 void read_plant(Reader& r, Scenario& sc, std::set<std::string>& used) {
-  std::vector<std::string> models;
-  for (const auto& m : kPlantModels) models.emplace_back(m.key);
-  const std::string model = r.string("model", std::nullopt, models);
+  const std::string model = r.string("model", std::nullopt, keys_of(sim::AllPlants{}));
   const std::size_t before = r.errors();
   r.attempt([&] { sc.plant_parameters = read_parameters(r); });
   r.accept_expressions(sc.plant_parameters, used);
-  for (const auto& m : kPlantModels)
-    if (model == m.key) r.attempt([&] { sc.plant = m.read(r, sc.plant_parameters, used); });
+  with_key(model, sim::AllPlants{}, [&]<class T>(std::type_identity<T>) {
+    r.attempt([&] { sc.plant = read_model<T>(r, sc.plant_parameters, used); });
+  });
   r.done();
   r.give_up_if_failed(before);
 }

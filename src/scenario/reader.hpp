@@ -323,6 +323,15 @@ void read_field(Reader& r, P& p, const F& f) {
     if (!f.required) def = static_cast<double>(p.*(f.member));
     p.*(f.member) = static_cast<typename std::decay_t<decltype(f)>::Value>(
         r.number(f.name, def, f.domain, f.unit));
+  } else if constexpr (kIsArrayField<std::decay_t<decltype(f)>>) {
+    if (!r.find(f.name)) return;  // find(): a key of P even where absent; the default stays
+    const auto v = r.numbers(f.name, F::kSize, f.domain);
+    for (std::size_t i = 0; i < F::kSize; ++i)
+      (p.*(f.member))[i] = static_cast<typename F::Value>(v[i]);
+  } else if constexpr (kIsTextField<std::decay_t<decltype(f)>>) {
+    std::optional<std::string> def;
+    if (!f.required) def = p.*(f.member);
+    p.*(f.member) = r.string(f.name, def);
   } else {
     std::vector<std::string> texts;
     for (const auto& c : f.choices) texts.emplace_back(c.text);

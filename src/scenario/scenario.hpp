@@ -20,6 +20,7 @@
 #include "../sim/joint_pair.hpp"
 #include "../sim/metrics.hpp"
 #include "../sim/paper_plants.hpp"
+#include "../sim/plants.hpp"
 #include "../sim/reference.hpp"
 #include "../sim/simulate.hpp"
 #include "error.hpp"
@@ -34,8 +35,7 @@ inline constexpr double kMaxSamples = 1e9;
 inline constexpr double kMaxReachingSamples = 1e7;
 
 /// The plant a scenario names: its [plant] model key selects the alternative.
-using PlantSpec =
-    std::variant<sim::PaperPlantParams, sim::ExpressionPlantParams, sim::JointPairParams>;
+using PlantSpec = sim::PlantConfig;
 /// The reference a scenario names: its [reference] signal key selects the alternative.
 using ReferenceSpec = sim::ReferenceConfig;
 

@@ -11,7 +11,7 @@
 #include "adrcsm/reaching_laws.hpp"
 #include "reader.hpp"
 #include "sim/instruments.hpp"
-#include "sim/joint_pair.hpp"
+#include "sim/plants.hpp"
 #include "sim/reference.hpp"
 
 namespace adrcsm::scenario {
@@ -45,32 +45,61 @@ constexpr bool is_number_field() {
   return kIsNumberField<std::decay_t<F>>;
 }
 
+/// What f allows, its unit and its default in P{}, as the tables write them.
+struct FieldText {
+  std::string allowed, unit, def;
+};
+template <Described P, class F>
+FieldText field_text(const F& f) {
+  const P defaults{};
+  using Field = std::decay_t<F>;
+  if constexpr (kIsNumberField<Field>)
+    return {domain_text(f.domain), f.unit,
+            f.required ? std::string("required")
+                       : number_text(static_cast<double>(defaults.*(f.member)))};
+  else if constexpr (kIsArrayField<Field>) {
+    std::string def;
+    for (const auto v : defaults.*(f.member))
+      def += (def.empty() ? "[" : ", ") + number_text(static_cast<double>(v));
+    return {std::to_string(Field::kSize) + " numbers, each " + domain_text(f.domain), f.unit,
+            def + "]"};
+  } else if constexpr (kIsTextField<Field>)
+    return {"a string", "",
+            f.required ? std::string("required") : quoted((defaults.*(f.member)).c_str())};
+  else
+    return {choice_list(f), "", quoted(f.text_of(defaults.*(f.member)))};
+}
+
 /// All keys of P on one line: `epsilon` (5) in (0, inf) [1/s]; `form` ("a" or "b", default "a").
 template <Described P>
 std::string keys_cell() {
-  const P defaults{};
   std::string out;
   for_each_field<P>([&](const auto& f) {
     if (!out.empty()) out += "; ";
     out += std::string("`") + f.name + "` (";
-    if constexpr (is_number_field<decltype(f)>()) {
-      out += f.required ? std::string("required")
-                        : number_text(static_cast<double>(defaults.*(f.member)));
-      out += std::string(") in ") + domain_text(f.domain);
-      if (*f.unit) out += std::string(" [") + f.unit + "]";
+    const FieldText t = field_text<P>(f);
+    if constexpr (is_number_field<decltype(f)>() || kIsArrayField<std::decay_t<decltype(f)>>) {
+      out += t.def + ") in " + t.allowed;
+      if (!t.unit.empty()) out += " [" + t.unit + "]";
     } else {
-      out += choice_list(f) + ", default " + quoted(f.text_of(defaults.*(f.member))) + ")";
+      out += t.allowed + (t.def == "required" ? ", " : ", default ") + t.def + ")";
     }
   });
   return cell(out);
 }
+
+/// A type with more keys than this gets a table of its own (fields_table), not a cell.
+constexpr std::size_t kMaxKeysInCell = 8;
 
 /// One row per type of the list: key, description, keys.
 template <class... Ts>
 std::string types_table(const char* key_header, TypeList<Ts...>) {
   std::string out = std::string("| ") + key_header + " | description | keys |\n|---|---|---|\n";
   auto row = [&]<class P>(std::type_identity<P>) {
-    const std::string keys = keys_cell<P>();  // empty for a type without number or choice keys
+    constexpr std::size_t n = std::tuple_size_v<std::decay_t<decltype(Describe<P>::kFields)>>;
+    // empty for a type without keys
+    const std::string keys =
+        n > kMaxKeysInCell ? "its " + std::to_string(n) + " keys, in their own table" : keys_cell<P>();
     out += std::string("| `") + Describe<P>::kKey + "` | " + cell(Describe<P>::kDoc) + " |" +
            (keys.empty() ? "" : " " + keys) + " |\n";
   };
@@ -81,21 +110,11 @@ std::string types_table(const char* key_header, TypeList<Ts...>) {
 /// One row per field of P: key, unit, allowed, default, meaning.
 template <Described P>
 std::string fields_table() {
-  const P defaults{};
   std::string out = "| key | unit | allowed | default | meaning |\n|---|---|---|---|---|\n";
   for_each_field<P>([&](const auto& f) {
-    std::string unit, allowed, def;
-    if constexpr (is_number_field<decltype(f)>()) {
-      unit = f.unit;
-      allowed = domain_text(f.domain);
-      def = f.required ? std::string("required")
-                       : number_text(static_cast<double>(defaults.*(f.member)));
-    } else {
-      allowed = choice_list(f);
-      def = quoted(f.text_of(defaults.*(f.member)));
-    }
-    out += std::string("| `") + f.name + "` | " + cell(unit) + " | " + cell(allowed) + " | " +
-           cell(def) + " | " + cell(f.doc) + " |\n";
+    const FieldText t = field_text<P>(f);
+    out += std::string("| `") + f.name + "` | " + cell(t.unit) + " | " + cell(t.allowed) + " | " +
+           cell(t.def) + " | " + cell(f.doc) + " |\n";
   });
   return out;
 }
@@ -109,7 +128,7 @@ void add_names(std::set<std::string>& out) {
     entry(std::string("\\\"") + Describe<P>::kKey + "\\\"");
   for_each_field<P>([&](const auto& f) {
     entry(f.name);
-    if constexpr (!is_number_field<decltype(f)>())
+    if constexpr (requires { f.choices; })
       for (const auto& c : f.choices) entry(std::string("\\\"") + c.text + "\\\"");
   });
 }
@@ -128,7 +147,7 @@ std::string schema_dictionary() {
   add_names(names, sim::AllReferences{});
   add_names<SampledParams<double>>(names);
   add_names<ControllerParams<double>>(names);
-  add_names<sim::JointPairParams>(names);
+  add_names(names, sim::AllPlants{});
   add_names<sim::OutputSensorParams>(names);
   add_names<sim::RateSensorParams>(names);
   add_names<sim::ActuatorParams>(names);
@@ -156,7 +175,8 @@ std::string schema_update(const std::string& doc) {
 }
 
 std::vector<std::string> schema_sections() {
-  return {"laws", "observers", "controller", "reference", "joint-pair", "sensor", "actuator"};
+  return {"laws",   "observers",  "controller", "reference",
+          "plants", "joint-pair", "sensor",     "actuator"};
 }
 
 std::string schema_markdown(const std::string& section) {
@@ -173,6 +193,7 @@ std::string schema_markdown(const std::string& section) {
   if (section == "observers") return types_table("type", AllObservers<double>{});
   if (section == "controller") return fields_table<ControllerParams<double>>();
   if (section == "reference") return types_table("signal", sim::AllReferences{});
+  if (section == "plants") return types_table("model", sim::AllPlants{});
   if (section == "joint-pair") return fields_table<sim::JointPairParams>();
   if (section == "sensor")
     return "[sensor.y]:\n\n" + fields_table<sim::OutputSensorParams>() + "\n[sensor.y_dot]:\n\n" +

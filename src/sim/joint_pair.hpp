@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adrcsm/describe.hpp"
@@ -126,6 +127,15 @@ struct Describe<sim::JointPairParams> {
   static constexpr const char* kKey = "joint-pair";
   static constexpr const char* kOwner = "joint-pair";
   static constexpr const char* kDoc = "simulated pair of coupled robot joints (docs/joint_pair.md)";
+  /// Keys of earlier versions, each with where it went: an error that says so.
+  static constexpr std::pair<const char*, const char*> kMoved[] = {
+      {"encoder_counts_4", "[sensor.y] counts_per_rev"},
+      {"encoder_counts_5", "[sensor.y] counts_per_rev"},
+      {"noise_position_4", "[sensor.y] noise"},
+      {"noise_position_5", "[sensor.y] noise"},
+      {"noise_velocity_4", "[sensor.y_dot] noise"},
+      {"noise_velocity_5", "[sensor.y_dot] noise"},
+      {"seed", "[simulation] seed"}};
   static constexpr auto kFields = std::tuple{
       number_field("inertia_11", &P::inertia_11, Domain::kNonNegative, "kg m^2",
                    "a1 = I1 + I2 + m1 lc1^2 + m2 (l1^2 + lc2^2) of the notional links; typical "
@@ -206,6 +216,7 @@ class JointPair final : public Plant {
     double m11 = 0.0, m12 = 0.0, m22 = 0.0;
   };
 
+  using Params = JointPairParams;  ///< its scenario keys
   /// Throws std::invalid_argument with to_string(p.validate()) on bad parameters.
   explicit JointPair(const JointPairParams& p);
 

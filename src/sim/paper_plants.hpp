@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "adrcsm/describe.hpp"
 #include "parameters.hpp"
 #include "plant.hpp"
 #include "rk4.hpp"
@@ -107,10 +108,19 @@ class TwoStatePlantOf : public TwoStatePlant {
 ///   unmatched x1' = x2 + sin(x1),  x2' = 10 sin(0.5 x1) + cos(x2) + b u        (eq. 59)
 enum class PaperPlantKind { kNominal, kMatched, kUnmatched };
 
+/// The keys of a paper plant of kind K ("paper-nominal" and so on).
+template <PaperPlantKind K>
+struct PaperPlantParams {
+  double b = 1.0;                      ///< input gain of x2' = h + b u, nonzero
+  std::array<double, 2> x0{0.0, 0.0};  ///< initial state (x1, x2)
+};
+
 class PaperPlant final : public TwoStatePlantOf<PaperPlant> {
  public:
   PaperPlant(PaperPlantKind kind, double b, std::array<double, 2> x0)
       : TwoStatePlantOf(b, x0), kind_(kind) {}
+  template <PaperPlantKind K>
+  explicit PaperPlant(const PaperPlantParams<K>& p) : PaperPlant(K, p.b, p.x0) {}
   double g(double x1, double, double) const override {
     return kind_ == PaperPlantKind::kUnmatched ? std::sin(x1) : 0.0;
   }
@@ -137,8 +147,23 @@ struct ExpressionPlantConfig {
   std::map<std::string, double> parameters;
 };
 
+/// The keys of model "expression": g, h, g_dot (with the [plant.parameters] bound by
+/// ExpressionPlant::bind), b and x0.
+struct ExpressionPlantParams : ExpressionPlantConfig {
+  double b = 1.0;                      ///< input gain of x2' = h + b u, nonzero
+  std::array<double, 2> x0{0.0, 0.0};  ///< initial state (x1, x2)
+};
+
 class ExpressionPlant final : public TwoStatePlantOf<ExpressionPlant> {
  public:
+  using Params = ExpressionPlantParams;  ///< its scenario keys
+  explicit ExpressionPlant(const Params& p) : ExpressionPlant(p, p.b, p.x0) {}
+  /// p.parameters = parameters; the names of them that g, h and g_dot use. Throws
+  /// ExpressionError naming the expression that does not compile.
+  static std::set<std::string> bind(Params& p, const Parameters& parameters) {
+    p.parameters = parameters;
+    return ExpressionPlant(p).used_parameters();
+  }
   /// Throws ExpressionError naming the expression ("g", "h", "g_dot"), the position and
   /// the offending token when one does not parse or uses an unknown name.
   ExpressionPlant(const ExpressionPlantConfig& config, double b, std::array<double, 2> x0);
@@ -156,16 +181,51 @@ class ExpressionPlant final : public TwoStatePlantOf<ExpressionPlant> {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The parameters of the three plants of the paper and of the expression plant.
-struct PaperPlantParams {
-  PaperPlantKind kind = PaperPlantKind::kNominal;
-  double b = 1.0;
-  std::array<double, 2> x0{0.0, 0.0};
-};
-struct ExpressionPlantParams {
-  ExpressionPlantConfig expression;
-  double b = 1.0;
-  std::array<double, 2> x0{0.0, 0.0};
+}  // namespace adrcsm::sim
+
+namespace adrcsm {
+
+/// The keys of model "paper-nominal", "paper-matched" or "paper-unmatched".
+template <sim::PaperPlantKind K>
+struct Describe<sim::PaperPlantParams<K>> {
+  using P = sim::PaperPlantParams<K>;  ///< the described struct
+  /// The value of model.
+  static constexpr const char* kKey = K == sim::PaperPlantKind::kNominal   ? "paper-nominal"
+                                      : K == sim::PaperPlantKind::kMatched ? "paper-matched"
+                                                                           : "paper-unmatched";
+  static constexpr const char* kOwner = kKey;  ///< the name errors use
+  /// One line for the documentation tables.
+  static constexpr const char* kDoc =
+      K == sim::PaperPlantKind::kNominal ? "the paper's eq. 57: x1' = x2, x2' = sin(x1) + x2 + b u"
+      : K == sim::PaperPlantKind::kMatched ? "the paper's eq. 58: x1' = x2, x2' = 10 sin(0.5 x1) + "
+                                             "cos(x2) + b u"
+                                           : "the paper's eq. 59: x1' = x2 + sin(x1), x2' = 10 "
+                                             "sin(0.5 x1) + cos(x2) + b u";
+  /// The fields, in reading order.
+  static constexpr auto kFields =
+      std::tuple{number_field("b", &P::b, Domain::kNonZero, "", "input gain of x2' = h + b u"),
+                 array_field("x0", &P::x0, Domain::kFinite, "", "initial state [x1, x2]")};
 };
 
-}  // namespace adrcsm::sim
+/// The keys of model "expression".
+template <>
+struct Describe<sim::ExpressionPlantParams> {
+  using P = sim::ExpressionPlantParams;                ///< the described struct
+  static constexpr const char* kKey = "expression";    ///< the value of model
+  static constexpr const char* kOwner = "expression";  ///< the name errors use
+  /// One line for the documentation tables.
+  static constexpr const char* kDoc =
+      "x1' = x2 + g, x2' = h + b u; g, h muParser expressions in x1, x2, t, pi and the "
+      "[plant.parameters]";
+  /// The fields, in reading order.
+  static constexpr auto kFields = std::tuple{
+      number_field("b", &P::b, Domain::kNonZero, "", "input gain of x2' = h + b u"),
+      array_field("x0", &P::x0, Domain::kFinite, "", "initial state [x1, x2]"),
+      text_field("g", &P::g, false, "g of x1' = x2 + g"),
+      text_field("h", &P::h, true, "h of x2' = h + b u (without u)"),
+      text_field("g_dot", &P::g_dot, false,
+                 "g' along the trajectory, in x1, x2, u, t and the parameters; needed by "
+                 "observer \"model\" when g is not constant")};
+};
+
+}  // namespace adrcsm

@@ -813,7 +813,8 @@ TEST(CliKeys, UpdateRewritesTheTablesOfAFileAndDictionaryListsTheKeys) {
       "intro\n<!-- adrcsm keys laws: generated, do not edit -->\n| old |\n"
       "<!-- end adrcsm keys laws -->\n";
   std::string all;
-  for (const char* s : {"observers", "controller", "reference", "joint-pair", "sensor", "actuator"})
+  for (const char* s :
+       {"observers", "controller", "reference", "plants", "joint-pair", "sensor", "actuator"})
     all += std::string("<!-- adrcsm keys ") + s +
            ": generated, do not edit -->\n<!-- end adrcsm keys " + s + " -->\n";
   const auto path = dir.path() / "keys.md";

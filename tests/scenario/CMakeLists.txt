@@ -12,3 +12,6 @@ adrcsm_src_test(sanity_test adrcsm_scenario adrcsm_test_cli)
 # The nesting limit, and --set keys read as TOML reads dotted keys.
 adrcsm_src_test(nesting_test adrcsm_scenario tomlplusplus::tomlplusplus)
 target_compile_definitions(nesting_test PRIVATE ADRCSM_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
+
+# Every plant model of sim::AllPlants: its keys, defaults, a misspelt key and its plant.
+adrcsm_src_test(plants_test adrcsm_scenario)

@@ -512,7 +512,7 @@ TEST(ScenarioExpressionPlant, ParametersAreKnownNames) {
   const Outcome o = load_error(dir, text);
   ASSERT_FALSE(o.error) << *o.error;
   const Scenario sc = load(o.file);
-  EXPECT_EQ(std::get<sim::ExpressionPlantParams>(sc.plant).expression.parameters.at("k"), 2.0);
+  EXPECT_EQ(std::get<sim::ExpressionPlantParams>(sc.plant).parameters.at("k"), 2.0);
   // The plant evaluates h with the parameter.
   const auto plant = make_plant(sc.plant);
   auto& two = dynamic_cast<sim::TwoStatePlant&>(*plant);
@@ -546,7 +546,7 @@ TEST(ScenarioPlantParameters, EveryPlantModelTakesThemInItsNumbers) {
                                   "model = \"paper-nominal\"\nb = \"2 * g0\"\n"
                                   "x0 = [\"pi / 4\", \"-g0\"]\nparameters = { g0 = 1.5 }");
   Scenario sc = load(dir.write("paper.toml", text));
-  const auto& paper = std::get<sim::PaperPlantParams>(sc.plant);
+  const auto& paper = std::get<sim::PaperPlantParams<sim::PaperPlantKind::kNominal>>(sc.plant);
   EXPECT_EQ(paper.b, 3.0);
   EXPECT_EQ(paper.x0[0], std::numbers::pi / 4);
   EXPECT_EQ(paper.x0[1], -1.5);
@@ -892,8 +892,8 @@ TEST(ScenarioOverride, ValidOverrideChangesTheValue) {
   EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[1].law).epsilon, 50.0);
   EXPECT_EQ(std::get<BrlParams<double>>(sc.controllers[0].law).epsilon, 100.0);
   EXPECT_EQ(sc.controllers[0].params.u_max, kInf);
-  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[0], 0.25);
-  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[1], -1.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams<sim::PaperPlantKind::kNominal>>(sc.plant).x0[0], 0.25);
+  EXPECT_EQ(std::get<sim::PaperPlantParams<sim::PaperPlantKind::kNominal>>(sc.plant).x0[1], -1.0);
 }
 
 TEST(ScenarioOverride, SampledSafeIsReadPerControllerAndOffByDefault) {
@@ -988,7 +988,8 @@ TEST(ScenarioOverride, BareStringValueIsAccepted) {
   TempDir dir;
   const Outcome o = load_error(dir, kGood);
   const Scenario sc = load(o.file, {"plant.model=paper-matched", "simulation.mode=continuous"});
-  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).kind, sim::PaperPlantKind::kMatched);
+  EXPECT_TRUE(
+      std::holds_alternative<sim::PaperPlantParams<sim::PaperPlantKind::kMatched>>(sc.plant));
   EXPECT_EQ(sc.simulation.mode, sim::Mode::kContinuous);
 }
 
@@ -1215,9 +1216,9 @@ TEST(ScenarioValid, DefaultsAreApplied) {
   EXPECT_EQ(sc.simulation.substeps, 1);
   EXPECT_EQ(sc.simulation.mode, sim::Mode::kSampled);
   EXPECT_EQ(sc.simulation.state_bound, 1e8);
-  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).b, 1.0);
-  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[0], 0.0);
-  EXPECT_EQ(std::get<sim::PaperPlantParams>(sc.plant).x0[1], 0.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams<sim::PaperPlantKind::kNominal>>(sc.plant).b, 1.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams<sim::PaperPlantKind::kNominal>>(sc.plant).x0[0], 0.0);
+  EXPECT_EQ(std::get<sim::PaperPlantParams<sim::PaperPlantKind::kNominal>>(sc.plant).x0[1], 0.0);
   EXPECT_EQ(std::get<sim::SineParams>(sc.reference).amplitude, 1.0);
   EXPECT_EQ(std::get<sim::SineParams>(sc.reference).omega, 1.0);
   ASSERT_EQ(sc.controllers.size(), 2u);
