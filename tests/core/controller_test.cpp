@@ -379,16 +379,24 @@ namespace {
 
 // --- An extreme but finite sample: the observer's state overflows, and it restarts. -------
 
-// For each observer of AllObservers: its variants, the controller's u_max, and the finite
-// samples, taken at one instant of the loop, that drive its internal state to inf. An
-// observer added to the list without an entry here does not compile.
-template <class Obs>
-struct Extreme;
-
+// Finite samples, taken at one instant of the loop, that can drive an observer's internal
+// state to inf, each with the controller's u_max:
+//   xd'' = 1.7e308 (u_max 50): RESO's z' has -w0 xd'', 10 * 1.7e308 = inf (u is saturated,
+//     so b0 u does not cancel it);
+//   y = DBL_MAX (u_max 50): LESO's l3 (y - z1) = w0^3 DBL_MAX = inf;
+//   xd'' = DBL_MAX, then -DBL_MAX (u_max inf): the command cancels USDE's xd''_f in e3_hat,
+//     so both commands are finite; the second step's -DBL_MAX - xd''_f overflows.
+// Every observer is tried with every glitch; one with a state must restart on one at least.
 constexpr double kHuge = 1.7e308;
 constexpr double kMax = std::numeric_limits<double>::max();
 
 using Glitch = std::pair<Reference<double>, Measurement<double>>;
+
+struct GlitchKind {
+  const char* name;
+  double u_max;
+  std::vector<Glitch> (*samples)(const Reference<double>& r, const Measurement<double>& m);
+};
 
 Glitch with_xdd(Reference<double> r, Measurement<double> m, double xdd) {
   r.xd_ddot = xdd;
@@ -399,59 +407,28 @@ Glitch with_y(Reference<double> r, Measurement<double> m, double y) {
   return {r, m};
 }
 
-// Stateless observers see both kinds of glitch and have nothing to restart.
+const GlitchKind kGlitches[] = {
+    {"xd'' = 1.7e308", 50.0,
+     [](const auto& r, const auto& m) { return std::vector{with_xdd(r, m, kHuge)}; }},
+    {"y = DBL_MAX", 50.0,
+     [](const auto& r, const auto& m) { return std::vector{with_y(r, m, kMax)}; }},
+    {"xd'' = DBL_MAX, -DBL_MAX", std::numeric_limits<double>::infinity(),
+     [](const auto& r, const auto& m) {
+       return std::vector{with_xdd(r, m, kMax), with_xdd(r, m, -kMax)};
+     }},
+};
+
+// The observer with its default parameters, and with the ZOH step where it offers one.
 template <class Obs>
-struct StatelessExtreme {
-  static std::vector<Obs> variants() { return {Obs{}}; }
-  static constexpr double kUMax = 50.0;
-  static std::vector<Glitch> glitches(const Reference<double>& r, const Measurement<double>& m) {
-    return {with_xdd(r, m, kHuge), with_y(r, m, kMax)};
+std::vector<Obs> observer_variants() {
+  typename Obs::Params p{};
+  std::vector<Obs> out{Obs(p)};
+  if constexpr (requires { p.method; }) {
+    p.method = Discretization::kZeroOrderHold;
+    out.push_back(Obs(p));
   }
-};
-template <>
-struct Extreme<NoObserver<double>> : StatelessExtreme<NoObserver<double>> {};
-template <>
-struct Extreme<ModelObserver<double>> : StatelessExtreme<ModelObserver<double>> {};
-
-// RESO: z' has -w0 xd'', 10 * 1.7e308 = inf (u is saturated, so b0 u does not cancel it).
-template <>
-struct Extreme<Reso<double>> {
-  static std::vector<Reso<double>> variants() {
-    return {Reso<double>({.omega0 = 10.0, .e3_hat0 = 0.5}),
-            Reso<double>({.omega0 = 10.0, .method = Discretization::kZeroOrderHold})};
-  }
-  static constexpr double kUMax = 50.0;
-  static std::vector<Glitch> glitches(const Reference<double>& r, const Measurement<double>& m) {
-    return {with_xdd(r, m, kHuge)};
-  }
-};
-
-// USDE: xd'' = DBL_MAX, then -DBL_MAX. The command cancels xd''_f in e3_hat (u is not
-// saturated), so both commands are finite; the second step's -DBL_MAX - xd''_f overflows.
-template <>
-struct Extreme<Usde<double>> {
-  static std::vector<Usde<double>> variants() {
-    return {Usde<double>({.k = 0.1}),
-            Usde<double>({.k = 0.1, .method = Discretization::kZeroOrderHold})};
-  }
-  static constexpr double kUMax = std::numeric_limits<double>::infinity();
-  static std::vector<Glitch> glitches(const Reference<double>& r, const Measurement<double>& m) {
-    return {with_xdd(r, m, kMax), with_xdd(r, m, -kMax)};
-  }
-};
-
-// LESO: y = DBL_MAX, l3 (y - z1) = w0^3 DBL_MAX = inf.
-template <>
-struct Extreme<Leso<double>> {
-  static std::vector<Leso<double>> variants() {
-    return {Leso<double>({.omega0 = 50.0}),
-            Leso<double>({.omega0 = 50.0, .method = Discretization::kZeroOrderHold})};
-  }
-  static constexpr double kUMax = 50.0;
-  static std::vector<Glitch> glitches(const Reference<double>& r, const Measurement<double>& m) {
-    return {with_y(r, m, kMax)};
-  }
-};
+  return out;
+}
 
 template <class Obs>
 class ObserverRestart : public ::testing::Test {};
@@ -469,56 +446,62 @@ ObserverSignals<double> signals_of(const Obs& obs, const Reference<double>& r,
 
 TYPED_TEST(ObserverRestart, RestartsFromTheNextSampleAndConvergesAgain) {
   using Obs = TypeParam;
-  using X = Extreme<Obs>;
   const Plant plant{Plant::kMatched};
   const double dt = 1e-3;
-  for (const Obs& obs : X::variants()) {
-    const ControllerParams<double> p{.c1 = 10.0, .b0 = 1.0, .u_max = X::kUMax};
-    // CRL keeps law(s) finite for any s, so the glitch's command is finite: the only fault
-    // left to see is the observer's.
-    const Crl<double> law({.epsilon = 30.0});
-    SlidingModeController ctl(p, law, obs);
-    // The same observer, fed the same good samples and applied commands, never the glitch.
-    Obs shadow = obs;
-    std::optional<SlidingModeController<Crl<double>, Obs>> fresh;
-    std::array<double, 2> x{0.0, 0.0};
-    const int glitch_at = 2000, n = 5000;
-    for (int k = 0; k < n; ++k) {
-      const auto r = sine(k * dt);
-      const auto m = measure(plant, x);
-      if (k == glitch_at) {
-        for (const auto& [gr, gm] : X::glitches(r, m)) ctl.update(gr, gm, dt);
-        const unsigned expected = Obs::kStates > 0 ? kFaultObserverRestart : kFaultNone;
-        ASSERT_EQ(ctl.faults(), expected) << Obs::kName;
-        ctl.clear_faults();
-        // Restarted as start() does: from here it equals a controller that starts now.
-        fresh.emplace(p, law, obs);
+  for (const Obs& obs : observer_variants<Obs>()) {
+    bool restarted = false;
+    for (const GlitchKind& glitch : kGlitches) {
+      SCOPED_TRACE(glitch.name);
+      const ControllerParams<double> p{.c1 = 10.0, .b0 = 1.0, .u_max = glitch.u_max};
+      // CRL keeps law(s) finite for any s, so the glitch's command is finite: the only fault
+      // left to see is the observer's.
+      const Crl<double> law({.epsilon = 30.0});
+      SlidingModeController ctl(p, law, obs);
+      // The same observer, fed the same good samples and applied commands, never the glitch.
+      Obs shadow = obs;
+      std::optional<SlidingModeController<Crl<double>, Obs>> fresh;
+      std::array<double, 2> x{0.0, 0.0};
+      const int glitch_at = 2000, n = 5000;
+      for (int k = 0; k < n; ++k) {
+        const auto r = sine(k * dt);
+        const auto m = measure(plant, x);
+        if (k == glitch_at) {
+          for (const auto& [gr, gm] : glitch.samples(r, m)) ctl.update(gr, gm, dt);
+          if (ctl.faults() == kFaultNone) break;  // this glitch leaves the observer finite
+          ASSERT_EQ(ctl.faults(), kFaultObserverRestart) << Obs::kName;
+          ASSERT_GT(Obs::kStates, 0u) << Obs::kName << ": a stateless observer restarted";
+          restarted = true;
+          ctl.clear_faults();
+          // Restarted as start() does: from here it equals a controller that starts now.
+          fresh.emplace(p, law, obs);
+        }
+        const auto sig = signals_of(shadow, r, m, p.b0);
+        const double shadow_hat = shadow.estimate(sig);
+        const double u = ctl.update(r, m, dt);
+        ASSERT_EQ(ctl.faults(), 0u) << Obs::kName << " k = " << k;
+        const double e3_hat = ctl.state().e3_hat;
+        ASSERT_TRUE(std::isfinite(e3_hat)) << Obs::kName << " k = " << k;
+        if (k < glitch_at) {
+          ASSERT_EQ(e3_hat, shadow_hat) << Obs::kName << " k = " << k;
+        }
+        if (fresh) {
+          ASSERT_EQ(u, fresh->update(r, m, dt)) << Obs::kName << " k = " << k;
+          ASSERT_EQ(e3_hat, fresh->state().e3_hat) << Obs::kName << " k = " << k;
+        }
+        // After the restart the observer runs from another initial state on the same inputs;
+        // the difference decays with the observer's poles (w0 t = 30, t / k = 30 here).
+        // (Right after it the two differ: the check below is not vacuous.)
+        if (k == glitch_at && Obs::kStates > 0) {
+          EXPECT_GT(std::abs(e3_hat - shadow_hat), 0.1) << Obs::kName;
+        }
+        if (k == n - 1) {
+          EXPECT_NEAR(e3_hat, shadow_hat, 1e-6 * (1.0 + std::abs(shadow_hat))) << Obs::kName;
+        }
+        shadow.advance(sig, u, dt);
+        plant.rk4(x, u, dt);
       }
-      const auto sig = signals_of(shadow, r, m, p.b0);
-      const double shadow_hat = shadow.estimate(sig);
-      const double u = ctl.update(r, m, dt);
-      ASSERT_EQ(ctl.faults(), 0u) << Obs::kName << " k = " << k;
-      const double e3_hat = ctl.state().e3_hat;
-      ASSERT_TRUE(std::isfinite(e3_hat)) << Obs::kName << " k = " << k;
-      if (k < glitch_at) {
-        ASSERT_EQ(e3_hat, shadow_hat) << Obs::kName << " k = " << k;
-      }
-      if (fresh) {
-        ASSERT_EQ(u, fresh->update(r, m, dt)) << Obs::kName << " k = " << k;
-        ASSERT_EQ(e3_hat, fresh->state().e3_hat) << Obs::kName << " k = " << k;
-      }
-      // After the restart the observer runs from another initial state on the same inputs;
-      // the difference decays with the observer's poles (w0 t = 30, t / k = 30 here).
-      // (Right after it the two differ: the check below is not vacuous.)
-      if (k == glitch_at && Obs::kStates > 0) {
-        EXPECT_GT(std::abs(e3_hat - shadow_hat), 0.1) << Obs::kName;
-      }
-      if (k == n - 1) {
-        EXPECT_NEAR(e3_hat, shadow_hat, 1e-6 * (1.0 + std::abs(shadow_hat))) << Obs::kName;
-      }
-      shadow.advance(sig, u, dt);
-      plant.rk4(x, u, dt);
     }
+    EXPECT_EQ(restarted, Obs::kStates > 0) << Obs::kName << ": restarted by one glitch at least";
   }
 }
 

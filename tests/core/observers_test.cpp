@@ -457,15 +457,15 @@ TEST(Leso, ZeroOrderHoldMatricesAgreeWithAHighPrecisionReference) {
 
 // --- max_stable_step(): the bound the simulator warns with, against the observer itself ----
 
-// An observer of type O with forward Euler (Euler = true) or the exact ZOH step; every
-// observer of AllObservers needs an entry (std::get does not compile otherwise).
+// An observer of type O with its default parameters, stepped by forward Euler (euler = true)
+// or the exact ZOH step where its parameters choose (a `method`); any observer of
+// AllObservers, with no entry of its own.
 template <class O>
 O stability_observer(bool euler) {
-  const auto m = euler ? Discretization::kForwardEuler : Discretization::kZeroOrderHold;
-  const std::tuple observers{
-      NoObserver<double>{}, ModelObserver<double>{}, Reso<double>({.omega0 = 50.0, .method = m}),
-      Usde<double>({.k = 0.02, .method = m}), Leso<double>({.omega0 = 50.0, .method = m})};
-  return std::get<O>(observers);
+  typename O::Params p{};
+  if constexpr (requires { p.method; })
+    p.method = euler ? Discretization::kForwardEuler : Discretization::kZeroOrderHold;
+  return O(p);
 }
 
 // The largest |state| after `steps` steps of dt from state (1, 1, ...) with every input 0,
