@@ -52,3 +52,7 @@ if(ADRCSM_WITH_MPI)
   target_link_libraries(adrcsm_sweep PUBLIC MPI::MPI_CXX)
   target_compile_definitions(adrcsm_sweep PRIVATE ADRCSM_WITH_MPI=1)
 endif()
+
+# The adrcsm command's shared flags, its first word and its keys command (CLI11 wiring).
+add_library(adrcsm_cli_support STATIC cli/command_word.cpp cli/flags.cpp cli/keys.cpp)
+target_link_libraries(adrcsm_cli_support PUBLIC adrcsm_run CLI11::CLI11 PRIVATE adrcsm_warnings)

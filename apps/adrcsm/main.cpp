@@ -13,7 +13,7 @@
 //   adrcsm tune SCENARIO --free KEY=LO:HI ... --objective EXPR [--constraint EXPR ...]
 //                [--controller NAME] [--vary KEY=DIST ... --samples N [--statistic p95]]
 //                [--budget N] [--seed S] [--jobs J] [-o DIR]
-//   adrcsm keys [laws | observers | controller | reference | joint-pair | sensor | actuator]
+//   adrcsm keys [SECTION]  (adrcsm help keys lists the sections)
 //                the scenario key tables of docs/scenarios.md, from the descriptors
 //   adrcsm keys --update docs/scenarios.md   rewrites those tables in place
 //   adrcsm keys --dictionary                  every described name, as a libFuzzer dictionary
@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/command_word.hpp"
+#include "cli/keys.hpp"
 #include "commands.hpp"
 #include "report/output_dir.hpp"
 #include "scenario/schema_docs.hpp"
@@ -42,116 +44,6 @@
 
 namespace adrcsm::cli {
 namespace {
-
-// FILE with its generated tables rewritten (schema_update): the new text goes to a file
-// beside it, with FILE's permissions, which then replaces FILE, so FILE is whole either way.
-void update_tables(const std::string& file) {
-  if (file.empty()) throw std::invalid_argument("--update needs the file to rewrite");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(file + ": cannot read it");
-  const std::string doc{std::istreambuf_iterator<char>(in), {}};
-  const std::string now = scenario::schema_update(doc);
-  if (now == doc) return;
-  const std::filesystem::path tmp = file + ".update-tmp";
-  {
-    report::OutputFile f(tmp);  // removes what it wrote when a write fails
-    f.stream() << now;
-    f.commit();
-  }
-  try {
-    std::filesystem::permissions(tmp, std::filesystem::status(file).permissions());
-    std::filesystem::rename(tmp, file);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
-  std::cout << "keys: updated the key tables of " << file << "\n";
-}
-
-// The key tables of one section, or of all under ### headings when none is given; or FILE
-// rewritten (--update), or the dictionary (--dictionary).
-int keys(const std::string* section, bool dictionary, const std::string* update) {
-  try {
-    if (update) {
-      if (section) throw std::invalid_argument("--update takes no section");
-      if (dictionary) throw std::invalid_argument("choose one: --update or --dictionary");
-      update_tables(*update);
-      return 0;
-    }
-    if (dictionary) {
-      if (section) throw std::invalid_argument("--dictionary takes no section");
-      std::cout << scenario::schema_dictionary();
-      return 0;
-    }
-    if (section) {
-      std::cout << scenario::schema_markdown(*section);
-      return 0;
-    }
-    std::string all;
-    for (const auto& s : scenario::schema_sections())
-      all += (all.empty() ? "### " : "\n### ") + s + "\n\n" + scenario::schema_markdown(s);
-    std::cout << all;
-    return 0;
-  } catch (const std::invalid_argument& e) {  // bad input
-    std::fprintf(stderr, "keys: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {  // an output that failed
-    std::fprintf(stderr, "keys: %s\n", e.what());
-    return 1;
-  }
-}
-
-// The command word before CLI11 parses: `adrcsm help [COMMAND]` prints the help of the
-// command or of them all (exit 0); a word that names no command is refused with the nearest
-// one suggested (exit 2), where CLI11 would say "A subcommand is required"; no word at all
-// lists the commands. nullopt: parse as usual.
-std::optional<int> command_word(CLI::App& app, int argc, char** argv) {
-  std::vector<std::string> names;
-  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
-  const std::string list = scenario::join(names);
-  int at = 1;
-  while (at < argc && argv[at][0] == '-') {
-    const std::string flag = argv[at];
-    if (flag == "-h" || flag == "--help" || flag == "--version") return std::nullopt;
-    ++at;
-  }
-  if (at == argc) {
-    std::fprintf(stderr,
-                 "adrcsm: a command is required: %s (adrcsm help COMMAND for its options)\n",
-                 list.c_str());
-    return 2;
-  }
-  const std::string word = argv[at];
-  if (word == "help") {
-    if (at + 1 == argc) {
-      std::cout << app.help();
-      return 0;
-    }
-    const std::string topic = argv[at + 1];
-    if (std::find(names.begin(), names.end(), topic) != names.end()) {
-      try {
-        app.parse(topic + " --help", false);  // as `adrcsm COMMAND --help` prints it
-      } catch (const CLI::ParseError& e) {
-        return app.exit(e);
-      }
-      return 0;
-    }
-    const std::string near = scenario::Reader::suggest(topic, names);
-    std::fprintf(stderr, "adrcsm help: no command '%s'%s; commands: %s\n",
-                 scenario::one_line(topic).c_str(),
-                 near.empty() ? "" : (" (did you mean '" + near + "'?)").c_str(), list.c_str());
-    return 2;
-  }
-  if (std::find(names.begin(), names.end(), word) != names.end()) return std::nullopt;
-  const std::string near = scenario::Reader::suggest(word, names);
-  std::fprintf(stderr,
-               "adrcsm: no command '%s'%s; commands: %s (adrcsm help COMMAND for its "
-               "options)\n",
-               scenario::one_line(word).c_str(),
-               near.empty() ? "" : (" (did you mean '" + near + "'?)").c_str(), list.c_str());
-  return 2;
-}
 
 // run SCENARIO and check SCENARIO.
 Command run_command(CLI::App& app, const bool& quiet, bool check_only) {

@@ -134,8 +134,7 @@ std::vector<ExactError> exact_errors() {
        "[simulation]", "simulation.duration", "missing; required, a number in (0, inf)"},
       {"Missing_PlantModelListsTheModels", replace_line(kGood, "model", "b = 1"), "[plant]",
        "plant.model",
-       "missing; required, one of \"paper-nominal\", \"paper-matched\", \"paper-unmatched\", "
-       "\"expression\", \"joint-pair\""},
+       "missing; required, one of " + adrcsm_test::keys_text(sim::AllPlants{}, "\"")},
       {"Missing_LawTypeListsTheLaws",
        replace_line(kGood, "epsilon = 100", "law = { epsilon = 100 }"), "law = { epsilon",
        "controller[0].law.type",

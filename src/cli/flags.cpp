@@ -1,7 +1,9 @@
+// The adrcsm command's shared flags and checks (flags.hpp).
+#include "flags.hpp"
+
 #include <charconv>
 #include <cstdio>
 
-#include "commands.hpp"
 #include "report/mat.hpp"
 #include "scenario/sanity.hpp"
 
