@@ -24,22 +24,8 @@ import numpy as np
 
 import adrcsm
 
-SCENARIO = """name = "bench-1e6"
-[simulation]
-duration = 1000.0
-sample_time = 0.001
-[plant]
-model = "paper-unmatched"
-[reference]
-signal = "sine"
-[metrics]
-steady_window = 2.0
-[[controller]]
-name = "BRL"
-c1 = 10.0
-law = { type = "brl", epsilon = 30.0, a = 0.5 }
-observer = { type = "reso", omega0 = 10.0 }
-"""
+# One controller (BRL with a RESO) on the paper's unmatched plant for 1000 s at 1 kHz.
+SCENARIO = Path(__file__).with_name("bench-1e6.toml")
 
 
 def best(f, rounds):
@@ -55,8 +41,7 @@ def main():
     cli = sys.argv[1]
     rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 5
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "bench.toml"
-        path.write_text(SCENARIO)
+        path = SCENARIO
         out = Path(tmp) / "out"
 
         def run_cli():

@@ -5,6 +5,8 @@ function(adrcsm_fuzzer name)
   add_executable(${name} ${name}.cpp fuzz_support.hpp)
   # muparser: the harnesses name the known finding of fuzz_support.hpp by its exception.
   target_link_libraries(${name} PRIVATE adrcsm_warnings muparser::muparser ${ARGN})
+  # tests/support/scenarios.hpp: the seed scenarios the tests use too.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()

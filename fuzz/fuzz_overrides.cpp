@@ -27,35 +27,16 @@
 #include "run/run.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/scenario.hpp"
+#include "support/scenarios.hpp"
 #include "sweep/sweep.hpp"
 
 namespace {
 
 constexpr double kMaxRuns = 256;
 
-constexpr const char* kClosedLoop = R"(name = "fuzz-closed-loop"
-[simulation]
-duration = 1.0
-sample_time = 0.001
-[plant]
-model = "paper-matched"
-b = 1.0
-x0 = [0.0, 0.0]
-[reference]
-signal = "step"
-value = 1.0
-[metrics]
-steady_window = 0.5
-[[controller]]
-name = "BRL"
-c1 = 10.0
-law = { type = "brl", epsilon = 30.0, a = 0.5 }
-observer = { type = "reso", omega0 = 10.0 }
-[[controller]]
-name = "CRL"
-c1 = 10.0
-law = { type = "crl", epsilon = 30.0 }
-)";
+// The closed-loop scenario: two controllers (BRL with a RESO, CRL) on the paper's unmatched
+// plant, tests/support/scenarios.hpp's kUnmatchedPair.
+const std::string& kClosedLoop = adrcsm_test::kUnmatchedPair;
 
 constexpr const char* kReaching = R"(name = "fuzz-reaching"
 [reaching]

@@ -46,12 +46,9 @@ struct ControllerParams {
 
 /// The fields of ControllerParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<ControllerParams<T>> {
-  using P = ControllerParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "";              ///< no key ("")
-  static constexpr const char* kOwner = "controller";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "u = sat((c1 e2 + xd'' + e3_hat + eps K(s)) / b0)";
+struct Describe<ControllerParams<T>>
+    : Names<"", "controller", "u = sat((c1 e2 + xd'' + e3_hat + eps K(s)) / b0)"> {
+  using P = ControllerParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("c1", &P::c1, Domain::kPositive, "1/s", "sliding-surface slope", true),

@@ -1,7 +1,7 @@
 // adrcsm: descriptors of parameter structs, the one place that names their fields.
 //
 // Every parameter struct P of a law, an observer or the controller has a specialisation
-// `Describe<P>` (beside P) with
+// `Describe<P>` (beside P), on the base Names<kKey, kOwner, kDoc>, with
 //
 //   kKey     the name a scenario file and the command use ("brl"; "" where none)
 //   kOwner   the name errors use ("BRL")
@@ -202,6 +202,26 @@ constexpr TextField<P, S> text_field(const char* name, S P::*member, bool requir
                                      const char* doc) noexcept {
   return {name, member, required, doc};
 }
+
+/// A string literal as a template argument: Names<"brl", "BRL", "...">.
+template <std::size_t N>
+struct Text {
+  char value[N];  ///< the characters and the terminating NUL
+  /// The literal's characters.
+  constexpr Text(const char (&s)[N]) noexcept {  // NOLINT: implicit, as a literal converts
+    for (std::size_t i = 0; i < N; ++i) value[i] = s[i];
+  }
+};
+
+/// The three names of a descriptor, as a base of Describe<P>: kKey, the name scenario
+/// files and the command use ("" for none); kOwner, the name errors use; kDoc, one line for
+/// the documentation tables.
+template <Text Key, Text Owner, Text Doc>
+struct Names {
+  static constexpr const char* kKey = Key.value;      ///< the name files and flags use
+  static constexpr const char* kOwner = Owner.value;  ///< the name errors use
+  static constexpr const char* kDoc = Doc.value;      ///< one line for the documentation
+};
 
 /// Specialised beside each parameter struct; the primary template is never defined, so a
 /// struct without a descriptor fails to compile wherever one is needed.

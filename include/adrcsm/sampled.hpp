@@ -98,12 +98,9 @@ struct SampledParams {
 
 /// The fields of SampledParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<SampledParams<T>> {
-  using P = SampledParams<T>;                           ///< the described struct
-  static constexpr const char* kKey = "";               ///< no key ("")
-  static constexpr const char* kOwner = "sampled law";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "the law held over a sample: cap or implicit step";
+struct Describe<SampledParams<T>>
+    : Names<"", "sampled law", "the law held over a sample: cap or implicit step"> {
+  using P = SampledParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("kappa", &P::kappa, Domain::kPositiveOrInf, "1/s",

@@ -178,11 +178,8 @@ class ActuatedPlant final : public Plant {
 namespace adrcsm {
 
 template <>
-struct Describe<sim::OutputSensorParams> {
-  using P = sim::OutputSensorParams;
-  static constexpr const char* kKey = "y";
-  static constexpr const char* kOwner = "sensor.y";
-  static constexpr const char* kDoc = "the measured output y";
+struct Describe<sim::OutputSensorParams> : Names<"y", "sensor.y", "the measured output y"> {
+  using P = sim::OutputSensorParams;  ///< the described struct
   static constexpr auto kFields = std::tuple{
       number_field("noise", &P::noise, Domain::kNonNegative, "output units",
                    "standard deviation of additive Gaussian noise, 0 = off; added after the "
@@ -200,11 +197,9 @@ struct Describe<sim::OutputSensorParams> {
 };
 
 template <>
-struct Describe<sim::RateSensorParams> {
-  using P = sim::RateSensorParams;
-  static constexpr const char* kKey = "y_dot";
-  static constexpr const char* kOwner = "sensor.y_dot";
-  static constexpr const char* kDoc = "the measured output rate y'";
+struct Describe<sim::RateSensorParams>
+    : Names<"y_dot", "sensor.y_dot", "the measured output rate y'"> {
+  using P = sim::RateSensorParams;  ///< the described struct
   static constexpr auto kFields = std::tuple{
       choice_field(
           "source", &P::source,
@@ -226,11 +221,9 @@ struct Describe<sim::RateSensorParams> {
 };
 
 template <>
-struct Describe<sim::ActuatorParams> {
-  using P = sim::ActuatorParams;
-  static constexpr const char* kKey = "actuator";
-  static constexpr const char* kOwner = "actuator";
-  static constexpr const char* kDoc = "the controller's command on its way to the plant";
+struct Describe<sim::ActuatorParams>
+    : Names<"actuator", "actuator", "the controller's command on its way to the plant"> {
+  using P = sim::ActuatorParams;  ///< the described struct
   static constexpr auto kFields = std::tuple{
       number_field("rate_limit", &P::rate_limit, Domain::kPositiveOrInf, "unit of u/s",
                    "bound R of |du/dt|: the output moves at most R T a sample, from 0"),

@@ -122,11 +122,10 @@ namespace adrcsm {
 
 /// The scenario keys of JointPairParams, in declaration (and validation) order.
 template <>
-struct Describe<sim::JointPairParams> {
-  using P = sim::JointPairParams;
-  static constexpr const char* kKey = "joint-pair";
-  static constexpr const char* kOwner = "joint-pair";
-  static constexpr const char* kDoc = "simulated pair of coupled robot joints (docs/joint_pair.md)";
+struct Describe<sim::JointPairParams>
+    : Names<"joint-pair", "joint-pair",
+            "simulated pair of coupled robot joints (docs/joint_pair.md)"> {
+  using P = sim::JointPairParams;  ///< the described struct
   /// Keys of earlier versions, each with where it went: an error that says so.
   static constexpr std::pair<const char*, const char*> kMoved[] = {
       {"encoder_counts_4", "[sensor.y] counts_per_rev"},

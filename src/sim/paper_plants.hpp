@@ -209,14 +209,11 @@ struct Describe<sim::PaperPlantParams<K>> {
 
 /// The keys of model "expression".
 template <>
-struct Describe<sim::ExpressionPlantParams> {
-  using P = sim::ExpressionPlantParams;                ///< the described struct
-  static constexpr const char* kKey = "expression";    ///< the value of model
-  static constexpr const char* kOwner = "expression";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc =
-      "x1' = x2 + g, x2' = h + b u; g, h muParser expressions in x1, x2, t, pi and the "
-      "[plant.parameters]";
+struct Describe<sim::ExpressionPlantParams>
+    : Names<"expression", "expression",
+            "x1' = x2 + g, x2' = h + b u; g, h muParser expressions in x1, x2, t, pi and the "
+            "[plant.parameters]"> {
+  using P = sim::ExpressionPlantParams;  ///< the described struct
   /// The fields, in reading order.
   static constexpr auto kFields = std::tuple{
       number_field("b", &P::b, Domain::kNonZero, "", "input gain of x2' = h + b u"),

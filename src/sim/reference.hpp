@@ -37,21 +37,17 @@ struct ExpressionReferenceParams {
 
 namespace adrcsm {
 template <>
-struct Describe<sim::StepParams> {
-  using P = sim::StepParams;
-  static constexpr const char* kKey = "step";
-  static constexpr const char* kOwner = "step";
-  static constexpr const char* kDoc = "xd = value for t >= time, 0 before; xd' = xd'' = 0";
+struct Describe<sim::StepParams>
+    : Names<"step", "step", "xd = value for t >= time, 0 before; xd' = xd'' = 0"> {
+  using P = sim::StepParams;  ///< the described struct
   static constexpr auto kFields =
       std::tuple{number_field("value", &P::value, Domain::kFinite, "", "xd after the step"),
                  number_field("time", &P::time, Domain::kNonNegative, "s", "time of the step")};
 };
 template <>
-struct Describe<sim::SineParams> {
-  using P = sim::SineParams;
-  static constexpr const char* kKey = "sine";
-  static constexpr const char* kOwner = "sine";
-  static constexpr const char* kDoc = "xd = offset + amplitude sin(omega t + phase)";
+struct Describe<sim::SineParams>
+    : Names<"sine", "sine", "xd = offset + amplitude sin(omega t + phase)"> {
+  using P = sim::SineParams;  ///< the described struct
   static constexpr auto kFields =
       std::tuple{number_field("amplitude", &P::amplitude, Domain::kFinite, "", "amplitude"),
                  number_field("omega", &P::omega, Domain::kFinite, "rad/s", "angular frequency"),
@@ -59,12 +55,10 @@ struct Describe<sim::SineParams> {
                  number_field("offset", &P::offset, Domain::kFinite, "", "offset")};
 };
 template <>
-struct Describe<sim::ExpressionReferenceParams> {
-  static constexpr const char* kKey = "expression";
-  static constexpr const char* kOwner = "expression";
-  static constexpr const char* kDoc =
-      "xd (required), xd_dot, xd_ddot: expressions in t; a missing derivative is a central "
-      "difference with step 1e-4 s (one-sided for t < 1e-4 s)";
+struct Describe<sim::ExpressionReferenceParams>
+    : Names<"expression", "expression",
+            "xd (required), xd_dot, xd_ddot: expressions in t; a missing derivative is a central "
+            "difference with step 1e-4 s (one-sided for t < 1e-4 s)"> {
   static constexpr std::tuple<> kFields{};  // strings: read by the scenario reader
 };
 }  // namespace adrcsm

@@ -39,12 +39,8 @@ struct BrlParams {
 
 /// The fields of BrlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<BrlParams<T>> {
-  using P = BrlParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "brl";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "BRL";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "brachistochrone law s' = -eps B(s)";
+struct Describe<BrlParams<T>> : Names<"brl", "BRL", "brachistochrone law s' = -eps B(s)"> {
+  using P = BrlParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields =
       std::tuple{number_field("epsilon", &P::epsilon, Domain::kPositive, "1/s", "gain"),

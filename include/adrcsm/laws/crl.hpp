@@ -18,12 +18,8 @@ struct CrlParams {
 
 /// The fields of CrlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<CrlParams<T>> {
-  using P = CrlParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "crl";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "CRL";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "constant-rate law s' = -eps sgn(s)";
+struct Describe<CrlParams<T>> : Names<"crl", "CRL", "constant-rate law s' = -eps sgn(s)"> {
+  using P = CrlParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields =
       std::tuple{number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "gain")};

@@ -29,12 +29,9 @@ struct DhrlParams {
 
 /// The fields of DhrlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<DhrlParams<T>> {
-  using P = DhrlParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "dhrl";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "DHRL";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "double hyperbolic law s' = -k1 tanh(a s) - k2 sinh(b s)";
+struct Describe<DhrlParams<T>>
+    : Names<"dhrl", "DHRL", "double hyperbolic law s' = -k1 tanh(a s) - k2 sinh(b s)"> {
+  using P = DhrlParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("k1", &P::k1, Domain::kPositive, "(unit of s)/s", "tanh gain"),

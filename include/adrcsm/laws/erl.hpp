@@ -25,13 +25,10 @@ struct ErlParams {
 
 /// The fields of ErlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<ErlParams<T>> {
-  using P = ErlParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "erl";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "ERL";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc =
-      "exponential law s' = -eps sgn(s) / (alpha + (1 - alpha) exp(-beta |s|^p))";
+struct Describe<ErlParams<T>>
+    : Names<"erl", "ERL",
+            "exponential law s' = -eps sgn(s) / (alpha + (1 - alpha) exp(-beta |s|^p))"> {
+  using P = ErlParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "gain"),

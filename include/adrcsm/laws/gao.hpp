@@ -22,13 +22,11 @@ struct GaoParams {
 
 /// The fields of GaoParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<GaoParams<T>> {
-  using P = GaoParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "gao";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "Gao";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc =
-      "Gao's discrete law s[k+1] = (1 - q T) s[k] - eps T sgn(s[k]): s' = -q s - eps sgn(s)";
+struct Describe<GaoParams<T>>
+    : Names<
+          "gao", "Gao",
+          "Gao's discrete law s[k+1] = (1 - q T) s[k] - eps T sgn(s[k]): s' = -q s - eps sgn(s)"> {
+  using P = GaoParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)/s", "switching gain"),

@@ -19,12 +19,8 @@ struct PrlParams {
 
 /// The fields of PrlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<PrlParams<T>> {
-  using P = PrlParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "prl";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "PRL";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "power-rate law s' = -eps |s|^alpha sgn(s)";
+struct Describe<PrlParams<T>> : Names<"prl", "PRL", "power-rate law s' = -eps |s|^alpha sgn(s)"> {
+  using P = PrlParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)^(1-alpha)/s", "gain"),

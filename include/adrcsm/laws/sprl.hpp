@@ -21,12 +21,9 @@ struct SprlParams {
 
 /// The fields of SprlParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<SprlParams<T>> {
-  using P = SprlParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "sprl";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "SPRL";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "saturated power-rate law s' = -eps fal(s, alpha, delta)";
+struct Describe<SprlParams<T>>
+    : Names<"sprl", "SPRL", "saturated power-rate law s' = -eps fal(s, alpha, delta)"> {
+  using P = SprlParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("epsilon", &P::epsilon, Domain::kPositive, "(unit of s)^(1-alpha)/s", "gain"),

@@ -41,12 +41,9 @@ struct LesoParams {
 
 /// The fields of LesoParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<LesoParams<T>> {
-  using P = LesoParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "leso";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "LESO";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "full-order linear ESO from y alone, poles at -omega0";
+struct Describe<LesoParams<T>>
+    : Names<"leso", "LESO", "full-order linear ESO from y alone, poles at -omega0"> {
+  using P = LesoParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields =
       std::tuple{number_field("omega0", &P::omega0, Domain::kPositive, "rad/s", "bandwidth", true),

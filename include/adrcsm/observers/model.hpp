@@ -15,11 +15,9 @@ struct ModelObserverParams {
 };
 /// ModelObserverParams for the readers and writers: key, owner and doc line; no fields.
 template <>
-struct Describe<ModelObserverParams> {
-  static constexpr const char* kKey = "model";  ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "model observer";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "e3_hat = the plant's true e3 (needs a plant that knows it)";
+struct Describe<ModelObserverParams>
+    : Names<"model", "model observer",
+            "e3_hat = the plant's true e3 (needs a plant that knows it)"> {
   /// No fields.
   static constexpr std::tuple<> kFields{};
 };

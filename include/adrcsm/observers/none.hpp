@@ -15,11 +15,7 @@ struct NoObserverParams {
 };
 /// NoObserverParams for the readers and writers: key, owner and doc line; no fields.
 template <>
-struct Describe<NoObserverParams> {
-  static constexpr const char* kKey = "none";  ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "no observer";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "no observer: e3_hat = 0";
+struct Describe<NoObserverParams> : Names<"none", "no observer", "no observer: e3_hat = 0"> {
   /// No fields.
   static constexpr std::tuple<> kFields{};
 };

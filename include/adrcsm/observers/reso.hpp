@@ -21,12 +21,9 @@ struct ResoParams {
 
 /// The fields of ResoParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<ResoParams<T>> {
-  using P = ResoParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "reso";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "RESO";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "reduced-order ESO: e3_hat' = omega0 (e3 - e3_hat)";
+struct Describe<ResoParams<T>>
+    : Names<"reso", "RESO", "reduced-order ESO: e3_hat' = omega0 (e3 - e3_hat)"> {
+  using P = ResoParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields = std::tuple{
       number_field("omega0", &P::omega0, Domain::kPositive, "rad/s", "bandwidth", true),

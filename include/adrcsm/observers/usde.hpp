@@ -21,12 +21,9 @@ struct UsdeParams {
 
 /// The fields of UsdeParams (names, units, allowed ranges) for the readers and writers.
 template <std::floating_point T>
-struct Describe<UsdeParams<T>> {
-  using P = UsdeParams<T>;                       ///< the described struct
-  static constexpr const char* kKey = "usde";    ///< the name scenario files and the command use
-  static constexpr const char* kOwner = "USDE";  ///< the name errors use
-  /// One line for the documentation tables.
-  static constexpr const char* kDoc = "unknown-system-dynamics estimator, filters k v_f' + v_f = v";
+struct Describe<UsdeParams<T>>
+    : Names<"usde", "USDE", "unknown-system-dynamics estimator, filters k v_f' + v_f = v"> {
+  using P = UsdeParams<T>;  ///< the described struct
   /// The fields, in the order validate() checks them.
   static constexpr auto kFields =
       std::tuple{number_field("k", &P::k, Domain::kPositive, "s", "filter time constant", true),
