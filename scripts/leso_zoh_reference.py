@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reference values of the LESO's exact zero-order-hold matrices, for tests/core/observers_test.cpp.
 
-    python3 scripts/leso_zoh_reference.py > table.txt
+    python3 scripts/leso_zoh_reference.py > tests/core/data/leso_zoh_reference.csv
 
 The LESO z' = M z + N (u, y), M = [[-3w, 1, 0], [-3w^2, 0, 1], [-w^3, 0, 0]],
 N = [[0, 3w], [b0, 3w^2], [0, w^3]], held over dt: z+ = Phi z + Gamma (u, y) with
@@ -13,9 +13,9 @@ share nothing but the inputs:
   1. scaling and squaring of the 5 x 5 augmented matrix with a Taylor series (the generic
      method, which does not know that M + w I is nilpotent), and
   2. the closed form of docs/maths.md ("LESO exact discretisation").
-They must agree to 1e-60 relative, entry by entry; the script stops otherwise. It prints one
-C++ initialiser per (omega0, dt): {omega0, dt, {Phi row-major}, {Gamma row-major}}, each number
-to 21 significant digits (the double nearest to it is the reference to within half an ulp).
+They must agree to 1e-60 relative, entry by entry; the script stops otherwise. It prints a CSV
+row per (omega0, dt): omega0, dt, Phi row-major (phi11 ... phi33), Gamma row-major (columns u,
+y: gamma1u, gamma1y, ..., gamma3y), each number to 21 significant digits (the double nearest to it is the reference to within half an ulp).
 """
 from decimal import Decimal, getcontext
 from fractions import Fraction
@@ -93,6 +93,8 @@ def text(v):
 
 def main():
     b0 = exact(B0)
+    print("omega0,dt," + ",".join(f"phi{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)) + "," +
+          ",".join(f"gamma{i}{c}" for i in (1, 2, 3) for c in "uy"))
     for w_f in OMEGAS:
         for dt_f in DTS:
             w, dt = exact(w_f), exact(dt_f)
@@ -101,9 +103,7 @@ def main():
             for g, c in zip(g_phi + g_gamma, c_phi + c_gamma):
                 if abs(g - c) > Decimal("1e-60") * abs(c):
                     raise SystemExit(f"disagree at omega0 = {w_f}, dt = {dt_f}: {g} vs {c}")
-            print(f"    {{{w_f!r}, {dt_f!r},\n"
-                  f"     {{{', '.join(text(v) for v in c_phi)}}},\n"
-                  f"     {{{', '.join(text(v) for v in c_gamma)}}}}},")
+            print(",".join([repr(w_f), repr(dt_f)] + [text(v) for v in c_phi + c_gamma]))
 
 
 if __name__ == "__main__":

@@ -47,6 +47,8 @@ foreach(source ${adrcsm_part_tests})
   adrcsm_test(${area}_${name} ${source})
 endforeach()
 adrcsm_test(observers_test core/observers_test.cpp)
+target_compile_definitions(observers_test PRIVATE
+                           ADRCSM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/core/data")
 adrcsm_test(controller_test core/controller_test.cpp)
 adrcsm_test(params_test core/params_test.cpp)
 adrcsm_test(type_list_test core/type_list_test.cpp)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "adrcsm/controller.hpp"
+#include "support/numerics.hpp"
 #include "support/table1_laws.hpp"
 #include "support/type_lists.hpp"
 
@@ -18,12 +19,7 @@ using adrcsm_test::table1_law;
 // |s| from 1e-7 to 1e2 on a geometric grid, both signs.
 template <class T>
 std::vector<T> points() {
-  std::vector<T> out;
-  for (double m = 1e-7; m < 1e2; m *= 1.07) {
-    out.push_back(T(m));
-    out.push_back(T(-m));
-  }
-  return out;
+  return adrcsm_test::signed_geometric<T>(1e-7, 1e2, 1.07);
 }
 
 // The held samples every property is checked over: the Euler map and the zoh map at two

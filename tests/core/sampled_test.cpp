@@ -10,6 +10,7 @@
 
 #include "adrcsm/band.hpp"
 #include "adrcsm/controller.hpp"
+#include "support/numerics.hpp"
 #include "support/table1_laws.hpp"
 #include "support/type_lists.hpp"
 
@@ -21,12 +22,7 @@ using adrcsm_test::table1_law;
 // |s| from 1e-9 to 1e3 on a geometric grid, both signs.
 template <class T>
 std::vector<T> points() {
-  std::vector<T> out;
-  for (double m = 1e-9; m < 1e3; m *= 1.013) {
-    out.push_back(T(m));
-    out.push_back(T(-m));
-  }
-  return out;
+  return adrcsm_test::signed_geometric<T>(1e-9, 1e3, 1.013);
 }
 
 template <class Law>

@@ -3,8 +3,21 @@
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 namespace adrcsm_test {
+
+/// +-m for m from lo up to (not reaching) hi, m growing by `ratio`: the values of s a
+/// property over every s is checked at.
+template <class T>
+std::vector<T> signed_geometric(double lo, double hi, double ratio) {
+  std::vector<T> out;
+  for (double m = lo; m < hi; m *= ratio) {
+    out.push_back(T(m));
+    out.push_back(T(-m));
+  }
+  return out;
+}
 
 /// Romberg integration of a smooth f on [lo, hi] (trapezoid + Richardson extrapolation).
 inline double romberg(const std::function<double(double)>& f, double lo, double hi,
