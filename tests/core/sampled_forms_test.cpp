@@ -18,9 +18,7 @@ using adrcsm_test::table1_law;
 
 // |s| from 1e-7 to 1e2 on a geometric grid, both signs.
 template <class T>
-std::vector<T> points() {
-  return adrcsm_test::signed_geometric<T>(1e-7, 1e2, 1.07);
-}
+const std::vector<T> kPoints = adrcsm_test::signed_geometric<T>(1e-7, 1e2, 1.07);
 
 // The held samples every property is checked over: the Euler map and the zoh map at two
 // surface slopes, at 10 kHz, 1 kHz and 100 Hz, with e2 of either sign.
@@ -56,7 +54,7 @@ TYPED_TEST(EverySampledForm, NeverCarriesSAcrossTheSurfaceOfItsMap) {
   const auto law = table1_law<TypeParam>();
   for (const auto& form : forms<T>())
     for (const auto& h : samples<T>())
-      for (const T s : points<T>()) {
+      for (const T s : kPoints<T>) {
         const T p = s - h.drift();
         const T next = h.next_s(s, sampled_rate(law, s, h, form));
         EXPECT_TRUE(next == T(0) || std::signbit(next) == std::signbit(p))
@@ -73,7 +71,7 @@ TYPED_TEST(EverySampledForm, TheCapNeverCarriesSItselfAcrossEvenWhereTheDriftWou
   for (const auto& form : forms<T>()) {
     if (!form.safe) continue;
     for (const auto& h : samples<T>())
-      for (const T s : points<T>()) {
+      for (const T s : kPoints<T>) {
         const T next = h.next_s(s, sampled_rate(law, s, h, form));
         const T tiny = T(16) * std::numeric_limits<T>::epsilon() * std::abs(s - h.drift());
         EXPECT_TRUE(std::abs(next) <= tiny || std::signbit(next) == std::signbit(s))
@@ -87,7 +85,7 @@ TYPED_TEST(EverySampledForm, IsOddInSAndE2) {
   const auto law = table1_law<TypeParam>();
   for (const auto& form : forms<T>())
     for (const auto& h : samples<T>())
-      for (const T s : points<T>()) {
+      for (const T s : kPoints<T>) {
         const HeldSample<T> mirror{h.dt, h.c1, -h.e2};
         EXPECT_EQ(sampled_rate(law, -s, mirror, form), -sampled_rate(law, s, h, form))
             << "s = " << s << ", e2 = " << h.e2;
@@ -126,7 +124,7 @@ TYPED_TEST(EverySampledForm, TheImplicitStepAsksTheLawAtTheSampleItLandsOn) {
   const T jump = std::abs(law(std::numeric_limits<T>::min()));
   int inside = 0;
   for (const auto& h : samples<T>())
-    for (const T s : points<T>()) {
+    for (const T s : kPoints<T>) {
       const T v = sampled_rate(law, s, h, implicit);
       const T next = h.next_s(s, v);
       const T p = s - h.drift();
@@ -151,7 +149,7 @@ TYPED_TEST(EverySampledForm, TheCapWithinItsLayerStepsAtMostKappaTimesTheDistanc
   const auto law = table1_law<TypeParam>();
   const T kappa = T(150), layer = T(1e-3);
   for (const auto& h : samples<T>())
-    for (const T s : points<T>()) {
+    for (const T s : kPoints<T>) {
       const T p = s - h.drift();
       const T m = std::abs(p);
       const T v = capped_rate(law, s, h, kappa, layer);
@@ -181,7 +179,7 @@ TYPED_TEST(EverySampledForm, TheDeadbeatCapIsTheLayerZeroOrAnyKappaTAtLeastOne) 
   const auto law = table1_law<TypeParam>();
   const T inf = std::numeric_limits<T>::infinity();
   for (const auto& h : samples<T>())
-    for (const T s : points<T>()) {
+    for (const T s : kPoints<T>) {
       const T deadbeat = capped_rate(law, s, h);
       EXPECT_EQ(capped_rate(law, s, h, T(150), T(0)), deadbeat);
       EXPECT_EQ(capped_rate(law, s, h, T(2) / h.dt, inf), deadbeat);
@@ -193,7 +191,7 @@ TYPED_TEST(EverySampledForm, OnTheEulerMapTheDeadbeatCapIsTheSampledSafeRate) {
   using T = typename TypeParam::Scalar;
   const auto law = table1_law<TypeParam>();
   for (const T dt : {T(1e-4), T(1e-3), T(1e-2)})
-    for (const T s : points<T>()) {
+    for (const T s : kPoints<T>) {
       // |dt v| <= |s| with v = law(s) where that holds, and -s / dt moved toward 0 else.
       const T v = law(s);
       T expected = -s / dt;
@@ -209,7 +207,7 @@ TYPED_TEST(EverySampledForm, OffIsTheLawBitForBitOnEveryMap) {
   const auto law = table1_law<TypeParam>();
   const SampledSafe off(law, SampledParams<T>{});
   for (const auto& h : samples<T>())
-    for (const T s : points<T>()) EXPECT_EQ(held_rate(off, s, h), law(s));
+    for (const T s : kPoints<T>) EXPECT_EQ(held_rate(off, s, h), law(s));
 }
 
 // --- Closed forms and the solver against independent computations ---------------------------
@@ -220,7 +218,7 @@ TEST(ImplicitStep, CrlIsTheDeadbeatCapOnTheEulerMap) {
   for (const double dt : {1e-4, 1e-3, 1e-2}) {
     const Crl<double> crl({.epsilon = 100});
     const HeldSample<double> h{dt, 0.0, 0.0};
-    for (const double s : points<double>())
+    for (const double s : kPoints<double>)
       EXPECT_EQ(implicit_rate(crl, s, h), capped_rate(crl, s, h)) << "s = " << s;
   }
 }
@@ -231,7 +229,7 @@ TEST(ImplicitStep, CrlIsTheDeadbeatCapOnTheZohMapWhereTheDriftKeepsTheSide) {
   const Crl<double> crl({.epsilon = 100});
   int compared = 0;
   for (const auto& h : samples<double>())
-    for (const double s : points<double>()) {
+    for (const double s : kPoints<double>) {
       const double p = s - h.drift();
       if (std::signbit(p) != std::signbit(s) && std::abs(p) >= h.gain() * 100) continue;
       ++compared;
@@ -247,7 +245,7 @@ TEST(ImplicitStep, PrlWithAlphaOneHalfSolvesItsQuadratic) {
   const double eps = 100;
   const Prl<double> prl({.epsilon = eps, .alpha = 0.5});
   for (const auto& h : samples<double>())
-    for (const double s : points<double>()) {
+    for (const double s : kPoints<double>) {
       const double p = s - h.drift(), G = h.gain(), m = std::abs(p);
       const double r = 2 * m / (G * eps + std::sqrt(G * eps * G * eps + 4 * m));
       const double expected = -eps * r * (p > 0 ? 1 : -1);
@@ -261,7 +259,7 @@ TEST(ImplicitStep, GaoIsItsAffineRootAndSprlItsLinearOneInsideDelta) {
   const Gao<double> gao({.epsilon = 100, .q = 10});
   const Sprl<double> sprl({.epsilon = 100, .alpha = 0.5, .delta = 0.5});
   for (const auto& h : samples<double>())
-    for (const double s : points<double>()) {
+    for (const double s : kPoints<double>) {
       const double p = s - h.drift(), G = h.gain(), m = std::abs(p);
       const double sign = p > 0 ? 1 : -1;
       if (m > G * 100) {
@@ -296,7 +294,7 @@ TEST(ImplicitStep, TheRootSearchIsBoundedAndUsuallyShort) {
   const CountingBrl law;
   long worst = 0, total = 0, n = 0;
   for (const auto& h : samples<double>())
-    for (const double s : points<double>()) {
+    for (const double s : kPoints<double>) {
       law.calls = 0;
       (void)implicit_rate(law, s, h);
       worst = std::max(worst, law.calls);

@@ -21,9 +21,7 @@ using adrcsm_test::table1_law;
 
 // |s| from 1e-9 to 1e3 on a geometric grid, both signs.
 template <class T>
-std::vector<T> points() {
-  return adrcsm_test::signed_geometric<T>(1e-9, 1e3, 1.013);
-}
+const std::vector<T> kPoints = adrcsm_test::signed_geometric<T>(1e-9, 1e3, 1.013);
 
 template <class Law>
 class EverySafeLaw : public ::testing::Test {};
@@ -35,7 +33,7 @@ TYPED_TEST(EverySafeLaw, EqualsTheLawWhereOneSampleCannotCross) {
   const auto law = table1_law<TypeParam>();
   int equal = 0, capped = 0;  // over the three sample times (SPRL is never capped at 1e-3)
   for (const T dt : {T(1e-4), T(1e-3), T(1e-2)}) {
-    for (const T s : points<T>()) {
+    for (const T s : kPoints<T>) {
       const T v = law(s);
       if (std::abs(dt * v) <= std::abs(s)) {
         EXPECT_EQ(sampled_safe_rate(law, s, dt), v) << "s = " << s << ", T = " << dt;
@@ -53,7 +51,7 @@ TYPED_TEST(EverySafeLaw, NeverCarriesSAcrossTheSurfaceInOneSample) {
   using T = typename TypeParam::Scalar;
   const auto law = table1_law<TypeParam>();
   for (const T dt : {T(1e-4), T(1e-3), T(1e-2)})
-    for (const T s : points<T>()) {
+    for (const T s : kPoints<T>) {
       const T next = s + dt * sampled_safe_rate(law, s, dt);
       EXPECT_TRUE(next == T(0) || std::signbit(next) == std::signbit(s))
           << "s = " << s << " -> " << next << ", T = " << dt;
@@ -66,7 +64,7 @@ TYPED_TEST(EverySafeLaw, IsOddSignCorrectAndNeverAsksMoreThanTheLaw) {
   const auto law = table1_law<TypeParam>();
   const T dt = T(1e-3);
   EXPECT_EQ(sampled_safe_rate(law, T(0), dt), T(0));
-  for (const T s : points<T>()) {
+  for (const T s : kPoints<T>) {
     const T v = sampled_safe_rate(law, s, dt);
     EXPECT_EQ(sampled_safe_rate(law, -s, dt), -v) << "s = " << s;
     EXPECT_LT(s * v, T(0)) << "s = " << s;
@@ -112,7 +110,7 @@ TYPED_TEST(EverySafeLaw, OffIsTheLawBitForBit) {
   using T = typename TypeParam::Scalar;
   const auto law = table1_law<TypeParam>();
   const SampledSafe off(law, false);
-  for (const T s : points<T>()) {
+  for (const T s : kPoints<T>) {
     EXPECT_EQ(off.sampled(s, T(1e-3)), law(s));
     EXPECT_EQ(held_rate(off, s, T(1e-3)), law(s));
     EXPECT_EQ(held_rate(law, s, T(1e-3)), law(s));
