@@ -201,11 +201,9 @@ void draw_traces(const scenario::Scenario& sc, const RunOptions& opt, RunOutcome
   for (int c = 0; c < plant->channels(); ++c) {
     std::vector<report::TraceSeries> series;
     for (const auto& spec : sc.controllers) {
-      // The b0 this channel's controller uses (as make_controllers sets it), against the
-      // b the plant's true e3 is defined with (its nominal_b: docs/joint_pair.md).
-      double b0 = spec.b0_per_channel.empty() ? spec.params.b0
-                                              : spec.b0_per_channel[static_cast<std::size_t>(c)];
-      if (spec.b0_from_plant) b0 = plant->nominal_b(c);
+      // The b0 this channel's controller uses, against the b the plant's true e3 is defined
+      // with (its nominal_b: docs/joint_pair.md).
+      const double b0 = scenario::channel_b0(spec, *plant, c);
       const sim::EstimateWords words = sim::estimate_words(spec.observer);
       series.push_back({spec.name, opt.out_dir / trace_name(spec.name, plant->channel_name(c)),
                         spec.params.c1, words.text, words.with_gain_gap, b0 - plant->nominal_b(c)});

@@ -29,13 +29,18 @@ std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec) 
       spec);
 }
 
+double channel_b0(const ControllerSpec& spec, const sim::Plant& plant, int c) {
+  if (spec.b0_from_plant) return plant.nominal_b(c);
+  if (!spec.b0_per_channel.empty()) return spec.b0_per_channel.at(static_cast<std::size_t>(c));
+  return spec.params.b0;
+}
+
 std::vector<std::unique_ptr<sim::AnyController>> make_controllers(const ControllerSpec& spec,
                                                                   const sim::Plant& plant) {
   std::vector<std::unique_ptr<sim::AnyController>> out;
   for (int c = 0; c < plant.channels(); ++c) {
     ControllerParams<double> p = spec.params;
-    if (!spec.b0_per_channel.empty()) p.b0 = spec.b0_per_channel[static_cast<std::size_t>(c)];
-    if (spec.b0_from_plant) p.b0 = plant.nominal_b(c);
+    p.b0 = channel_b0(spec, plant, c);
     out.push_back(sim::make_controller(p, spec.law, spec.observer, spec.sampled));
   }
   return out;

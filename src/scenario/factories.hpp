@@ -19,6 +19,10 @@ std::unique_ptr<sim::Plant> make_plant(const Scenario& sc);
 std::unique_ptr<sim::Instruments> make_instruments(const Scenario& sc, const sim::Plant& plant);
 std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec);
 
+/// The b0 channel c's controller uses: the plant's nominal b of the channel when
+/// spec.b0_from_plant, else the channel's entry of spec.b0_per_channel, else spec.params.b0.
+double channel_b0(const ControllerSpec& spec, const sim::Plant& plant, int c);
+
 /// One controller per channel of plant, as spec says: b0 per channel when given, the
 /// plant's nominal b of each channel when spec.b0_from_plant. Throws std::invalid_argument
 /// with the core's message on a bad parameter.
