@@ -98,8 +98,9 @@ std::string types_table(const char* key_header, TypeList<Ts...>) {
   auto row = [&]<class P>(std::type_identity<P>) {
     constexpr std::size_t n = std::tuple_size_v<std::decay_t<decltype(Describe<P>::kFields)>>;
     // empty for a type without keys
-    const std::string keys =
-        n > kMaxKeysInCell ? "its " + std::to_string(n) + " keys, in their own table" : keys_cell<P>();
+    const std::string keys = n > kMaxKeysInCell
+                                 ? "its " + std::to_string(n) + " keys, in their own table"
+                                 : keys_cell<P>();
     out += std::string("| `") + Describe<P>::kKey + "` | " + cell(Describe<P>::kDoc) + " |" +
            (keys.empty() ? "" : " " + keys) + " |\n";
   };
