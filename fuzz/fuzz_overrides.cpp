@@ -113,7 +113,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if ((!opt.grids.empty() || !opt.varies.empty()) &&
       grid_runs(opt.grids) * static_cast<double>(std::max(1L, opt.samples)) <= kMaxRuns) {
-    const int code = adrcsm::sweep::run(opt);
+    const int code = adrcsm::sweep::run(opt).exit_code();
     if (code != 2) std::abort();  // a [reaching] scenario: sweep must refuse before any run
   }
   return 0;

@@ -54,5 +54,5 @@ if(ADRCSM_WITH_MPI)
 endif()
 
 # The adrcsm command's shared flags, its first word and its keys command (CLI11 wiring).
-add_library(adrcsm_cli_support STATIC cli/command_word.cpp cli/flags.cpp cli/keys.cpp)
+add_library(adrcsm_cli_support STATIC cli/command_word.cpp cli/flags.cpp cli/keys.cpp cli/print.cpp)
 target_link_libraries(adrcsm_cli_support PUBLIC adrcsm_run CLI11::CLI11 PRIVATE adrcsm_warnings)

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "cli/flags.hpp"
+#include "cli/print.hpp"
 
 namespace adrcsm::cli {
 

@@ -23,21 +23,6 @@ std::string flag_given_by_scenario(const LawFlags& flags, const std::string& fil
   return "";
 }
 
-// Prints what a query answered (warnings and errors on stderr after "COMMAND: "); its exit
-// code.
-int print(const char* command, const run::Outcome& out) {
-  for (const std::string& w : out.warnings)
-    std::fprintf(stderr, "%s: warning: %s\n", command, w.c_str());
-  if (!out.ok()) {
-    if (out.message_names_file)
-      std::fprintf(stderr, "%s\n", out.message.c_str());
-    else
-      std::fprintf(stderr, "%s: %s\n", command, out.message.c_str());
-  }
-  std::cout << out.output;
-  return out.exit_code();
-}
-
 int band_of_scenario(const LawFlags& flags, const MapFlags& mf, run::ScenarioBandSource from,
                      long max_samples, bool json) {
   if (const std::string flag = flag_given_by_scenario(flags, from.file); !flag.empty())

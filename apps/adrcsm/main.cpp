@@ -158,7 +158,8 @@ Command sweep_command(CLI::App& app, const bool& quiet) {
             o.out_dir = f->out.empty()
                             ? std::filesystem::path("out") / (o.scenario.stem().string() + "-sweep")
                             : std::filesystem::path(f->out);
-            return sweep::run(o);
+            // The sweep's warnings are its own lines ("sweep: 3 of 20 runs stopped early").
+            return print("sweep", sweep::run(o), "");
           }};
 }
 
@@ -210,7 +211,7 @@ Command tune_command(CLI::App& app, const bool& quiet) {
             o.out_dir = f->out.empty()
                             ? std::filesystem::path("out") / (o.scenario.stem().string() + "-tune")
                             : std::filesystem::path(f->out);
-            return tune::run(o);
+            return print("tune", tune::run(o), "");
           }};
 }
 

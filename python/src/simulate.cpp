@@ -300,23 +300,24 @@ py::dict simulate(const py::object& scenario, const py::object& overrides, long 
   return out;
 }
 
-/// Runs command(opt) (sweep::run, tune::run) without the GIL, quiet, and turns its bad-input
-/// message (exit code 2) or an output folder it could not write into ValueError; returns
-/// the exit code otherwise.
+/// command(opt) (sweep::run, tune::run), quiet, without the GIL: bad input or a refused folder
+/// raise ValueError, warnings and failures go to sys.stderr as the command prints them; 0 or 1.
 template <class Options, class Command>
 int run_command(Options& opt, const char* name, Command command) {
   opt.quiet = true;
-  std::string error;
-  opt.on_error = [&](const std::string& message) { error = message; };
-  int code = 0;
+  run::Outcome out;
   try {
     py::gil_scoped_release release;
-    code = command(opt);
+    out = command(opt);
   } catch (const std::exception& e) {  // the output folder refused, a write failed
     throw py::value_error(std::string(name) + ": " + e.what());
   }
-  if (code == 2) throw py::value_error(error);
-  return code;
+  if (out.status == run::Outcome::Status::kBadInput)
+    throw py::value_error(std::string(name) + ": " + out.message);
+  const py::object write = py::module_::import("sys").attr("stderr").attr("write");
+  if (!out.ok() && !out.message.empty()) out.warnings.push_back(out.message);
+  for (const std::string& w : out.warnings) write(std::string(name) + ": " + w + "\n");
+  return out.exit_code();
 }
 
 /// The command's refusal of a --jobs outside [1, sweep::kMaxJobs], for `jobs`.

@@ -24,18 +24,19 @@
 
 namespace adrcsm::sweep {
 
-int detail::fail(const SweepOptions& opt, const char* format, ...) {
+int detail::Sweep::fail(const char* format, ...) {
   va_list args;
   va_start(args, format);
-  std::string text = sim::vprintf_text(format, args);
+  outcome_ = run::Outcome::bad_input(sim::vprintf_text(format, args));
   va_end(args);
-  if (opt.on_error) {
-    while (!text.empty() && text.back() == '\n') text.pop_back();
-    opt.on_error(text);
-  } else {
-    std::fputs(text.c_str(), stderr);
-  }
   return 2;
+}
+
+void detail::Sweep::warn(const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  outcome_.warnings.push_back(sim::vprintf_text(format, args));
+  va_end(args);
 }
 
 namespace {
@@ -64,14 +65,12 @@ int Sweep::read_specs() {
     for (const auto& v : opt_.varies) varies_.push_back(parse_vary(v));
     metrics_ = sweep_metrics(opt_.metrics);
   } catch (const std::exception& e) {
-    return fail(opt_, "sweep: %s\n", scenario::one_line(e.what()).c_str());
+    return fail("%s", scenario::one_line(e.what()).c_str());
   }
   if (axes_.empty() && varies_.empty())
-    return fail(opt_, "sweep: nothing to sweep; give --grid and/or --samples with --vary\n");
-  if (!varies_.empty() && opt_.samples < 1)
-    return fail(opt_, "sweep: --vary needs --samples N with N >= 1\n");
-  if (opt_.samples > 0 && varies_.empty())
-    return fail(opt_, "sweep: --samples needs at least one --vary\n");
+    return fail("nothing to sweep; give --grid and/or --samples with --vary");
+  if (!varies_.empty() && opt_.samples < 1) return fail("--vary needs --samples N with N >= 1");
+  if (opt_.samples > 0 && varies_.empty()) return fail("--samples needs at least one --vary");
   // The runs: every grid point (first axis slowest) times the Monte Carlo draws.
   draws_ = std::max(1L, opt_.samples);
   try {
@@ -79,7 +78,7 @@ int Sweep::read_specs() {
     for (const auto& a : axes_) counts.push_back(static_cast<long>(a.values.size()));
     total_ = count_runs(counts, opt_.samples);
   } catch (const BadSpec& e) {
-    return fail(opt_, "sweep: %s\n", e.what());
+    return fail("%s", e.what());
   }
   return 0;
 }
@@ -90,11 +89,10 @@ int Sweep::read_file() {
     file_.emplace(opt_.scenario);
     nominal_ = file_->load(opt_.sets);
   } catch (const scenario::ScenarioError& e) {
-    return fail(opt_, "sweep: %s\n", e.what());
+    return fail("%s", e.what());
   }
   if (nominal_.reaching)
-    return fail(opt_, "sweep: %s is a [reaching] scenario; sweep runs closed loops\n",
-                opt_.scenario.c_str());
+    return fail("%s is a [reaching] scenario; sweep runs closed loops", opt_.scenario.c_str());
   return 0;
 }
 
@@ -117,7 +115,7 @@ int Sweep::check_swept_keys() {
       if (swept[j].key == w.key) problem = w.key + " is swept already by " + swept[j].spec;
     if (problem.empty()) problem = swept_key_problem(*file_, nominal_, opt_.sets, w.key, w.probe);
     if (!problem.empty())
-      return fail(opt_, "sweep: %s: %s\n", scenario::one_line(w.spec).c_str(), problem.c_str());
+      return fail("%s: %s", scenario::one_line(w.spec).c_str(), problem.c_str());
   }
   return 0;
 }
@@ -141,13 +139,12 @@ int Sweep::choose_controllers() {
     running = split_names(opt_.controllers);
     for (const auto& name : running)
       if (std::find(all_names.begin(), all_names.end(), name) == all_names.end())
-        return fail(opt_,
-                    "sweep: --controllers: no controller named \"%s\"; the scenario has: %s\n",
-                    name.c_str(), scenario::join(all_names).c_str());
+        return fail("--controllers: no controller named \"%s\"; the scenario has: %s", name.c_str(),
+                    scenario::join(all_names).c_str());
     for (std::size_t k = 0; k < owners.size(); ++k)
       if (!owners[k].empty() &&
           std::find(running.begin(), running.end(), owners[k]) == running.end())
-        return fail(opt_, "sweep: %s: sweeps a key of %s, which --controllers leaves out\n",
+        return fail("%s: sweeps a key of %s, which --controllers leaves out",
                     scenario::one_line(swept_specs[k]).c_str(), owners[k].c_str());
   } else if (!owners.empty() && !owners[0].empty() &&
              std::all_of(owners.begin(), owners.end(),
@@ -180,7 +177,7 @@ int Sweep::check_grid_values() {
       std::string which;
       for (std::size_t c = 0; c < axes_.size(); ++c)
         which += (which.empty() ? "" : ", ") + columns_[c] + " = " + value_text(row[c]);
-      return fail(opt_, "sweep: run %ld (%s): %s\n", i, which.c_str(), e.what());
+      return fail("run %ld (%s): %s", i, which.c_str(), e.what());
     }
   }
   return 0;
@@ -225,10 +222,10 @@ std::vector<report::ControllerResult> Sweep::invalid_result(const std::string& w
 
 using detail::Sweep;
 
-int run(const SweepOptions& opt) {
+run::Outcome run(const SweepOptions& opt) {
   Sweep sweep(opt);
-  if (const int code = sweep.prepare()) return code;
-  return sweep.execute();
+  if (sweep.prepare() == 0) sweep.finished(sweep.execute());
+  return sweep.outcome();
 }
 
 }  // namespace adrcsm::sweep

@@ -4,9 +4,10 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
+
+#include "run/outcome.hpp"
 
 namespace adrcsm::sweep {
 
@@ -32,12 +33,13 @@ struct SweepOptions {
   bool figures = true;
   bool quiet = false;
   bool mat = false;  ///< also sweep.mat (report/mat.hpp), sweep.csv's columns
-  /// Receives the message of bad input (one "sweep: ..." line, no newline) before sweep()
-  /// returns 2; empty: the message goes to stderr.
-  std::function<void(const std::string&)> on_error;
 };
 
-/// adrcsm sweep: returns the exit code (0 done, 1 a run stopped early, 2 bad input).
-int run(const SweepOptions& options);
+/// adrcsm sweep. The outcome: kOk; kBadInput with the message (one line, without "sweep: "),
+/// nothing run or published; kFailed where a run stopped early or an output was not written,
+/// what was written published and the warnings saying why. Warnings are lines without
+/// "sweep: ". The progress and the closing "N runs, results in ..." line (unless quiet) go
+/// to stderr as the sweep runs. An output folder that cannot be made or published throws.
+run::Outcome run(const SweepOptions& options);
 
 }  // namespace adrcsm::sweep

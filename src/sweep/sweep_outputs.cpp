@@ -157,10 +157,10 @@ void Sweep::emit(Outputs& o, long i, RunResults& results) const {
 // sweep.csv, .mat, the statistics, --trace-run, the figures and summary.md, published.
 int Sweep::finish(Outputs& o) {
   if (const std::string error = o.csv->write_error(); !error.empty())
-    return fail(opt_,
-                "sweep: %s; stopped after %ld of %ld runs, nothing published (%s is as it "
-                "was)\n",
-                error.c_str(), o.emitted, total_, opt_.out_dir.c_str());
+    return fail(
+        "%s; stopped after %ld of %ld runs, nothing published (%s is as it "
+        "was)",
+        error.c_str(), o.emitted, total_, opt_.out_dir.c_str());
   o.csv->commit();
   if (o.mat) {
     // sweep.csv holds every result: a .mat that cannot be written costs itself only.
@@ -169,8 +169,7 @@ int Sweep::finish(Outputs& o) {
     } catch (const std::exception& e) {
       std::error_code ec;
       std::filesystem::remove(o.out_dir / "sweep.mat", ec);
-      std::fprintf(stderr, "sweep: sweep.mat not written: %s; sweep.csv and the rest are written\n",
-                   e.what());
+      warn("sweep.mat not written: %s; sweep.csv and the rest are written", e.what());
       o.ok = false;
     }
   }
@@ -182,8 +181,7 @@ int Sweep::finish(Outputs& o) {
     if (const auto sc = load_run(opt_.trace_run, why)) {
       o.ok = run::run_scenario(*sc, {run_dir, opt_.figures, opt_.quiet, 1}).ok && o.ok;
     } else {
-      std::fprintf(stderr, "sweep: --trace-run %ld: the run's draw is invalid: %s\n",
-                   opt_.trace_run, why.c_str());
+      warn("--trace-run %ld: the run's draw is invalid: %s", opt_.trace_run, why.c_str());
       o.ok = false;
     }
   }
@@ -196,23 +194,23 @@ int Sweep::finish(Outputs& o) {
     o.ok = o.ok && drawn;
     for (std::size_t start = 0; start < message.size();) {
       const std::size_t end = std::min(message.find('\n', start), message.size());
-      std::fprintf(stderr, "sweep: %s\n", message.substr(start, end - start).c_str());
+      warn("%s", message.substr(start, end - start).c_str());
       start = end + 1;
     }
   }
   o.report->write_summary(figures);
   o.dir->publish();
   if (o.stopped_count > 0)
-    std::fprintf(stderr,
-                 "sweep: %ld of %ld runs stopped early (completed = false in sweep.csv; counts "
-                 "and reasons by controller in summary.md and stats.json)\n",
-                 o.stopped_count, total_);
+    warn(
+        "%ld of %ld runs stopped early (completed = false in sweep.csv; counts and reasons by "
+        "controller in summary.md and stats.json)",
+        o.stopped_count, total_);
   if (o.invalid_count > 0)
-    std::fprintf(stderr,
-                 "sweep: %ld of %ld runs drew a value outside its key's allowed range "
-                 "(completed = false, reason = %s in sweep.csv); the first, run %ld: %s\n",
-                 o.invalid_count, total_, sim::reason_key(sim::StopReason::kInvalidDraw),
-                 o.first_invalid, o.first_invalid_why.c_str());
+    warn(
+        "%ld of %ld runs drew a value outside its key's allowed range (completed = false, "
+        "reason = %s in sweep.csv); the first, run %ld: %s",
+        o.invalid_count, total_, sim::reason_key(sim::StopReason::kInvalidDraw), o.first_invalid,
+        o.first_invalid_why.c_str());
   if (!opt_.quiet)
     std::fprintf(stderr, "sweep: %ld runs, results in %s\n", total_,
                  (opt_.out_dir / "sweep.csv").c_str());

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "report/writers.hpp"
+#include "run/outcome.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/random.hpp"
 #include "sweep/parallel.hpp"
@@ -17,10 +18,6 @@
 #include "sweep/sweep.hpp"
 
 namespace adrcsm::sweep::detail {
-
-/// Reports a bad-input message (printf-style, "sweep: ...\n") through opt.on_error, or on
-/// stderr when it is not set; returns the exit code of bad input, 2.
-[[gnu::format(printf, 2, 3)]] int fail(const SweepOptions& opt, const char* format, ...);
 
 inline std::string value_text(double v) { return fmt::format("{}", v); }
 
@@ -36,8 +33,7 @@ class Sweep {
     if (const int code = check_swept_keys()) return code;
     if (const int code = choose_controllers()) return code;
     if (opt_.trace_run >= total_)
-      return fail(opt_, "sweep: --trace-run %ld: there are runs 0 to %ld\n", opt_.trace_run,
-                  total_ - 1);
+      return fail("--trace-run %ld: there are runs 0 to %ld", opt_.trace_run, total_ - 1);
     for (const auto& a : axes_) columns_.push_back(a.key);
     for (const auto& v : varies_) columns_.push_back(v.key);
     return check_grid_values();
@@ -47,7 +43,20 @@ class Sweep {
   /// summary, and publishes the folder; the exit code.
   int execute();
 
+  /// What the sweep tells its caller: the bad input (fail), the warnings (warn), and kFailed
+  /// where a run stopped early or an output was not written.
+  const run::Outcome& outcome() const { return outcome_; }
+  /// The sweep's end: execute()'s exit code 1 becomes kFailed (its warnings say why).
+  void finished(int code) {
+    if (code == 1 && outcome_.ok()) outcome_.status = run::Outcome::Status::kFailed;
+  }
+
  private:
+  /// Records the bad input (printf-style, one line without the command's name); returns 2.
+  [[gnu::format(printf, 2, 3)]] int fail(const char* format, ...);
+  /// Records a warning (printf-style, one line without the command's name).
+  [[gnu::format(printf, 2, 3)]] void warn(const char* format, ...);
+
   int read_specs();
   int read_file();
   int check_swept_keys();
@@ -88,6 +97,7 @@ class Sweep {
   std::vector<report::ControllerResult> invalid_result(const std::string& why) const;
 
   const SweepOptions& opt_;
+  run::Outcome outcome_;
   std::vector<Axis> axes_;
   std::vector<Vary> varies_;
   std::vector<std::string> metrics_, columns_, running_names_;

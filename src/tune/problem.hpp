@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "run/outcome.hpp"
 #include "scenario/scenario.hpp"
 #include "tune/spec.hpp"
 #include "tune/tune.hpp"
@@ -47,9 +48,9 @@ std::size_t closest(const std::vector<TuneEvaluation>& history);
 
 /// Writes tune.json, history.csv, summary.md, the convergence figure and, when an
 /// evaluation met every constraint, tuned.toml and the tuned run (tuned/) into
-/// opt.out_dir, whole or not at all. Returns the exit code: 0, or 1 when none met every
-/// constraint or an output failed (said on stderr).
-int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
-                       const scenario::ScenarioFile& file, const TuneResult& found);
+/// opt.out_dir, whole or not at all. The outcome: kFailed with the message when none met
+/// every constraint, kFailed where an output failed (a warning says why), else kOk.
+run::Outcome write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
+                                const scenario::ScenarioFile& file, const TuneResult& found);
 
 }  // namespace adrcsm::tune

@@ -303,32 +303,34 @@ nlohmann::json tune_json(const TuneOptions& opt, const TuneSpec& spec,
   return j;
 }
 
-// Why no evaluation met the constraints, on stderr; the exit status 1.
-int report_infeasible(const TuneOptions& opt, const TuneSpec& spec, const TuneResult& found) {
+// Why no evaluation met the constraints: the outcome kFailed.
+run::Outcome report_infeasible(const TuneOptions& opt, const TuneSpec& spec,
+                               const TuneResult& found) {
   const TuneEvaluation& shown = found.history[found.closest];
   std::string why;
   for (std::size_t i = 0; i < spec.constraints.size(); ++i)
     why += fmt::format("; {}: g = {}{}", spec.constraints[i].text, value_text(shown.g[i]),
                        shown.g[i] <= 0 ? " (met)" : " (violated)");
   if (!shown.failure.empty()) why += "; " + shown.failure;
+  run::Outcome out;
+  out.status = run::Outcome::Status::kFailed;
   if (spec.constraints.empty())
-    std::fprintf(stderr,
-                 "tune: no evaluation of %zu had a defined objective; the first: %s; no "
-                 "tuned.toml (summary.md and tune.json in %s)\n",
-                 found.history.size(), found.history.front().failure.c_str(), opt.out_dir.c_str());
+    out.message = fmt::format(
+        "no evaluation of {} had a defined objective; the first: {}; no tuned.toml (summary.md "
+        "and tune.json in {})",
+        found.history.size(), found.history.front().failure, opt.out_dir.string());
   else
-    std::fprintf(stderr,
-                 "tune: no evaluation of %zu met every constraint; the closest is evaluation "
-                 "%zu (%s)%s; no tuned.toml (summary.md and tune.json in %s)\n",
-                 found.history.size(), found.closest, shown.stage.c_str(), why.c_str(),
-                 opt.out_dir.c_str());
-  return 1;
+    out.message = fmt::format(
+        "no evaluation of {} met every constraint; the closest is evaluation {} ({}){}; no "
+        "tuned.toml (summary.md and tune.json in {})",
+        found.history.size(), found.closest, shown.stage, why, opt.out_dir.string());
+  return out;
 }
 
 }  // namespace
 
-int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
-                       const scenario::ScenarioFile& file, const TuneResult& found) {
+run::Outcome write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
+                                const scenario::ScenarioFile& file, const TuneResult& found) {
   const scenario::Scenario nominal = file.load(opt.sets);
   report::OutputDir dir(opt.out_dir);
   const fs::path out = dir.path();
@@ -373,13 +375,15 @@ int write_tune_outputs(const TuneOptions& opt, const TuneSpec& spec,
   write_summary(out / "summary.md", opt, spec, nominal, found, figure, tuned_run);
   dir.publish();
 
-  for (const auto& m : messages) std::fprintf(stderr, "tune: %s\n", scenario::one_line(m).c_str());
-  if (!best) return report_infeasible(opt, spec, found);
+  run::Outcome outcome = best ? run::Outcome{} : report_infeasible(opt, spec, found);
+  for (const auto& m : messages) outcome.warnings.push_back(scenario::one_line(m));
+  if (!best) return outcome;
   if (!opt.quiet)
     std::fprintf(stderr, "tune: best %s = %s at evaluation %zu of %zu; results in %s\n",
                  spec.objective->text().c_str(), value_text(best->objective).c_str(), *found.best,
                  found.history.size(), opt.out_dir.c_str());
-  return ok ? 0 : 1;
+  if (!ok) outcome.status = run::Outcome::Status::kFailed;  // the warnings say why
+  return outcome;
 }
 
 }  // namespace adrcsm::tune

@@ -312,14 +312,9 @@ class Search {
 
 }  // namespace
 
-int run(const TuneOptions& opt, TuneResult* result) {
+run::Outcome run(const TuneOptions& opt, TuneResult* result) {
   auto fail = [&](const std::string& text) {
-    const std::string line = "tune: " + scenario::one_line(text);
-    if (opt.on_error)
-      opt.on_error(line);
-    else
-      std::fprintf(stderr, "%s\n", line.c_str());
-    return 2;
+    return run::Outcome::bad_input(scenario::one_line(text));
   };
   if (sweep::mpi_size() > 1) return fail("runs on one process; use --jobs for threads");
   TuneSpec spec;
@@ -371,9 +366,9 @@ int run(const TuneOptions& opt, TuneResult* result) {
   found.closest = closest(found.history);
   for (const auto& k : spec.keys) found.keys.push_back(k.key);
   found.metric_names = spec.names;
-  const int code = write_tune_outputs(opt, spec, *file, found);
+  run::Outcome out = write_tune_outputs(opt, spec, *file, found);
   if (result) *result = std::move(found);
-  return code;
+  return out;
 }
 
 }  // namespace adrcsm::tune

@@ -4,10 +4,11 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "run/outcome.hpp"
 
 namespace adrcsm::tune {
 
@@ -27,9 +28,6 @@ struct TuneOptions {
   std::filesystem::path out_dir;
   bool figures = true;
   bool quiet = false;
-  /// Receives the message of bad input (one "tune: ..." line) before tune() returns 2;
-  /// empty: the message goes to stderr.
-  std::function<void(const std::string&)> on_error;
 };
 
 /// One evaluation: the free keys' values, and the statistic over its draws of the
@@ -53,8 +51,11 @@ struct TuneResult {
   std::vector<std::string> keys, metric_names;
 };
 
-/// adrcsm tune: returns the exit code (0 done, 1 no evaluation met every constraint or an
-/// output failed, 2 bad input). With `result`, also what it found.
-int run(const TuneOptions& options, TuneResult* result = nullptr);
+/// adrcsm tune. The outcome: kOk; kBadInput with the message (one line, without "tune: "),
+/// nothing evaluated or written; kFailed with the message where no evaluation met every
+/// constraint, or without one where an output failed (its warning says why). Warnings are
+/// lines without "tune: "; the progress and the closing "best ..." line (unless quiet) go to
+/// stderr. With `result`, also what it found.
+run::Outcome run(const TuneOptions& options, TuneResult* result = nullptr);
 
 }  // namespace adrcsm::tune
