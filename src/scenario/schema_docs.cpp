@@ -88,17 +88,17 @@ std::string keys_cell() {
   return cell(out);
 }
 
-/// A type with more keys than this gets a table of its own (fields_table), not a cell.
-constexpr std::size_t kMaxKeysInCell = 8;
-
-/// One row per type of the list: key, description, keys.
+/// One row per type of the list: key, description, keys; a type with more than
+/// `max_keys_in_cell` keys gets "its N keys, in their own table" (a fields_table the
+/// section prints after it).
 template <class... Ts>
-std::string types_table(const char* key_header, TypeList<Ts...>) {
+std::string types_table(const char* key_header, TypeList<Ts...>,
+                        std::size_t max_keys_in_cell = static_cast<std::size_t>(-1)) {
   std::string out = std::string("| ") + key_header + " | description | keys |\n|---|---|---|\n";
   auto row = [&]<class P>(std::type_identity<P>) {
     constexpr std::size_t n = std::tuple_size_v<std::decay_t<decltype(Describe<P>::kFields)>>;
     // empty for a type without keys
-    const std::string keys = n > kMaxKeysInCell
+    const std::string keys = n > max_keys_in_cell
                                  ? "its " + std::to_string(n) + " keys, in their own table"
                                  : keys_cell<P>();
     out += std::string("| `") + Describe<P>::kKey + "` | " + cell(Describe<P>::kDoc) + " |" +
@@ -194,7 +194,8 @@ std::string schema_markdown(const std::string& section) {
   if (section == "observers") return types_table("type", AllObservers<double>{});
   if (section == "controller") return fields_table<ControllerParams<double>>();
   if (section == "reference") return types_table("signal", sim::AllReferences{});
-  if (section == "plants") return types_table("model", sim::AllPlants{});
+  // The joint pair's 21 keys are the section "joint-pair".
+  if (section == "plants") return types_table("model", sim::AllPlants{}, 8);
   if (section == "joint-pair") return fields_table<sim::JointPairParams>();
   if (section == "sensor")
     return "[sensor.y]:\n\n" + fields_table<sim::OutputSensorParams>() + "\n[sensor.y_dot]:\n\n" +

@@ -418,11 +418,17 @@ const GlitchKind kGlitches[] = {
      }},
 };
 
-// The observer with its default parameters, and with the ZOH step where it offers one.
+// The observer with its default parameters, with a nonzero initial estimate where it takes
+// one (a restart must start from it again), and with the ZOH step where it offers one.
 template <class Obs>
 std::vector<Obs> observer_variants() {
   typename Obs::Params p{};
   std::vector<Obs> out{Obs(p)};
+  if constexpr (requires { p.e3_hat0; }) {
+    auto q = p;
+    q.e3_hat0 = 0.5;
+    out.push_back(Obs(q));
+  }
   if constexpr (requires { p.method; }) {
     p.method = Discretization::kZeroOrderHold;
     out.push_back(Obs(p));
@@ -467,12 +473,17 @@ TYPED_TEST(ObserverRestart, RestartsFromTheNextSampleAndConvergesAgain) {
         const auto m = measure(plant, x);
         if (k == glitch_at) {
           for (const auto& [gr, gm] : glitch.samples(r, m)) ctl.update(gr, gm, dt);
-          if (ctl.faults() == kFaultNone) break;  // this glitch leaves the observer finite
-          ASSERT_EQ(ctl.faults(), kFaultObserverRestart) << Obs::kName;
-          ASSERT_GT(Obs::kStates, 0u) << Obs::kName << ": a stateless observer restarted";
-          restarted = true;
-          ctl.clear_faults();
-          // Restarted as start() does: from here it equals a controller that starts now.
+          // A glitch that leaves a stateful observer finite tests nothing here; a stateless
+          // one runs on and must agree with its shadow at once.
+          if (ctl.faults() == kFaultNone && Obs::kStates > 0) break;
+          if (ctl.faults() != kFaultNone) {
+            ASSERT_EQ(ctl.faults(), kFaultObserverRestart) << Obs::kName;
+            ASSERT_GT(Obs::kStates, 0u) << Obs::kName << ": a stateless observer restarted";
+            restarted = true;
+            ctl.clear_faults();
+          }
+          // Restarted as start() does (or stateless): from here it equals a controller that
+          // starts now.
           fresh.emplace(p, law, obs);
         }
         const auto sig = signals_of(shadow, r, m, p.b0);
