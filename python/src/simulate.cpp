@@ -201,8 +201,7 @@ std::string count_text(double v) {
 /// that fits.
 void check_trace_bytes(const scenario::Scenario& sc, long samples, long decimate,
                        double max_bytes) {
-  const double channels =
-      static_cast<double>(sc.controllers.size()) * scenario::make_plant(sc)->channels();
+  const double channels = static_cast<double>(sc.controllers.size() * sc.channel_names.size());
   const double row_bytes = channels * static_cast<double>(std::size(sim::kTraceColumns)) *
                            static_cast<double>(sizeof(double));
   auto rows = [&](double d) { return std::ceil(static_cast<double>(samples) / d); };

@@ -39,13 +39,14 @@ std::string band_lines(const BandRequest& req, const SampledBand<double>& b, dou
 }
 
 /// The index of the channel named `name` of the plant, or the error.
-std::variant<int, std::string> channel_index(const sim::Plant& plant, const std::string& name) {
+std::variant<int, std::string> channel_index(const std::vector<std::string>& channels,
+                                             const std::string& name) {
   if (name.empty()) return 0;
   std::string names;
   int channel = -1;
-  for (int c = 0; c < plant.channels(); ++c) {
-    if (plant.channel_name(c) == name) channel = c;
-    names += (names.empty() ? "" : ", ") + plant.channel_name(c);
+  for (int c = 0; c < static_cast<int>(channels.size()); ++c) {
+    if (channels[static_cast<std::size_t>(c)] == name) channel = c;
+    names += (names.empty() ? "" : ", ") + channels[static_cast<std::size_t>(c)];
   }
   if (channel >= 0) return channel;
   return "--channel " + name + ": the plant's channels are " +
@@ -94,7 +95,7 @@ std::variant<BandRequest, std::string> scenario_band_request(const ScenarioBandS
     if (!spec)
       return "--controller " + from.controller + ": not in " + from.file + " (" + names + ")";
   }
-  const auto channel = channel_index(*scenario::make_plant(sc), from.channel);
+  const auto channel = channel_index(sc.channel_names, from.channel);
   if (const auto* err = std::get_if<std::string>(&channel)) return *err;
   const Reference<double> r0 = scenario::make_reference(sc.reference)->at(0.0);
   const sim::ChannelSample m =

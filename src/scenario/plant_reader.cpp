@@ -294,6 +294,7 @@ std::unique_ptr<sim::Plant> detail::read_plant_and_layer(Reader& r, const toml::
     Reader pr = r.sub(*r.table("plant", true), "plant");
     read_plant(pr, sc, used_parameters);
     plant = make_plant(sc.plant);
+    for (int c = 0; c < plant->channels(); ++c) sc.channel_names.push_back(plant->channel_name(c));
   });
   bool instruments_read = false;
   if (!plant)  // the layer's tables are not read without a plant, and are no unknown keys

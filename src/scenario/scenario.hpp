@@ -95,6 +95,9 @@ struct Scenario {
   std::filesystem::path file;
   sim::SimConfig simulation;
   PlantSpec plant;
+  /// The plant's channels, a name each ("" for a single channel), from the plant the reader
+  /// built to check the file: what sweeps, tunes and reports ask without building one.
+  std::vector<std::string> channel_names;
   /// [plant.parameters]: every numeric plant key and expression may use them; each is used.
   sim::Parameters plant_parameters;
   /// [sensor], [actuator] and [disturbance]: the same layer around every plant model.

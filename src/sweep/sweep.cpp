@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <optional>
 
-#include "scenario/factories.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 #include "sim/random.hpp"
@@ -205,14 +204,12 @@ std::optional<scenario::Scenario> Sweep::load_run(long i, std::string& why) cons
 
 std::vector<report::ControllerResult> Sweep::invalid_result(const std::string& why) const {
   std::vector<report::ControllerResult> rows;
-  const auto plant = scenario::make_plant(nominal_.plant);
   for (const auto& c : nominal_.controllers) {
     report::ControllerResult r;
     r.name = c.name;
     r.status.reason = sim::StopReason::kInvalidDraw;
     r.status.message = why;
-    for (int ch = 0; ch < plant->channels(); ++ch)
-      r.channels.push_back({plant->channel_name(ch), {}});
+    for (const std::string& channel : nominal_.channel_names) r.channels.push_back({channel, {}});
     rows.push_back(std::move(r));
   }
   return rows;

@@ -11,7 +11,6 @@
 #include "report/output_dir.hpp"
 #include "run/progress.hpp"
 #include "run/run.hpp"
-#include "scenario/factories.hpp"
 #include "sweep/mat.hpp"
 #include "sweep/the_sweep.hpp"
 
@@ -72,10 +71,10 @@ SweepDesign Sweep::design() const {
     design.axis_keys.push_back(a.key);
     design.axis_values.push_back(a.values);
   }
-  const auto plant = scenario::make_plant(nominal_.plant);
+  const auto& channels = nominal_.channel_names;
   for (const auto& c : nominal_.controllers)
-    for (int ch = 0; ch < plant->channels(); ++ch) {
-      const std::string channel = plant->channels() > 1 ? plant->channel_name(ch) : "";
+    for (const std::string& name : channels) {
+      const std::string channel = channels.size() > 1 ? name : "";
       design.groups.push_back(channel.empty() ? c.name : c.name + " (" + channel + ")");
       design.group_stems.push_back(channel.empty() ? c.name : c.name + "-" + channel);
       design.group_names.push_back(c.name);

@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "run/run.hpp"
-#include "scenario/factories.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/reader.hpp"
 #include "sweep/sweep.hpp"
@@ -177,9 +176,8 @@ std::string make_spec(const TuneOptions& opt, const scenario::ScenarioFile& file
                ": needs --samples and --vary; one simulation an evaluation has no statistic";
       spec.statistic = parse_statistic(opt.statistic);
     }
-    const auto plant = scenario::make_plant(nominal.plant);
-    for (int ch = 0; ch < plant->channels(); ++ch)
-      spec.channels.push_back(plant->channels() > 1 ? plant->channel_name(ch) : "");
+    for (const std::string& name : nominal.channel_names)
+      spec.channels.push_back(nominal.channel_names.size() > 1 ? name : "");
     spec.names = formula_names(spec.channels);
     if (opt.objective.empty())
       return "give --objective, a formula in the metric names to minimise, e.g. \"itae + "

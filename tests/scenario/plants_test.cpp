@@ -1,5 +1,6 @@
 // Every plant model of sim::AllPlants, read from its [plant] table: the keys its descriptor
-// names, their defaults, a misspelt key, and the plant make_plant builds from them. A plant
+// names, their defaults, a misspelt key, and the plant make_plant builds from them, whose
+// channels the scenario records. A plant
 // added to the list is covered here without an edit.
 #include <gtest/gtest.h>
 
@@ -74,7 +75,11 @@ TYPED_TEST(PlantModels, ItsRequiredKeysAloneGiveItsDefaultsAndAPlant) {
   ASSERT_NE(plant, nullptr);
   EXPECT_GE(plant->channels(), 1);
   EXPECT_EQ(plant->initial_state().size(), plant->state_size());
-  for (int c = 0; c < plant->channels(); ++c) EXPECT_TRUE(std::isfinite(plant->nominal_b(c)));
+  ASSERT_EQ(sc.channel_names.size(), static_cast<std::size_t>(plant->channels()));
+  for (int c = 0; c < plant->channels(); ++c) {
+    EXPECT_TRUE(std::isfinite(plant->nominal_b(c)));
+    EXPECT_EQ(sc.channel_names[static_cast<std::size_t>(c)], plant->channel_name(c));
+  }
 }
 
 TYPED_TEST(PlantModels, AMisspeltKeyIsAnErrorThatSuggestsIt) {
