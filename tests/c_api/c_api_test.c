@@ -62,12 +62,11 @@ static void keys_text(const char* prefix, const char* (*key)(size_t), char* out,
 }
 
 /* Every law the library lists builds with its defaults, and so does every observer, given
- * the bandwidth that RESO and LESO (omega0) and USDE (k) require: the lists name what init
+ * the one parameter it requires where the error of a build without it names one ("OWNER:
+ * NAME is required", the bandwidth of RESO and LESO, USDE's k): the lists name what init
  * takes. */
 static void every_listed_key_builds(void) {
-  char err[256];
-  const adrcsm_param omega0[] = {{"omega0", 10.0, NULL}};
-  const adrcsm_param k[] = {{"k", 0.01, NULL}};
+  char err[256], required[64];
   size_t i;
   CHECK(adrcsm_law_key(0) && adrcsm_observer_key(0), "no law or no observer listed");
   for (i = 0; adrcsm_law_key(i); ++i)
@@ -75,11 +74,19 @@ static void every_listed_key_builds(void) {
           adrcsm_law_key(i), err);
   for (i = 0; adrcsm_observer_key(i); ++i) {
     const char* key = adrcsm_observer_key(i);
-    const int needs_omega0 = strcmp(key, "reso") == 0 || strcmp(key, "leso") == 0;
-    const int needs_k = strcmp(key, "usde") == 0;
-    const adrcsm_param* p = needs_omega0 ? omega0 : needs_k ? k : NULL;
-    CHECK(build("brl", NULL, 0, key, p, p ? 1 : 0, err, sizeof err) != NULL, "observer %s: %s", key,
-          err);
+    adrcsm_param p[1] = {{required, 0.5, NULL}};
+    const char* tail;
+    const char* name;
+    if (build("brl", NULL, 0, key, NULL, 0, err, sizeof err) != NULL) continue;
+    tail = strstr(err, " is required");
+    CHECK(tail != NULL, "observer %s without parameters: %s", key, err);
+    for (name = tail; name > err && name[-1] != ' '; --name) {
+    }
+    CHECK((size_t)(tail - name) < sizeof required, "observer %s: %s", key, err);
+    memcpy(required, name, (size_t)(tail - name));
+    required[tail - name] = '\0';
+    CHECK(build("brl", NULL, 0, key, p, 1, err, sizeof err) != NULL, "observer %s with %s: %s", key,
+          required, err);
   }
   CHECK(adrcsm_law_key((size_t)-1) == NULL && adrcsm_observer_key((size_t)-1) == NULL,
         "a key past the end");

@@ -728,15 +728,20 @@ TYPED_TEST(EveryLawRecovers, FromAnExtremeSampleInEveryInputWithEveryObserver) {
   using Law = TypeParam;
   using T = typename Law::Scalar;
   RecoveryTally tally;
+  int variants = 0;
   for (const T u_max : {std::numeric_limits<T>::infinity(), T(1e6)}) {
     for_each_type(AllObservers<T>{}, [&](auto tag) {
       using Obs = typename decltype(tag)::type;
-      for (const Obs& obs : recovery_variants<Obs>()) check_recovery(Law{}, obs, u_max, tally);
+      for (const Obs& obs : recovery_variants<Obs>()) {
+        check_recovery(Law{}, obs, u_max, tally);
+        ++variants;
+      }
     });
   }
-  // 8 observer variants (RESO, USDE, LESO with both steps) x 2 saturations x 40 glitches;
-  // some restart the observer, some leave the command off the twin's after the glitch.
-  EXPECT_EQ(tally.cases, 8 * 2 * 40);
+  // Every glitch of glitch_set (40) for every observer variant at both saturations, none
+  // skipped; some restart the observer, some leave the command off the twin's after it.
+  EXPECT_EQ(tally.cases, static_cast<int>(glitch_set<T>().size()) * variants);
+  EXPECT_EQ(glitch_set<T>().size(), 40u);
   EXPECT_GT(tally.restarted, 0);
   EXPECT_GT(tally.disturbed, 0);
 }
