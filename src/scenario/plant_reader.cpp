@@ -147,15 +147,11 @@ void read_sensor(Reader& r, sim::InstrumentsSpec& spec) {
                 "give quantization (a step) or counts_per_rev (an encoder), not both");
       });
   });
-  read_signal(r, "y_dot", spec.y_dot, [&](Reader& vr, const toml::table& t) {
+  read_signal(r, "y_dot", spec.y_dot, [&](Reader& vr, const toml::table&) {
     if (spec.y_dot.source != sim::RateSource::kDifference) return;
-    for (const char* key : {"noise", "quantization", "bias", "delay"})
-      if (vr.has(key))
-        vr.attempt([&] {
-          vr.fail(t.get(key), key,
-                  "applies to source = \"measured\"; the difference of y has y's noise, "
-                  "quantisation, bias and delay ([sensor.y])");
-        });
+    vr.refuse({"noise", "quantization", "bias", "delay"},
+              "applies to source = \"measured\"; the difference of y has y's noise, "
+              "quantisation, bias and delay ([sensor.y])");
   });
   r.done();
 }

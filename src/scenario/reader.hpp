@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <optional>
@@ -137,6 +138,12 @@ class Reader {
     return t_.get(key);
   }
   bool has(const std::string& key) const { return t_.contains(key); }
+  /// An error at each of `keys` the table has, its message `why` (the same for every key):
+  /// a key that exists but does not apply here. Each is an error of its own.
+  void refuse(std::initializer_list<const char*> keys, const std::string& why) {
+    for (const char* key : keys)
+      if (has(key)) attempt([&] { fail(find(key), key, why); });
+  }
 
   double number(const std::string& key, std::optional<double> def, Domain d,
                 const char* unit = "") {

@@ -84,13 +84,9 @@ void read_reaching(Reader& r, Scenario& sc) {
             lr.fail(t->get("name"), "name",
                     "start with a letter or digit, then use letters, digits, '_', '-' or '.'");
         });
-        for (const char* sampled_key : {"sampled_safe", "kappa", "layer", "discretization"})
-          if (lr.has(sampled_key))
-            lr.attempt([&] {
-              lr.fail(lr.find(sampled_key), sampled_key,
-                      "applies to a controller's law: [reaching] integrates s' = law(s) in "
-                      "continuous time (the sampled map is `adrcsm band`)");
-            });
+        lr.refuse({"sampled_safe", "kappa", "layer", "discretization"},
+                  "applies to a controller's law: [reaching] integrates s' = law(s) in "
+                  "continuous time (the sampled map is `adrcsm band`)");
         // read_law calls done(); "name" is then among the used keys.
         nl.law = read_law(lr);
         spec.laws.push_back(std::move(nl));
