@@ -56,7 +56,7 @@ struct ZohMap {
   T c1;                          ///< surface slope [1/s]
   T d = T(0);                    ///< constant disturbance left in s'
   /// (s, e2) at k+1 from x at k.
-  MapState<T> operator()(const MapState<T>& x) const noexcept {
+  [[nodiscard]] MapState<T> operator()(const MapState<T>& x) const noexcept {
     const HeldSample<T> h{dt, c1, x.e2};
     const T v = held_rate(law, x.s, h) + d;
     return {h.next_s(x.s, v), h.next_e2(v)};

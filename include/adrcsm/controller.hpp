@@ -187,13 +187,13 @@ class SlidingModeController {
   }
 
   /// The Fault bits set since construction or the last clear_faults() or reset().
-  unsigned faults() const noexcept { return faults_; }
+  [[nodiscard]] unsigned faults() const noexcept { return faults_; }
   /// Clears the fault bits; every state stays as it is.
   void clear_faults() noexcept { faults_ = kFaultNone; }
   /// What the controller computed at its last good sample.
   const ControllerState<T>& state() const noexcept { return state_; }
   /// The controller's parameters.
-  const Params& params() const noexcept { return p_; }
+  [[nodiscard]] const Params& params() const noexcept { return p_; }
   /// The reaching law.
   const Law& law() const noexcept { return law_; }
   /// The observer.

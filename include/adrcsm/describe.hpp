@@ -131,13 +131,13 @@ struct ChoiceField {
   const char* doc;                   ///< one line: what the field means
 
   /// The text of value e ("" if it has none).
-  constexpr const char* text_of(E e) const noexcept {
+  [[nodiscard]] constexpr const char* text_of(E e) const noexcept {
     for (const auto& c : choices)
       if (c.value == e) return c.text;
     return "";
   }
   /// The choice with this text, or nullptr.
-  constexpr const Choice<E>* find(std::string_view text) const noexcept {
+  [[nodiscard]] constexpr const Choice<E>* find(std::string_view text) const noexcept {
     for (const auto& c : choices)
       if (text == c.text) return &c;
     return nullptr;

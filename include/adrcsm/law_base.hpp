@@ -34,7 +34,7 @@ struct SampleTimeCondition {
   const char* param = nullptr;  ///< the parameter's key, e.g. "q"
   const char* why = "";         ///< "Gao's law needs 1 - q T > 0"
   /// Whether there is a condition and value breaks it (value >= 1, or NaN).
-  bool violated() const noexcept { return param && !(value < T(1)); }
+  [[nodiscard]] bool violated() const noexcept { return param && !(value < T(1)); }
 };
 
 /// What `band` says of a law's Euler map, as it is, settling in a cycle: `text`, with

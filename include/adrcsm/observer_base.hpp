@@ -84,11 +84,11 @@ class ObserverBase {
   using State = std::array<T, N>;
 
   explicit ObserverBase(const P& p = {}) : p_(p) { enforce(p_.validate()); }
-  const P& params() const noexcept { return p_; }
+  [[nodiscard]] const P& params() const noexcept { return p_; }
 
  protected:
   /// The forward-Euler step's stability limit, or +inf for the exact zero-order hold.
-  T euler_limit(T limit) const noexcept {
+  [[nodiscard]] T euler_limit(T limit) const noexcept {
     return p_.method == Discretization::kZeroOrderHold ? std::numeric_limits<T>::infinity() : limit;
   }
   P p_;
@@ -102,11 +102,11 @@ class StatelessObserver : public ObserverBase<T, P, 0> {
   using State = std::array<T, 0>;
   void start(const ObserverSignals<T>&) noexcept {}
   bool advance(const ObserverSignals<T>&, T, T) noexcept { return true; }
-  T max_stable_step() const noexcept { return std::numeric_limits<T>::infinity(); }
+  [[nodiscard]] T max_stable_step() const noexcept { return std::numeric_limits<T>::infinity(); }
   void reset() noexcept {}
-  State state() const noexcept { return {}; }
+  [[nodiscard]] State state() const noexcept { return {}; }
   void set_state(const State&) noexcept {}
-  State rates(const ObserverSignals<T>&, T) const noexcept { return {}; }
+  [[nodiscard]] State rates(const ObserverSignals<T>&, T) const noexcept { return {}; }
 };
 
 }  // namespace detail

@@ -62,16 +62,16 @@ struct HeldSample {
   T e2{};  ///< e2 at the sample
 
   /// G = T (1 + c1 T / 2): how far one unit of s' held over the sample moves s.
-  T gain() const noexcept { return dt * (T(1) + c1 * dt / T(2)); }
+  [[nodiscard]] T gain() const noexcept { return dt * (T(1) + c1 * dt / T(2)); }
   /// h e2 = (c1 T)^2 / 2 e2: how far s moves with v = 0 (the equivalent part's residue).
-  T drift() const noexcept {
+  [[nodiscard]] T drift() const noexcept {
     const T x = c1 * dt;
     return x * x / T(2) * e2;
   }
   /// s[k+1] for s' = v held over the sample (with a constant d left in s': v + d).
-  T next_s(T s, T v) const noexcept { return (s - drift()) + gain() * v; }
+  [[nodiscard]] T next_s(T s, T v) const noexcept { return (s - drift()) + gain() * v; }
   /// e2[k+1] for s' = v held over the sample.
-  T next_e2(T v) const noexcept { return e2 + dt * (v - c1 * e2); }
+  [[nodiscard]] T next_e2(T v) const noexcept { return e2 + dt * (v - c1 * e2); }
 };
 
 /// How a law is turned into a sampled command.
@@ -93,7 +93,9 @@ struct SampledParams {
   [[nodiscard]] ParamError validate() const noexcept;
   /// Whether the law has a sampled form at all (the cap or the implicit step): false is the
   /// law as published.
-  bool active() const noexcept { return safe || discretization == LawDiscretization::kImplicit; }
+  [[nodiscard]] bool active() const noexcept {
+    return safe || discretization == LawDiscretization::kImplicit;
+  }
 };
 
 /// The fields of SampledParams (names, units, allowed ranges) for the readers and writers.
@@ -312,22 +314,24 @@ class SampledSafe {
   }
 
   /// The law's parameters.
-  const Params& params() const noexcept { return law_.params(); }
+  [[nodiscard]] const Params& params() const noexcept { return law_.params(); }
   /// The law itself.
   const L& law() const noexcept { return law_; }
   /// The sampled form.
   const SampledParams<T>& sampled_params() const noexcept { return sampled_; }
   /// Whether the cap is on (SampledParams::safe).
-  bool enabled() const noexcept { return sampled_.safe; }
+  [[nodiscard]] bool enabled() const noexcept { return sampled_.safe; }
 
   /// The continuous law, law(s).
   [[nodiscard]] T operator()(T s) const noexcept { return law_(s); }
   /// What a controller holding its command over the sample h asks for: sampled_rate().
-  T sampled(T s, const HeldSample<T>& h) const noexcept {
+  [[nodiscard]] T sampled(T s, const HeldSample<T>& h) const noexcept {
     return sampled_rate(law_, s, h, sampled_);
   }
   /// The Euler map's form (c1 = 0).
-  T sampled(T s, T dt) const noexcept { return sampled(s, HeldSample<T>{dt, T(0), T(0)}); }
+  [[nodiscard]] T sampled(T s, T dt) const noexcept {
+    return sampled(s, HeldSample<T>{dt, T(0), T(0)});
+  }
   /// The continuous law's reaching time: the sampled forms change nothing as T -> 0.
   [[nodiscard]] ReachingTime<T> reaching_time(T s0) const noexcept {
     return law_.reaching_time(s0);

@@ -11,7 +11,7 @@ template <std::floating_point T>
 struct SlidingSurface {
   T c1{T(10)};  ///< slope [1/s], (0, inf)
   /// s = c1 e1 + e2.
-  constexpr T operator()(T e1, T e2) const noexcept { return c1 * e1 + e2; }
+  [[nodiscard]] constexpr T operator()(T e1, T e2) const noexcept { return c1 * e1 + e2; }
 };
 
 }  // namespace adrcsm

@@ -46,7 +46,7 @@ class Erl : public LawBase<T, ErlParams<T>> {
   using LawBase<T, ErlParams<T>>::LawBase;
 
   /// D(s) = alpha + (1 - alpha) exp(-beta |s|^p): 1 at s = 0, down to alpha far from it.
-  T denominator(T s) const noexcept {
+  [[nodiscard]] T denominator(T s) const noexcept {
     return p_.alpha + (T(1) - p_.alpha) * std::exp(-p_.beta * std::pow(std::abs(s), p_.p));
   }
   /// s' = -eps sgn(s) / D(s).

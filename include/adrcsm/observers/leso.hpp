@@ -69,9 +69,9 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
   using typename Base::State;
 
   /// x1' estimate at the current sample; the controller forms e2 from it.
-  T rate_estimate() const noexcept { return z_[1]; }
+  [[nodiscard]] T rate_estimate() const noexcept { return z_[1]; }
   /// e3_hat = -z3; reads no signal.
-  T estimate(const ObserverSignals<T>&) const noexcept { return -z_[2]; }
+  [[nodiscard]] T estimate(const ObserverSignals<T>&) const noexcept { return -z_[2]; }
   /// z(0) = (y(0), 0, 0).
   void start(const ObserverSignals<T>& sig) noexcept {
     z_[0] = sig.y;
@@ -98,29 +98,31 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
     return false;
   }
   /// (z1, z2, z3).
-  State state() const noexcept { return {z_[0], z_[1], z_[2]}; }
+  [[nodiscard]] State state() const noexcept { return {z_[0], z_[1], z_[2]}; }
   /// z = x, started; x is not checked.
   void set_state(const State& x) noexcept {
     for (std::size_t i = 0; i < 3; ++i) z_[i] = x[i];
     started_ = true;
   }
   /// z' of the dynamics above at sig.y, sig.b0 and the applied u.
-  State rates(const ObserverSignals<T>& sig, T u) const noexcept {
+  [[nodiscard]] State rates(const ObserverSignals<T>& sig, T u) const noexcept {
     const T w = p_.omega0;
     const T innovation = sig.y - z_[0];
     return {z_[1] + T(3) * w * innovation, z_[2] + sig.b0 * u + T(3) * w * w * innovation,
             w * w * w * innovation};
   }
   /// 2 / omega0 for forward Euler, +inf for the zero-order hold.
-  T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
+  [[nodiscard]] T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
   /// z = 0, unstarted: the next advance() starts from its sample's y.
   void reset() noexcept {
     z_[0] = z_[1] = z_[2] = T(0);
     started_ = false;
   }
-  T z1() const noexcept { return z_[0]; }  ///< z1, the estimate of x1
-  T z2() const noexcept { return z_[1]; }  ///< z2, the estimate of x1'
-  T z3() const noexcept { return z_[2]; }  ///< z3, the estimate of the total disturbance f
+  [[nodiscard]] T z1() const noexcept { return z_[0]; }  ///< z1, the estimate of x1
+  [[nodiscard]] T z2() const noexcept { return z_[1]; }  ///< z2, the estimate of x1'
+  [[nodiscard]] T z3() const noexcept {
+    return z_[2];
+  }  ///< z3, the estimate of the total disturbance f
 
  private:
   // exp([[M, N], [0, 0]] dt) = [[Phi, Gamma], [0, I]] with z' = M z + N (u, y), in closed

@@ -30,7 +30,7 @@ class ModelObserver : public detail::StatelessObserver<T, ModelObserverParams> {
   using detail::StatelessObserver<T, ModelObserverParams>::StatelessObserver;
   static constexpr bool kReadsModelE3 = true;  ///< estimate() reads sig.e3_model
   /// e3_hat = sig.e3_model.
-  T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
+  [[nodiscard]] T estimate(const ObserverSignals<T>& sig) const noexcept { return sig.e3_model; }
 };
 
 }  // namespace adrcsm

@@ -26,7 +26,7 @@ class NoObserver : public detail::StatelessObserver<T, NoObserverParams> {
  public:
   using detail::StatelessObserver<T, NoObserverParams>::StatelessObserver;
   /// e3_hat = 0.
-  T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
+  [[nodiscard]] T estimate(const ObserverSignals<T>&) const noexcept { return T(0); }
 };
 
 }  // namespace adrcsm

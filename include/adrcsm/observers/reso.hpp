@@ -49,7 +49,7 @@ class Reso : public detail::ObserverBase<T, ResoParams<T>, 1> {
   using typename Base::State;
 
   /// e3_hat = z + w0 e2; e3_hat0 until started (the first advance()).
-  T estimate(const ObserverSignals<T>& sig) const noexcept {
+  [[nodiscard]] T estimate(const ObserverSignals<T>& sig) const noexcept {
     return started_ ? z_ + p_.omega0 * sig.e2 : p_.e3_hat0;
   }
   /// z(0) = e3_hat0 - w0 e2(0), so that the first estimate is e3_hat0.
@@ -73,27 +73,27 @@ class Reso : public detail::ObserverBase<T, ResoParams<T>, 1> {
     return false;
   }
   /// 2 / omega0 for forward Euler, +inf for the zero-order hold.
-  T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
+  [[nodiscard]] T max_stable_step() const noexcept { return this->euler_limit(T(2) / p_.omega0); }
   /// z = 0, unstarted: the next estimate() is e3_hat0 again.
   void reset() noexcept {
     z_ = T(0);
     started_ = false;
   }
-  T z() const noexcept { return z_; }  ///< the state z = e3_hat - w0 e2
+  [[nodiscard]] T z() const noexcept { return z_; }  ///< the state z = e3_hat - w0 e2
   /// (z).
-  State state() const noexcept { return {z_}; }
+  [[nodiscard]] State state() const noexcept { return {z_}; }
   /// z = x[0], started; x is not checked.
   void set_state(const State& x) noexcept {
     z_ = x[0];
     started_ = true;
   }
   /// z' = -w0 z - w0^2 e2 + w0 (b0 u - xd'').
-  State rates(const ObserverSignals<T>& sig, T u) const noexcept {
+  [[nodiscard]] State rates(const ObserverSignals<T>& sig, T u) const noexcept {
     return {-p_.omega0 * z_ + forcing(sig, u)};
   }
 
  private:
-  T forcing(const ObserverSignals<T>& sig, T u) const noexcept {
+  [[nodiscard]] T forcing(const ObserverSignals<T>& sig, T u) const noexcept {
     const T w = p_.omega0;
     return -w * w * sig.e2 + w * (sig.b0 * u - sig.xd_ddot);
   }

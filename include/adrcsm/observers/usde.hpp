@@ -48,7 +48,7 @@ class Usde : public detail::ObserverBase<T, UsdeParams<T>, 3> {
   using typename Base::State;
 
   /// e3_hat = (e2 - e2_f) / k - xd''_f + b0 u_f.
-  T estimate(const ObserverSignals<T>& sig) const noexcept {
+  [[nodiscard]] T estimate(const ObserverSignals<T>& sig) const noexcept {
     return (sig.e2 - e2_f_) / p_.k - xdd_f_ + sig.b0 * u_f_;
   }
   void start(const ObserverSignals<T>&) noexcept {}  ///< nothing: the filters start at zero
@@ -65,11 +65,11 @@ class Usde : public detail::ObserverBase<T, UsdeParams<T>, 3> {
     return false;
   }
   /// 2 k for forward Euler, +inf for the zero-order hold.
-  T max_stable_step() const noexcept { return this->euler_limit(T(2) * p_.k); }
+  [[nodiscard]] T max_stable_step() const noexcept { return this->euler_limit(T(2) * p_.k); }
   /// Every filter back to zero.
   void reset() noexcept { e2_f_ = xdd_f_ = u_f_ = T(0); }
   /// (e2_f, xd''_f, u_f).
-  State state() const noexcept { return {e2_f_, xdd_f_, u_f_}; }
+  [[nodiscard]] State state() const noexcept { return {e2_f_, xdd_f_, u_f_}; }
   /// The filters = x; x is not checked.
   void set_state(const State& x) noexcept {
     e2_f_ = x[0];
@@ -77,13 +77,15 @@ class Usde : public detail::ObserverBase<T, UsdeParams<T>, 3> {
     u_f_ = x[2];
   }
   /// The filters' rates (v - v_f) / k for v = e2, xd'', u.
-  State rates(const ObserverSignals<T>& sig, T u) const noexcept {
+  [[nodiscard]] State rates(const ObserverSignals<T>& sig, T u) const noexcept {
     return {(sig.e2 - e2_f_) / p_.k, (sig.xd_ddot - xdd_f_) / p_.k, (u - u_f_) / p_.k};
   }
 
-  T e2_filtered() const noexcept { return e2_f_; }        ///< e2_f, e2 through 1/(k s + 1)
-  T xd_ddot_filtered() const noexcept { return xdd_f_; }  ///< xd''_f, xd'' through 1/(k s + 1)
-  T u_filtered() const noexcept { return u_f_; }          ///< u_f, u through 1/(k s + 1)
+  [[nodiscard]] T e2_filtered() const noexcept { return e2_f_; }  ///< e2_f, e2 through 1/(k s + 1)
+  [[nodiscard]] T xd_ddot_filtered() const noexcept {
+    return xdd_f_;
+  }  ///< xd''_f, xd'' through 1/(k s + 1)
+  [[nodiscard]] T u_filtered() const noexcept { return u_f_; }  ///< u_f, u through 1/(k s + 1)
 
  private:
   T e2_f_{}, xdd_f_{}, u_f_{};
