@@ -35,8 +35,9 @@ static int failures = 0;
 /* double-aligned storage for one controller */
 static double storage[ADRCSM_CONTROLLER_STORAGE / sizeof(double)];
 
-static adrcsm_controller* build(const char* law, const adrcsm_param* lp, size_t nl, const char* obs,
-                                const adrcsm_param* op, size_t no, char* err, size_t err_len) {
+/* The defaults with c1 = 10, the law and the observer by their keys and parameters. */
+static adrcsm_config config_of(const char* law, const adrcsm_param* lp, size_t nl, const char* obs,
+                               const adrcsm_param* op, size_t no) {
   adrcsm_config cfg = adrcsm_config_default();
   cfg.c1 = 10.0;
   cfg.law = law;
@@ -45,6 +46,12 @@ static adrcsm_controller* build(const char* law, const adrcsm_param* lp, size_t 
   cfg.observer = obs;
   cfg.observer_params = op;
   cfg.observer_param_count = no;
+  return cfg;
+}
+
+static adrcsm_controller* build(const char* law, const adrcsm_param* lp, size_t nl, const char* obs,
+                                const adrcsm_param* op, size_t no, char* err, size_t err_len) {
+  const adrcsm_config cfg = config_of(law, lp, nl, obs, op, no);
   return adrcsm_controller_init(storage, sizeof storage, &cfg, err, err_len);
 }
 
@@ -278,20 +285,13 @@ static void loop(const char* dir, const char* name, const char* law, const adrcs
                  double u_max, int sampled_safe) {
   static double u[N], e3_hat[N], x1s[N], file_u[N], file_e3_hat[N], file_x1[N];
   char path[1024], err[256];
-  adrcsm_config cfg = adrcsm_config_default();
+  adrcsm_config cfg = config_of(law, lp, nl, obs, op, no);
   adrcsm_controller* ctl;
   double x1 = 0.2, x2 = -0.1;
   long k, bad = 0;
-  cfg.c1 = 10.0;
   cfg.b0 = b0;
   cfg.u_max = u_max;
   cfg.sampled_safe = sampled_safe;
-  cfg.law = law;
-  cfg.law_params = lp;
-  cfg.law_param_count = nl;
-  cfg.observer = obs;
-  cfg.observer_params = op;
-  cfg.observer_param_count = no;
   ctl = adrcsm_controller_init(storage, sizeof storage, &cfg, err, sizeof err);
   CHECK(ctl != NULL, "%s: %s", name, err);
   if (!ctl) return;

@@ -1,4 +1,15 @@
-adrcsm_src_test(joint_pair_test adrcsm_sim)
+# A test file of one plant model, plants/NAME_test.cpp, is the test plant_NAME_test without an
+# edit here (plants/joint_pair_test.cpp is one).
+file(GLOB adrcsm_plant_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plants/*_test.cpp)
+foreach(source ${adrcsm_plant_tests})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(plant_${name} ${source})
+  target_link_libraries(plant_${name} PRIVATE adrcsm_sim adrcsm_warnings adrcsm_test_support
+                        GTest::gtest_main)
+  target_include_directories(plant_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  adrcsm_test_options(plant_${name})
+  gtest_discover_tests(plant_${name} DISCOVERY_TIMEOUT 30)
+endforeach()
 
 # The closed loop and metrics.
 adrcsm_src_test(simulate_test adrcsm_sim)
