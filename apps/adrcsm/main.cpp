@@ -222,9 +222,8 @@ Command keys_command(CLI::App& app) {
   };
   auto f = std::make_shared<Flags>();
   auto* cmd = app.add_subcommand("keys", "print the scenario key tables (Markdown)");
-  std::string sections;
-  for (const auto& s : scenario::schema_sections()) sections += (sections.empty() ? "" : ", ") + s;
-  cmd->add_option("section", f->section, sections + " (default: all)");
+  cmd->add_option("section", f->section,
+                  scenario::join(scenario::schema_sections()) + " (default: all)");
   cmd->add_flag("--dictionary", f->dictionary,
                 "print every key, type and choice as a libFuzzer dictionary instead");
   cmd->add_option("--update", f->update,

@@ -38,20 +38,19 @@ sim::Parameters read_parameters(Reader& r) {
   return out;
 }
 
-// An error at each key of P that an earlier version had (Describe<P>::kMoved), naming where
-// it went.
+// An error at each key of P that an earlier version had (Describe<P>::kMoved), saying why
+// (kMovedWhy) and where it went.
 template <class P>
 void refuse_moved(Reader& r) {
-  if constexpr (requires { Describe<P>::kMoved; })
+  if constexpr (requires { Describe<P>::kMoved; })  // then kMovedWhy must be there too
     for (const auto& moved : Describe<P>::kMoved) {
       const char *old_key = moved.first, *new_key = moved.second;  // (clang 14 captures no binding)
       if (r.has(old_key))  // find() only then: an absent one is no key to suggest
         if (const toml::node* n = r.find(old_key))
           r.attempt([&] {
             r.fail(n, old_key,
-                   std::string("moved to the sensor layer, the same for every plant and both "
-                               "joints: give ") +
-                       new_key + " (docs/scenarios.md, [sensor])");
+                   std::string(Describe<P>::kMovedWhy) + ": give " + new_key +
+                       " (docs/scenarios.md, [sensor])");
           });
     }
 }

@@ -126,6 +126,9 @@ struct Describe<sim::JointPairParams>
     : Names<"joint-pair", "joint-pair",
             "simulated pair of coupled robot joints (docs/joint_pair.md)"> {
   using P = sim::JointPairParams;  ///< the described struct
+  /// Why the keys of kMoved went: the error of each says this, then where it went.
+  static constexpr const char* kMovedWhy =
+      "moved to the sensor layer, the same for every plant and both joints";
   /// Keys of earlier versions, each with where it went: an error that says so.
   static constexpr std::pair<const char*, const char*> kMoved[] = {
       {"encoder_counts_4", "[sensor.y] counts_per_rev"},

@@ -7,7 +7,8 @@
 //   T::bind(p, parameters)           binds the [plant.parameters] to its expressions and
 //                                    returns the names they use (throws ExpressionError)
 //   p.validate()                     a check across fields, after every field is in range
-//   Describe<T::Params>::kMoved      keys of earlier versions and where each went
+//   Describe<T::Params>::kMoved      keys of earlier versions and where each went, with
+//                                    kMovedWhy, why they went
 // The scenario reader, the documentation's key tables, the fuzz dictionary and make_plant
 // walk this list: a new plant is its header and one entry here.
 #pragma once

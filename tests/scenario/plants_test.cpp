@@ -12,18 +12,12 @@
 
 #include "scenario/factories.hpp"
 #include "support/temp_dir.hpp"
+#include "support/type_lists.hpp"
 
 namespace adrcsm::scenario {
 namespace {
 
 using adrcsm_test::TempDir;
-
-template <class List>
-struct AsGTest;
-template <class... Ts>
-struct AsGTest<TypeList<Ts...>> {
-  using type = ::testing::Types<Ts...>;
-};
 
 // A scenario whose [plant] table is `plant_lines` (model first), with one controller.
 std::string scenario_text(const std::string& plant_lines) {
@@ -56,7 +50,7 @@ std::string load_error(const TempDir& dir, const std::string& text) {
 
 template <class T>
 class PlantModels : public ::testing::Test {};
-TYPED_TEST_SUITE(PlantModels, AsGTest<sim::AllPlants>::type);
+TYPED_TEST_SUITE(PlantModels, adrcsm_test::TypesOf<sim::AllPlants>);
 
 TYPED_TEST(PlantModels, ItsRequiredKeysAloneGiveItsDefaultsAndAPlant) {
   using P = typename TypeParam::Params;
