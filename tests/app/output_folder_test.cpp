@@ -42,15 +42,16 @@ std::uintmax_t staged_bytes(const fs::path& dir) {
   return most;
 }
 
-// Starts `adrcsm run s.toml -o out` in `dir` for 100000 s of simulated time and waits (60 s
-// at most) until its staging folder holds a 1 MB trace; returns its pid and whether it got
-// there.
+// Starts `adrcsm run s.toml -o out` in `dir` for 10000 s of simulated time (10^7 samples, a
+// trace of gigabytes) and waits (60 s at most) until its staging folder holds a 1 MB trace;
+// returns its pid and whether it got there. The run first sizes its settling band over the
+// whole reference, a pass of 10^7 samples: a longer run would only wait longer for its trace.
 std::pair<pid_t, bool> start_a_long_run(const TempDir& dir) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (::chdir(dir.path().c_str()) != 0) ::_exit(127);
     ::execl(ADRCSM_CLI, ADRCSM_CLI, "-q", "run", "s.toml", "-o", "out", "--no-figures", "--set",
-            "simulation.duration=100000", static_cast<char*>(nullptr));
+            "simulation.duration=10000", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);

@@ -851,10 +851,13 @@ TEST_F(Sweep, TheCdfDataAreTheCompletedRunsSortedValues) {
 
 // A sweep whose sweep.csv cannot be written (files limited to 64 KiB, as a full disk) stops
 // at the end of the first block of 1024 runs, not after all 3000, and publishes nothing:
-// the error names the user's folder, and no staging folder is left.
+// the error names the user's folder, and no staging folder is left. The runs are 10 samples
+// long: their rows, not their length, fill the file.
 TEST_F(Sweep, AWriteErrorStopsTheSweepAtTheNextBlockAndPublishesNothing) {
   const CliResult r = run_cli_with_file_limit(
-      sweep_args({"--grid", "controller.BRL.c1=10:30:3000", "-o", path("full"), "-q"}), 64);
+      sweep_args({"--grid", "controller.BRL.c1=10:30:3000", "--set", "simulation.duration=0.01",
+                  "--set", "metrics.steady_window=0.005", "-o", path("full"), "-q"}),
+      64);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "sweep: error writing '" + path("full") +
                        "/sweep.csv': File too large; stopped after 1024 of 3000 runs, nothing "
