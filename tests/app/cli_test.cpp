@@ -544,16 +544,21 @@ TEST(CliReachingTime, UnknownLawExitsTwo) {
 
 // --- band ----------------------------------------------------------------------------------
 
-TEST(CliBand, PrintsTheIssueKeysAndThePrlClosedForm) {
+// `band --json` for PRL (eps = 100, alpha = 0.5) from s0 = 1 at the sample time T.
+json prl_band_json(const char* sample_time) {
   TempDir dir;
   const CliResult r = run_cli({"band", "--law", "prl", "--epsilon", "100", "--alpha", "0.5",
-                               "--sample-time", "0.001", "--s0", "1", "--json"},
+                               "--sample-time", sample_time, "--s0", "1", "--json"},
                               dir.path());
-  ASSERT_EQ(r.code, 0) << r.err;
-  const json j = json::parse(r.out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return r.code == 0 ? json::parse(r.out) : json::object();
+}
+
+TEST(CliBand, PrintsTheIssueKeysAndThePrlClosedForm) {
+  const json j = prl_band_json("0.001");
   for (const char* key : {"law", "sample_time", "disturbance", "band", "cycle", "samples_to_band",
                           "method", "sampled_safe", "settling"})
-    EXPECT_TRUE(j.contains(key)) << key << " in " << r.out;
+    EXPECT_TRUE(j.contains(key)) << key << " in " << j.dump();
   EXPECT_EQ(j.at("method"), "closed-form");
   EXPECT_EQ(j.at("cycle"), 2);
   EXPECT_NEAR(j.at("band").get<double>(), std::pow(100 * 0.001 / 2, 2.0), 1e-15);  // (eps T/2)^2
@@ -704,29 +709,11 @@ TEST(CliBand, TheMapFlagsAreCheckedTogether) {
 }
 
 // A scenario through an encoder and a noisy rate sensor: the rule resolves kappa and layer.
-constexpr const char* kNoisyBand = R"(name = "nb"
-[simulation]
-duration = 1.0
-sample_time = 0.001
-[plant]
-model = "paper-nominal"
-[sensor.y]
-counts_per_rev = 131072
-[sensor.y_dot]
-noise = 1e-4
-[reference]
-signal = "sine"
-[[controller]]
-name = "SPRL"
-c1 = 30.0
-law = { type = "sprl", epsilon = 100.0, alpha = 0.5, delta = 0.5 }
-observer = { type = "model" }
-[[controller]]
-name = "BRL-safe"
-c1 = 30.0
-law = { type = "brl", epsilon = 100.0, a = 0.5, sampled_safe = true }
-observer = { type = "model" }
-)";
+const std::string kNoisyBand =
+    "name = \"nb\"\n" +
+    adrcsm_test::nominal_tables("1.0", "signal = \"sine\"\n",
+                                adrcsm_test::encoder_and_noisy_rate("1e-4")) +
+    adrcsm_test::kSprlAndSafeBrl;
 
 TEST(CliBand, AScenariosControllerIsTheSameRequestAsItsFlags) {
   // From the scenario: the law, the rule's kappa and layer, c1, T, s0 = e2(0) = 1 on the sine
@@ -785,12 +772,7 @@ TEST(CliBand, GaoWithQTNotBelowOneIsAnalysedWithTheWarningCheckGives) {
 }
 
 TEST(CliBand, AKnifeEdgeIsFlaggedWithTheGenericOrbitsBand) {
-  TempDir dir;
-  const CliResult r = run_cli({"band", "--law", "prl", "--epsilon", "100", "--alpha", "0.5",
-                               "--sample-time", "0.01", "--s0", "1", "--json"},
-                              dir.path());
-  ASSERT_EQ(r.code, 0) << r.err;
-  const json j = json::parse(r.out);
+  const json j = prl_band_json("0.01");
   EXPECT_EQ(j.at("knife_edge"), true);
   EXPECT_EQ(j.at("band"), 0.25);
   EXPECT_NE(j.at("note").get<std::string>().find("a knife edge"), std::string::npos);

@@ -61,22 +61,11 @@ c1 = 1.0
 law = { type = "crl", epsilon = 1.0 }
 )";
 
-// The paper's nominal plant (eq. 57), BRL with the model observer, Table 1's gains, 1 kHz.
-const char* kPaperBrl = R"(name = "paper-brl"
-[simulation]
-duration = 10.0
-sample_time = 0.001
-[plant]
-model = "paper-nominal"
-[reference]
-signal = "step"
-value = 1.0
-[[controller]]
-name = "BRL"
-c1 = 30.0
-law = { type = "brl", epsilon = 100.0, a = 0.5 }
-observer = { type = "model" }
-)";
+// The paper's nominal plant (eq. 57), BRL with the model observer, Table 1's gains, 1 kHz,
+// a unit step for 2 s.
+const std::string kPaperBrl =
+    "name = \"paper-brl\"\n" + adrcsm_test::nominal_tables("2.0") +
+    adrcsm_test::model_controller("BRL", "30.0", R"(type = "brl", epsilon = 100.0, a = 0.5)");
 
 class Tune : public ::testing::Test {
  protected:

@@ -721,8 +721,7 @@ void check_recovery(const Law& law, const Obs& obs, typename Law::Scalar u_max,
 
 template <class Law>
 class EveryLawRecovers : public ::testing::Test {};
-using LawsBothPrecisions = adrcsm_test::TypesOf<AllLaws<double>, AllLaws<float>>;
-TYPED_TEST_SUITE(EveryLawRecovers, LawsBothPrecisions);
+TYPED_TEST_SUITE(EveryLawRecovers, adrcsm_test::LawsInBothPrecisions);
 
 TYPED_TEST(EveryLawRecovers, FromAnExtremeSampleInEveryInputWithEveryObserver) {
   using Law = TypeParam;

@@ -46,8 +46,7 @@ std::vector<SampledParams<T>> forms() {
 
 template <class Law>
 class EverySampledForm : public ::testing::Test {};
-using Laws = adrcsm_test::TypesOf<AllLaws<double>, AllLaws<float>>;
-TYPED_TEST_SUITE(EverySampledForm, Laws);
+TYPED_TEST_SUITE(EverySampledForm, adrcsm_test::LawsInBothPrecisions);
 
 TYPED_TEST(EverySampledForm, NeverCarriesSAcrossTheSurfaceOfItsMap) {
   using T = typename TypeParam::Scalar;

@@ -25,8 +25,7 @@ const std::vector<T> kPoints = adrcsm_test::signed_geometric<T>(1e-9, 1e3, 1.013
 
 template <class Law>
 class EverySafeLaw : public ::testing::Test {};
-using Laws = adrcsm_test::TypesOf<AllLaws<double>, AllLaws<float>>;
-TYPED_TEST_SUITE(EverySafeLaw, Laws);
+TYPED_TEST_SUITE(EverySafeLaw, adrcsm_test::LawsInBothPrecisions);
 
 TYPED_TEST(EverySafeLaw, EqualsTheLawWhereOneSampleCannotCross) {
   using T = typename TypeParam::Scalar;

@@ -14,6 +14,7 @@
 #include "run/run.hpp"
 #include "scenario/scenario.hpp"
 #include "support/files.hpp"
+#include "support/scenarios.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -21,40 +22,15 @@ namespace {
 using adrcsm_test::TempDir;
 
 // CRL and PRL as published and sampled-safe on the nominal plant, two sample times.
-constexpr const char* kBandStudy = R"(name = "bs"
-[simulation]
-duration = 0.5
-sample_time = 0.001
-[plant]
-model = "paper-nominal"
-[reference]
-signal = "step"
-value = 1.0
-[metrics]
-steady_window = 0.2
-[band_study]
-sample_times = [1e-3, 2e-3]
-[[controller]]
-name = "CRL"
-c1 = 10.0
-law = { type = "crl", epsilon = 30.0 }
-observer = { type = "model" }
-[[controller]]
-name = "PRL"
-c1 = 10.0
-law = { type = "prl", epsilon = 30.0, alpha = 0.5 }
-observer = { type = "model" }
-[[controller]]
-name = "CRL-safe"
-c1 = 10.0
-law = { type = "crl", epsilon = 30.0, sampled_safe = true }
-observer = { type = "model" }
-[[controller]]
-name = "PRL-safe"
-c1 = 10.0
-law = { type = "prl", epsilon = 30.0, alpha = 0.5, sampled_safe = true }
-observer = { type = "model" }
-)";
+const std::string kBandStudy =
+    "name = \"bs\"\n" + adrcsm_test::nominal_tables("0.5") +
+    "[metrics]\nsteady_window = 0.2\n[band_study]\nsample_times = [1e-3, 2e-3]\n" +
+    adrcsm_test::model_controller("CRL", "10.0", R"(type = "crl", epsilon = 30.0)") +
+    adrcsm_test::model_controller("PRL", "10.0", R"(type = "prl", epsilon = 30.0, alpha = 0.5)") +
+    adrcsm_test::model_controller("CRL-safe", "10.0",
+                                  R"(type = "crl", epsilon = 30.0, sampled_safe = true)") +
+    adrcsm_test::model_controller(
+        "PRL-safe", "10.0", R"(type = "prl", epsilon = 30.0, alpha = 0.5, sampled_safe = true)");
 
 // The points of each curve of a figure's .data.csv, by the label of its block ("# LABEL,
 // panel 1").
@@ -136,9 +112,13 @@ namespace {
 // and capped, seven sample times from 0.1 to 10 ms): the loop's zoh map predicts the band
 // the run settles into to 2 % wherever it computes one, and 0 (the surface) for every
 // sampled-safe law, whose runs keep only the residue of the nonlinear plant (below 2e-4).
+// Its runs are cut from 10 s to 4 s, the steady window kept at the last 2 s: each simulated
+// band is then within 0.12 % of the 10-s run's (compare the two band-study.csv files of
+// `adrcsm run` with and without --set simulation.duration=4), and within 1.5 % of the map's.
 TEST(BandStudy, TheZohMapPredictsTheReproductionsSimulatedBandsToTwoPercent) {
-  const auto sc = adrcsm::scenario::load(std::filesystem::path(ADRCSM_TEST_SCENARIOS) /
-                                         "table2-sine-sampled-safe.toml");
+  const auto sc = adrcsm::scenario::load(
+      std::filesystem::path(ADRCSM_TEST_SCENARIOS) / "table2-sine-sampled-safe.toml",
+      {"simulation.duration=4"});
   const auto rows = adrcsm::run::band_study(sc);
   ASSERT_EQ(rows.size(), sc.controllers.size() * sc.band_study.size());
   int compared = 0;
@@ -165,33 +145,12 @@ namespace {
 
 // The noise study: every controller again at each sd of the rate noise, the rule resolved
 // for each; its sd = 0 row is the scenario run without the rate noise, metric for metric.
-constexpr const char* kNoiseStudy = R"(name = "ns"
-[simulation]
-duration = 0.5
-sample_time = 0.001
-[plant]
-model = "paper-nominal"
-[sensor.y]
-counts_per_rev = 131072
-[sensor.y_dot]
-noise = 1e-3
-[reference]
-signal = "sine"
-[metrics]
-steady_window = 0.2
-[noise_study]
-y_dot_noise = [0.0, 1e-4]
-[[controller]]
-name = "SPRL"
-c1 = 30.0
-law = { type = "sprl", epsilon = 100.0, alpha = 0.5, delta = 0.5 }
-observer = { type = "model" }
-[[controller]]
-name = "BRL-safe"
-c1 = 30.0
-law = { type = "brl", epsilon = 100.0, a = 0.5, sampled_safe = true }
-observer = { type = "model" }
-)";
+const std::string kNoiseStudy =
+    "name = \"ns\"\n" +
+    adrcsm_test::nominal_tables("0.5", "signal = \"sine\"\n",
+                                adrcsm_test::encoder_and_noisy_rate("1e-3")) +
+    "[metrics]\nsteady_window = 0.2\n[noise_study]\ny_dot_noise = [0.0, 1e-4]\n" +
+    adrcsm_test::kSprlAndSafeBrl;
 
 TEST(NoiseStudy, RunsEveryControllerAtEveryLevelWithTheRuleResolvedForIt) {
   TempDir dir;

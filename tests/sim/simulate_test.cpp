@@ -116,23 +116,11 @@ SimConfig run_config(double duration, double sample_time) {
 }
 
 void expect_rows_near(const TraceRow& a, const TraceRow& b, double tol, long k) {
-  auto near = [&](double x, double y, const char* what) {
-    if (std::isnan(x) && std::isnan(y)) return;
-    EXPECT_LE(std::abs(x - y), tol * (1.0 + std::abs(y))) << what << " at row " << k;
-  };
-  near(a.t, b.t, "t");
-  near(a.x1, b.x1, "x1");
-  near(a.x2, b.x2, "x2");
-  near(a.xd, b.xd, "xd");
-  near(a.e1, b.e1, "e1");
-  near(a.e2, b.e2, "e2");
-  near(a.s, b.s, "s");
-  near(a.u, b.u, "u");
-  near(a.e3_hat, b.e3_hat, "e3_hat");
-  near(a.e3, b.e3, "e3");
-  near(a.y_meas, b.y_meas, "y_meas");
-  near(a.y_dot_meas, b.y_dot_meas, "y_dot_meas");
-  near(a.u_applied, b.u_applied, "u_applied");
+  for (const auto& [name, member] : adrcsm::sim::kTraceColumns) {
+    const double x = a.*member, y = b.*member;
+    if (std::isnan(x) && std::isnan(y)) continue;
+    EXPECT_LE(std::abs(x - y), tol * (1.0 + std::abs(y))) << name << " at row " << k;
+  }
 }
 
 // --- (a) The sampled loop = the six documented steps --------------------------------------

@@ -21,6 +21,42 @@ model = "paper-nominal"
 signal = "sine"
 )";
 
+/// The paper's nominal plant at T = 1 ms for `duration` seconds: the [simulation] and [plant]
+/// tables, the [reference] table with `reference` as its lines (a unit step by default), and
+/// `more` (further tables) after it; no name, no controller.
+inline std::string nominal_tables(std::string_view duration,
+                                  std::string_view reference = "signal = \"step\"\nvalue = 1.0\n",
+                                  std::string_view more = "") {
+  std::string text = "[simulation]\nduration = ";
+  text.append(duration).append("\nsample_time = 0.001\n[plant]\nmodel = \"paper-nominal\"\n");
+  return text.append(more).append("[reference]\n").append(reference);
+}
+
+/// One [[controller]] table: its name, c1 and the law table's fields, with the model observer
+/// (e3 from the plant model).
+inline std::string model_controller(std::string_view name, std::string_view c1,
+                                    std::string_view law) {
+  std::string text = "[[controller]]\nname = \"";
+  text.append(name).append("\"\nc1 = ").append(c1).append("\nlaw = { ").append(law);
+  return text.append(" }\nobserver = { type = \"model\" }\n");
+}
+
+/// "SPRL" (eps = 100, alpha = delta = 0.5) and "BRL-safe" (BRL eps = 100, a = 0.5, the
+/// sampled-safe cap by the rule), both c1 = 30 with the model observer: the pair the noise
+/// studies compare.
+inline const std::string kSprlAndSafeBrl =
+    model_controller("SPRL", "30.0",
+                     R"(type = "sprl", epsilon = 100.0, alpha = 0.5, delta = 0.5)") +
+    model_controller("BRL-safe", "30.0",
+                     R"(type = "brl", epsilon = 100.0, a = 0.5, sampled_safe = true)");
+
+/// The [sensor.y] table of a 17-bit encoder (131072 counts a revolution) and a [sensor.y_dot]
+/// table with Gaussian noise of standard deviation `rate_noise`.
+inline std::string encoder_and_noisy_rate(std::string_view rate_noise) {
+  std::string text = "[sensor.y]\ncounts_per_rev = 131072\n[sensor.y_dot]\nnoise = ";
+  return text.append(rate_noise).append("\n");
+}
+
 /// Two controllers on kNominalSineTables, the scenario named `name` and described by
 /// `description` on lines 1 and 2: "BRL" (c1 = 30, BRL law eps = 100, a = 0.5, no observer)
 /// and "RESO" (c1 = 10, BRL law eps = 30, a = 0.5, RESO omega0 = 10, whose law is on line 22).

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "adrcsm/describe.hpp"
+#include "adrcsm/reaching_laws.hpp"
 #include "adrcsm/type_list.hpp"
 
 namespace adrcsm_test {
@@ -21,6 +22,9 @@ struct GTestTypes<adrcsm::TypeList<Ts...>> {
 /// ::testing::Types of the types of the given TypeLists, in order.
 template <class... Lists>
 using TypesOf = typename GTestTypes<adrcsm::ConcatT<Lists...>>::type;
+
+/// Every law of the core, in double and then in float.
+using LawsInBothPrecisions = TypesOf<adrcsm::AllLaws<double>, adrcsm::AllLaws<float>>;
 
 /// The keys of the Params of the types of List, each between `quote`s, joined by ", ":
 /// keys_text(AllLaws<double>{}) is "crl, prl, ...", as the errors that list them write it.
