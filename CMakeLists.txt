@@ -125,6 +125,8 @@ if(ADRCSM_BUILD_TOOLS)
   find_package(nlohmann_json REQUIRED CONFIG)
   find_package(CLI11 REQUIRED CONFIG)
   find_package(Boost 1.74 REQUIRED)
+  # Eigen (libeigen3-dev): the linear plants' matrix exponential and eigenvalues.
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   # NLopt: the C library (libnlopt-dev) and its C++ header nlopt.hpp (libnlopt-cxx-dev).
   find_package(NLopt REQUIRED CONFIG)
   add_subdirectory(src)

@@ -7,11 +7,11 @@ BUILD=${ADRCSM_BUILD_DIR:-$ROOT/build}
 ADRCSM_PACKAGES=(
   g++ cmake make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libmuparser-dev libboost-dev libnlopt-cxx-dev
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libmuparser-dev libboost-dev libnlopt-cxx-dev libeigen3-dev
   gnuplot-nox libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev llvm-14
   python3 python3-dev python3-venv pybind11-dev python3-numpy python3-pytest python3-matplotlib
-  libmatio-dev octave liboctave-dev
+  libmatio-dev octave liboctave-dev octave-control
   doxygen libjs-mathjax
 )
 

@@ -7,8 +7,8 @@
 //   kOwner   the name errors use ("BRL")
 //   kDoc     one line for the documentation tables: the law's equation, say
 //   kFields  a tuple of number_field(...) and choice_field(...) entries, in the order
-//            validate() checks them (the simulator's plants also use array_field and
-//            text_field: x0, an expression)
+//            validate() checks them (the simulator's plants also use array_field,
+//            list_field and text_field: x0, a matrix, an expression)
 //
 // From that table come validate() (domains), the scenario reader, the command's flags and
 // the scenario documentation, so a field is declared once. The default of a field is its
@@ -157,6 +157,20 @@ struct ArrayField {
   const char* doc;                         ///< one line: what the field means
 };
 
+/// A list of finite numbers of P whose length the file sets, at most max_size: a vector
+/// (S = std::vector<double>) or a matrix of max_size rows of at most max_size numbers each
+/// (S = std::vector<std::vector<double>>). The simulator's plants of order n use it; the
+/// core's own structs have none.
+template <class P, class S>
+struct ListField {
+  using Params = P;      ///< the parameter struct the field belongs to
+  const char* name;      ///< key in files, equal to the member's name
+  S P::*member;          ///< the member of P that holds the numbers
+  std::size_t max_size;  ///< the most entries (of a vector) or rows and columns (a matrix)
+  bool required;         ///< a scenario file must give it; else the member's default stays
+  const char* doc;       ///< one line: what the field means
+};
+
 /// A text of P (an expression, say), held in a member of type S (std::string where the
 /// struct may allocate; the core's own structs have none).
 template <class P, class S>
@@ -194,6 +208,13 @@ constexpr ArrayField<P, T, N> array_field(const char* name, std::array<T, N> P::
                                           Domain domain, const char* unit,
                                           const char* doc) noexcept {
   return {name, member, domain, unit, doc};
+}
+
+/// The ListField of `member`, key `name`, at most max_size entries (or rows and columns).
+template <class P, class S>
+constexpr ListField<P, S> list_field(const char* name, S P::*member, std::size_t max_size,
+                                     bool required, const char* doc) noexcept {
+  return {name, member, max_size, required, doc};
 }
 
 /// The TextField of `member`, key `name`; `required`: a scenario file must give it.
@@ -241,6 +262,12 @@ inline constexpr bool kIsArrayField = false;
 /// True: F is an ArrayField.
 template <class P, class T, std::size_t N>
 inline constexpr bool kIsArrayField<ArrayField<P, T, N>> = true;
+/// Whether F is a ListField.
+template <class F>
+inline constexpr bool kIsListField = false;
+/// True: F is a ListField.
+template <class P, class S>
+inline constexpr bool kIsListField<ListField<P, S>> = true;
 /// Whether F is a TextField.
 template <class F>
 inline constexpr bool kIsTextField = false;

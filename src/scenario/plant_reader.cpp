@@ -70,6 +70,9 @@ typename T::Params read_model(Reader& r, const sim::Parameters& params,
     if (const ParamError e = p.validate())  // the check across fields (the joint pair's inertia)
       r.fail(r.raw().get(e.name), e.name,
              number_text(e.value) + " is outside the allowed range " + e.allowed);
+  if constexpr (requires { T::problem(p); })
+    if (const auto [key, message] = T::problem(p); !key.empty())
+      r.fail(r.raw().get(key), key, message);  // sizes that disagree, a relative degree
   if constexpr (requires { T::bind(p, params); }) {
     try {
       const auto in_expressions = T::bind(p, params);
@@ -251,6 +254,14 @@ std::string substeps_advice(double T, double limit) {
          " is enough: use sample_time <= " + number_text(limit * kMaxSubsteps) + " s";
 }
 
+// integration = "exact" where the input is not held over a step (`why`): an error at it.
+void refuse_exact(Reader& r, const std::string& why) {
+  Reader pr = r.sub(*r.table("plant", true), "plant");
+  pr.fail(pr.find("integration"), "integration",
+          "\"exact\" is the map of an input held over each step, and " + why +
+              " varies the input within it: use \"rk4\"");
+}
+
 }  // namespace
 
 void detail::check_plant_step(Reader& r, const toml::table& root, const Scenario& sc,
@@ -300,7 +311,13 @@ std::unique_ptr<sim::Plant> detail::read_plant_and_layer(Reader& r, const toml::
       read_instruments(r, sc, sc.simulation.mode == sim::Mode::kContinuous, used_parameters);
       if (r.errors() != before) throw Recorded{};
       // The lag joins the plant's state: its RK4 step limit is the wrapped plant's.
-      if (sc.instruments.wraps_plant()) plant = make_plant(sc);
+      if (sc.instruments.wraps_plant()) {
+        if (plant->exact_for_held_input())
+          refuse_exact(r, "an actuator lag or an input disturbance");
+        plant = make_plant(sc);
+      }
+      if (plant->exact_for_held_input() && sc.simulation.mode == sim::Mode::kContinuous)
+        refuse_exact(r, "continuous mode");
     });
   if (plant && instruments_read)
     r.attempt([&] {

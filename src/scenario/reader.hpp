@@ -200,6 +200,29 @@ class Reader {
     for (const auto& e : *a) out.push_back(number_value(e, key, d, allowed));
     return out;
   }
+  /// A list_field's value: an array of 1 to `max` numbers (or expressions, where accepted).
+  std::vector<double> list(const std::string& key, std::size_t max) {
+    const toml::node* n = find(key);
+    const std::string allowed = list_kind(max);
+    if (!n) missing(key, allowed);
+    return list_value(*n, key, max, allowed, "");
+  }
+  /// A list_field's matrix: an array of 1 to `max` rows, each an array of 1 to `max` numbers
+  /// (or expressions); the rows are not checked against each other here.
+  std::vector<std::vector<double>> matrix(const std::string& key, std::size_t max) {
+    const toml::node* n = find(key);
+    const std::string allowed =
+        "an array of 1 to " + std::to_string(max) + " rows, each " + list_kind(max);
+    if (!n) missing(key, allowed);
+    const toml::array* a = n->as_array();
+    if (!a || a->empty() || a->size() > max)
+      fail(n, key, "expected " + allowed + ", got " + size_text(*n));
+    std::vector<std::vector<double>> out;
+    for (std::size_t i = 0; i < a->size(); ++i)
+      out.push_back(
+          list_value(*a->get(i), key, max, list_kind(max), "row " + std::to_string(i + 1) + ": "));
+    return out;
+  }
   const toml::table* table(const std::string& key, bool required) {
     const toml::node* n = find(key);
     if (!n) {
@@ -289,6 +312,26 @@ class Reader {
            (*unit ? std::string(" [") + unit + "]" : "") +
            (parameters_ ? " or a string: an expression in pi and the [plant.parameters]" : "");
   }
+  // "an array of 1 to 6 numbers (or strings: ...)".
+  std::string list_kind(std::size_t max) const {
+    return "an array of 1 to " + std::to_string(max) + " numbers" +
+           (parameters_ ? " (or strings: expressions in pi and the [plant.parameters])" : "");
+  }
+  // "3 entries", or the node's type where it is no array.
+  static std::string size_text(const toml::node& n) {
+    const toml::array* a = n.as_array();
+    return a ? std::to_string(a->size()) + (a->size() == 1 ? " entry" : " entries") : type_name(n);
+  }
+  // The finite numbers of the array n (1 to max of them); `what` ("row 2: ") starts errors.
+  std::vector<double> list_value(const toml::node& n, const std::string& key, std::size_t max,
+                                 const std::string& allowed, const std::string& what) {
+    const toml::array* a = n.as_array();
+    if (!a || a->empty() || a->size() > max)
+      fail(&n, key, what + "expected " + allowed + ", got " + size_text(n));
+    std::vector<double> out;
+    for (const auto& e : *a) out.push_back(number_value(e, key, Domain::kFinite, allowed));
+    return out;
+  }
   // The value of n: a number, or (with expressions accepted) a string evaluated; in domain d.
   double number_value(const toml::node& n, const std::string& key, Domain d,
                       const std::string& allowed) {
@@ -335,6 +378,16 @@ void read_field(Reader& r, P& p, const F& f) {
     const auto v = r.numbers(f.name, F::kSize, f.domain);
     for (std::size_t i = 0; i < F::kSize; ++i)
       (p.*(f.member))[i] = static_cast<typename F::Value>(v[i]);
+  } else if constexpr (kIsListField<std::decay_t<decltype(f)>>) {
+    using S = std::decay_t<decltype(p.*(f.member))>;
+    if (!f.required && !r.has(f.name)) {
+      r.find(f.name);  // a key of P even where absent; the default stays
+      return;
+    }
+    if constexpr (requires { typename S::value_type::value_type; })
+      p.*(f.member) = r.matrix(f.name, f.max_size);
+    else
+      p.*(f.member) = r.list(f.name, f.max_size);
   } else if constexpr (kIsTextField<std::decay_t<decltype(f)>>) {
     std::optional<std::string> def;
     if (!f.required) def = p.*(f.member);

@@ -63,6 +63,22 @@ FieldText field_text(const F& f) {
       def += (def.empty() ? "[" : ", ") + number_text(static_cast<double>(v));
     return {std::to_string(Field::kSize) + " numbers, each " + domain_text(f.domain), f.unit,
             def + "]"};
+  } else if constexpr (kIsListField<Field>) {
+    using S = std::decay_t<decltype(defaults.*(f.member))>;
+    const std::string n = std::to_string(f.max_size);
+    const std::string numbers = n == "1" ? "1 number" : "1 to " + n + " numbers";
+    std::string def = f.required ? "required" : "";
+    if (!f.required) {
+      for (const auto& v : defaults.*(f.member)) {
+        if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
+          def += (def.empty() ? "[" : ", ") + number_text(v);
+      }
+      def = def.empty() ? "zeros" : def + "]";
+    }
+    if constexpr (requires { typename S::value_type::value_type; })
+      return {"a matrix: 1 to " + n + " rows of " + numbers + " or expressions", "", def};
+    else
+      return {numbers + " or expressions", "", def};
   } else if constexpr (kIsTextField<Field>)
     return {"a string", "",
             f.required ? std::string("required") : quoted((defaults.*(f.member)).c_str())};

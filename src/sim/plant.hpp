@@ -69,6 +69,9 @@ class Plant {
   virtual double nominal_b(int channel) const = 0;
   /// Largest RK4 step that is stable on this plant; +inf where no limit is known.
   virtual double max_stable_step() const { return std::numeric_limits<double>::infinity(); }
+  /// Whether step() is the exact map of an input held over the step (a linear plant with
+  /// integration = "exact"), which an input that varies within the step would break.
+  virtual bool exact_for_held_input() const { return false; }
   /// Whether sample() can report the true e3 (the "model" observer needs it).
   virtual bool knows_e3() const { return true; }
 

@@ -7,6 +7,8 @@
 //   T::bind(p, parameters)           binds the [plant.parameters] to its expressions and
 //                                    returns the names they use (throws ExpressionError)
 //   p.validate()                     a check across fields, after every field is in range
+//   T::problem(p)                    (key, message) of a problem across fields that is no
+//                                    range (sizes that disagree), an empty key for none
 //   Describe<T::Params>::kMoved      keys of earlier versions and where each went, with
 //                                    kMovedWhy, why they went
 // The scenario reader, the documentation's key tables, the fuzz dictionary and make_plant
@@ -21,6 +23,7 @@
 #include "adrcsm/type_list.hpp"
 #include "joint_pair.hpp"
 #include "paper_plants.hpp"
+#include "state_space.hpp"
 
 namespace adrcsm::sim {
 
@@ -41,7 +44,8 @@ concept PlantModel = Described<typename T::Params> &&(requires(const typename T:
 /// Every plant model, in the order the documentation lists them.
 using AllPlants =
     TypeList<PaperPlantModel<PaperPlantKind::kNominal>, PaperPlantModel<PaperPlantKind::kMatched>,
-             PaperPlantModel<PaperPlantKind::kUnmatched>, ExpressionPlant, JointPair>;
+             PaperPlantModel<PaperPlantKind::kUnmatched>, ExpressionPlant, JointPair,
+             StateSpacePlant, TransferFunctionModel>;
 
 /// The keys of one plant model: the alternative is the model.
 using PlantConfig = ParamsVariant<AllPlants>::type;

@@ -27,10 +27,14 @@ std::string scenario_text(const std::string& plant_lines) {
          "b0 = 1\nlaw = { type = \"crl\", epsilon = 5 }\n";
 }
 
-// `model = KEY` and a line for each required key of P (a number 1, a text "0").
+// `model = KEY` and a line for each required key of P (a number 1, a text "0"), or the
+// model's own smallest table (Describe<P>::kRequiredExample) where generic values cannot
+// meet its checks across keys (a linear plant's sizes and relative degree).
 template <class P>
 std::string required_lines() {
   std::string out = std::string("model = \"") + Describe<P>::kKey + "\"\n";
+  if constexpr (requires { Describe<P>::kRequiredExample; })
+    return out + Describe<P>::kRequiredExample;
   for_each_field<P>([&](const auto& f) {
     using F = std::decay_t<decltype(f)>;
     if constexpr (kIsNumberField<F> || kIsTextField<F>)
@@ -61,7 +65,7 @@ TYPED_TEST(PlantModels, ItsRequiredKeysAloneGiveItsDefaultsAndAPlant) {
   const P defaults{};
   for_each_field<P>([&](const auto& f) {
     using F = std::decay_t<decltype(f)>;
-    if constexpr (kIsNumberField<F> || kIsTextField<F>)
+    if constexpr (kIsNumberField<F> || kIsTextField<F> || kIsListField<F>)
       if (f.required) return;
     EXPECT_EQ(read.*(f.member), defaults.*(f.member)) << f.name;
   });
