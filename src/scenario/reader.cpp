@@ -67,4 +67,91 @@ std::string where(const toml::source_region& src, const std::string& file) {
   return path + ":" + std::to_string(src.begin.line);
 }
 
+/// A list_field's value: an array of 1 to `max` numbers (or expressions, where accepted).
+std::vector<double> Reader::list(const std::string& key, std::size_t max) {
+  const toml::node* n = find(key);
+  const std::string allowed = list_kind(max);
+  if (!n) missing(key, allowed);
+  return list_value(*n, key, max, allowed, "");
+}
+
+/// A list_field's matrix: an array of 1 to `max` rows, each an array of 1 to `max` numbers
+/// (or expressions); the rows are not checked against each other here.
+std::vector<std::vector<double>> Reader::matrix(const std::string& key, std::size_t max) {
+  const toml::node* n = find(key);
+  const std::string allowed =
+      "an array of 1 to " + std::to_string(max) + " rows, each " + list_kind(max);
+  if (!n) missing(key, allowed);
+  const toml::array* a = n->as_array();
+  if (!a || a->empty() || a->size() > max)
+    fail(n, key, "expected " + allowed + ", got " + size_text(*n));
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 0; i < a->size(); ++i)
+    out.push_back(
+        list_value(*a->get(i), key, max, list_kind(max), "row " + std::to_string(i + 1) + ": "));
+  return out;
+}
+
+// "an array of 1 to 6 numbers (or strings: ...)".
+std::string Reader::list_kind(std::size_t max) const {
+  return "an array of 1 to " + std::to_string(max) + " numbers" +
+         (parameters_ ? " (or strings: expressions in pi and the [plant.parameters])" : "");
+}
+
+// "3 entries", or the node's type where it is no array.
+std::string Reader::size_text(const toml::node& n) {
+  const toml::array* a = n.as_array();
+  return a ? std::to_string(a->size()) + (a->size() == 1 ? " entry" : " entries") : type_name(n);
+}
+
+// The finite numbers of the array n (1 to max of them); `what` ("row 2: ") starts errors.
+std::vector<double> Reader::list_value(const toml::node& n, const std::string& key, std::size_t max,
+                                       const std::string& allowed, const std::string& what) {
+  const toml::array* a = n.as_array();
+  if (!a || a->empty() || a->size() > max)
+    fail(&n, key, what + "expected " + allowed + ", got " + size_text(n));
+  std::vector<double> out;
+  for (const auto& e : *a) out.push_back(number_value(e, key, Domain::kFinite, allowed));
+  return out;
+}
+
+std::string Reader::suggest(const std::string& word, const std::vector<std::string>& options) {
+  // An abbreviation (eps for epsilon) first: the one key it begins; none where it begins
+  // several (re: reaching-time and reproduce), whatever is near in edits.
+  if (word.size() >= 2) {
+    std::string begun;
+    int count = 0;
+    for (const auto& o : options)
+      if (o.size() > word.size() && o.compare(0, word.size(), word) == 0) begun = o, ++count;
+    if (count == 1) return begun;
+    if (count > 1) return "";
+  }
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& o : options) {
+    const std::size_t d = edit_distance(word, o);
+    if (d < best_d) best_d = d, best = o;
+  }
+  return best_d <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
+}
+
+std::string Reader::type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
+  }
+}
+
 }  // namespace adrcsm::scenario

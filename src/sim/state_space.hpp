@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -134,6 +135,13 @@ constexpr auto integration_field(sim::LinearIntegration P::*member) noexcept {
       "actuator lag, an input disturbance or continuous mode)");
 }
 
+/// The keys every linear plant ends with, of P: x0 (described by `x0_doc`) and integration.
+template <class P>
+constexpr auto linear_plant_tail(const char* x0_doc) noexcept {
+  return std::tuple{list_field("x0", &P::x0, sim::kMaxLinearOrder, false, x0_doc),
+                    integration_field(&P::integration)};
+}
+
 /// The keys of model "state-space".
 template <>
 struct Describe<sim::StateSpaceParams>
@@ -144,13 +152,13 @@ struct Describe<sim::StateSpaceParams>
   /// The smallest table of the model: the double integrator y'' = u.
   static constexpr const char* kRequiredExample = "A = [[0, 1], [0, 0]]\nB = [0, 1]\nC = [1, 0]\n";
   /// The fields, in reading order.
-  static constexpr auto kFields = std::tuple{
-      list_field("A", &P::A, sim::kMaxLinearOrder, true, "the state matrix, n rows of n"),
-      list_field("B", &P::B, sim::kMaxLinearOrder, true, "the input column, n entries"),
-      list_field("C", &P::C, sim::kMaxLinearOrder, true, "the output row, n entries"),
-      number_field("D", &P::D, Domain::kFinite, "", "feedthrough; must be 0"),
-      list_field("x0", &P::x0, sim::kMaxLinearOrder, false, "initial state, n entries"),
-      integration_field(&P::integration)};
+  static constexpr auto kFields = std::tuple_cat(
+      std::tuple{
+          list_field("A", &P::A, sim::kMaxLinearOrder, true, "the state matrix, n rows of n"),
+          list_field("B", &P::B, sim::kMaxLinearOrder, true, "the input column, n entries"),
+          list_field("C", &P::C, sim::kMaxLinearOrder, true, "the output row, n entries"),
+          number_field("D", &P::D, Domain::kFinite, "", "feedthrough; must be 0")},
+      linear_plant_tail<P>("initial state, n entries"));
 };
 
 /// The keys of model "transfer-function".
@@ -163,14 +171,12 @@ struct Describe<sim::TransferFunctionParams>
   /// The smallest table of the model: the double integrator 1 / s^2.
   static constexpr const char* kRequiredExample = "num = [1]\nden = [1, 0, 0]\n";
   /// The fields, in reading order.
-  static constexpr auto kFields =
+  static constexpr auto kFields = std::tuple_cat(
       std::tuple{list_field("num", &P::num, sim::kMaxLinearOrder, true,
                             "numerator coefficients, highest power of s first"),
                  list_field("den", &P::den, sim::kMaxLinearOrder + 1, true,
-                            "denominator coefficients, highest power of s first; degree 1 to 6"),
-                 list_field("x0", &P::x0, sim::kMaxLinearOrder, false,
-                            "initial canonical state (x1 = the phase variable), n entries"),
-                 integration_field(&P::integration)};
+                            "denominator coefficients, highest power of s first; degree 2 to 6")},
+      linear_plant_tail<P>("initial canonical state (x1 = the phase variable), n entries"));
 };
 
 }  // namespace adrcsm
