@@ -50,6 +50,7 @@ adrcsm_test(observers_test core/observers_test.cpp)
 target_compile_definitions(observers_test PRIVATE
                            ADRCSM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/core/data")
 adrcsm_test(controller_test core/controller_test.cpp)
+adrcsm_test(controller_n_test core/controller_n_test.cpp)
 adrcsm_test(params_test core/params_test.cpp)
 adrcsm_test(type_list_test core/type_list_test.cpp)
 adrcsm_test(sampled_test core/sampled_test.cpp)

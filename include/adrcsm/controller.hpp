@@ -25,6 +25,7 @@
 #include <cmath>
 #include <concepts>
 #include <limits>
+#include <utility>
 
 #include "observers.hpp"
 #include "params.hpp"
@@ -108,6 +109,42 @@ struct ControllerState {
   T u{};              ///< the command applied
 };
 
+namespace detail {
+
+/// One sample of a controller (SlidingModeController, SlidingModeControllerN): what their
+/// update() documents, for an evaluation `evaluate(observer)` that returns a struct with
+/// signals, state (with the command u) and fault. state and faults are the controller's.
+template <class Obs, class State, class Evaluate>
+typename Obs::Scalar update_sample(Obs& obs, State& state, unsigned& faults,
+                                   typename Obs::Scalar dt_s, Evaluate&& evaluate) noexcept {
+  using T = typename Obs::Scalar;
+  auto hold = [&](unsigned f) {
+    faults |= f;
+    return state.u;
+  };
+  if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
+  if (dt_s == T(0)) return state.u;
+  auto ev = evaluate(std::as_const(obs));
+  if constexpr (Obs::kStates > 0) {
+    if (ev.fault == kFaultEstimate) {
+      Obs restarted = obs;
+      restarted.reset();
+      const auto again = evaluate(std::as_const(restarted));
+      if (again.fault == kFaultNone) {
+        obs = restarted;
+        faults |= kFaultObserverRestart;
+        ev = again;
+      }
+    }
+  }
+  if (ev.fault != kFaultNone) return hold(ev.fault);
+  if (!obs.advance(ev.signals, ev.state.u, dt_s)) faults |= kFaultObserverRestart;
+  state = ev.state;
+  return state.u;
+}
+
+}  // namespace detail
+
 /// The modified ADRC-SM controller of a reaching law and an observer of one scalar type. For
 /// the plant x1' = x2 + g, x2' = h + b u, with \f$e_1 = x_d - x_1\f$, \f$e_2 = \dot x_d - \dot
 /// x_1\f$, \f$s = c_1 e_1 + e_2\f$ and \f$e_3 = -(\dot g + h)\f$, asking for \f$\dot s =
@@ -158,25 +195,8 @@ class SlidingModeController {
   /// ever: only a sample whose command is not finite even with the observer restarted is
   /// held over (kFaultEstimate).
   T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
-    if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
-    if (dt_s == T(0)) return state_.u;
-    Evaluation ev = evaluate(r, m, dt_s);
-    if constexpr (Obs::kStates > 0) {
-      if (ev.fault == kFaultEstimate) {
-        Obs restarted = obs_;
-        restarted.reset();
-        const Evaluation again = evaluate_with(restarted, r, m, dt_s);
-        if (again.fault == kFaultNone) {
-          obs_ = restarted;
-          faults_ |= kFaultObserverRestart;
-          ev = again;
-        }
-      }
-    }
-    if (ev.fault != kFaultNone) return hold(static_cast<Fault>(ev.fault));
-    if (!obs_.advance(ev.signals, ev.state.u, dt_s)) faults_ |= kFaultObserverRestart;
-    state_ = ev.state;
-    return state_.u;
+    return detail::update_sample(obs_, state_, faults_, dt_s,
+                                 [&](const Obs& obs) { return evaluate_with(obs, r, m, dt_s); });
   }
 
   /// Every state back to its initial value; faults cleared.
@@ -227,11 +247,6 @@ class SlidingModeController {
     if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
     return {
         sig, {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};
-  }
-
-  T hold(Fault f) noexcept {
-    faults_ |= f;
-    return state_.u;
   }
 
   Params p_;

@@ -1,5 +1,6 @@
-// Compiled with -fno-exceptions -fno-rtti -Werror: every law, observer and the controller
-// in float, as firmware would use them. Runs a short loop and checks the result is finite.
+// Compiled with -fno-exceptions -fno-rtti -Werror: every law, observer and the controllers
+// (of order 2 and 3) in float, as firmware would use them. Runs a short loop and checks the result
+// is finite.
 #include <cmath>
 #include <cstdio>
 
@@ -28,6 +29,25 @@ bool loop(const Law& law, const Obs& obs) {
   return std::isfinite(x1) && std::abs(std::sin(2.0f) - x1) < 0.1f && ctl.faults() == 0u;
 }
 
+// Order 3, y''' = sin(y) + u, with LESO of order 4 from y alone.
+bool loop3(adrcsm::Discretization method) {
+  using namespace adrcsm;
+  SlidingModeControllerN<Sprl<float>, LesoN<float, 3>, 3> ctl(
+      {.surface = SurfaceN<float, 3>::from_bandwidth(10.0f), .b0 = 1.0f, .u_max = 500.0f},
+      Sprl<float>(SprlParams<float>{.epsilon = 20.0f}),
+      LesoN<float, 3>(LesoParams<float>{.omega0 = 100.0f, .method = method}));
+  float x[3] = {0.0f, 0.0f, 0.0f};
+  const float dt = 1e-3f;
+  for (int k = 0; k < 3000; ++k) {
+    const float t = static_cast<float>(k) * dt;
+    const float u =
+        ctl.update({{std::sin(t), std::cos(t), -std::sin(t), -std::cos(t)}}, {.y = x[0]}, dt);
+    const float d[3] = {x[1], x[2], std::sin(x[0]) + u};
+    for (int i = 0; i < 3; ++i) x[i] += dt * d[i];
+  }
+  return std::isfinite(x[0]) && std::abs(std::sin(3.0f) - x[0]) < 0.1f && ctl.faults() == 0u;
+}
+
 }  // namespace
 
 int main() {
@@ -51,6 +71,8 @@ int main() {
   ok &= loop(brl, Leso<float>(LesoParams<float>{.omega0 = 60.0f}));
   ok &= loop(brl, Leso<float>(LesoParams<float>{.omega0 = 60.0f,
                                                 .method = Discretization::kZeroOrderHold}));
+  ok &= loop3(Discretization::kForwardEuler);
+  ok &= loop3(Discretization::kZeroOrderHold);
   const ParamError bad = BrlParams<float>{.epsilon = -1.0f}.validate();
   ok &= bool(bad);
   ok &= brl.reaching_time(6.0f).kind == ReachKind::kFinite;

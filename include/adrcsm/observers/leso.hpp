@@ -70,6 +70,8 @@ class Leso : public detail::ObserverBase<T, LesoParams<T>, 3, true> {
 
   /// x1' estimate at the current sample; the controller forms e2 from it.
   [[nodiscard]] T rate_estimate() const noexcept { return z_[1]; }
+  /// (x1' estimate), as LesoN<T, 2>::rate_estimates() (controller_n.hpp).
+  [[nodiscard]] std::array<T, 1> rate_estimates() const noexcept { return {z_[1]}; }
   /// e3_hat = -z3; reads no signal.
   [[nodiscard]] T estimate(const ObserverSignals<T>&) const noexcept { return -z_[2]; }
   /// z(0) = (y(0), 0, 0).
