@@ -111,37 +111,79 @@ struct ControllerState {
 
 namespace detail {
 
-/// One sample of a controller (SlidingModeController, SlidingModeControllerN): what their
-/// update() documents, for an evaluation `evaluate(observer)` that returns a struct with
-/// signals, state (with the command u) and fault. state and faults are the controller's.
-template <class Obs, class State, class Evaluate>
-typename Obs::Scalar update_sample(Obs& obs, State& state, unsigned& faults,
-                                   typename Obs::Scalar dt_s, Evaluate&& evaluate) noexcept {
-  using T = typename Obs::Scalar;
-  auto hold = [&](unsigned f) {
-    faults |= f;
-    return state.u;
-  };
-  if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
-  if (dt_s == T(0)) return state.u;
-  auto ev = evaluate(std::as_const(obs));
-  if constexpr (Obs::kStates > 0) {
-    if (ev.fault == kFaultEstimate) {
-      Obs restarted = obs;
-      restarted.reset();
-      const auto again = evaluate(std::as_const(restarted));
-      if (again.fault == kFaultNone) {
-        obs = restarted;
-        faults |= kFaultObserverRestart;
-        ev = again;
+/// What SlidingModeController and SlidingModeControllerN share: the parameters (validated on
+/// construction), the law, the observer, the last good sample's state and the fault bits,
+/// their accessors, and the sample step of update() around the derived class's evaluation.
+template <class Law, class Obs, class P, class S>
+class ControllerBase {
+ public:
+  using Scalar = typename Law::Scalar;  ///< the law's and the observer's float or double
+  using Params = P;                     ///< the controller's parameters
+
+  /// The controller with parameters p, the law and the observer; enforce()s p.validate().
+  ControllerBase(const P& p, const Law& law, const Obs& obs) : p_(p), law_(law), obs_(obs) {
+    enforce(p_.validate());
+  }
+
+  /// Every state back to its initial value; faults cleared.
+  void reset() noexcept {
+    obs_.reset();
+    state_ = {};
+    faults_ = kFaultNone;
+  }
+
+  /// The Fault bits set since construction or the last clear_faults() or reset().
+  [[nodiscard]] unsigned faults() const noexcept { return faults_; }
+  /// Clears the fault bits; every state stays as it is.
+  void clear_faults() noexcept { faults_ = kFaultNone; }
+  /// What the controller computed at its last good sample.
+  const S& state() const noexcept { return state_; }
+  /// The controller's parameters.
+  [[nodiscard]] const P& params() const noexcept { return p_; }
+  /// The reaching law.
+  const Law& law() const noexcept { return law_; }
+  /// The observer.
+  const Obs& observer() const noexcept { return obs_; }
+  /// The observer, for a continuous-time simulation to set its state.
+  Obs& observer() noexcept { return obs_; }
+
+ protected:
+  /// One sample, as the derived update() documents, for `evaluate(observer)` returning an
+  /// Evaluation (signals, state with the command u, fault).
+  template <class Evaluate>
+  Scalar update_sample(Scalar dt_s, Evaluate&& evaluate) noexcept {
+    using T = Scalar;
+    auto hold = [&](unsigned f) {
+      faults_ |= f;
+      return state_.u;
+    };
+    if (!(dt_s >= T(0)) || !std::isfinite(dt_s)) return hold(kFaultSampleTime);
+    if (dt_s == T(0)) return state_.u;
+    auto ev = evaluate(std::as_const(obs_));
+    if constexpr (Obs::kStates > 0) {
+      if (ev.fault == kFaultEstimate) {
+        Obs restarted = obs_;
+        restarted.reset();
+        const auto again = evaluate(std::as_const(restarted));
+        if (again.fault == kFaultNone) {
+          obs_ = restarted;
+          faults_ |= kFaultObserverRestart;
+          ev = again;
+        }
       }
     }
+    if (ev.fault != kFaultNone) return hold(ev.fault);
+    if (!obs_.advance(ev.signals, ev.state.u, dt_s)) faults_ |= kFaultObserverRestart;
+    state_ = ev.state;
+    return state_.u;
   }
-  if (ev.fault != kFaultNone) return hold(ev.fault);
-  if (!obs.advance(ev.signals, ev.state.u, dt_s)) faults |= kFaultObserverRestart;
-  state = ev.state;
-  return state.u;
-}
+
+  P p_;                           ///< the parameters
+  Law law_;                       ///< the reaching law
+  Obs obs_;                       ///< the observer
+  S state_{};                     ///< the last good sample's quantities
+  unsigned faults_ = kFaultNone;  ///< the sticky Fault bits
+};
 
 }  // namespace detail
 
@@ -154,17 +196,22 @@ typename Obs::Scalar update_sample(Obs& obs, State& state, unsigned& faults,
 /// one sample; evaluate() computes a command.
 template <ReachingLaw Law, Observer Obs>
 requires std::same_as<typename Law::Scalar, typename Obs::Scalar>
-class SlidingModeController {
+class SlidingModeController
+    : public detail::ControllerBase<Law, Obs, ControllerParams<typename Law::Scalar>,
+                                    ControllerState<typename Law::Scalar>> {
+  using Base = detail::ControllerBase<Law, Obs, ControllerParams<typename Law::Scalar>,
+                                      ControllerState<typename Law::Scalar>>;
+  using Base::law_;
+  using Base::obs_;
+  using Base::p_;
+
  public:
-  using Scalar = typename Law::Scalar;  ///< the law's and the observer's float or double
-  using T = Scalar;                     ///< Scalar
-  using Params = ControllerParams<T>;   ///< the controller's parameters
+  using typename Base::Params;
+  using typename Base::Scalar;
+  using T = Scalar;  ///< Scalar
 
   /// The controller with parameters p, the law and the observer; enforce()s p.validate().
-  SlidingModeController(const Params& p, const Law& law, const Obs& obs)
-      : p_(p), law_(law), obs_(obs) {
-    enforce(p_.validate());
-  }
+  SlidingModeController(const Params& p, const Law& law, const Obs& obs) : Base(p, law, obs) {}
 
   /// What one evaluation of the law found: the observer's inputs, the controller's
   /// quantities and a fault bit (kFaultNone when the command is good).
@@ -195,31 +242,9 @@ class SlidingModeController {
   /// ever: only a sample whose command is not finite even with the observer restarted is
   /// held over (kFaultEstimate).
   T update(const Reference<T>& r, const Measurement<T>& m, T dt_s) noexcept {
-    return detail::update_sample(obs_, state_, faults_, dt_s,
-                                 [&](const Obs& obs) { return evaluate_with(obs, r, m, dt_s); });
+    return this->update_sample(dt_s,
+                               [&](const Obs& obs) { return evaluate_with(obs, r, m, dt_s); });
   }
-
-  /// Every state back to its initial value; faults cleared.
-  void reset() noexcept {
-    obs_.reset();
-    state_ = {};
-    faults_ = kFaultNone;
-  }
-
-  /// The Fault bits set since construction or the last clear_faults() or reset().
-  [[nodiscard]] unsigned faults() const noexcept { return faults_; }
-  /// Clears the fault bits; every state stays as it is.
-  void clear_faults() noexcept { faults_ = kFaultNone; }
-  /// What the controller computed at its last good sample.
-  const ControllerState<T>& state() const noexcept { return state_; }
-  /// The controller's parameters.
-  [[nodiscard]] const Params& params() const noexcept { return p_; }
-  /// The reaching law.
-  const Law& law() const noexcept { return law_; }
-  /// The observer.
-  const Obs& observer() const noexcept { return obs_; }
-  /// The observer, for a continuous-time simulation to set its state.
-  Obs& observer() noexcept { return obs_; }
 
  private:
   Evaluation evaluate_with(const Obs& obs, const Reference<T>& r, const Measurement<T>& m,
@@ -248,12 +273,6 @@ class SlidingModeController {
     return {
         sig, {e1, sig.e2, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};
   }
-
-  Params p_;
-  Law law_;
-  Obs obs_;
-  ControllerState<T> state_{};
-  unsigned faults_ = kFaultNone;
 };
 
 }  // namespace adrcsm

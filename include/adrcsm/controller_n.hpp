@@ -88,18 +88,23 @@ struct ControllerNState {
 /// then it has rate_estimates() of N - 1 entries, as LesoN<T, N> has).
 template <ReachingLaw Law, Observer Obs, int N>
 requires std::same_as<typename Law::Scalar, typename Obs::Scalar> && PlantOrder<N>
-class SlidingModeControllerN {
+class SlidingModeControllerN
+    : public detail::ControllerBase<Law, Obs, ControllerNParams<typename Law::Scalar, N>,
+                                    ControllerNState<typename Law::Scalar, N>> {
+  using Base = detail::ControllerBase<Law, Obs, ControllerNParams<typename Law::Scalar, N>,
+                                      ControllerNState<typename Law::Scalar, N>>;
+  using Base::law_;
+  using Base::obs_;
+  using Base::p_;
+
  public:
-  using Scalar = typename Law::Scalar;     ///< the law's and the observer's float or double
-  using T = Scalar;                        ///< Scalar
-  using Params = ControllerNParams<T, N>;  ///< the controller's parameters
-  static constexpr int kOrder = N;         ///< the plant order
+  using typename Base::Params;
+  using typename Base::Scalar;
+  using T = Scalar;                 ///< Scalar
+  static constexpr int kOrder = N;  ///< the plant order
 
   /// The controller with parameters p, the law and the observer; enforce()s p.validate().
-  SlidingModeControllerN(const Params& p, const Law& law, const Obs& obs)
-      : p_(p), law_(law), obs_(obs) {
-    enforce(p_.validate());
-  }
+  SlidingModeControllerN(const Params& p, const Law& law, const Obs& obs) : Base(p, law, obs) {}
 
   /// What one evaluation found: the observer's inputs, the controller's quantities and a
   /// fault bit (kFaultNone when the command is good).
@@ -120,31 +125,9 @@ class SlidingModeControllerN {
   /// and measurement, then the observer stepped over dt_s [s]; a bad input holds the last
   /// command and sets a fault; an observer whose state makes the command non-finite restarts.
   T update(const ReferenceN<T, N>& r, const MeasurementN<T, N>& m, T dt_s) noexcept {
-    return detail::update_sample(obs_, state_, faults_, dt_s,
-                                 [&](const Obs& obs) { return evaluate_with(obs, r, m, dt_s); });
+    return this->update_sample(dt_s,
+                               [&](const Obs& obs) { return evaluate_with(obs, r, m, dt_s); });
   }
-
-  /// Every state back to its initial value; faults cleared.
-  void reset() noexcept {
-    obs_.reset();
-    state_ = {};
-    faults_ = kFaultNone;
-  }
-
-  /// The Fault bits set since construction or the last clear_faults() or reset().
-  [[nodiscard]] unsigned faults() const noexcept { return faults_; }
-  /// Clears the fault bits; every state stays as it is.
-  void clear_faults() noexcept { faults_ = kFaultNone; }
-  /// What the controller computed at its last good sample.
-  const ControllerNState<T, N>& state() const noexcept { return state_; }
-  /// The controller's parameters.
-  [[nodiscard]] const Params& params() const noexcept { return p_; }
-  /// The reaching law.
-  const Law& law() const noexcept { return law_; }
-  /// The observer.
-  const Obs& observer() const noexcept { return obs_; }
-  /// The observer, for a continuous-time simulation to set its state.
-  Obs& observer() noexcept { return obs_; }
 
  private:
   Evaluation evaluate_with(const Obs& obs, const ReferenceN<T, N>& r, const MeasurementN<T, N>& m,
@@ -180,12 +163,6 @@ class SlidingModeControllerN {
     if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
     return {sig, {e, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};
   }
-
-  Params p_;
-  Law law_;
-  Obs obs_;
-  ControllerNState<T, N> state_{};
-  unsigned faults_ = kFaultNone;
 };
 
 }  // namespace adrcsm
