@@ -201,8 +201,6 @@ class SlidingModeController
                                     ControllerState<typename Law::Scalar>> {
   using Base = detail::ControllerBase<Law, Obs, ControllerParams<typename Law::Scalar>,
                                       ControllerState<typename Law::Scalar>>;
-  using Base::law_;
-  using Base::obs_;
   using Base::p_;
 
  public:
@@ -228,7 +226,7 @@ class SlidingModeController
   /// of this controller's c1 and the sample's e2 (sampled.hpp).
   Evaluation evaluate(const Reference<T>& r, const Measurement<T>& m,
                       T dt_s = T(0)) const noexcept {
-    return evaluate_with(obs_, r, m, dt_s);
+    return evaluate_with(this->obs_, r, m, dt_s);
   }
 
   /// One sample: compute the command from the reference and measurement of this
@@ -267,7 +265,7 @@ class SlidingModeController
     const T e1 = r.xd - m.y;
     const T s = SlidingSurface<T>{p_.c1}(e1, sig.e2);
     const T e3_hat = obs.estimate(sig);
-    const T v = held_rate(law_, s, HeldSample<T>{dt_s, p_.c1, sig.e2});
+    const T v = held_rate(this->law_, s, HeldSample<T>{dt_s, p_.c1, sig.e2});
     const T u_raw = (p_.c1 * sig.e2 + r.xd_ddot + e3_hat - v) / p_.b0;
     if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
     return {

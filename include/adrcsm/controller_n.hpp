@@ -93,8 +93,6 @@ class SlidingModeControllerN
                                     ControllerNState<typename Law::Scalar, N>> {
   using Base = detail::ControllerBase<Law, Obs, ControllerNParams<typename Law::Scalar, N>,
                                       ControllerNState<typename Law::Scalar, N>>;
-  using Base::law_;
-  using Base::obs_;
   using Base::p_;
 
  public:
@@ -118,7 +116,7 @@ class SlidingModeControllerN
   /// nothing (SlidingModeController::evaluate).
   Evaluation evaluate(const ReferenceN<T, N>& r, const MeasurementN<T, N>& m,
                       T dt_s = T(0)) const noexcept {
-    return evaluate_with(obs_, r, m, dt_s);
+    return evaluate_with(this->obs_, r, m, dt_s);
   }
 
   /// One sample, as SlidingModeController::update: the command from this instant's reference
@@ -158,7 +156,7 @@ class SlidingModeControllerN
     const T e3_hat = obs.estimate(sig);
     T map_c = T(0);  // the one-step map's surface slope: N = 2's, else the Euler map
     if constexpr (N == 2) map_c = p_.surface.coefficients[0];
-    const T v = held_rate(law_, s, HeldSample<T>{dt_s, map_c, e[N - 1]});
+    const T v = held_rate(this->law_, s, HeldSample<T>{dt_s, map_c, e[N - 1]});
     const T u_raw = (p_.surface.derivative_plus(e, xd_n) + e3_hat - v) / p_.b0;
     if (!std::isfinite(e3_hat) || !std::isfinite(u_raw)) return fault(kFaultEstimate);
     return {sig, {e, s, e3_hat, u_raw, std::clamp(u_raw, -p_.u_max, p_.u_max)}, kFaultNone};
