@@ -127,6 +127,44 @@ void BM_Update(benchmark::State& state, adrcsm::Discretization method) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// One update() of the controller of order N with LESO of order N + 1 (from y alone) or RESO
+// (on measured rates): the reference is a sine and its derivatives, the measurement the
+// samples' y with rates of a sine lagging it. The law is CRL, whose cost does not depend on
+// s (BRL's does: its branch |s| < 2a costs an asin and a sqrt, and each order's surface puts
+// a different share of the samples there), so the orders differ by the controller and
+// observer alone.
+template <class O, int N>
+void BM_UpdateOrder(benchmark::State& state, adrcsm::Discretization method) {
+  using T = typename O::Scalar;
+  using Law = adrcsm::Crl<T>;
+  adrcsm::SlidingModeControllerN<Law, O, N> ctl(
+      {.surface = adrcsm::SurfaceN<T, N>::from_bandwidth(T(10)), .b0 = T(1)},
+      Law({.epsilon = T(30)}), O({.omega0 = T(50), .method = method}));
+  std::vector<adrcsm::ReferenceN<T, N>> r(kN);
+  std::vector<adrcsm::MeasurementN<T, N>> m(kN);
+  for (std::size_t i = 0; i < kN; ++i) {
+    const double t = 1e-3 * static_cast<double>(i) * 7.0;
+    for (int k = 0; k <= N; ++k)  // the k-th derivative of sin: sin(t + k pi / 2)
+      r[i].derivatives[static_cast<std::size_t>(k)] =
+          static_cast<T>(std::sin(t + k * 1.5707963267948966));
+    m[i].y = static_cast<T>(std::sin(t - 0.05));
+    for (int k = 1; k < N; ++k)
+      m[i].rates[static_cast<std::size_t>(k - 1)] =
+          static_cast<T>(std::sin(t - 0.05 + k * 1.5707963267948966));
+  }
+  const T dt = T(1e-3);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & kMask;
+    T u = ctl.update(r[k], m[k], dt);
+    benchmark::DoNotOptimize(u);
+  }
+  if (ctl.faults() != adrcsm::kFaultNone || !std::isfinite(ctl.state().u)) {
+    state.SkipWithError("the controller faulted: the timing would not be of the normal path");
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 template <class T>
 void register_all(const char* type) {
   const std::string t = type;
@@ -141,18 +179,34 @@ void register_all(const char* type) {
   const auto euler = Discretization::kForwardEuler;
   const auto zoh = Discretization::kZeroOrderHold;
   using O = Obs<T>;
-  benchmark::RegisterBenchmark(("update/BRL+none/" + t).c_str(), BM_Update<typename O::None>,
+  benchmark::RegisterBenchmark(("update/CRL+none/" + t).c_str(), BM_Update<typename O::None>,
                                euler);
-  benchmark::RegisterBenchmark(("update/BRL+model/" + t).c_str(), BM_Update<typename O::Model>,
+  benchmark::RegisterBenchmark(("update/CRL+model/" + t).c_str(), BM_Update<typename O::Model>,
                                euler);
-  benchmark::RegisterBenchmark(("update/BRL+reso/" + t).c_str(), BM_Update<typename O::Reso>,
+  benchmark::RegisterBenchmark(("update/CRL+reso/" + t).c_str(), BM_Update<typename O::Reso>,
                                euler);
-  benchmark::RegisterBenchmark(("update/BRL+usde/" + t).c_str(), BM_Update<typename O::Usde>,
+  benchmark::RegisterBenchmark(("update/CRL+usde/" + t).c_str(), BM_Update<typename O::Usde>,
                                euler);
-  benchmark::RegisterBenchmark(("update/BRL+leso-euler/" + t).c_str(), BM_Update<typename O::Leso>,
+  benchmark::RegisterBenchmark(("update/CRL+leso-euler/" + t).c_str(), BM_Update<typename O::Leso>,
                                euler);
-  benchmark::RegisterBenchmark(("update/BRL+leso-zoh/" + t).c_str(), BM_Update<typename O::Leso>,
+  benchmark::RegisterBenchmark(("update/CRL+leso-zoh/" + t).c_str(), BM_Update<typename O::Leso>,
                                zoh);
+  benchmark::RegisterBenchmark(("update-n/order-2/CRL+reso/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::Reso<T>, 2>, euler);
+  benchmark::RegisterBenchmark(("update-n/order-3/CRL+reso/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::Reso<T>, 3>, euler);
+  benchmark::RegisterBenchmark(("update-n/order-4/CRL+reso/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::Reso<T>, 4>, euler);
+  benchmark::RegisterBenchmark(("update-n/order-2/CRL+leso-euler/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::LesoN<T, 2>, 2>, euler);
+  benchmark::RegisterBenchmark(("update-n/order-3/CRL+leso-euler/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::LesoN<T, 3>, 3>, euler);
+  benchmark::RegisterBenchmark(("update-n/order-4/CRL+leso-euler/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::LesoN<T, 4>, 4>, euler);
+  benchmark::RegisterBenchmark(("update-n/order-3/CRL+leso-zoh/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::LesoN<T, 3>, 3>, zoh);
+  benchmark::RegisterBenchmark(("update-n/order-4/CRL+leso-zoh/" + t).c_str(),
+                               BM_UpdateOrder<adrcsm::LesoN<T, 4>, 4>, zoh);
 }
 
 }  // namespace
