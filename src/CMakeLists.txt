@@ -2,7 +2,7 @@
 add_library(adrcsm_sim STATIC
   sim/any_controller.cpp sim/joint_pair.cpp sim/metrics.cpp sim/paper_plants.cpp
   sim/instruments.cpp sim/parameters.cpp sim/plant.cpp sim/reference.cpp sim/simulate.cpp
-  sim/state_space.cpp)
+  sim/state_space.cpp sim/data_reference.cpp)
 target_include_directories(adrcsm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adrcsm_sim PUBLIC adrcsm::adrcsm PRIVATE Boost::headers muparser::muparser
                       Eigen3::Eigen adrcsm_warnings)

@@ -23,6 +23,8 @@ std::unique_ptr<sim::ReferenceSignal> make_reference(const ReferenceSpec& spec) 
           return std::make_unique<sim::SineReference>(p);
         else if constexpr (std::is_same_v<P, sim::ExpressionReferenceParams>)
           return std::make_unique<sim::ExpressionReference>(p);
+        else if constexpr (std::is_same_v<P, sim::DataReferenceParams>)
+          return std::make_unique<sim::DataReference>(p);
         else
           static_assert(sizeof(P) == 0, "make_reference: an alternative without a reference");
       },

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numbers>
 
 #include "factories.hpp"
@@ -25,6 +27,32 @@ using detail::read_controllers;
 using detail::read_law;
 using detail::read_plant_and_layer;
 using detail::valid_name;
+
+// The data reference's file, relative to the scenario's directory: its rows, or an error at
+// reference.file naming the file's line; its columns as `derivatives` needs them.
+void read_data_file(Reader& r, sim::DataReferenceParams& p) {
+  p.file = r.string("file", std::nullopt);
+  std::filesystem::path path(p.file);
+  if (path.is_relative()) path = std::filesystem::path(r.file()).parent_path() / path;
+  const toml::node* node = r.raw().get("file");
+  try {
+    p.data = std::make_shared<const sim::ReferenceData>(sim::read_reference_data(path.string()));
+  } catch (const sim::ReferenceDataError& e) {
+    r.fail(node, "file",
+           path.string() + (e.line > 0 ? ":" + std::to_string(e.line) : "") + ": " + e.what());
+  }
+  const bool has_columns = !p.data->xd_dot.empty();
+  if (p.derivatives == sim::DataDerivatives::kColumns && !has_columns)
+    r.fail(node, "file",
+           path.string() +
+               " has the columns t,xd; derivatives = \"columns\" needs "
+               "t,xd,xd_dot,xd_ddot (or derivatives = \"prefilter\")");
+  if (p.derivatives == sim::DataDerivatives::kPrefilter && has_columns)
+    r.fail(node, "file",
+           path.string() +
+               " has xd_dot and xd_ddot columns, which derivatives = \"prefilter\" "
+               "would ignore: set derivatives = \"columns\", or drop them");
+}
 
 ReferenceSpec read_reference(Reader& r) {
   return read_one_of<ReferenceSpec>(
@@ -48,6 +76,7 @@ ReferenceSpec read_reference(Reader& r) {
             rr.fail(rr.raw().get(e.which), e.which, e.what());
           }
         }
+        if constexpr (std::is_same_v<P, sim::DataReferenceParams>) read_data_file(rr, p);
       });
 }
 

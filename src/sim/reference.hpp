@@ -10,6 +10,7 @@
 
 #include "adrcsm/controller.hpp"
 #include "adrcsm/describe.hpp"
+#include "data_reference.hpp"
 #include "parameters.hpp"
 
 namespace adrcsm::sim {
@@ -126,7 +127,32 @@ class ExpressionReference final : public ReferenceSignal {
 };
 
 /// Every reference signal, in the order the docs list them.
-using AllReferences = TypeList<StepReference, SineReference, ExpressionReference>;
-using ReferenceConfig = std::variant<StepParams, SineParams, ExpressionReferenceParams>;
+/// The reference of a CSV time series (DataReferenceParams). xd is linear between the rows
+/// and held at the first row's value before it and the last's after it. With the prefilter
+/// the reference is x of (d/dt + w)^3 x = w^3 xd, at rest at xd(t_0) until t_0, with x' and
+/// x'' its exact derivatives: on a row's segment the input is a ramp a + m tau, whose
+/// particular solution is x = a + m (tau - 3 / w) (the lag 3 / w), and the rest decays by
+/// exp(A tau) = exp(-w tau) (I + tau K + tau^2 K^2 / 2), K = A + w I nilpotent: exact, with
+/// no integration step (docs/maths.md). With the columns, xd, xd' and xd'' are each linear
+/// between the rows.
+class DataReference final : public ReferenceSignal {
+ public:
+  using Params = DataReferenceParams;
+  /// The reference of p.data (not null), filtered or with its columns as p says.
+  explicit DataReference(const DataReferenceParams& p);
+  Reference<double> at(double t) const override;
+
+ private:
+  using State = std::array<double, 3>;  // x, x', x''
+  /// The filter's state tau after `from`, its input a + m tau over that time.
+  State advance(const State& from, double a, double m, double tau) const;
+
+  DataReferenceParams p_;
+  std::vector<State> states_;  // the prefilter's state at each row's t
+};
+
+using AllReferences = TypeList<StepReference, SineReference, ExpressionReference, DataReference>;
+using ReferenceConfig =
+    std::variant<StepParams, SineParams, ExpressionReferenceParams, DataReferenceParams>;
 
 }  // namespace adrcsm::sim
