@@ -2,9 +2,12 @@
 // the observer.
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <string>
+#include <type_traits>
 
 #include "reader.hpp"
 #include "sections.hpp"
@@ -16,9 +19,35 @@ using detail::read_law;
 using detail::valid_name;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 sim::ObserverConfig read_observer(Reader& r) {
   return read_one_of<sim::ObserverConfig>(r, AllObservers<double>{});
+}
+
+// The observer table with its poles at -omega_o (bandwidth.omega_o): RESO's and LESO's
+// omega0, USDE's k = 1 / omega_o, added to a copy of the table; an error where the observer
+// has no bandwidth or sets it itself. A type that is not an observer's is left to the reader.
+toml::table with_observer_bandwidth(Reader& r, const toml::table& obs, double omega_o) {
+  toml::table out = obs;
+  const std::optional<std::string> type = obs["type"].value<std::string>();
+  if (!type) return out;
+  with_key(*type, AllObservers<double>{}, [&]<class O>(std::type_identity<O>) {
+    using P = typename O::Params;
+    auto set = [&](const char* key, double value, const char* note) {
+      if (r.has(key))
+        r.fail(r.find(key), key, std::string("given twice: here and as bandwidth.omega_o") + note);
+      out.insert(key, value);
+    };
+    if constexpr (requires(P p) { p.omega0; })
+      set("omega0", omega_o, "");
+    else if constexpr (std::is_same_v<P, UsdeParams<double>>)
+      set("k", 1.0 / omega_o, " (k = 1 / omega_o)");
+    else
+      r.fail(r.find("type"), "type",
+             "\"" + *type + "\" has no bandwidth for bandwidth.omega_o (reso, leso and usde have)");
+  });
+  return out;
 }
 
 // channels: the plant's, or 0 when the plant could not be read (b0 is then not checked
@@ -34,7 +63,25 @@ ControllerSpec read_controller(Reader& r, int channels) {
                  "\" is not allowed; start with a letter or digit, then use letters, "
                  "digits, '_' or '-'");
   });
-  r.attempt([&] { c.params.c1 = r.number("c1", std::nullopt, Domain::kPositive); });
+  // bandwidth = { omega_c, omega_o }: c1 = omega_c and the observer's bandwidth omega_o.
+  double omega_o = kNaN;
+  const toml::node* bandwidth = r.raw().get("bandwidth");
+  r.attempt([&] {
+    if (!r.table("bandwidth", false)) {
+      c.params.c1 = r.number("c1", std::nullopt, Domain::kPositive);
+      return;
+    }
+    Reader br = r.sub(*bandwidth->as_table(), "bandwidth");
+    br.attempt(
+        [&] { c.params.c1 = br.number("omega_c", std::nullopt, Domain::kPositive, "rad/s"); });
+    br.attempt([&] {
+      if (br.find("omega_o"))  // find() makes it a key here, for the allowed keys
+        omega_o = br.number("omega_o", std::nullopt, Domain::kPositive, "rad/s");
+    });
+    br.done();
+    if (r.has("c1"))
+      r.fail(r.find("c1"), "c1", "give c1 or bandwidth.omega_c, not both (omega_c sets c1)");
+  });
   r.attempt([&] {
     if (const toml::node* n = r.raw().get("b0"); n && n->is_array()) {
       if (channels == 0) {
@@ -72,9 +119,18 @@ ControllerSpec read_controller(Reader& r, int channels) {
   r.attempt([&] {
     if (const toml::table* obs = r.table("observer", false)) {
       Reader orr = r.sub(*obs, "observer");
-      c.observer = read_observer(orr);
+      if (std::isnan(omega_o)) {
+        c.observer = read_observer(orr);
+      } else {
+        const toml::table with = with_observer_bandwidth(orr, *obs, omega_o);
+        Reader wr = r.sub(with, "observer");
+        c.observer = read_observer(wr);
+      }
     } else {
       c.observer = NoObserverParams{};
+      if (!std::isnan(omega_o))
+        r.fail(bandwidth, "bandwidth",
+               "omega_o is the observer's bandwidth, and this controller has no observer");
     }
   });
   r.done();

@@ -380,7 +380,8 @@ TEST_F(Tune, BadArgumentsGetOneClearErrorLine) {
   const std::vector<Case> cases = {
       {{"--free", "controller.BRL.c2=1:10", "--objective", "itae"},
        "tune: --free controller.BRL.c2=1:10: --set controller.BRL.c2=1: controller[0].c2: "
-       "unknown key (did you mean \"c1\"?); allowed here: b0, c1, law, name, observer, u_max"},
+       "unknown key (did you mean \"c1\"?); allowed here: b0, bandwidth, c1, law, name, observer, "
+       "u_max"},
       {{"--free", "controller.BRL.c1=10:1", "--objective", "itae"},
        "tune: --free controller.BRL.c1=10:1: needs LO < HI"},
       {{"--free", "controller.BRL.c1=-1:10:log", "--objective", "itae"},

@@ -1,5 +1,6 @@
 # Scenario files: the reader, overrides and factories.
 adrcsm_src_test(scenario_test adrcsm_scenario)
+adrcsm_src_test(bandwidth_test adrcsm_scenario)
 
 # The key tables of docs/scenarios.md are the generated ones.
 adrcsm_src_test(schema_docs_test adrcsm_scenario)

@@ -242,7 +242,7 @@ std::vector<PartialError> partial_errors() {
        replace_line(kGood, "c1 = 10", "c1 = 10\numax = 5"),
        "umax",
        "controller[1].umax",
-       {"did you mean \"u_max\"", "b0, c1, law, name, observer, u_max"}},
+       {"did you mean \"u_max\"", "b0, bandwidth, c1, law, name, observer, u_max"}},
       {"UnknownKey_AnAbbreviationSuggestsTheOneKeyItBegins",
        replace_line(kGood, "epsilon = 100", "law = { type = \"brl\", eps = 100, a = 0.5 }"),
        "eps",
