@@ -169,6 +169,13 @@ std::string tuned_toml(const TuneOptions& opt, const TuneSpec& spec,
     keys += (keys.empty() ? "" : ", ") + spec.keys[k].key + " = " + value_text(best.values[k]);
   }
   root.insert_or_assign("name", nominal.name + "-tuned");
+  // A data reference's file is relative to the scenario's directory, which tuned.toml
+  // leaves: it names the file by its absolute path.
+  if (toml::table* reference = root["reference"].as_table())
+    if (const auto data = (*reference)["file"].value<std::string>();
+        data && fs::path(*data).is_relative())
+      reference->insert_or_assign(
+          "file", fs::absolute(file.path().parent_path() / *data).lexically_normal().string());
   // The comment lines echo a file name and the user's objective: each stays one comment
   // line of valid UTF-8 whatever they hold (a newline there would start a key).
   std::ostringstream o;

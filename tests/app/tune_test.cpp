@@ -131,6 +131,27 @@ TEST_F(Tune, TheHeaderOfTunedTomlStaysACommentWhateverTheFileName) {
   EXPECT_EQ(check.out, path("o/tuned.toml") + ": ok (1 controller)\n");
 }
 
+// A data reference's file is beside the scenario: tuned.toml, written elsewhere, names it by
+// its absolute path and runs as written.
+TEST_F(Tune, TunedTomlOfADataReferenceFindsItsFile) {
+  std::filesystem::create_directories(dir_ / "in");
+  dir_.write("in/move.csv", "t,xd\n0,0\n0.5,1\n");
+  dir_.write("in/data.toml",
+             "name = \"data\"\n" +
+                 adrcsm_test::nominal_tables(
+                     "0.5", "signal = \"data\"\nfile = \"move.csv\"\nbandwidth = 40\n") +
+                 adrcsm_test::model_controller("BRL", "30.0",
+                                               R"(type = "brl", epsilon = 100.0, a = 0.5)"));
+  const CliResult r =
+      tune("in/data.toml", {"--free", "controller.BRL.c1=5:40", "--objective", "itae", "--budget",
+                            "4", "-q", "--no-figures", "-o", path("o")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(read_file(dir_ / "o" / "tuned.toml").find("file = '" + path("in/move.csv") + "'"),
+            std::string::npos)
+      << read_file(dir_ / "o" / "tuned.toml");
+  EXPECT_EQ(run_cli({"check", path("o/tuned.toml")}).code, 0);
+}
+
 // The paper's bounds, read as a decade either side of Table 1's c1 = 30 and eps = 100.
 TEST_F(Tune, OnThePaperPlantSixtyFourEvaluationsBeatAnEightByEightGrid) {
   const std::string objective = "ise + 1e-6*tv_u";
