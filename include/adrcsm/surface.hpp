@@ -72,8 +72,9 @@ struct SurfaceN {
   }
 
   /// Empty when p is Hurwitz; otherwise names the coefficient (c_0 ... c_4) that is not
-  /// finite, or the first entry of the Routh array's first column that is not positive
-  /// (value: that entry; every entry positive <=> every root of p in the open left half-plane).
+  /// finite, or the first entry of the Routh array's first column that is not positive and
+  /// finite (value: that entry, not a coefficient; every entry positive <=> every root of p
+  /// in the open left half-plane).
   [[nodiscard]] constexpr ParamError validate() const noexcept {
     constexpr const char* kNames[] = {"c_0", "c_1", "c_2", "c_3", "c_4", "c_5"};
     for (std::size_t k = 0; k + 1 < N; ++k) {
@@ -94,13 +95,16 @@ struct SurfaceN {
       for (int i = 0; 2 * i + 1 <= kDeg; ++i) lower[static_cast<std::size_t>(i)] = a[2 * i + 1];
       for (int row = 1; row <= kDeg; ++row) {
         const T lead = lower[0];
-        if (!(lead > T(0)))
-          return {"surface", "coefficients", static_cast<double>(lead),
-                  "a Hurwitz p(q) = q^(n-1) + c_(n-2) q^(n-2) + ... + c_0: the first column of "
-                  "its Routh array positive"};
+        if (!(lead > T(0) && lead - lead == T(0)))  // not positive, or not finite
+          return {"surface", "Routh column of the coefficients", static_cast<double>(lead),
+                  "(0, inf), every entry, for a Hurwitz p(q) = q^(n-1) + c_(n-2) q^(n-2) + ... "
+                  "+ c_0"};
+        // The ratio first: the products of two coefficients overflow where they are large
+        // (float: from_bandwidth(1e6) at N = 6), the ratio and its product do not.
+        const T ratio = upper[0] / lead;
         std::array<T, kDeg / 2 + 2> next{};
         for (std::size_t i = 0; i + 1 < next.size(); ++i)
-          next[i] = (lead * upper[i + 1] - upper[0] * lower[i + 1]) / lead;
+          next[i] = upper[i + 1] - ratio * lower[i + 1];
         upper = lower;
         lower = next;
       }

@@ -52,6 +52,9 @@ void read_data_file(Reader& r, sim::DataReferenceParams& p) {
            path.string() +
                " has xd_dot and xd_ddot columns, which derivatives = \"prefilter\" "
                "would ignore: set derivatives = \"columns\", or drop them");
+  if (p.derivatives == sim::DataDerivatives::kPrefilter)  // once, for every run of it
+    p.states = std::make_shared<const std::vector<std::array<double, 3>>>(
+        sim::prefilter_states(*p.data, p.bandwidth));
 }
 
 ReferenceSpec read_reference(Reader& r) {

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -43,7 +45,9 @@ double finite_number(const std::string& text, int line, std::size_t column) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || !std::isfinite(v) || errno == ERANGE)
+  // ERANGE on underflow too (1e-310, a subnormal): only an overflow to HUGE_VAL is refused.
+  if (text.empty() || end != begin + text.size() || !std::isfinite(v) ||
+      (errno == ERANGE && std::abs(v) == HUGE_VAL))
     throw ReferenceDataError(
         line, "field " + std::to_string(column + 1) + " (\"" + text + "\") is not a finite number");
   return v;
@@ -66,6 +70,7 @@ ReferenceData read_reference_data(const std::string& path) {
   int number = 0, header_line = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 BOM
     const std::string text = trimmed(line);
     if (text.empty() || text[0] == '#') continue;
     const std::vector<std::string> f = fields(text);
@@ -100,22 +105,20 @@ ReferenceData read_reference_data(const std::string& path) {
   return d;
 }
 
-DataReference::DataReference(const DataReferenceParams& p) : p_(p) {
-  const ReferenceData& d = *p_.data;
-  if (p_.derivatives == DataDerivatives::kColumns && d.xd_dot.size() != d.t.size())
-    throw std::invalid_argument("data reference: derivatives = columns without the columns");
-  if (p_.derivatives != DataDerivatives::kPrefilter) return;
-  states_.resize(d.t.size());
-  states_[0] = {d.xd[0], 0.0, 0.0};
+std::vector<std::array<double, 3>> prefilter_states(const ReferenceData& d, double bandwidth) {
+  std::vector<std::array<double, 3>> states(d.t.size());
+  states[0] = {d.xd[0], 0.0, 0.0};
   for (std::size_t i = 0; i + 1 < d.t.size(); ++i) {
     const double span = d.t[i + 1] - d.t[i];
-    states_[i + 1] = advance(states_[i], d.xd[i], (d.xd[i + 1] - d.xd[i]) / span, span);
+    states[i + 1] =
+        prefilter_advance(states[i], d.xd[i], (d.xd[i + 1] - d.xd[i]) / span, span, bandwidth);
   }
+  return states;
 }
 
-DataReference::State DataReference::advance(const State& from, double a, double m,
-                                            double tau) const {
-  const double w = p_.bandwidth;
+std::array<double, 3> prefilter_advance(const std::array<double, 3>& from, double a, double m,
+                                        double tau, double w) {
+  using State = std::array<double, 3>;
   // The ramp's particular solution at 0 and at tau; the rest h = from - p(0) decays.
   const State p0{a - 3.0 * m / w, m, 0.0}, pt{a + m * (tau - 3.0 / w), m, 0.0};
   const State h{from[0] - p0[0], from[1] - p0[1], from[2] - p0[2]};
@@ -131,6 +134,15 @@ DataReference::State DataReference::advance(const State& from, double a, double 
   return out;
 }
 
+DataReference::DataReference(const DataReferenceParams& p) : p_(p) {
+  const ReferenceData& d = *p_.data;
+  if (p_.derivatives == DataDerivatives::kColumns && d.xd_dot.size() != d.t.size())
+    throw std::invalid_argument("data reference: derivatives = columns without the columns");
+  if (p_.derivatives == DataDerivatives::kPrefilter && !p_.states)
+    p_.states = std::make_shared<const std::vector<std::array<double, 3>>>(
+        prefilter_states(d, p_.bandwidth));
+}
+
 Reference<double> DataReference::at(double t) const {
   const ReferenceData& d = *p_.data;
   const bool filtered = p_.derivatives == DataDerivatives::kPrefilter;
@@ -143,12 +155,13 @@ Reference<double> DataReference::at(double t) const {
   const double tau = t - d.t[i];
   if (i + 1 == d.t.size()) {  // after the last row: its values held
     if (!filtered) return {d.xd[i], d.xd_dot[i], d.xd_ddot[i]};
-    const State x = advance(states_[i], d.xd[i], 0.0, tau);
+    const auto x = prefilter_advance((*p_.states)[i], d.xd[i], 0.0, tau, p_.bandwidth);
     return {x[0], x[1], x[2]};
   }
   const double span = d.t[i + 1] - d.t[i];
   if (filtered) {
-    const State x = advance(states_[i], d.xd[i], (d.xd[i + 1] - d.xd[i]) / span, tau);
+    const auto x = prefilter_advance((*p_.states)[i], d.xd[i], (d.xd[i + 1] - d.xd[i]) / span, tau,
+                                     p_.bandwidth);
     return {x[0], x[1], x[2]};
   }
   const double f = tau / span;

@@ -1,6 +1,7 @@
 // adrcsm simulator: a reference from data, a CSV time series t, xd (and its derivatives).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <stdexcept>
@@ -41,7 +42,18 @@ struct DataReferenceParams {
   DataDerivatives derivatives = DataDerivatives::kPrefilter;  ///< prefilter or columns
   double bandwidth = 50.0;                    ///< the prefilter's poles [rad/s], (0, inf)
   std::shared_ptr<const ReferenceData> data;  ///< the file's rows, read with the scenario
+  /// The prefilter's state (x, x', x'') at each row's t, computed once with the scenario
+  /// (prefilter_states()); null: DataReference computes it.
+  std::shared_ptr<const std::vector<std::array<double, 3>>> states;
 };
+
+/// The prefilter's state (x, x', x'') at each row of `data` for poles at -bandwidth
+/// (DataReference, reference.hpp).
+std::vector<std::array<double, 3>> prefilter_states(const ReferenceData& data, double bandwidth);
+
+/// The prefilter's state tau after `from`, its input a + m tau over that time (reference.hpp).
+std::array<double, 3> prefilter_advance(const std::array<double, 3>& from, double a, double m,
+                                        double tau, double bandwidth);
 
 }  // namespace adrcsm::sim
 

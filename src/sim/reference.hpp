@@ -126,7 +126,6 @@ class ExpressionReference final : public ReferenceSignal {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Every reference signal, in the order the docs list them.
 /// The reference of a CSV time series (DataReferenceParams). xd is linear between the rows
 /// and held at the first row's value before it and the last's after it. With the prefilter
 /// the reference is x of (d/dt + w)^3 x = w^3 xd, at rest at xd(t_0) until t_0, with x' and
@@ -143,14 +142,10 @@ class DataReference final : public ReferenceSignal {
   Reference<double> at(double t) const override;
 
  private:
-  using State = std::array<double, 3>;  // x, x', x''
-  /// The filter's state tau after `from`, its input a + m tau over that time.
-  State advance(const State& from, double a, double m, double tau) const;
-
-  DataReferenceParams p_;
-  std::vector<State> states_;  // the prefilter's state at each row's t
+  DataReferenceParams p_;  // with its states, computed here if the scenario has not
 };
 
+/// Every reference signal, in the order the docs list them.
 using AllReferences = TypeList<StepReference, SineReference, ExpressionReference, DataReference>;
 using ReferenceConfig =
     std::variant<StepParams, SineParams, ExpressionReferenceParams, DataReferenceParams>;

@@ -74,10 +74,30 @@ TEST(SurfaceN, RouthsTestIsTheHurwitzConditions) {
   EXPECT_GT(unstable, 100);
 }
 
+TEST(SurfaceN, RouthsTestAtItsEdges) {
+  // Degree 1: q + c_0, Hurwitz for c_0 > 0 alone.
+  EXPECT_FALSE((SurfaceN<double, 2>{{1e-300}}.validate()));
+  EXPECT_TRUE((SurfaceN<double, 2>{{0.0}}.validate()));
+  EXPECT_TRUE((SurfaceN<double, 2>{{-0.0}}.validate()));
+  // Roots on the imaginary axis put a zero in the first column: (q + 1)(q^2 + 1) and
+  // (q^2 + 1)^2.
+  EXPECT_TRUE((SurfaceN<double, 4>{{1.0, 1.0, 1.0}}.validate()));
+  EXPECT_TRUE((SurfaceN<double, 5>{{1.0, 0.0, 2.0, 0.0}}.validate()));
+  // Degree 5: (q + 1)^5, and (q + 1)^3 (q^2 - q + 1) = q^5 + 2 q^4 + q^3 + 2 q^2 + 2 q + 1
+  // (two roots at 1/2 +- i sqrt(3)/2).
+  EXPECT_FALSE((SurfaceN<double, 6>{{1.0, 5.0, 10.0, 10.0, 5.0}}.validate()));
+  EXPECT_TRUE((SurfaceN<double, 6>{{1.0, 2.0, 2.0, 1.0, 2.0}}.validate()));
+  // Large bandwidths: products of coefficients would overflow, the ratios do not.
+  EXPECT_FALSE((SurfaceN<float, 6>::from_bandwidth(1e6f).validate()));
+  EXPECT_FALSE((SurfaceN<float, 5>::from_bandwidth(1e8f).validate()));
+  EXPECT_FALSE((SurfaceN<double, 6>::from_bandwidth(1e60).validate()));
+}
+
 TEST(SurfaceN, BadSurfacesAndGainsNameTheirKey) {
-  EXPECT_EQ(to_string(ControllerNParams<double, 3>{.surface = {{-1.0, 2.0}}}.validate()),
-            "surface: coefficients = -1 is outside the allowed range a Hurwitz p(q) = q^(n-1) + "
-            "c_(n-2) q^(n-2) + ... + c_0: the first column of its Routh array positive");
+  // q^3 + 0.1 q^2 + 0.5 q + 1: Routh's column 1, 0.1, 0.5 - 1 / 0.1 = -9.5, 1.
+  EXPECT_EQ(to_string(ControllerNParams<double, 4>{.surface = {{1.0, 0.5, 0.1}}}.validate()),
+            "surface: Routh column of the coefficients = -9.5 is outside the allowed range (0, "
+            "inf), every entry, for a Hurwitz p(q) = q^(n-1) + c_(n-2) q^(n-2) + ... + c_0");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(to_string(ControllerNParams<double, 3>{.surface = {{1.0, nan}}}.validate()),
             "surface: c_1 = nan is outside the allowed range (-inf, inf), finite");
@@ -219,13 +239,17 @@ TEST(SlidingModeControllerN, TracksAThirdOrderMotorThroughALoadStep) {
 
 // y' = -2 y + 3 u + 1/2: order 1, s = e, u = (xd' + e3_hat - law(s)) / b0. RESO's error
 // obeys |e3 - e3_hat| <= sup|e3'| / omega0 after its start (reso.hpp) with e3' = 2 y', and
-// in steady state s' = law(s) + (e3 - e3_hat) holds s where |law(s)| is at most that.
-TEST(SlidingModeControllerN, OrderOneTracksWithRateFreeObservers) {
-  const double w0 = 50.0;
-  const Sprl<double> law({.epsilon = 10.0});
-  SlidingModeControllerN<Sprl<double>, Reso<double>, 1> ctl({.surface = {}, .b0 = 3.0}, law,
-                                                            Reso<double>({.omega0 = w0}));
-  double y = 1.0, worst_law = 0.0, max_rate = 0.0;
+// in steady state s' = law(s) + (e3 - e3_hat) holds s where |law(s)| is at most that; with
+// no observer |law(s)| meets all of e3 = 2 y - 1/2 instead.
+struct OrderOneRun {
+  double worst_law = 0.0, max_rate = 0.0;  // over the last second
+};
+
+template <class Obs>
+OrderOneRun order_one(const Sprl<double>& law, const Obs& obs) {
+  SlidingModeControllerN<Sprl<double>, Obs, 1> ctl({.surface = {}, .b0 = 3.0}, law, obs);
+  OrderOneRun out;
+  double y = 1.0;
   const double dt = 1e-3;
   auto rate = [](double v, double u) { return -2 * v + 3 * u + 0.5; };
   for (int k = 0; k < 3000; ++k) {
@@ -233,15 +257,23 @@ TEST(SlidingModeControllerN, OrderOneTracksWithRateFreeObservers) {
     const double u = ctl.update({{std::sin(t), std::cos(t)}}, {.y = y}, dt);
     EXPECT_EQ(ctl.state().s, ctl.state().errors[0]);
     if (t >= 2.0) {
-      worst_law = std::max(worst_law, std::abs(law(ctl.state().s)));
-      max_rate = std::max(max_rate, std::abs(rate(y, u)));
+      out.worst_law = std::max(out.worst_law, std::abs(law(ctl.state().s)));
+      out.max_rate = std::max(out.max_rate, std::abs(rate(y, u)));
     }
     std::array<double, 1> x{y};
     rk4(x, dt, [&](const auto& v) { return std::array<double, 1>{rate(v[0], u)}; });
     y = x[0];
   }
-  EXPECT_LE(worst_law, 1.1 * 2.0 * max_rate / w0);
-  EXPECT_GT(worst_law, 0.0);
+  return out;
+}
+
+TEST(SlidingModeControllerN, OrderOneTracksWithRateFreeObservers) {
+  const double w0 = 50.0;
+  const Sprl<double> law({.epsilon = 10.0});
+  const OrderOneRun reso = order_one(law, Reso<double>({.omega0 = w0}));
+  EXPECT_LE(reso.worst_law, 1.1 * 2.0 * reso.max_rate / w0);
+  const OrderOneRun none = order_one(law, NoObserver<double>());
+  EXPECT_GT(none.worst_law, 10.0 * reso.worst_law);  // e3 reaches 2 sin - 1/2 there
 }
 
 TEST(SlidingModeControllerN, BadSamplesHoldTheCommandAndSetTheirFault) {

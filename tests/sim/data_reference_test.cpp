@@ -28,7 +28,8 @@ std::shared_ptr<const ReferenceData> table(std::vector<double> t, std::vector<do
 
 TEST(DataReference, ColumnsAreLinearBetweenTheRowsAndHeldOutside) {
   const DataReference r(
-      {.derivatives = DataDerivatives::kColumns,
+      {.file = "",
+       .derivatives = DataDerivatives::kColumns,
        .data = table({0.5, 1.0, 3.0}, {1.0, 2.0, -2.0}, {0.0, 4.0, 8.0}, {-1.0, 1.0, 3.0})});
   const Reference<double> mid = r.at(2.0);  // halfway from t = 1 to 3
   EXPECT_DOUBLE_EQ(mid.xd, 0.0);
@@ -76,7 +77,7 @@ TEST(DataReference, PrefilterIsTheFiltersExactResponse) {
   // every kind, in the transients and after the end.
   const auto d = table({0.0, 0.2, 0.4, 0.45, 1.0}, {0.0, 1.0, 1.0, -0.5, 2.0});
   const double w = 30.0;
-  const DataReference r({.bandwidth = w, .data = d});
+  const DataReference r({.file = "", .bandwidth = w, .data = d});
   for (const double t : {0.05, 0.2, 0.31, 0.42, 0.45, 0.7, 1.0, 1.3}) {
     const auto x = rk4_prefilter(*d, w, t);
     const Reference<double> got = r.at(t);
@@ -88,7 +89,7 @@ TEST(DataReference, PrefilterIsTheFiltersExactResponse) {
 
 TEST(DataReference, PrefilterLagsARampByThreeOverItsBandwidth) {
   const double w = 20.0, m = 0.5;
-  const DataReference r({.bandwidth = w, .data = table({0.0, 10.0}, {0.0, m * 10.0})});
+  const DataReference r({.file = "", .bandwidth = w, .data = table({0.0, 10.0}, {0.0, m * 10.0})});
   const Reference<double> late = r.at(5.0);  // 100 / w after the start: the transient is gone
   EXPECT_NEAR(late.xd, m * (5.0 - 3.0 / w), 1e-12);
   EXPECT_NEAR(late.xd_dot, m, 1e-12);
@@ -100,7 +101,8 @@ TEST(DataReference, PrefilterLagsARampByThreeOverItsBandwidth) {
 }
 
 TEST(DataReference, PrefilterIsContinuousAcrossTheRows) {
-  const DataReference r({.bandwidth = 50.0, .data = table({0.0, 0.1, 0.3}, {0.0, 2.0, -1.0})});
+  const DataReference r(
+      {.file = "", .bandwidth = 50.0, .data = table({0.0, 0.1, 0.3}, {0.0, 2.0, -1.0})});
   for (const double t : {0.1, 0.3}) {
     const Reference<double> a = r.at(t - 1e-9), b = r.at(t + 1e-9);
     EXPECT_NEAR(a.xd, b.xd, 1e-7);
@@ -129,10 +131,12 @@ class DataFile : public ::testing::Test {
 };
 
 TEST_F(DataFile, ReadsCommentsBlankLinesAndCarriageReturns) {
-  const ReferenceData d =
-      read_reference_data(write("ok.csv", "# a move\n\nt, xd\r\n0, 1\r\n0.5,2e-1\n# end\n"));
-  EXPECT_EQ(d.t, (std::vector<double>{0.0, 0.5}));
-  EXPECT_EQ(d.xd, (std::vector<double>{1.0, 0.2}));
+  const ReferenceData d = read_reference_data(
+      write("ok.csv", "# a move\n\nt, xd\r\n0, 1\r\n0.5,2e-1\n1,1e-310\n# end\n"));
+  EXPECT_EQ(d.t, (std::vector<double>{0.0, 0.5, 1.0}));
+  EXPECT_EQ(d.xd, (std::vector<double>{1.0, 0.2, 1e-310}));  // a subnormal is a number
+  // A spreadsheet's byte order mark before the header is not part of it.
+  EXPECT_EQ(read_reference_data(write("bom.csv", "\xEF\xBB\xBFt,xd\n0,1\n1,2\n")).xd.size(), 2u);
   EXPECT_TRUE(d.xd_dot.empty());
 }
 
@@ -142,6 +146,7 @@ TEST_F(DataFile, EveryBadLineIsNamed) {
   EXPECT_EQ(error_of("t,xd\n0,1\n1,2,3\n"), "3: 3 fields; the header (line 1) has 2");
   EXPECT_EQ(error_of("t,xd\n0,1\n1,abc\n"), "3: field 2 (\"abc\") is not a finite number");
   EXPECT_EQ(error_of("t,xd\n0,1\n1,inf\n"), "3: field 2 (\"inf\") is not a finite number");
+  EXPECT_EQ(error_of("t,xd\n0,1\n1,1e400\n"), "3: field 2 (\"1e400\") is not a finite number");
   EXPECT_EQ(error_of("t,xd\n0,1\n1,\n"), "3: field 2 (\"\") is not a finite number");
   EXPECT_EQ(error_of("t,xd\n0,1\n0.5,1\n0.5,2\n"),
             "4: t = 0.5 does not increase from the row before");
@@ -175,7 +180,8 @@ TEST_F(DataFile, AScenarioReadsItsFileBesideItselfAndRunsIt) {
   const scenario::Scenario sc = scenario::load_text(
       scenario_text("signal = \"data\"\nfile = \"move.csv\"\nbandwidth = 40"), dir_ / "s.toml");
   const auto ref = scenario::make_reference(sc.reference);
-  const DataReference direct({.bandwidth = 40.0, .data = table({0, 0.2, 0.4}, {0, 0, 0.5})});
+  const DataReference direct(
+      {.file = "", .bandwidth = 40.0, .data = table({0, 0.2, 0.4}, {0, 0, 0.5})});
   for (const double t : {0.1, 0.3, 0.45}) {
     EXPECT_EQ(ref->at(t).xd, direct.at(t).xd);
     EXPECT_EQ(ref->at(t).xd_ddot, direct.at(t).xd_ddot);

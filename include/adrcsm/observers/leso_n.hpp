@@ -55,7 +55,12 @@ T incomplete_gamma_ratio(int k, T h) noexcept {
 /// with M~ an integer matrix whose M~ + I is nilpotent, so exp(M~ h) = exp(-h) sum_k
 /// (M~ + I)^k h^k / k! (k <= N) and its integral sum_k (M~ + I)^k G_k(h), h = omega0 dt
 /// (docs/maths.md, "LESO of order n + 1"). Every entry is a sum of N + 1 terms scaled by the
-/// bandwidth's powers only through the diagonal coordinate change.
+/// bandwidth's powers only through the diagonal coordinate change. Against a 60-digit matrix
+/// exponential the entries are within 2e-16 in double for h <= 0.03 and 4e-13 at N = 6,
+/// h = 12; in float within 6e-6 at N = 6, h = 1 and 2e-4 in the y column at N = 6, h = 12
+/// (cancellation in the sum), so float firmware wants a small h or LESO's N = 2 closed form.
+/// In float, w0^N T reaches observer_state_limit() (1.8e19) sooner than in double: at N = 6,
+/// w0 = 3000, T = 1e-4 an entry of Phi is 2.8e21 and one sample's innovation restarts it.
 template <std::floating_point T, int N>
 requires PlantOrder<N>
 class LesoN : public detail::ObserverBase<T, LesoParams<T>, N + 1, true> {
