@@ -50,6 +50,29 @@ toml::table with_observer_bandwidth(Reader& r, const toml::table& obs, double om
   return out;
 }
 
+// c1, or bandwidth = { omega_c, omega_o }: c1 = omega_c; returns omega_o, the observer's
+// bandwidth (NaN where not given).
+double read_surface_gain(Reader& r, double& c1) {
+  double omega_o = kNaN;
+  r.attempt([&] {
+    const toml::table* bandwidth = r.table("bandwidth", false);
+    if (!bandwidth) {
+      c1 = r.number("c1", std::nullopt, Domain::kPositive);
+      return;
+    }
+    Reader br = r.sub(*bandwidth, "bandwidth");
+    br.attempt([&] { c1 = br.number("omega_c", std::nullopt, Domain::kPositive, "rad/s"); });
+    br.attempt([&] {
+      if (br.find("omega_o"))  // find() makes it a key here, for the allowed keys
+        omega_o = br.number("omega_o", std::nullopt, Domain::kPositive, "rad/s");
+    });
+    br.done();
+    if (r.has("c1"))
+      r.fail(r.find("c1"), "c1", "give c1 or bandwidth.omega_c, not both (omega_c sets c1)");
+  });
+  return omega_o;
+}
+
 // channels: the plant's, or 0 when the plant could not be read (b0 is then not checked
 // against it).
 ControllerSpec read_controller(Reader& r, int channels) {
@@ -63,25 +86,8 @@ ControllerSpec read_controller(Reader& r, int channels) {
                  "\" is not allowed; start with a letter or digit, then use letters, "
                  "digits, '_' or '-'");
   });
-  // bandwidth = { omega_c, omega_o }: c1 = omega_c and the observer's bandwidth omega_o.
-  double omega_o = kNaN;
   const toml::node* bandwidth = r.raw().get("bandwidth");
-  r.attempt([&] {
-    if (!r.table("bandwidth", false)) {
-      c.params.c1 = r.number("c1", std::nullopt, Domain::kPositive);
-      return;
-    }
-    Reader br = r.sub(*bandwidth->as_table(), "bandwidth");
-    br.attempt(
-        [&] { c.params.c1 = br.number("omega_c", std::nullopt, Domain::kPositive, "rad/s"); });
-    br.attempt([&] {
-      if (br.find("omega_o"))  // find() makes it a key here, for the allowed keys
-        omega_o = br.number("omega_o", std::nullopt, Domain::kPositive, "rad/s");
-    });
-    br.done();
-    if (r.has("c1"))
-      r.fail(r.find("c1"), "c1", "give c1 or bandwidth.omega_c, not both (omega_c sets c1)");
-  });
+  const double omega_o = read_surface_gain(r, c.params.c1);
   r.attempt([&] {
     if (const toml::node* n = r.raw().get("b0"); n && n->is_array()) {
       if (channels == 0) {
