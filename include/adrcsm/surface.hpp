@@ -86,14 +86,14 @@ struct SurfaceN {
       return {};
     } else {
       // Rows of the Routh array of p, highest power first: a_0 = 1, a_i = c_(N-1-i).
-      constexpr int kDeg = N - 1;
+      constexpr std::size_t kDeg = N - 1;
       std::array<T, kDeg + 1> a{};
       a[0] = T(1);
-      for (int i = 1; i <= kDeg; ++i) a[static_cast<std::size_t>(i)] = coefficients[kDeg - i];
+      for (std::size_t i = 1; i <= kDeg; ++i) a[i] = coefficients[kDeg - i];
       std::array<T, kDeg / 2 + 2> upper{}, lower{};
-      for (int i = 0; 2 * i <= kDeg; ++i) upper[static_cast<std::size_t>(i)] = a[2 * i];
-      for (int i = 0; 2 * i + 1 <= kDeg; ++i) lower[static_cast<std::size_t>(i)] = a[2 * i + 1];
-      for (int row = 1; row <= kDeg; ++row) {
+      for (std::size_t i = 0; 2 * i <= kDeg; ++i) upper[i] = a[2 * i];
+      for (std::size_t i = 0; 2 * i + 1 <= kDeg; ++i) lower[i] = a[2 * i + 1];
+      for (std::size_t row = 1; row <= kDeg; ++row) {
         const T lead = lower[0];
         if (!(lead > T(0) && lead - lead == T(0)))  // not positive, or not finite
           return {"surface", "Routh column of the coefficients", static_cast<double>(lead),
