@@ -44,7 +44,7 @@ struct DataReferenceParams {
   std::shared_ptr<const ReferenceData> data;  ///< the file's rows, read with the scenario
   /// The prefilter's state (x, x', x'') at each row's t, computed once with the scenario
   /// (prefilter_states()); null: DataReference computes it.
-  std::shared_ptr<const std::vector<std::array<double, 3>>> states;
+  std::shared_ptr<const std::vector<std::array<double, 3>>> states{};
 };
 
 /// The prefilter's state (x, x', x'') at each row of `data` for poles at -bandwidth

@@ -29,6 +29,16 @@ Vector vector_of(const std::vector<double>& v) {
 
 std::string entries(std::size_t k) { return std::to_string(k) + (k == 1 ? " entry" : " entries"); }
 
+// Why every relative degree but 2 is refused, the end of each such error.
+constexpr const char* kNeedsDegree2 = "the controller acts on y'' and needs relative degree 2";
+
+// The index of num's first nonzero coefficient (num.size() where every one is 0).
+std::size_t first_nonzero(const std::vector<double>& num) {
+  std::size_t first = 0;
+  while (first < num.size() && num[first] == 0.0) ++first;
+  return first;
+}
+
 // The RK4 stability polynomial R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24.
 double rk4_gain(std::complex<double> z) {
   return std::abs(1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0))));
@@ -68,9 +78,8 @@ std::pair<std::string, std::string> state_space_problem(const StateSpaceParams& 
       return {key,
               entries(v->size()) + "; " + shape + ", so " + key + " needs " + std::to_string(n)};
   if (p.D != 0.0)
-    return {"D", six_digits(p.D) +
-                     " is not 0: y = C x + D u then has relative degree 0; the controller "
-                     "acts on y'' and needs relative degree 2"};
+    return {"D", six_digits(p.D) + " is not 0: y = C x + D u then has relative degree 0; " +
+                     kNeedsDegree2};
   const Matrix a = matrix_of(p.A);
   const Vector b = vector_of(p.B), c = vector_of(p.C);
   // C A^k B, k = 0 .. n-1, each against its scale |C| |A|^k |B|.
@@ -95,12 +104,10 @@ std::pair<std::string, std::string> state_space_problem(const StateSpaceParams& 
     return {"C", zeros + " = 0: the input does not reach the output (no relative degree)"};
   if (degree == 1)
     return {"C", "relative degree 1 (C B = " + six_digits(c.dot(b)) +
-                     " is not 0): the controller acts on y'' and needs relative degree 2 (C B "
-                     "= 0, C A B != 0)"};
+                     " is not 0): " + kNeedsDegree2 + " (C B = 0, C A B != 0)"};
   if (degree > 2)
     return {"C", "relative degree " + std::to_string(degree) + " (" + zeros +
-                     " = 0): the controller acts on y'' and needs relative degree 2 (C B = 0, "
-                     "C A B != 0)"};
+                     " = 0): " + kNeedsDegree2 + " (C B = 0, C A B != 0)"};
   return {};
 }
 
@@ -196,8 +203,7 @@ std::pair<std::string, std::string> realise(const TransferFunctionParams& tf,
     return {"den",
             "the leading coefficient is 0: den's length sets its degree, so write it "
             "without leading zeros"};
-  std::size_t first = 0;
-  while (first < tf.num.size() && tf.num[first] == 0.0) ++first;
+  const std::size_t first = first_nonzero(tf.num);
   if (first == tf.num.size()) return {"num", "every coefficient is 0: y does not depend on u"};
   const std::size_t n = tf.den.size() - 1, m = tf.num.size() - 1 - first;
   if (m >= n)
@@ -220,13 +226,11 @@ std::pair<std::string, std::string> realise(const TransferFunctionParams& tf,
 std::pair<std::string, std::string> TransferFunctionModel::problem(const Params& p) {
   StateSpaceParams ss;
   if (auto problem = realise(p, ss); !problem.first.empty()) return problem;
-  std::size_t first = 0;
-  while (p.num[first] == 0.0) ++first;  // realise() found a nonzero coefficient
-  const std::size_t n = p.den.size() - 1, m = p.num.size() - 1 - first;
+  // realise() found a nonzero coefficient.
+  const std::size_t n = p.den.size() - 1, m = p.num.size() - 1 - first_nonzero(p.num);
   if (n - m != 2)
     return {"num", "relative degree " + std::to_string(n - m) + " (den's degree " +
-                       std::to_string(n) + " - num's " + std::to_string(m) +
-                       "): the controller acts on y'' and needs relative degree 2"};
+                       std::to_string(n) + " - num's " + std::to_string(m) + "): " + kNeedsDegree2};
   return state_space_problem(ss);  // x0's length is all that is left to disagree
 }
 

@@ -69,20 +69,20 @@ class LesoN : public detail::ObserverBase<T, LesoParams<T>, N + 1, true> {
   static constexpr std::size_t kN = N + 1;  // states
 
  public:
-  using Base::Base;
   using typename Base::State;
   static constexpr int kOrder = N;  ///< the plant order it observes
 
-  /// The gains l_1 ... l_(N+1).
-  [[nodiscard]] State gains() const noexcept {
-    State l{};
+  /// The observer of parameters p (enforce()s p.validate()), its gains computed once.
+  explicit LesoN(const LesoParams<T>& p = {}) : Base(p) {
     T power = T(1);
     for (std::size_t i = 0; i < kN; ++i) {
       power *= p_.omega0;
-      l[i] = T(binomial(N + 1, static_cast<int>(i) + 1)) * power;
+      gains_[i] = T(binomial(N + 1, static_cast<int>(i) + 1)) * power;
     }
-    return l;
   }
+
+  /// The gains l_1 ... l_(N+1).
+  [[nodiscard]] const State& gains() const noexcept { return gains_; }
   /// (z_1, ..., z_(N-1)), the estimates of y', ..., y^(N-1).
   [[nodiscard]] std::array<T, N - 1> rate_estimates() const noexcept {
     std::array<T, N - 1> r{};
@@ -126,7 +126,7 @@ class LesoN : public detail::ObserverBase<T, LesoParams<T>, N + 1, true> {
   }
   /// z' of the dynamics above at sig.y, sig.b0 and the applied u.
   [[nodiscard]] State rates(const ObserverSignals<T>& sig, T u) const noexcept {
-    const State l = gains();
+    const State& l = gains_;
     const T innovation = sig.y - z_[0];
     State d{};
     for (std::size_t i = 0; i + 1 < kN; ++i) d[i] = z_[i + 1] + l[i] * innovation;
@@ -195,6 +195,7 @@ class LesoN : public detail::ObserverBase<T, LesoParams<T>, N + 1, true> {
     zoh_b0_ = b0;
   }
 
+  State gains_{};  // l_1 ... l_(N+1)
   State z_{};
   bool started_ = false;
   std::array<std::array<T, kN>, kN> phi_{};
